@@ -1,0 +1,47 @@
+cmake_minimum_required(VERSION 3.20)
+project(guidefield VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+
+option(GF_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(GF_BUILD_BENCH "Build the Google Benchmark executable" ON)
+option(GF_WERROR "Treat warnings as errors" OFF)
+
+# Every dependency is a Debian package (scripts/install-deps.sh).
+find_package(embree 3 REQUIRED)
+find_package(Ceres REQUIRED)
+find_package(glm REQUIRED)
+find_package(OpenMesh REQUIRED)
+find_package(flann REQUIRED)
+find_package(TBB REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(stb REQUIRED)
+
+# Warnings for our own targets only (never fast-math: Embree and the
+# reference paths rely on IEEE semantics).
+add_library(gf_warnings INTERFACE)
+target_compile_options(gf_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow)
+if(GF_WERROR)
+  target_compile_options(gf_warnings INTERFACE -Werror)
+endif()
+
+add_subdirectory(lib)
+add_subdirectory(planners)
+add_subdirectory(apps)
+if(GF_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()
+if(GF_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,23 @@
+include(GoogleTest)
+# One test executable per source tree; tests/lib mirrors lib/src.
+file(GLOB GF_LIB_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/lib/*_test.cpp)
+add_executable(guidefield_lib_tests ${GF_LIB_TESTS} test_util.cpp)
+target_include_directories(guidefield_lib_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
+  ${CMAKE_SOURCE_DIR}/lib/src)
+target_link_libraries(guidefield_lib_tests PRIVATE guidefield gf_warnings GTest::gtest_main
+  embree TBB::tbb nlohmann_json::nlohmann_json)
+gtest_discover_tests(guidefield_lib_tests DISCOVERY_TIMEOUT 60
+  PROPERTIES ENVIRONMENT "GF_TEST_TMP=${CMAKE_CURRENT_BINARY_DIR}/tmp")
+
+# The command-line tool, run as a user would.
+file(GLOB GF_APP_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/apps/*_test.cpp)
+if(GF_APP_TESTS)
+  add_executable(guidefield_app_tests ${GF_APP_TESTS} test_util.cpp)
+  target_include_directories(guidefield_app_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(guidefield_app_tests PRIVATE guidefield gf_warnings GTest::gtest_main
+    nlohmann_json::nlohmann_json)
+  target_compile_definitions(guidefield_app_tests PRIVATE
+    GF_CLI_PATH="$<TARGET_FILE:guidefield_cli>")
+  add_dependencies(guidefield_app_tests guidefield_cli)
+  gtest_discover_tests(guidefield_app_tests DISCOVERY_TIMEOUT 60)
+endif()
