@@ -5,13 +5,16 @@ add_library(guidefield
   src/colormap.cpp
   src/field.cpp
   src/heatmap.cpp
+  src/json_util.cpp
   src/image.cpp
   src/mesh.cpp
   src/progress.cpp
   src/quality.cpp
   src/quality_kernel.cpp
   src/raycaster.cpp
+  src/report.cpp
   src/scene.cpp
+  src/slice.cpp
   src/view.cpp
   src/visibility.cpp
   src/walkable.cpp

@@ -1,7 +1,7 @@
 include(GoogleTest)
 # One test executable per source tree; tests/lib mirrors lib/src.
 file(GLOB GF_LIB_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/lib/*_test.cpp)
-add_executable(guidefield_lib_tests ${GF_LIB_TESTS} test_util.cpp)
+add_executable(guidefield_lib_tests ${GF_LIB_TESTS} test_util.cpp scene_fixtures.cpp)
 target_include_directories(guidefield_lib_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
   ${CMAKE_SOURCE_DIR}/lib/src)
 target_link_libraries(guidefield_lib_tests PRIVATE guidefield gf_warnings GTest::gtest_main

@@ -1,0 +1,294 @@
+#include "commands.h"
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+#include <tbb/global_control.h>
+
+#include "cli_util.h"
+#include "guidefield/bathhouse.h"
+#include "guidefield/error.h"
+#include "guidefield/field.h"
+#include "guidefield/report.h"
+#include "guidefield/slice.h"
+#include "guidefield/walkable.h"
+
+namespace gf::cli {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double SecondsSince(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+FieldOptions MakeFieldOptions(const Scene& scene, const FieldOverrides& overrides) {
+  FieldOptions options = FieldOptions::FromScene(scene);
+  if (!overrides.metric.empty()) options.metric = ParseMetric(overrides.metric, "--metric");
+  if (overrides.width < 0 || overrides.height < 0) throw InputError("--width/--height: must be positive");
+  if (overrides.width > 0) options.view.width = overrides.width;
+  if (overrides.height > 0) options.view.height = overrides.height;
+  options.view.Validate("--width/--height");
+  options.threads = overrides.threads;
+  return options;
+}
+
+// Keeps TBB to `threads` workers for the whole command (0 = all cores).
+std::unique_ptr<tbb::global_control> LimitThreads(int threads) {
+  if (threads < 0) throw InputError("--threads: must be >= 0");
+  if (threads == 0) return nullptr;
+  return std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
+                                               static_cast<std::size_t>(threads));
+}
+
+nlohmann::json SampleJson(const Scene& scene, const FieldEvaluator& field, const Pose& pose,
+                          const FieldSample& sample) {
+  nlohmann::json out;
+  out["pose"] = {pose.x_m, pose.y_m, pose.theta_deg};
+  out["metric"] = MetricName(field.Options().metric);
+  out["width"] = field.Options().view.width;
+  out["height"] = field.Options().view.height;
+  out["phi"] = sample.phi;
+  out["texture"] = sample.texture;
+  out["texture_name"] = scene.Cameras()[sample.texture].name;
+  out["nearest_texture"] = sample.nearest_texture;
+  out["nearest_texture_name"] = scene.Cameras()[sample.nearest_texture].name;
+  out["phi_nearest"] = sample.phi_nearest;
+  out["per_texture"] = sample.per_texture;
+  out["outside_fraction"] = sample.outside_fraction;
+  out["walkable"] = IsWalkable(scene, field.GetRaycaster(), pose.x_m, pose.y_m);
+  return out;
+}
+
+int ChooseTexture(const std::string& texture, const FieldSample& sample, std::size_t cameras) {
+  if (texture == "best") return sample.texture;
+  if (texture == "nearest") return sample.nearest_texture;
+  char* end = nullptr;
+  const long index = std::strtol(texture.c_str(), &end, 10);
+  if (texture.empty() || *end != '\0' || index < 0 || static_cast<std::size_t>(index) >= cameras) {
+    throw InputError("--texture: '" + texture + "' is not 'best', 'nearest' or a camera index in [0, " +
+                     std::to_string(cameras - 1) + "]");
+  }
+  return static_cast<int>(index);
+}
+
+void RequireExtension(const std::string& path, const std::string& ext, const std::string& argument) {
+  if (std::filesystem::path(path).extension() != ext) {
+    throw InputError(argument + ": '" + path + "' must end in " + ext);
+  }
+}
+
+void MakeParentDirectory(const std::string& path) {
+  const auto parent = std::filesystem::path(path).parent_path();
+  if (!parent.empty()) MakeDirectory(parent.string());
+}
+
+std::string SliceCsv(const FieldSlice& slice) {
+  std::ostringstream csv;
+  csv.precision(9);
+  csv << "x_m,y_m,phi,best_theta_deg,outside_fraction,obstacle\n";
+  for (int j = 0; j < slice.rows; ++j) {
+    for (int i = 0; i < slice.columns; ++i) {
+      const std::size_t n = static_cast<std::size_t>(j) * slice.columns + i;
+      csv << slice.x0_m + i * slice.step_m << ',' << slice.y0_m + j * slice.step_m << ',';
+      if (slice.obstacle[n]) {
+        csv << ",,,1\n";
+      } else {
+        csv << slice.phi[n] << ',' << slice.best_theta_deg[n] << ',' << slice.outside_fraction[n] << ",0\n";
+      }
+    }
+  }
+  return csv.str();
+}
+
+}  // namespace
+
+int RunScene(const SceneArgs& args) {
+  if (args.kind != "bathhouse") throw InputError("scene: unknown scene '" + args.kind + "' (known: bathhouse)");
+  BathhouseOptions options;
+  options.seed = args.seed;
+  const Scene scene = MakeBathhouse(options);
+  scene.Write(args.out_dir);
+  std::cout << "wrote " << args.out_dir << "/scene.json: " << scene.GetMesh().FaceCount() << " faces, "
+            << scene.Cameras().size() << " cameras (seed " << args.seed << ")\n";
+  return 0;
+}
+
+int RunEval(const EvalArgs& args) {
+  const Pose pose = ParsePose(args.pose, "--pose");
+  const auto threads = LimitThreads(args.field.threads);
+  const Scene scene = Scene::Load(args.scene_path);
+  const FieldEvaluator field(scene, MakeFieldOptions(scene, args.field));
+  const FieldSample sample = field.Evaluate(pose);
+  if (args.json) {
+    std::cout << SampleJson(scene, field, pose, sample).dump() << "\n";
+    return 0;
+  }
+  std::printf("pose (%.3f m, %.3f m, %.1f deg), %s metric, %dx%d\n", pose.x_m, pose.y_m, pose.theta_deg,
+              MetricName(field.Options().metric), field.Options().view.width, field.Options().view.height);
+  std::printf("phi            %.6f  (texture %d, %s)\n", sample.phi, sample.texture,
+              scene.Cameras()[sample.texture].name.c_str());
+  std::printf("nearest camera %.6f  (texture %d, %s)\n", sample.phi_nearest, sample.nearest_texture,
+              scene.Cameras()[sample.nearest_texture].name.c_str());
+  std::printf("outside        %.4f of the pixels\n", sample.outside_fraction);
+  return 0;
+}
+
+int RunView(const ViewArgs& args) {
+  const Pose pose = ParsePose(args.pose, "--pose");
+  RequireExtension(args.out_path, ".png", "--out");
+  const auto threads = LimitThreads(args.field.threads);
+  const Scene scene = Scene::Load(args.scene_path);
+  const FieldEvaluator field(scene, MakeFieldOptions(scene, args.field));
+  const FieldSample sample = field.Evaluate(pose);
+  const int texture = ChooseTexture(args.texture, sample, scene.Cameras().size());
+  std::vector<std::uint8_t> outside;
+  const std::vector<double> quality = field.PixelQuality(pose, texture, &outside);
+  char title[256];
+  std::snprintf(title, sizeof title, "view at (%.2f, %.2f, %.0f deg), texture %d (%s): Phi_c = %.4f", pose.x_m,
+                pose.y_m, pose.theta_deg, texture, scene.Cameras()[texture].name.c_str(),
+                sample.per_texture[texture]);
+  MakeParentDirectory(args.out_path);
+  WriteViewPng(args.out_path, quality, outside, field.Options().view.width, field.Options().view.height, title,
+               field.Options().metric);
+  std::cout << "wrote " << args.out_path << "\n";
+  return 0;
+}
+
+int RunSlice(const SliceArgs& args) {
+  if (args.min_theta == args.theta_deg.has_value()) {
+    throw InputError("slice: give exactly one of --theta T and --min-theta");
+  }
+  RequireExtension(args.out_path, ".png", "--out");
+  const auto threads = LimitThreads(args.field.threads);
+  const Scene scene = Scene::Load(args.scene_path);
+  FieldOverrides overrides = args.field;
+  overrides.threads = 1;  // parallel over grid points instead
+  const FieldEvaluator field(scene, MakeFieldOptions(scene, overrides));
+  SliceOptions options;
+  options.step_m = args.step_m;
+  options.theta_deg = args.theta_deg;
+  options.Validate("--step/--theta", scene.Settings().bounds);
+  const FieldSlice slice = ComputeSlice(field, options);
+  const std::string title =
+      args.theta_deg ? "Phi at theta = " + std::to_string(static_cast<int>(std::lround(*args.theta_deg))) + " deg"
+                     : std::string("min over 36 headings of Phi");
+  MakeParentDirectory(args.out_path);
+  const std::string csv_path = std::filesystem::path(args.out_path).replace_extension(".csv").string();
+  WriteTextFile(csv_path, SliceCsv(slice));
+  WriteSlicePng(args.out_path, slice, scene, title);
+  std::cout << "wrote " << args.out_path << " and " << csv_path << " (" << slice.columns << "x" << slice.rows
+            << " points)\n";
+  return 0;
+}
+
+int RunDemo(const DemoArgs& args) {
+  const auto threads = LimitThreads(args.threads);
+  const auto start = Clock::now();
+  MakeDirectory(args.out_dir);
+  const std::string scene_dir = args.out_dir + "/bathhouse";
+  const std::string scene_path = scene_dir + "/scene.json";
+  double make_seconds = 0.0;
+  if (!std::filesystem::exists(scene_path)) {
+    const auto t = Clock::now();
+    BathhouseOptions options;
+    options.seed = args.seed;
+    MakeBathhouse(options).Write(scene_dir);
+    make_seconds = SecondsSince(t);
+    std::cerr << "made the reference scene in " << scene_dir << "\n";
+  }
+  auto t = Clock::now();
+  const Scene scene = Scene::Load(scene_path);
+  const double load_seconds = SecondsSince(t);
+  t = Clock::now();
+  FieldOptions options = FieldOptions::FromScene(scene);
+  options.threads = 1;
+  const FieldEvaluator field(scene, options);
+  const double build_seconds = SecondsSince(t);
+
+  // The paper's two start poses (Sect. 4.2).
+  struct NamedPose {
+    const char* name;
+    Pose pose;
+  };
+  const NamedPose starts[] = {{"scene1_start", {3.7, 4.2, 225.0}}, {"scene2_start", {2.9, 0.5, 90.0}}};
+  nlohmann::json summary;
+  summary["scene"] = {{"path", scene_path},
+                      {"faces", scene.GetMesh().FaceCount()},
+                      {"vertices", scene.GetMesh().VertexCount()},
+                      {"cameras", scene.Cameras().size()},
+                      {"visible_pairs", field.Visibility().VisiblePairCount()},
+                      {"view", {options.view.width, options.view.height}}};
+  for (const NamedPose& named : starts) {
+    const FieldSample sample = field.Evaluate(named.pose);
+    summary["poses"][named.name] = SampleJson(scene, field, named.pose, sample);
+    summary["poses"][named.name].erase("per_texture");
+    for (const auto& [suffix, texture] : {std::pair<std::string, int>{"best", sample.texture},
+                                          std::pair<std::string, int>{"nearest", sample.nearest_texture}}) {
+      std::vector<std::uint8_t> outside;
+      const std::vector<double> quality = field.PixelQuality(named.pose, texture, &outside);
+      char title[200];
+      std::snprintf(title, sizeof title, "%s, %s texture %d: Phi_c = %.4f", named.name, suffix.c_str(), texture,
+                    sample.per_texture[texture]);
+      WriteViewPng(args.out_dir + "/view_" + named.name + "_" + suffix + ".png", quality, outside,
+                   options.view.width, options.view.height, title, options.metric);
+    }
+  }
+  // Time one evaluation, averaged over a small batch of poses.
+  t = Clock::now();
+  const int timing_evaluations = 50;
+  for (int n = 0; n < timing_evaluations; ++n) field.Evaluate({2.0 + 0.03 * n, 2.5, 7.0 * n});
+  const double eval_ms = 1e3 * SecondsSince(t) / timing_evaluations;
+
+  SliceOptions slice_options;
+  slice_options.theta_deg = 225.0;
+  t = Clock::now();
+  const FieldSlice slice225 = ComputeSlice(field, slice_options);
+  const double slice_seconds = SecondsSince(t);
+  WriteTextFile(args.out_dir + "/slice_theta225.csv", SliceCsv(slice225));
+  WriteSlicePng(args.out_dir + "/slice_theta225.png", slice225, scene, "Phi at theta = 225 deg (Scene 1 heading)");
+  slice_options.theta_deg = 90.0;
+  const FieldSlice slice90 = ComputeSlice(field, slice_options);
+  WriteTextFile(args.out_dir + "/slice_theta90.csv", SliceCsv(slice90));
+  WriteSlicePng(args.out_dir + "/slice_theta90.png", slice90, scene, "Phi at theta = 90 deg (Scene 2 heading)");
+  slice_options.theta_deg.reset();
+  t = Clock::now();
+  const FieldSlice slice_min = ComputeSlice(field, slice_options);
+  const double min_slice_seconds = SecondsSince(t);
+  WriteTextFile(args.out_dir + "/slice_min_theta.csv", SliceCsv(slice_min));
+  WriteSlicePng(args.out_dir + "/slice_min_theta.png", slice_min, scene, "min over 36 headings of Phi");
+
+  summary["timings_s"] = {{"make_scene", make_seconds},
+                          {"load_scene", load_seconds},
+                          {"build_bvh_visibility_quality", build_seconds},
+                          {"field_eval_ms", eval_ms},
+                          {"slice_one_heading", slice_seconds},
+                          {"slice_min_36_headings", min_slice_seconds},
+                          {"total", SecondsSince(start)}};
+  WriteTextFile(args.out_dir + "/summary.json", summary.dump(2) + "\n");
+  std::ostringstream text;
+  text.precision(4);
+  text << "guidefield demo — reference bathhouse scene\n"
+       << "  faces " << scene.GetMesh().FaceCount() << ", cameras " << scene.Cameras().size() << ", view "
+       << options.view.width << "x" << options.view.height << ", metric " << MetricName(options.metric) << "\n"
+       << "  load " << load_seconds << " s, BVH + visibility + table " << build_seconds << " s, one Phi "
+       << eval_ms << " ms (1 thread), slice " << slice225.columns << "x" << slice225.rows << " in "
+       << slice_seconds << " s, min over 36 headings in " << min_slice_seconds << " s\n";
+  for (const NamedPose& named : starts) {
+    const auto& p = summary["poses"][named.name];
+    text << "  " << named.name << " (" << named.pose.x_m << ", " << named.pose.y_m << ", " << named.pose.theta_deg
+         << " deg): Phi = " << p["phi"].get<double>() << " (texture " << p["texture"].get<int>()
+         << "), nearest texture " << p["nearest_texture"].get<int>() << ": " << p["phi_nearest"].get<double>()
+         << ", outside " << p["outside_fraction"].get<double>() << "\n";
+  }
+  text << "  total " << SecondsSince(start) << " s; pictures and summary.json in " << args.out_dir << "/\n";
+  WriteTextFile(args.out_dir + "/summary.txt", text.str());
+  std::cout << text.str();
+  return 0;
+}
+
+}  // namespace gf::cli

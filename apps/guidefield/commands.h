@@ -1,0 +1,60 @@
+// The guidefield subcommands: each takes its parsed arguments and calls the
+// library. main.cpp only declares the arguments.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+
+namespace gf::cli {
+
+// Settings a command may override from the scene file.
+struct FieldOverrides {
+  std::string metric;  // "" = the scene's
+  int width = 0;       // 0 = the scene's
+  int height = 0;
+  int threads = 0;     // 0 = all cores
+};
+
+struct SceneArgs {
+  std::string kind = "bathhouse";
+  std::string out_dir;
+  std::uint64_t seed = 1;
+};
+int RunScene(const SceneArgs& args);
+
+struct EvalArgs {
+  std::string scene_path;
+  std::string pose;
+  FieldOverrides field;
+  bool json = false;
+};
+int RunEval(const EvalArgs& args);
+
+struct ViewArgs {
+  std::string scene_path;
+  std::string pose;
+  std::string out_path;
+  std::string texture = "best";  // "best", "nearest" or a 0-based index
+  FieldOverrides field;
+};
+int RunView(const ViewArgs& args);
+
+struct SliceArgs {
+  std::string scene_path;
+  std::optional<double> theta_deg;
+  bool min_theta = false;
+  double step_m = 0.15;
+  std::string out_path;
+  FieldOverrides field;
+};
+int RunSlice(const SliceArgs& args);
+
+struct DemoArgs {
+  std::string out_dir = "out";
+  std::uint64_t seed = 1;
+  int threads = 0;
+};
+int RunDemo(const DemoArgs& args);
+
+}  // namespace gf::cli

@@ -1,0 +1,97 @@
+// guidefield — the command-line tool. Declares the arguments of each
+// subcommand and hands them to commands.cpp; every failure is one line on
+// stderr and a non-zero exit.
+#include <exception>
+#include <iostream>
+
+#include <CLI/CLI.hpp>
+
+#include "commands.h"
+#include "guidefield/error.h"
+
+namespace {
+
+void AddFieldOverrides(CLI::App* command, gf::cli::FieldOverrides* overrides) {
+  command->add_option("--metric", overrides->metric, "proposed (Eq. 2) or ulr (Eq. 1); default: the scene's")
+      ->check(CLI::IsMember({"proposed", "ulr"}));
+  command->add_option("--width", overrides->width, "view width in pixels; default: the scene's")
+      ->check(CLI::Range(1, 16384));
+  command->add_option("--height", overrides->height, "view height in pixels; default: the scene's")
+      ->check(CLI::Range(1, 16384));
+  command->add_option("--threads", overrides->threads, "worker threads (0 = all cores)")->check(CLI::Range(0, 1024));
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"guidefield: rendering-quality guidance fields for reconstructed scenes (Eq. 1-3 of the paper)",
+               "guidefield"};
+  app.require_subcommand(1);
+
+  gf::cli::SceneArgs scene_args;
+  CLI::App* scene = app.add_subcommand("scene", "write a built-in reference scene");
+  scene->add_option("kind", scene_args.kind, "which scene (bathhouse)")->required();
+  scene->add_option("--out", scene_args.out_dir, "folder for mesh.ply, cameras.json, scene.json")->required();
+  scene->add_option("--seed", scene_args.seed, "seed of the reconstruction-error model");
+
+  gf::cli::EvalArgs eval_args;
+  CLI::App* eval = app.add_subcommand("eval", "evaluate the field Phi at one pose");
+  eval->add_option("--scene", eval_args.scene_path, "scene.json")->required();
+  eval->add_option("--pose", eval_args.pose, "X,Y,THETA in metres, metres, degrees")->required();
+  eval->add_flag("--json", eval_args.json, "print one JSON object");
+  AddFieldOverrides(eval, &eval_args.field);
+
+  gf::cli::ViewArgs view_args;
+  CLI::App* view = app.add_subcommand("view", "per-pixel quality of one view as a heatmap (Fig. 3c)");
+  view->add_option("--scene", view_args.scene_path, "scene.json")->required();
+  view->add_option("--pose", view_args.pose, "X,Y,THETA in metres, metres, degrees")->required();
+  view->add_option("--out", view_args.out_path, "PNG to write")->required();
+  view->add_option("--texture", view_args.texture, "best (argmin), nearest, or a camera index");
+  AddFieldOverrides(view, &view_args.field);
+
+  gf::cli::SliceArgs slice_args;
+  double theta = 0.0;
+  CLI::App* slice = app.add_subcommand("slice", "Phi over the walkable floor at one heading (Fig. 4/5), PNG + CSV");
+  slice->add_option("--scene", slice_args.scene_path, "scene.json")->required();
+  CLI::Option* theta_option = slice->add_option("--theta", theta, "heading in degrees");
+  CLI::Option* min_option = slice->add_flag("--min-theta", slice_args.min_theta, "minimum over 36 headings");
+  theta_option->excludes(min_option);
+  slice->add_option("--step", slice_args.step_m, "grid spacing in metres")->check(CLI::PositiveNumber);
+  slice->add_option("--out", slice_args.out_path, "PNG to write (the CSV goes beside it)")->required();
+  AddFieldOverrides(slice, &slice_args.field);
+
+  gf::cli::DemoArgs demo_args;
+  CLI::App* demo = app.add_subcommand("demo", "make the reference scene and write pictures and a summary");
+  demo->add_option("--out", demo_args.out_dir, "output folder");
+  demo->add_option("--seed", demo_args.seed, "seed of the reference scene");
+  demo->add_option("--threads", demo_args.threads, "worker threads (0 = all cores)")->check(CLI::Range(0, 1024));
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::cerr << "guidefield: " << e.what() << " (see --help)\n";
+    return 2;
+  }
+
+  try {
+    if (*scene) return gf::cli::RunScene(scene_args);
+    if (*eval) return gf::cli::RunEval(eval_args);
+    if (*view) return gf::cli::RunView(view_args);
+    if (*slice) {
+      if (*theta_option) slice_args.theta_deg = theta;
+      return gf::cli::RunSlice(slice_args);
+    }
+    if (*demo) return gf::cli::RunDemo(demo_args);
+  } catch (const gf::Error& e) {
+    std::cerr << "guidefield: " << e.what() << "\n";
+    return 1;
+  } catch (const std::exception& e) {
+    std::cerr << "guidefield: unexpected failure: " << e.what() << "\n";
+    return 3;
+  }
+  return 0;
+}
