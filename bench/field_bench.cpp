@@ -1,2 +1,106 @@
+// Microbenchmarks of one Φ evaluation (Eq. 3, all 44 textures) against the
+// bare Embree cast of the same rays, on the reference bathhouse scene.
+//
+//   build/bin/guidefield_bench --benchmark_filter='BM_(RawCast|FieldEval)'
+//
+// Both benchmarks walk the same seeded list of walkable poses, at the same
+// resolution and thread count, so FieldEval / RawCast is the cost of the
+// quality model over the cast itself.
 #include <benchmark/benchmark.h>
+
+#include <memory>
+#include <random>
+#include <vector>
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include "guidefield/bathhouse.h"
+#include "guidefield/field.h"
+#include "guidefield/walkable.h"
+
+namespace {
+
+struct Fixture {
+  gf::Scene scene = gf::MakeBathhouse();
+  std::unique_ptr<gf::FieldEvaluator> field;
+  std::vector<gf::Pose> poses;
+  Fixture() {
+    field = std::make_unique<gf::FieldEvaluator>(scene, gf::FieldOptions::FromScene(scene));
+    std::mt19937_64 rng(42);
+    const gf::Bounds& b = scene.Settings().bounds;
+    while (poses.size() < 64) {
+      const double x = b.xmin + (b.xmax - b.xmin) * (rng() >> 11) * 0x1.0p-53;
+      const double y = b.ymin + (b.ymax - b.ymin) * (rng() >> 11) * 0x1.0p-53;
+      const double theta = 360.0 * (rng() >> 11) * 0x1.0p-53;
+      if (gf::IsWalkable(scene, field->GetRaycaster(), x, y)) poses.push_back({x, y, theta});
+    }
+  }
+};
+
+Fixture& GetFixture() {
+  static Fixture fixture;
+  return fixture;
+}
+
+gf::FieldOptions Options(const Fixture& f, int width, int threads) {
+  gf::FieldOptions options = gf::FieldOptions::FromScene(f.scene);
+  options.view.width = width;
+  options.view.height = width * 3 / 4;
+  options.threads = threads;
+  return options;
+}
+
+// The bare cast: the same packets, tiles and thread split as FieldEvaluator.
+void BM_RawCast(benchmark::State& state) {
+  Fixture& f = GetFixture();
+  const gf::FieldOptions options = Options(f, static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
+  const gf::Raycaster& raycaster = f.field->GetRaycaster();
+  std::vector<std::uint32_t> ids(static_cast<std::size_t>(options.view.width) * options.view.height);
+  tbb::task_arena arena(options.threads);
+  std::size_t n = 0;
+  for (auto _ : state) {
+    const gf::ViewFrame frame =
+        gf::MakeViewFrame(f.poses[n++ % f.poses.size()], f.scene.Settings().eye_height_m, options.view);
+    const int rows = gf::Raycaster::TileRows(frame.height);
+    if (options.threads == 1) {
+      raycaster.CastView(frame, ids.data());
+    } else {
+      arena.execute([&] {
+        tbb::parallel_for(tbb::blocked_range<int>(0, rows, 1), [&](const tbb::blocked_range<int>& r) {
+          raycaster.CastTileRows(frame, r.begin(), r.end(), ids.data());
+        });
+      });
+    }
+    benchmark::DoNotOptimize(ids.data());
+  }
+  state.counters["rays/s"] = benchmark::Counter(static_cast<double>(ids.size()), benchmark::Counter::kIsIterationInvariantRate);
+}
+
+void BM_FieldEval(benchmark::State& state) {
+  Fixture& f = GetFixture();
+  const auto field = f.field->WithOptions(Options(f, static_cast<int>(state.range(0)), static_cast<int>(state.range(1))));
+  gf::FieldEvaluator::Workspace workspace;
+  gf::FieldSample sample;
+  std::size_t n = 0;
+  for (auto _ : state) {
+    field->Evaluate(f.poses[n++ % f.poses.size()], workspace, &sample);
+    benchmark::DoNotOptimize(sample.phi);
+  }
+}
+
+// Arguments: view width (height = 3/4 of it), threads inside one evaluation.
+void ViewSizes(benchmark::internal::Benchmark* b) {
+  for (int threads : {1, 2}) {
+    for (int width : {160, 320}) b->Args({width, threads});
+  }
+  b->ArgNames({"width", "threads"})->Unit(benchmark::kMicrosecond)->UseRealTime();
+}
+
+BENCHMARK(BM_RawCast)->Apply(ViewSizes);
+BENCHMARK(BM_FieldEval)->Apply(ViewSizes);
+
+}  // namespace
+
 BENCHMARK_MAIN();

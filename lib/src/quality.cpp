@@ -56,26 +56,29 @@ QualityTable::QualityTable(const Scene& scene, const VisibilityTable& visibility
       c_invisible_(c_invisible),
       face_centres_(scene.GetMesh().FaceCentres()),
       face_normals_(scene.GetMesh().FaceNormals()),
-      data_(face_count_ * 4 * padded_cameras_, 0.0f) {
+      face_centres_f_(3 * face_count_),
+      camera_x_(padded_cameras_, 0.0f),
+      camera_y_(padded_cameras_, 0.0f),
+      camera_z_(padded_cameras_, 0.0f),
+      weights_(face_count_ * padded_cameras_, kInvisibleWeight) {
   GF_CHECK_EQ(visibility.FaceCount(), face_count_);
   GF_CHECK_EQ(visibility.CameraCount(), camera_count_);
   const auto& cameras = scene.Cameras();
+  for (std::size_t c = 0; c < camera_count_; ++c) {
+    camera_x_[c] = static_cast<float>(cameras[c].position.x);
+    camera_y_[c] = static_cast<float>(cameras[c].position.y);
+    camera_z_[c] = static_cast<float>(cameras[c].position.z);
+  }
   tbb::parallel_for(std::size_t(0), face_count_, [&](std::size_t k) {
-    float* face = data_.data() + k * FloatsPerFace();
-    for (std::size_t c = 0; c < padded_cameras_; ++c) {
-      float* block = face + (c / kLanes) * 4 * kLanes;
-      const std::size_t lane = c % kLanes;
-      if (c >= camera_count_ || !visibility.Visible(k, c)) {
-        block[3 * kLanes + lane] = kInvisibleWeight;
-        continue;
-      }
-      const glm::dvec3 v_c = glm::normalize(face_centres_[k] - cameras[c].position);
-      block[0 * kLanes + lane] = static_cast<float>(v_c.x);
-      block[1 * kLanes + lane] = static_cast<float>(v_c.y);
-      block[2 * kLanes + lane] = static_cast<float>(v_c.z);
+    face_centres_f_[3 * k + 0] = static_cast<float>(face_centres_[k].x);
+    face_centres_f_[3 * k + 1] = static_cast<float>(face_centres_[k].y);
+    face_centres_f_[3 * k + 2] = static_cast<float>(face_centres_[k].z);
+    float* w = weights_.data() + k * padded_cameras_;
+    for (std::size_t c = 0; c < camera_count_; ++c) {
+      if (!visibility.Visible(k, c)) continue;  // stays kInvisibleWeight
       // The second factor of Eq. 2 does not depend on the viewpoint.
-      block[3 * kLanes + lane] =
-          metric == Metric::kUlr ? 1.0f : static_cast<float>(ClampedAcos(glm::dot(-face_normals_[k], v_c)));
+      const glm::dvec3 v_c = glm::normalize(face_centres_[k] - cameras[c].position);
+      w[c] = metric == Metric::kUlr ? 1.0f : static_cast<float>(AngleBetween(-face_normals_[k], v_c));
     }
   });
 }
@@ -89,17 +92,15 @@ glm::dvec3 QualityTable::ViewDirection(std::size_t face, const glm::dvec3& viewp
 double QualityTable::Quality(std::size_t face, std::size_t camera, const glm::dvec3& viewpoint) const {
   GF_CHECK_LT(face, face_count_);
   GF_CHECK_LT(camera, camera_count_);
-  const float* block = FaceData(face) + (camera / kLanes) * 4 * kLanes;
-  const std::size_t lane = camera % kLanes;
-  const float w = block[3 * kLanes + lane];
+  const float w = weights_[face * padded_cameras_ + camera];
   if (w < 0.0f) return c_invisible_;
   const glm::dvec3 v = ViewDirection(face, viewpoint);
-  const float vx = static_cast<float>(v.x), vy = static_cast<float>(v.y), vz = static_cast<float>(v.z);
-  const float cx = block[lane], cy = block[kLanes + lane], cz = block[2 * kLanes + lane];
-  const float d = cx * vx + cy * vy + cz * vz;
-  const float hm = (cx - vx) * (cx - vx) + (cy - vy) * (cy - vy) + (cz - vz) * (cz - vz);
-  const float hp = (cx + vx) * (cx + vx) + (cy + vy) * (cy + vy) + (cz + vz) * (cz + vz);
-  return static_cast<double>(detail::AngleBetweenUnit(d, hm, hp) * w);
+  const glm::vec3 b(v);
+  const glm::vec3 to_face(face_centres_f_[3 * face] - camera_x_[camera],
+                          face_centres_f_[3 * face + 1] - camera_y_[camera],
+                          face_centres_f_[3 * face + 2] - camera_z_[camera]);
+  const glm::vec3 a = to_face / std::sqrt(glm::dot(to_face, to_face));
+  return static_cast<double>(detail::AngleBetweenUnit(glm::dot(a, b), glm::dot(a - b, a - b), glm::dot(a + b, a + b)) * w);
 }
 
 }  // namespace gf

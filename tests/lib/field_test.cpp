@@ -121,7 +121,7 @@ TEST(FieldByHand, OutsideFractionOfAnOpenScene) {
   const std::vector<double> pixels = field.PixelQuality({0.0, 0.0, 45.0}, 0, &outside);
   double mean = 0.0;
   for (double p : pixels) mean += p / pixels.size();
-  EXPECT_NEAR(s.phi, mean, 1e-12);
+  EXPECT_NEAR(s.phi, mean, 1e-6);  // the kernel and Quality() round differently in float
   for (int j = 0; j < 6; ++j) EXPECT_EQ(outside[j * 8], j < 3 ? 1 : 0);
 }
 

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "fast_acos.h"
+#include "quality_kernel.h"
 #include "guidefield/raycaster.h"
 #include "guidefield/visibility.h"
 #include "scene_fixtures.h"
@@ -84,9 +85,31 @@ TEST(FastAcos, AngleBetweenUnitVectorsIsAccurateAtTheCusps) {
   EXPECT_LT(worst, 2e-6);
 }
 
-TEST(QualityTable, AgreesWithTheReferenceDefinition) {
+// Every kernel path this processor has (scalar always; AVX2, AVX-512 where
+// present) against the double-precision reference.
+class QualityKernel : public ::testing::TestWithParam<detail::KernelIsa> {
+ protected:
+  void SetUp() override {
+    if (!detail::ForceKernelIsa(GetParam())) GTEST_SKIP() << "processor lacks " << detail::KernelIsaName(GetParam());
+  }
+  void TearDown() override { detail::ForceKernelIsa(detail::KernelIsa::kAuto); }
+};
+
+std::string IsaTestName(const ::testing::TestParamInfo<detail::KernelIsa>& param_info) {
+  return detail::KernelIsaName(param_info.param);
+}
+
+INSTANTIATE_TEST_SUITE_P(AllPaths, QualityKernel,
+                         ::testing::Values(detail::KernelIsa::kScalar, detail::KernelIsa::kAvx2,
+                                           detail::KernelIsa::kAvx512),
+                         IsaTestName);
+
+TEST_P(QualityKernel, AgreesWithTheReferenceDefinition) {
   using test::Omni;
-  Scene scene = test::MakeBoxRoom(3, {Omni(1.0, 1.0, 1.5), Omni(3.2, 1.1, 2.0), Omni(1.5, 3.5, 1.0)},
+  // 19 cameras: more than one block of lanes, and a partial last block.
+  std::vector<Camera> cameras;
+  for (int c = 0; c < 19; ++c) cameras.push_back(Omni(0.5 + 0.15 * c, 0.4 + 0.17 * c, 1.0 + 0.05 * c));
+  Scene scene = test::MakeBoxRoom(3, cameras,
                                   test::SmallViewSettings(8, 6, 70.0));
   Raycaster raycaster(scene.GetMesh());
   VisibilityTable visibility(scene, raycaster);

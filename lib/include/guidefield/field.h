@@ -95,6 +95,9 @@ class FieldEvaluator {
 
  private:
   void CastView(const ViewFrame& frame, std::uint32_t* face_ids) const;
+  // Runs body(begin, end) over [0, count), on options_.threads threads.
+  template <typename Body>
+  void ForEach(int count, const Body& body) const;
 
   FieldEvaluator(const Scene& scene, const FieldOptions& options,
                  std::shared_ptr<const Raycaster> raycaster,
@@ -106,6 +109,8 @@ class FieldEvaluator {
   std::shared_ptr<const VisibilityTable> visibility_;
   std::unique_ptr<QualityTable> table_;
   std::vector<glm::dvec3> camera_positions_;
+  struct Arena;                  // a TBB task arena, only when options_.threads > 1
+  std::shared_ptr<Arena> arena_;
 };
 
 }  // namespace gf

@@ -38,14 +38,19 @@ double FaceQuality(Metric metric, const glm::dvec3& face_centre, const glm::dvec
                    const glm::dvec3& camera_position, const glm::dvec3& viewpoint, bool visible,
                    double c_invisible);
 
-// Per-(face, camera) constants, laid out for the vectorised kernel: for each
-// face, blocks of kLanes cameras, each block holding the x, y, z of v̂_c and
-// the weight w (acos(−n·v̂_c) for Eq. 2, 1 for Eq. 1; −1 marks an invisible
-// pair, whose quality is c_invisible). Cameras are padded to a multiple of
-// kLanes with invisible entries that are never read back.
+// Per-(face, camera) constants for the vectorised kernel. What depends only
+// on the face and the camera — visibility and, for Eq. 2, the factor
+// acos(−n·v̂_c) — is precomputed: one float per pair, the weight w
+// (acos(−n·v̂_c) for Eq. 2, 1 for Eq. 1, −1 marking an invisible pair whose
+// quality is C_invisible). v̂_c itself is recomputed in the kernel from the
+// face centre and the camera centres (which stay in L1): a view touches
+// thousands of faces, and 4 bytes per pair instead of 16 is what keeps the
+// kernel from waiting on memory. Cameras are padded to a multiple of kLanes
+// with invisible entries that are never read back.
 class QualityTable {
  public:
-  static constexpr int kLanes = 8;
+  // Cameras are padded to a multiple of this (the AVX-512 width).
+  static constexpr int kLanes = 16;
 
   QualityTable(const Scene& scene, const VisibilityTable& visibility, Metric metric, double c_invisible);
 
@@ -55,19 +60,17 @@ class QualityTable {
   double CInvisible() const { return c_invisible_; }
   Metric GetMetric() const { return metric_; }
 
-  // Start of face k's data: PaddedCameraCount()/kLanes blocks of 4·kLanes floats.
-  const float* FaceData(std::size_t face) const { return data_.data() + face * FloatsPerFace(); }
-  std::size_t FloatsPerFace() const { return 4 * padded_cameras_; }
-
-  // Accumulates, for every camera c, sum[c] += weight_k · φ(face k, camera c)
+  // Accumulates, for every camera c, sums[c] += weights[n] · φ(faces[n], c)
   // over the listed faces, with v̂_v computed from `viewpoint`. `weights` is
-  // the number of pixels that see each face. `sums` has PaddedCameraCount()
-  // entries. Uses AVX2 and FMA when the processor has them (checked once),
-  // else a scalar loop with the same arithmetic order per (face, camera).
+  // the number of pixels that see each face; `sums` has PaddedCameraCount()
+  // entries. Uses AVX-512, else AVX2 + FMA, when the processor has them
+  // (checked once), else a scalar loop with the same formula. Accumulates in double, face by
+  // face in the order given.
   void AccumulateViewQuality(const glm::dvec3& viewpoint, const std::uint32_t* faces,
                              const std::uint32_t* weights, std::size_t face_count, double* sums) const;
 
-  // φ for one (face, camera) through the table (the kernel's arithmetic).
+  // φ for one (face, camera) through the table, with the kernel's formula
+  // (single precision, the fast arc cosine). Within 2e−6 of FaceQuality.
   double Quality(std::size_t face, std::size_t camera, const glm::dvec3& viewpoint) const;
 
  private:
@@ -79,7 +82,9 @@ class QualityTable {
   double c_invisible_;
   std::vector<glm::dvec3> face_centres_;
   std::vector<glm::dvec3> face_normals_;
-  std::vector<float> data_;
+  std::vector<float> face_centres_f_;  // x, y, z per face
+  std::vector<float> camera_x_, camera_y_, camera_z_;  // padded to PaddedCameraCount()
+  std::vector<float> weights_;         // [face][padded camera]
 };
 
 }  // namespace gf
