@@ -1,18 +1,32 @@
 # libguidefield: everything from scene files up to the field sources.
 add_library(guidefield
   src/bathhouse.cpp
+  src/binary_io.cpp
+  src/cache.cpp
   src/camera.cpp
+  src/chart.cpp
   src/colormap.cpp
+  src/direct_field.cpp
   src/field.cpp
+  src/field_source.cpp
+  src/field_store.cpp
+  src/fingerprint.cpp
+  src/finite_difference.cpp
+  src/global_surrogate.cpp
+  src/gradient_study.cpp
+  src/grid.cpp
   src/heatmap.cpp
-  src/json_util.cpp
   src/image.cpp
+  src/json_util.cpp
+  src/local_surrogate.cpp
   src/mesh.cpp
   src/progress.cpp
   src/quality.cpp
   src/quality_kernel.cpp
   src/raycaster.cpp
+  src/reference.cpp
   src/report.cpp
+  src/sampling.cpp
   src/scene.cpp
   src/slice.cpp
   src/view.cpp

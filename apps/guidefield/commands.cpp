@@ -12,8 +12,13 @@
 
 #include "cli_util.h"
 #include "guidefield/bathhouse.h"
+#include "guidefield/chart.h"
 #include "guidefield/error.h"
 #include "guidefield/field.h"
+#include "guidefield/field_store.h"
+#include "guidefield/fingerprint.h"
+#include "guidefield/gradient_study.h"
+#include "guidefield/reference.h"
 #include "guidefield/report.h"
 #include "guidefield/slice.h"
 #include "guidefield/walkable.h"
@@ -105,6 +110,16 @@ std::string SliceCsv(const FieldSlice& slice) {
   return csv.str();
 }
 
+// Loads a scene file and says on stderr what was dropped on the way in.
+Scene LoadScene(const std::string& path) {
+  Scene scene = Scene::Load(path);
+  if (scene.GetMesh().DroppedFaceCount() > 0) {
+    std::cerr << "guidefield: warning: " << path << ": dropped " << scene.GetMesh().DroppedFaceCount()
+              << " zero-area faces\n";
+  }
+  return scene;
+}
+
 }  // namespace
 
 int RunScene(const SceneArgs& args) {
@@ -121,11 +136,29 @@ int RunScene(const SceneArgs& args) {
 int RunEval(const EvalArgs& args) {
   const Pose pose = ParsePose(args.pose, "--pose");
   const auto threads = LimitThreads(args.field.threads);
-  const Scene scene = Scene::Load(args.scene_path);
+  const Scene scene = LoadScene(args.scene_path);
   const FieldEvaluator field(scene, MakeFieldOptions(scene, args.field));
   const FieldSample sample = field.Evaluate(pose);
+  nlohmann::json out = SampleJson(scene, field, pose, sample);
+  if (!args.gradient.empty()) {
+    FieldStore store(field, args.cache_dir.empty() ? FieldStore::DefaultDirectory(args.scene_path) : args.cache_dir,
+                     /*progress=*/true);
+    const auto source = store.MakeGradientSource(args.gradient);
+    const auto start = Clock::now();
+    const FieldGradient g = source->Gradient(pose);
+    const double seconds = SecondsSince(start);
+    store.Save();
+    out["gradient"] = {g.gradient.d_dx, g.gradient.d_dy, g.gradient.d_dtheta};
+    out["gradient_units"] = "per metre, per metre, per degree";
+    out["gradient_method"] = args.gradient;
+    out["gradient_cost"] = {{"evaluations", g.cost.evaluations},
+                            {"cache_hits", g.cost.cache_hits},
+                            {"seconds", seconds}};
+    out["gradient_confidence"] = ConfidenceName(g.confidence);
+    out["gradient_error_estimate"] = g.error_estimate;
+  }
   if (args.json) {
-    std::cout << SampleJson(scene, field, pose, sample).dump() << "\n";
+    std::cout << out.dump() << "\n";
     return 0;
   }
   std::printf("pose (%.3f m, %.3f m, %.1f deg), %s metric, %dx%d\n", pose.x_m, pose.y_m, pose.theta_deg,
@@ -135,6 +168,76 @@ int RunEval(const EvalArgs& args) {
   std::printf("nearest camera %.6f  (texture %d, %s)\n", sample.phi_nearest, sample.nearest_texture,
               scene.Cameras()[sample.nearest_texture].name.c_str());
   std::printf("outside        %.4f of the pixels\n", sample.outside_fraction);
+  if (out.contains("gradient")) {
+    std::printf("gradient       (%.6g /m, %.6g /m, %.6g /deg) by %s, %s confidence, %zu evaluations, %zu cache hits\n",
+                out["gradient"][0].get<double>(), out["gradient"][1].get<double>(), out["gradient"][2].get<double>(),
+                args.gradient.c_str(), out["gradient_confidence"].get<std::string>().c_str(),
+                out["gradient_cost"]["evaluations"].get<std::size_t>(),
+                out["gradient_cost"]["cache_hits"].get<std::size_t>());
+  }
+  return 0;
+}
+
+int RunReference(const ReferenceArgs& args) {
+  const auto threads = LimitThreads(args.threads);
+  const Scene scene = LoadScene(args.scene_path);
+  FieldOptions options = FieldOptions::FromScene(scene);
+  options.threads = 1;
+  const FieldEvaluator field(scene, options);
+  ReferenceOptions reference_options;
+  reference_options.seed = args.seed;
+  ReferenceSet reference = ComputeReference(field, reference_options);
+  reference.command = "guidefield reference --scene " + args.scene_path + " --seed " + std::to_string(args.seed) +
+                      " --out " + args.out_path;
+  MakeParentDirectory(args.out_path);
+  SaveReferenceJson(reference, args.out_path);
+  std::cout << "wrote " << args.out_path << ": " << reference.poses.size() << " poses at " << reference.width << "x"
+            << reference.height << "\n";
+  return 0;
+}
+
+int RunGradients(const GradientsArgs& args) {
+  const auto threads = LimitThreads(args.threads);
+  const Scene scene = LoadScene(args.scene_path);
+  FieldOptions options = FieldOptions::FromScene(scene);
+  options.threads = 1;
+  const FieldEvaluator field(scene, options);
+  MakeDirectory(args.out_dir);
+  ReferenceSet reference;
+  ReferenceOptions reference_options;
+  FieldOptions fine = options;
+  fine.view.width = reference_options.width;
+  fine.view.height = reference_options.height;
+  const std::uint64_t expected = FieldFingerprint(scene, fine);
+  if (!args.reference_path.empty()) {
+    reference = LoadReferenceJson(args.reference_path);
+    if (reference.fingerprint != expected) {
+      throw InputError(args.reference_path + ": reference made for another scene or settings (fingerprint " +
+                       FingerprintHex(reference.fingerprint) + ", expected " + FingerprintHex(expected) + ")");
+    }
+  } else {
+    if (args.quick) {
+      reference_options.open_poses = 6;
+      reference_options.per_hard_kind = 1;
+    }
+    reference = ComputeReference(field, reference_options);
+    reference.command = "guidefield reference --scene " + args.scene_path;
+    SaveReferenceJson(reference, args.out_dir + "/reference.json");
+  }
+  StudyOptions study;
+  study.quick = args.quick;
+  std::vector<StudyMeasurement> detail;
+  const std::vector<StudyRow> rows = RunGradientStudy(field, reference, study, &detail);
+  WriteStudy(args.out_dir, rows, detail);
+  std::printf("%-11s %-44s %10s %10s %8s %9s %9s %6s\n", "method", "parameters", "cold_us", "warm_us", "evals",
+              "grad_err", "hard_err", "pareto");
+  for (const StudyRow& r : rows) {
+    std::printf("%-11s %-44s %10.1f %10.2f %8.1f %9.3f %9.3f %6s\n", r.method.c_str(), r.parameters.c_str(),
+                r.cold_us, r.warm_us, r.evaluations, r.gradient_rel_error, r.hard_gradient_rel_error,
+                r.pareto ? "*" : "");
+  }
+  std::cout << "wrote " << args.out_dir << "/gradients.csv, gradients_detail.csv, gradients.gp"
+            << (GnuplotAvailable() ? ", gradients.svg, gradients.png" : " (no gnuplot: no pictures)") << "\n";
   return 0;
 }
 
@@ -142,7 +245,7 @@ int RunView(const ViewArgs& args) {
   const Pose pose = ParsePose(args.pose, "--pose");
   RequireExtension(args.out_path, ".png", "--out");
   const auto threads = LimitThreads(args.field.threads);
-  const Scene scene = Scene::Load(args.scene_path);
+  const Scene scene = LoadScene(args.scene_path);
   const FieldEvaluator field(scene, MakeFieldOptions(scene, args.field));
   const FieldSample sample = field.Evaluate(pose);
   const int texture = ChooseTexture(args.texture, sample, scene.Cameras().size());
@@ -165,7 +268,7 @@ int RunSlice(const SliceArgs& args) {
   }
   RequireExtension(args.out_path, ".png", "--out");
   const auto threads = LimitThreads(args.field.threads);
-  const Scene scene = Scene::Load(args.scene_path);
+  const Scene scene = LoadScene(args.scene_path);
   FieldOverrides overrides = args.field;
   overrides.threads = 1;  // parallel over grid points instead
   const FieldEvaluator field(scene, MakeFieldOptions(scene, overrides));
@@ -202,7 +305,7 @@ int RunDemo(const DemoArgs& args) {
     std::cerr << "made the reference scene in " << scene_dir << "\n";
   }
   auto t = Clock::now();
-  const Scene scene = Scene::Load(scene_path);
+  const Scene scene = LoadScene(scene_path);
   const double load_seconds = SecondsSince(t);
   t = Clock::now();
   FieldOptions options = FieldOptions::FromScene(scene);

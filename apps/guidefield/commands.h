@@ -28,6 +28,8 @@ struct EvalArgs {
   std::string pose;
   FieldOverrides field;
   bool json = false;
+  std::string gradient;   // "" = none; else one of GradientMethodNames()
+  std::string cache_dir;  // "" = guidefield-cache beside the scene file
 };
 int RunEval(const EvalArgs& args);
 
@@ -49,6 +51,23 @@ struct SliceArgs {
   FieldOverrides field;
 };
 int RunSlice(const SliceArgs& args);
+
+struct ReferenceArgs {
+  std::string scene_path;
+  std::string out_path;
+  std::uint64_t seed = 1;
+  int threads = 0;
+};
+int RunReference(const ReferenceArgs& args);
+
+struct GradientsArgs {
+  std::string scene_path;
+  std::string out_dir;
+  std::string reference_path;  // "" = compute one into out_dir/reference.json
+  bool quick = false;
+  int threads = 0;
+};
+int RunGradients(const GradientsArgs& args);
 
 struct DemoArgs {
   std::string out_dir = "out";

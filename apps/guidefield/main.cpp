@@ -8,6 +8,7 @@
 
 #include "commands.h"
 #include "guidefield/error.h"
+#include "guidefield/field_store.h"
 
 namespace {
 
@@ -40,6 +41,11 @@ int main(int argc, char** argv) {
   eval->add_option("--pose", eval_args.pose, "X,Y,THETA in metres, metres, degrees")->required();
   eval->add_flag("--json", eval_args.json, "print one JSON object");
   AddFieldOverrides(eval, &eval_args.field);
+  eval->add_option("--gradient", eval_args.gradient,
+                   "also the gradient [d/dx per m, d/dy per m, d/dtheta per deg] by this method")
+      ->check(CLI::IsMember(gf::GradientMethodNames()));
+  eval->add_option("--cache", eval_args.cache_dir,
+                   "folder for the kept cache, grid and surrogate (default: guidefield-cache beside the scene)");
 
   gf::cli::ViewArgs view_args;
   CLI::App* view = app.add_subcommand("view", "per-pixel quality of one view as a heatmap (Fig. 3c)");
@@ -59,6 +65,21 @@ int main(int argc, char** argv) {
   slice->add_option("--step", slice_args.step_m, "grid spacing in metres")->check(CLI::PositiveNumber);
   slice->add_option("--out", slice_args.out_path, "PNG to write (the CSV goes beside it)")->required();
   AddFieldOverrides(slice, &slice_args.field);
+
+  gf::cli::ReferenceArgs reference_args;
+  CLI::App* reference = app.add_subcommand("reference", "the accuracy reference: Phi and Ridders gradients at 640x480");
+  reference->add_option("--scene", reference_args.scene_path, "scene.json")->required();
+  reference->add_option("--out", reference_args.out_path, "JSON file to write")->required();
+  reference->add_option("--seed", reference_args.seed, "seed of the pose set");
+  reference->add_option("--threads", reference_args.threads, "worker threads (0 = all cores)")->check(CLI::Range(0, 1024));
+
+  gf::cli::GradientsArgs gradients_args;
+  CLI::App* gradients = app.add_subcommand("gradients", "speed against accuracy of every gradient method (CSV + chart)");
+  gradients->add_option("--scene", gradients_args.scene_path, "scene.json")->required();
+  gradients->add_option("--out", gradients_args.out_dir, "output folder")->required();
+  gradients->add_option("--reference", gradients_args.reference_path, "reference JSON (default: compute one)");
+  gradients->add_flag("--quick", gradients_args.quick, "a small parameter range (a smoke run)");
+  gradients->add_option("--threads", gradients_args.threads, "worker threads (0 = all cores)")->check(CLI::Range(0, 1024));
 
   gf::cli::DemoArgs demo_args;
   CLI::App* demo = app.add_subcommand("demo", "make the reference scene and write pictures and a summary");
@@ -86,6 +107,8 @@ int main(int argc, char** argv) {
       return gf::cli::RunSlice(slice_args);
     }
     if (*demo) return gf::cli::RunDemo(demo_args);
+    if (*reference) return gf::cli::RunReference(reference_args);
+    if (*gradients) return gf::cli::RunGradients(gradients_args);
   } catch (const gf::Error& e) {
     std::cerr << "guidefield: " << e.what() << "\n";
     return 1;
