@@ -9,7 +9,6 @@
 #include <benchmark/benchmark.h>
 
 #include <memory>
-#include <random>
 #include <vector>
 
 #include <tbb/blocked_range.h>
@@ -18,7 +17,7 @@
 
 #include "guidefield/bathhouse.h"
 #include "guidefield/field.h"
-#include "guidefield/walkable.h"
+#include "guidefield/sampling.h"
 
 namespace {
 
@@ -28,14 +27,7 @@ struct Fixture {
   std::vector<gf::Pose> poses;
   Fixture() {
     field = std::make_unique<gf::FieldEvaluator>(scene, gf::FieldOptions::FromScene(scene));
-    std::mt19937_64 rng(42);
-    const gf::Bounds& b = scene.Settings().bounds;
-    while (poses.size() < 64) {
-      const double x = b.xmin + (b.xmax - b.xmin) * (rng() >> 11) * 0x1.0p-53;
-      const double y = b.ymin + (b.ymax - b.ymin) * (rng() >> 11) * 0x1.0p-53;
-      const double theta = 360.0 * (rng() >> 11) * 0x1.0p-53;
-      if (gf::IsWalkable(scene, field->GetRaycaster(), x, y)) poses.push_back({x, y, theta});
-    }
+    poses = gf::RandomWalkablePoses(scene, field->GetRaycaster(), 64, 42);
   }
 };
 

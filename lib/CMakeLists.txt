@@ -10,6 +10,7 @@ add_library(guidefield
   src/field.cpp
   src/field_source.cpp
   src/field_store.cpp
+  src/files.cpp
   src/fingerprint.cpp
   src/finite_difference.cpp
   src/global_surrogate.cpp

@@ -21,3 +21,13 @@ if(GF_APP_TESTS)
   add_dependencies(guidefield_app_tests guidefield_cli)
   gtest_discover_tests(guidefield_app_tests DISCOVERY_TIMEOUT 60)
 endif()
+
+# Planners (tests/planners mirrors planners/src).
+file(GLOB GF_PLANNER_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/planners/*_test.cpp)
+if(GF_PLANNER_TESTS)
+  add_executable(guidefield_planner_tests ${GF_PLANNER_TESTS} test_util.cpp scene_fixtures.cpp)
+  target_include_directories(guidefield_planner_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(guidefield_planner_tests PRIVATE guidefield_planners gf_warnings GTest::gtest_main)
+  gtest_discover_tests(guidefield_planner_tests DISCOVERY_TIMEOUT 60
+    PROPERTIES ENVIRONMENT "GF_TEST_TMP=${CMAKE_CURRENT_BINARY_DIR}/tmp")
+endif()

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "guidefield/error.h"
+#include "guidefield/files.h"
 
 namespace gf::cli {
 
@@ -22,7 +23,8 @@ Pose ParsePose(const std::string& text, const std::string& argument) {
     errno = 0;
     const double value = std::strtod(begin, &end);
     while (end && *end == ' ') ++end;
-    if (item.empty() || end == begin || *end != '\0' || errno == ERANGE || !std::isfinite(value)) {
+    const bool hexadecimal = item.find_first_of("xX") != std::string::npos;  // strtod reads 0x10 as 16
+    if (item.empty() || hexadecimal || end == begin || *end != '\0' || errno == ERANGE || !std::isfinite(value)) {
       throw InputError(argument + ": '" + text + "' is not X,Y,THETA (three finite numbers: metres, metres, degrees)");
     }
     values.push_back(value);
@@ -33,28 +35,8 @@ Pose ParsePose(const std::string& text, const std::string& argument) {
   return {values[0], values[1], values[2]};
 }
 
-void MakeDirectory(const std::string& directory) {
-  std::error_code ec;
-  std::filesystem::create_directories(directory, ec);
-  if (ec || !std::filesystem::is_directory(directory)) {
-    throw RuntimeFailure(directory + ": cannot create folder (" + ec.message() + ")");
-  }
-}
+void MakeDirectory(const std::string& directory) { MakeDirectories(directory); }
 
-void WriteTextFile(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary);
-    out << text;
-    if (!out) {
-      std::error_code ec;
-      std::filesystem::remove(tmp, ec);
-      throw RuntimeFailure(path + ": cannot write");
-    }
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) throw RuntimeFailure(path + ": cannot write (" + ec.message() + ")");
-}
+void WriteTextFile(const std::string& path, const std::string& text) { WriteFileAtomically(path, text); }
 
 }  // namespace gf::cli

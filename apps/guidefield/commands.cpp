@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <fstream>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
@@ -16,7 +17,9 @@
 #include "guidefield/error.h"
 #include "guidefield/field.h"
 #include "guidefield/field_store.h"
+#include "guidefield/experiment.h"
 #include "guidefield/fingerprint.h"
+#include "guidefield/scenario.h"
 #include "guidefield/gradient_study.h"
 #include "guidefield/reference.h"
 #include "guidefield/report.h"
@@ -90,6 +93,19 @@ void RequireExtension(const std::string& path, const std::string& ext, const std
 void MakeParentDirectory(const std::string& path) {
   const auto parent = std::filesystem::path(path).parent_path();
   if (!parent.empty()) MakeDirectory(parent.string());
+}
+
+// Fails early (before long work) if `path` cannot be written.
+void RequireWritable(const std::string& path, const std::string& argument) {
+  MakeParentDirectory(path);
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw InputError(argument + ": '" + path + "' is a folder");
+  const std::string probe = path + ".probe";
+  {
+    std::ofstream out(probe, std::ios::binary);
+    if (!out) throw InputError(argument + ": cannot write '" + path + "'");
+  }
+  std::filesystem::remove(probe, ec);
 }
 
 std::string SliceCsv(const FieldSlice& slice) {
@@ -244,6 +260,7 @@ int RunGradients(const GradientsArgs& args) {
 int RunView(const ViewArgs& args) {
   const Pose pose = ParsePose(args.pose, "--pose");
   RequireExtension(args.out_path, ".png", "--out");
+  RequireWritable(args.out_path, "--out");
   const auto threads = LimitThreads(args.field.threads);
   const Scene scene = LoadScene(args.scene_path);
   const FieldEvaluator field(scene, MakeFieldOptions(scene, args.field));
@@ -267,6 +284,9 @@ int RunSlice(const SliceArgs& args) {
     throw InputError("slice: give exactly one of --theta T and --min-theta");
   }
   RequireExtension(args.out_path, ".png", "--out");
+  const std::string csv_path = std::filesystem::path(args.out_path).replace_extension(".csv").string();
+  RequireWritable(args.out_path, "--out");
+  RequireWritable(csv_path, "--out");
   const auto threads = LimitThreads(args.field.threads);
   const Scene scene = LoadScene(args.scene_path);
   FieldOverrides overrides = args.field;
@@ -280,12 +300,72 @@ int RunSlice(const SliceArgs& args) {
   const std::string title =
       args.theta_deg ? "Phi at theta = " + std::to_string(static_cast<int>(std::lround(*args.theta_deg))) + " deg"
                      : std::string("min over 36 headings of Phi");
-  MakeParentDirectory(args.out_path);
-  const std::string csv_path = std::filesystem::path(args.out_path).replace_extension(".csv").string();
-  WriteTextFile(csv_path, SliceCsv(slice));
+  // Both files or neither.
   WriteSlicePng(args.out_path, slice, scene, title);
+  try {
+    WriteTextFile(csv_path, SliceCsv(slice));
+  } catch (...) {
+    std::error_code ec;
+    std::filesystem::remove(args.out_path, ec);
+    throw;
+  }
   std::cout << "wrote " << args.out_path << " and " << csv_path << " (" << slice.columns << "x" << slice.rows
             << " points)\n";
+  return 0;
+}
+
+namespace {
+std::unique_ptr<Scenario> MakeScenario(const std::string& name, const std::string& start) {
+  if (name == "scene1") return MakeScene1();
+  if (name == "scene2") return MakeScene2();
+  if (std::filesystem::path(name).extension() != ".csv") {
+    throw InputError("--scenario: '" + name + "' is not scene1, scene2 or a .csv file");
+  }
+  if (start.empty()) throw InputError("--start: a CSV scenario needs a start pose X,Y,THETA");
+  return LoadScriptedScenario(name, ParsePose(start, "--start"));
+}
+
+GuidanceOptions MakeGuidanceOptions(const SimulateArgs& args) {
+  GuidanceOptions options = args.guidance_config.empty() ? GuidanceOptions{} : GuidanceOptions::LoadJson(args.guidance_config);
+  if (args.alpha) options.alpha = *args.alpha;
+  if (args.cap_mps) options.max_correction_mps = *args.cap_mps;
+  if (args.cap_dps) options.max_correction_dps = *args.cap_dps;
+  options.Validate("guidance options");
+  return options;
+}
+}  // namespace
+
+int RunSimulate(const SimulateArgs& args) {
+  if (args.guidance != "off" && args.guidance != "greedy") {
+    throw InputError("--guidance: '" + args.guidance + "' is not off or greedy");
+  }
+  const std::unique_ptr<Scenario> scenario = MakeScenario(args.scenario, args.start);
+  const GuidanceOptions guidance_options = MakeGuidanceOptions(args);
+  SimulationOptions sim;
+  sim.dt_s = args.dt_s;
+  sim.Validate("--dt");
+  const auto threads = LimitThreads(args.threads);
+  const Scene scene = LoadScene(args.scene_path);
+  FieldOptions options = FieldOptions::FromScene(scene);
+  options.threads = 1;
+  const FieldEvaluator field(scene, options);
+  FieldStore store(field, args.cache_dir.empty() ? FieldStore::DefaultDirectory(args.scene_path) : args.cache_dir);
+  const auto source = store.MakeGradientSource(args.gradient);
+  const MotionModel motion(scene, field.GetRaycaster());
+  GreedyGuidance greedy(*source, guidance_options);
+  const ExperimentResult result = RunExperiment(*scenario, greedy, store.Direct(), motion, field, sim.dt_s);
+  store.Save();
+  WriteExperiment(args.out_dir, result, field, args.guidance == "greedy", true);
+  const WalkComparison& c = result.comparison;
+  std::printf("%s, %s guidance by %s, dt %.4g s, %zu steps\n", scenario->Name().c_str(), args.guidance.c_str(),
+              args.gradient.c_str(), sim.dt_s, result.guided.rows.size());
+  std::printf("mean phi: %.4f with guidance, %.4f without; reversal fraction %.2f\n", c.mean_phi,
+              c.mean_phi_unguided, c.reversal_fraction);
+  std::printf("deviation from the unguided path: mean %.3f m, final %.3f m, final heading %.1f deg\n",
+              c.mean_deviation_m, c.final_deviation_m, c.final_heading_difference_deg);
+  std::printf("largest step correction %.4f m / %.3f deg, chatter %.1f flips/s, step %.3f ms median, %.3f ms p99\n",
+              c.max_step_correction_m, c.max_step_correction_deg, c.chatter_per_s, c.step_ms_median, c.step_ms_p99);
+  std::cout << "wrote " << args.out_dir << "/trajectory.csv, phi_t.*, paths.png, views_*.png, comparison.json\n";
   return 0;
 }
 

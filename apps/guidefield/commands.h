@@ -69,6 +69,21 @@ struct GradientsArgs {
 };
 int RunGradients(const GradientsArgs& args);
 
+struct SimulateArgs {
+  std::string scene_path;
+  std::string scenario = "scene1";  // scene1, scene2, or a CSV file
+  std::string start;                // X,Y,THETA for a CSV scenario
+  std::string guidance = "greedy";  // off or greedy
+  std::string gradient = "cached-fd";
+  double dt_s = 1.0 / 90.0;
+  std::string guidance_config;      // JSON with the Eq. 5 constants
+  std::optional<double> alpha, cap_mps, cap_dps;
+  std::string cache_dir;
+  std::string out_dir;
+  int threads = 0;
+};
+int RunSimulate(const SimulateArgs& args);
+
 struct DemoArgs {
   std::string out_dir = "out";
   std::uint64_t seed = 1;

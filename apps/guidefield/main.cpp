@@ -81,6 +81,25 @@ int main(int argc, char** argv) {
   gradients->add_flag("--quick", gradients_args.quick, "a small parameter range (a smoke run)");
   gradients->add_option("--threads", gradients_args.threads, "worker threads (0 = all cores)")->check(CLI::Range(0, 1024));
 
+  gf::cli::SimulateArgs simulate_args;
+  double alpha = 0.0, cap_mps = 0.0, cap_dps = 0.0;
+  CLI::App* simulate = app.add_subcommand("simulate", "a virtual user walked with and without Eq. 4-5 guidance");
+  simulate->add_option("--scene", simulate_args.scene_path, "scene.json")->required();
+  simulate->add_option("--scenario", simulate_args.scenario, "scene1, scene2, or a CSV with columns t,vx,vy,omega");
+  simulate->add_option("--start", simulate_args.start, "start pose X,Y,THETA of a CSV scenario");
+  simulate->add_option("--guidance", simulate_args.guidance, "off or greedy (which walk trajectory.csv holds)")
+      ->check(CLI::IsMember({"off", "greedy"}));
+  simulate->add_option("--gradient", simulate_args.gradient, "gradient method")
+      ->check(CLI::IsMember(gf::GradientMethodNames()));
+  simulate->add_option("--dt", simulate_args.dt_s, "time step in seconds (default 1/90)");
+  simulate->add_option("--guidance-config", simulate_args.guidance_config, "JSON with alpha, gain_x, gain_y, gain_theta, max_correction_mps, max_correction_dps");
+  CLI::Option* alpha_option = simulate->add_option("--alpha", alpha, "g(Phi) = alpha*|Phi| (default 4.8e3)");
+  CLI::Option* cap_mps_option = simulate->add_option("--cap-mps", cap_mps, "cap on the correction's translation, m/s");
+  CLI::Option* cap_dps_option = simulate->add_option("--cap-dps", cap_dps, "cap on the correction's rotation, deg/s");
+  simulate->add_option("--cache", simulate_args.cache_dir, "folder for the kept cache (default: beside the scene)");
+  simulate->add_option("--out", simulate_args.out_dir, "output folder")->required();
+  simulate->add_option("--threads", simulate_args.threads, "worker threads (0 = all cores)")->check(CLI::Range(0, 1024));
+
   gf::cli::DemoArgs demo_args;
   CLI::App* demo = app.add_subcommand("demo", "make the reference scene and write pictures and a summary");
   demo->add_option("--out", demo_args.out_dir, "output folder");
@@ -108,6 +127,12 @@ int main(int argc, char** argv) {
     }
     if (*demo) return gf::cli::RunDemo(demo_args);
     if (*reference) return gf::cli::RunReference(reference_args);
+    if (*simulate) {
+      if (*alpha_option) simulate_args.alpha = alpha;
+      if (*cap_mps_option) simulate_args.cap_mps = cap_mps;
+      if (*cap_dps_option) simulate_args.cap_dps = cap_dps;
+      return gf::cli::RunSimulate(simulate_args);
+    }
     if (*gradients) return gf::cli::RunGradients(gradients_args);
   } catch (const gf::Error& e) {
     std::cerr << "guidefield: " << e.what() << "\n";

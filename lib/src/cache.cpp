@@ -11,7 +11,6 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
-#include <iterator>
 #include <limits>
 #include <mutex>
 #include <shared_mutex>
@@ -481,10 +480,13 @@ void CachedField::Save(const std::string& path) const {
 void CachedField::Load(const std::string& path) {
   std::string bytes;
   {
-    std::ifstream in(path, std::ios::binary);
+    std::ifstream in(path, std::ios::binary | std::ios::ate);
     if (!in) throw InputError(path + ": cannot open the cache file: " + ErrnoText(errno));
-    bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-    if (in.bad()) throw InputError(path + ": cannot read the cache file");
+    const std::streamoff length = in.tellg();
+    if (length < 0) throw InputError(path + ": cannot read the cache file");
+    bytes.resize(static_cast<std::size_t>(length));
+    in.seekg(0);
+    if (!in.read(bytes.data(), length)) throw InputError(path + ": cannot read the cache file");
   }
   const std::size_t size = bytes.size();
   const std::string size_text = std::to_string(size) + " bytes";

@@ -231,24 +231,47 @@ double EvaluateValue(const Geometry& geometry, const std::vector<double>& contro
   return sum;
 }
 
-ceres::Solver::Options SolverOptions() {
-  ceres::Solver::Options options;
+// Linear solvers. The system is linear, so one Levenberg–Marquardt step with
+// an (effectively) unbounded trust region is the Gauss–Newton solution.
+//  * Sparse normal Cholesky for up to kDirectMaxControl control values: exact,
+//    but the factor of a 3-D tensor spline fills in heavily (≈ 25 s for 17,000
+//    values on two cores), so
+//  * above that, CGNR with a Jacobi preconditioner to a relative residual of
+//    kCgTolerance (≈ 100–1000 iterations, the same cost to ~1e-10); if it
+//    has not converged within kMaxCgIterations the Cholesky step finishes.
+constexpr std::size_t kDirectMaxControl = 2000;
+constexpr int kMaxCgIterations = 2000;
+constexpr double kCgTolerance = 1e-10;
+
+bool SparseCholeskyAvailable(ceres::SparseLinearAlgebraLibraryType* library) {
   if (ceres::IsSparseLinearAlgebraLibraryTypeAvailable(ceres::SUITE_SPARSE)) {
+    *library = ceres::SUITE_SPARSE;
+    return true;
+  }
+  if (ceres::IsSparseLinearAlgebraLibraryTypeAvailable(ceres::EIGEN_SPARSE)) {
+    *library = ceres::EIGEN_SPARSE;
+    return true;
+  }
+  return false;
+}
+
+ceres::Solver::Options SolverOptions(bool direct) {
+  ceres::Solver::Options options;
+  ceres::SparseLinearAlgebraLibraryType library = ceres::SUITE_SPARSE;
+  if (direct && SparseCholeskyAvailable(&library)) {
     options.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
-    options.sparse_linear_algebra_library_type = ceres::SUITE_SPARSE;
-  } else if (ceres::IsSparseLinearAlgebraLibraryTypeAvailable(ceres::EIGEN_SPARSE)) {
-    options.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
-    options.sparse_linear_algebra_library_type = ceres::EIGEN_SPARSE;
+    options.sparse_linear_algebra_library_type = library;
   } else {
     options.linear_solver_type = ceres::CGNR;
-    options.max_linear_solver_iterations = 2000;
+    options.preconditioner_type = ceres::JACOBI;
+    options.min_linear_solver_iterations = 0;
+    options.max_linear_solver_iterations = kMaxCgIterations;
+    options.eta = kCgTolerance;
   }
-  // The problem is linear: with an (effectively) unbounded trust region the
-  // first Levenberg–Marquardt step is the Gauss–Newton solution.
   options.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
   options.initial_trust_region_radius = 1e16;
   options.max_trust_region_radius = 1e16;
-  options.max_num_iterations = 2;
+  options.max_num_iterations = 1;
   options.function_tolerance = 1e-12;
   options.gradient_tolerance = 1e-14;
   options.parameter_tolerance = 1e-12;
@@ -340,8 +363,21 @@ std::vector<double> FitControl(const Geometry& geometry, const std::vector<Cache
     }
   }
 
+  ceres::SparseLinearAlgebraLibraryType library;
+  const bool can_factor = SparseCholeskyAvailable(&library);
+  bool direct = can_factor && layout.Count() <= kDirectMaxControl;
   ceres::Solver::Summary summary;
-  ceres::Solve(SolverOptions(), &problem, &summary);
+  ceres::Solve(SolverOptions(direct), &problem, &summary);
+  const auto stalled = [&summary] {
+    if (summary.iterations.size() < 2) return false;  // the start was already the optimum
+    const ceres::IterationSummary& step = summary.iterations.back();
+    return !step.step_is_successful || step.linear_solver_iterations >= kMaxCgIterations;
+  };
+  if (!direct && can_factor && summary.IsSolutionUsable() && stalled()) {
+    // Conjugate gradients did not converge: finish with the factorization.
+    direct = true;
+    ceres::Solve(SolverOptions(direct), &problem, &summary);
+  }
   if (!summary.IsSolutionUsable()) {
     throw RuntimeFailure("global surrogate: Ceres could not fit the spline: " + summary.message);
   }

@@ -14,6 +14,7 @@
 #include "guidefield/chart.h"
 #include "guidefield/direct_field.h"
 #include "guidefield/error.h"
+#include "guidefield/files.h"
 #include "guidefield/fingerprint.h"
 #include "guidefield/finite_difference.h"
 #include "guidefield/global_surrogate.h"
@@ -169,7 +170,7 @@ std::vector<Method> MakeMethods(const FieldEvaluator& field, const StudyOptions&
   }
   methods.push_back({"local", "no robust loss k=20 r=0.06m", local(20, 0.06, RobustLoss::kNone), 20});
   // The global surrogate: the automatic choice, and each candidate alone.
-  const int sample_count = options.quick ? 600 : options.global_samples;
+  const int sample_count = options.quick ? 3000 : options.global_samples;
   const std::uint64_t seed = options.seed;
   auto samples = std::make_shared<std::vector<CachedSample>>();
   auto global = [=](std::vector<SplineGrid> candidates, double tolerance) {
@@ -298,13 +299,7 @@ void MarkPareto(std::vector<StudyRow>* rows) {
 
 void WriteStudy(const std::string& directory, const std::vector<StudyRow>& rows,
                 const std::vector<StudyMeasurement>& detail) {
-  auto write = [&](const std::string& name, const std::string& text) {
-    const std::string path = directory + "/" + name;
-    std::ofstream out(path + ".tmp");
-    out << text;
-    out.close();
-    if (!out || std::rename((path + ".tmp").c_str(), path.c_str()) != 0) throw RuntimeFailure(path + ": cannot write");
-  };
+  auto write = [&](const std::string& name, const std::string& text) { WriteFileAtomically(directory + "/" + name, text); };
   std::ostringstream csv;
   csv.precision(6);
   csv << "method,parameters,build_s,cold_us,warm_us,evaluations,value_error,gradient_rel_error,"

@@ -15,7 +15,7 @@ json ParseFile(const std::string& path) {
   text << in.rdbuf();
   try {
     return json::parse(text.str());
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // parse_error, and out_of_range 406 for 1e999
     std::string message = e.what();
     // nlohmann prefixes "[json.exception.parse_error.101] "; keep the useful part.
     const auto bracket = message.find("] ");

@@ -8,9 +8,18 @@
 // divided by their largest |u| (the "scaled design"), and the full quadratic
 //   q(u) = a + g·u + ½ uᵀ H u             (10 parameters)
 // is fitted. An ordinary least-squares solve (normal equations, Eigen) gives
-// the start; Ceres then minimises Σ ρ(rᵢ²) with the robust loss ρ, one
-// residual block per sample, so that a visibility jump (a cluster of samples
-// displaced by a step) is down-weighted instead of tilting g. ∇Φ(p) = g.
+// the start, a few reweighted least-squares steps refine it cheaply, and
+// Ceres minimises Σ ρ(rᵢ²) with the robust loss ρ from there, one residual
+// block per sample, so that a visibility jump (samples displaced by a step)
+// is down-weighted instead of tilting g. ∇Φ(p) = g, per metre for x, y and
+// per degree for θ.
+//
+// Robustness has a limit worth knowing: the quadratic has 10 terms, and a
+// jump that covers a large share of the neighbourhood (samples beyond it are
+// at its edge, where they steer the quadratic most) can be absorbed by the
+// fit instead of rejected. Such a fit is reported kLow (the share of
+// down-weighted samples exceeds kOutlierShareLimit); a jump that only a few
+// samples see is rejected and the answer stays kHigh.
 #include "guidefield/local_surrogate.h"
 
 #include <algorithm>
@@ -25,6 +34,7 @@
 #pragma GCC diagnostic ignored "-Wunused-parameter"
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #include <Eigen/Core>
+#include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <ceres/ceres.h>
 #pragma GCC diagnostic pop
@@ -45,6 +55,8 @@ constexpr double kConditionLimit = 1e-6;
 // Share of down-weighted samples above which the neighbourhood holds a jump.
 constexpr double kOutlierShareLimit = 0.25;
 constexpr double kOutlierWeight = 0.5;
+// Reweighting steps before the Ceres solve (see FitAt).
+constexpr int kReweightingSteps = 8;
 
 // The quadratic's basis at scaled local coordinates s.
 Row Basis(const double s[3]) {
@@ -290,17 +302,51 @@ Fit FitAt(const CachedField& cache, const LocalSurrogateOptions& options, const 
 
   // Ordinary least squares: the start, and the fallback.
   Params ols;
-  const double condition = SolveNormal(normal, rhs, ols, nullptr);
+  Normal ols_inverse;
+  const double condition = SolveNormal(normal, rhs, ols, &ols_inverse);
   const bool ill_conditioned = !(condition >= kConditionLimit * kConditionLimit);
 
   // The robust fit.
   const std::unique_ptr<ceres::LossFunction> loss = MakeLoss(options.loss, options.loss_scale);
   Params beta = ols;
-  if (loss != nullptr && !ill_conditioned && AllFinite(ols)) {
+  // Where every OLS residual lies in Huber's quadratic zone, OLS already is
+  // the Huber minimum (the loss is convex and equals r² there): Ceres would
+  // stop at its start, so it is not called.
+  bool huber_settled = false;
+  if (options.loss == RobustLoss::kHuber && AllFinite(ols)) {
+    double largest = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+      largest = std::max(largest, std::fabs(Eigen::Map<const Row>(scratch.rows[i].data()).dot(ols) - scratch.phi[i]));
+    }
+    huber_settled = largest <= options.loss_scale;
+  }
+  if (loss != nullptr && !ill_conditioned && !huber_settled && AllFinite(ols)) {
+    // Iteratively reweighted least squares from the OLS start walks down the
+    // same robust objective cheaply (a 10 × 10 solve per step), so that Ceres,
+    // which has the last word, starts at (or next to) its minimum and needs
+    // 1–2 iterations instead of ~8 on a jump.
+    for (int step = 0; step < kReweightingSteps; ++step) {
+      Normal weighted = Normal::Zero();
+      Params weighted_rhs = Params::Zero();
+      for (std::size_t i = 0; i < n; ++i) {
+        const Eigen::Map<const Row> row(scratch.rows[i].data());
+        const double w = Weight(*loss, row.dot(beta) - scratch.phi[i]);
+        weighted.noalias() += w * (row.transpose() * row);
+        weighted_rhs.noalias() += (w * scratch.phi[i]) * row.transpose();
+      }
+      const Params next = weighted.ldlt().solve(weighted_rhs);
+      if (!next.allFinite()) break;
+      const double change = (next - beta).norm();
+      beta = next;
+      if (change <= 1e-12 * (1.0 + beta.norm())) break;
+    }
+    if (!AllFinite(beta)) beta = ols;
+    const Params start = beta;
     ceres::Problem::Options problem_options;
     problem_options.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
     problem_options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
     problem_options.enable_fast_removal = false;
+    problem_options.disable_all_safety_checks = true;  // one parameter block, built here
     ceres::Problem problem(problem_options);
     double* parameters = beta.data();
     for (std::size_t i = 0; i < n; ++i) {
@@ -309,16 +355,15 @@ Fit FitAt(const CachedField& cache, const LocalSurrogateOptions& options, const 
     }
     ceres::Solver::Options solver_options;
     solver_options.linear_solver_type = ceres::DENSE_QR;
-    solver_options.max_num_iterations = 20;
+    solver_options.max_num_iterations = 10;  // from the reweighted start: 1–2
     solver_options.num_threads = 1;
     solver_options.minimizer_progress_to_stdout = false;
     solver_options.logging_type = ceres::SILENT;
-    solver_options.function_tolerance = 1e-10;
-    solver_options.parameter_tolerance = 1e-10;
-    solver_options.gradient_tolerance = 1e-14;
+    solver_options.function_tolerance = 1e-8;
+    solver_options.parameter_tolerance = 1e-8;
     ceres::Solver::Summary summary;
     ceres::Solve(solver_options, &problem, &summary);
-    if (summary.termination_type == ceres::FAILURE || !AllFinite(beta)) beta = ols;
+    if (summary.termination_type == ceres::FAILURE || !AllFinite(beta)) beta = AllFinite(start) ? start : ols;
   }
   if (!AllFinite(beta)) return CentralFallback(cache, p, fit);
 
@@ -344,6 +389,9 @@ Fit FitAt(const CachedField& cache, const LocalSurrogateOptions& options, const 
   fit.gradient.d_dx = gu[0];
   fit.gradient.d_dy = gu[1];
   fit.gradient.d_dtheta = gu[2] / kDegreesPerMetre;
+  if (!(std::isfinite(fit.phi) && std::isfinite(gu[0]) && std::isfinite(gu[1]) && std::isfinite(gu[2]))) {
+    return CentralFallback(cache, p, fit);
+  }
   fit.confidence = ill_conditioned || static_cast<double>(outliers) > kOutlierShareLimit * static_cast<double>(n)
                        ? Confidence::kLow
                        : Confidence::kHigh;
@@ -351,9 +399,8 @@ Fit FitAt(const CachedField& cache, const LocalSurrogateOptions& options, const 
   // Standard error of g: σ² (AᵀWA)⁻¹ with σ² = Σ w r² / (Σ w − 10).
   const double dof = weight_sum - kTerms;
   if (!ill_conditioned && dof > 0.5) {
-    Params unused;
-    Normal inverse;
-    SolveNormal(weighted_normal, Params::Zero(), unused, &inverse);
+    Normal inverse = ols_inverse;  // plain least squares: W = I
+    if (loss != nullptr) inverse = weighted_normal.ldlt().solve(Normal::Identity());
     const double sigma2 = weighted_ss / dof;
     double e2 = 0.0;
     for (int i = 1; i <= 3; ++i) e2 += sigma2 * std::max(inverse(i, i), 0.0) / (scale * scale);

@@ -10,6 +10,7 @@
 
 #include "guidefield/direct_field.h"
 #include "guidefield/error.h"
+#include "guidefield/files.h"
 #include "guidefield/fingerprint.h"
 #include "guidefield/finite_difference.h"
 #include "guidefield/progress.h"
@@ -229,10 +230,7 @@ void SaveReferenceJson(const ReferenceSet& reference, const std::string& path) {
     poses.push_back(p);
   }
   root["poses"] = poses;
-  std::ofstream out(path + ".tmp");
-  out << root.dump(1) << "\n";
-  out.close();
-  if (!out || std::rename((path + ".tmp").c_str(), path.c_str()) != 0) throw RuntimeFailure(path + ": cannot write");
+  WriteFileAtomically(path, root.dump(1) + "\n");
 }
 
 ReferenceSet LoadReferenceJson(const std::string& path) {

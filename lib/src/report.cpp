@@ -3,7 +3,10 @@
 #include <algorithm>
 #include <cmath>
 
+#include "guidefield/chart.h"
 #include "guidefield/heatmap.h"
+
+#include <sstream>
 
 namespace gf {
 namespace {
@@ -12,8 +15,10 @@ const char* MetricUnit(Metric metric) { return metric == Metric::kProposed ? "ph
 
 void WriteViewPng(const std::string& path, const std::vector<double>& pixel_quality,
                   const std::vector<std::uint8_t>& outside, int width, int height, const std::string& title,
-                  Metric metric) {
+                  Metric metric, double vmin, double vmax) {
   HeatmapOptions options;
+  options.vmin = vmin;
+  options.vmax = vmax;
   options.title = title;
   options.colorbar_label = MetricUnit(metric);
   options.pixels_per_cell = std::max(1, 640 / width);
@@ -21,6 +26,11 @@ void WriteViewPng(const std::string& path, const std::vector<double>& pixel_qual
 }
 
 void WriteSlicePng(const std::string& path, const FieldSlice& slice, const Scene& scene, const std::string& title) {
+  WriteSliceWithPathsPng(path, slice, scene, title, {});
+}
+
+void WriteSliceWithPathsPng(const std::string& path, const FieldSlice& slice, const Scene& scene,
+                            const std::string& title, const std::vector<PathOverlay>& paths) {
   // Flip rows so that +y is up in the picture.
   std::vector<double> values(slice.phi.size());
   std::vector<std::uint8_t> mask(slice.phi.size());
@@ -45,7 +55,44 @@ void WriteSlicePng(const std::string& path, const FieldSlice& slice, const Scene
     image.FillDisc(layout.CellToImageX(column), layout.CellToImageY(row), radius + 1.0, {0, 0, 0});
     image.FillDisc(layout.CellToImageX(column), layout.CellToImageY(row), radius, {255, 255, 255});
   }
+  auto to_image = [&](const Pose& p, double* x, double* y) {
+    *x = layout.CellToImageX((p.x_m - slice.x0_m) / slice.step_m + 0.5);
+    *y = layout.CellToImageY((slice.rows - 1) - (p.y_m - slice.y0_m) / slice.step_m + 0.5);
+  };
+  for (const PathOverlay& overlay : paths) {
+    for (std::size_t k = 1; k < overlay.poses.size(); ++k) {
+      double x0, y0, x1, y1;
+      to_image(overlay.poses[k - 1], &x0, &y0);
+      to_image(overlay.poses[k], &x1, &y1);
+      image.DrawLine(x0, y0, x1, y1, overlay.colour, 2.5);
+    }
+    if (!overlay.poses.empty()) {
+      double x, y;
+      to_image(overlay.poses.front(), &x, &y);
+      image.FillDisc(x, y, radius + 3.0, overlay.colour);
+      image.FillDisc(x, y, radius + 1.0, {0, 0, 0});
+    }
+  }
   image.WritePng(path);
+}
+
+void WriteLineChart(const std::string& directory, const std::string& name, const std::string& csv_name,
+                    const std::string& title, const std::string& xlabel, const std::string& ylabel,
+                    const std::vector<ChartSeries>& series) {
+  std::ostringstream gp;
+  gp << "# Re-plot with: gnuplot " << name << ".gp (reads " << csv_name << ")\n"
+     << "set datafile separator ','\nset key outside right top\nset grid\n"
+     << "set title '" << title << "'\nset xlabel '" << xlabel << "'\nset ylabel '" << ylabel << "'\n";
+  std::ostringstream plot;
+  plot << "plot ";
+  for (std::size_t k = 0; k < series.size(); ++k) {
+    plot << (k ? ", " : "") << "'" << csv_name << "' using 1:" << series[k].column << " every ::1 with lines lw 2 title '"
+         << series[k].title << "'";
+  }
+  gp << "set terminal svg size 900,500 dynamic font 'Helvetica,13'\nset output '" << name << ".svg'\n"
+     << plot.str() << "\n"
+     << "set terminal pngcairo size 900,500 font 'Helvetica,12'\nset output '" << name << ".png'\nreplot\n";
+  RunGnuplot(directory, name, gp.str());
 }
 
 }  // namespace gf

@@ -5,6 +5,7 @@
 #include <fstream>
 
 #include "guidefield/error.h"
+#include "guidefield/files.h"
 #include "json_util.h"
 
 namespace gf {
@@ -102,9 +103,7 @@ Scene Scene::Load(const std::string& path) {
 }
 
 void Scene::Write(const std::string& directory) const {
-  std::error_code ec;
-  fs::create_directories(directory, ec);
-  if (ec) throw RuntimeFailure(directory + ": cannot create folder");
+  MakeDirectories(directory);
   mesh_.WritePly(directory + "/mesh.ply");
   WriteCamerasJson(directory + "/cameras.json", cameras_);
   json root;
@@ -118,14 +117,7 @@ void Scene::Write(const std::string& directory) const {
                   {"fov_axis", settings_.view.fov_axis == FovAxis::kHorizontal ? "horizontal" : "vertical"}};
   root["c_invisible"] = settings_.c_invisible;
   root["metric"] = MetricName(settings_.metric);
-  const std::string path = directory + "/scene.json";
-  {
-    std::ofstream out(path + ".tmp");
-    out << root.dump(2) << "\n";
-    if (!out) throw RuntimeFailure(path + ": cannot write");
-  }
-  fs::rename(path + ".tmp", path, ec);
-  if (ec) throw RuntimeFailure(path + ": cannot write");
+  WriteFileAtomically(directory + "/scene.json", root.dump(2) + "\n");
 }
 
 }  // namespace gf

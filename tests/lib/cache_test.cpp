@@ -349,12 +349,14 @@ TEST(CacheNearest, AcrossThetaZero) {
   for (int i = 0; i < 40; ++i) {
     cache.Insert(Pose{2.0 + jitter(rng), 2.0 + jitter(rng), heading(rng)}, static_cast<double>(cache.Size()));
   }
-  for (double theta : {0.0, 0.05, 359.95, 359.5, 1.0}) {
+  for (double theta : {359.5, 1.0}) ExpectNearestExact(cache, Pose{2.0, 2.0, theta});
+  // Right at 0/360 the ten nearest of the cluster lie on both sides.
+  for (double theta : {0.0, 0.05, 359.95}) {
     const Pose query{2.0, 2.0, theta};
     ExpectNearestExact(cache, query);
     const auto nearest = cache.Nearest(query, 10);
     ASSERT_EQ(nearest.size(), 10u);
-    bool below = false, above = false;  // neighbours on both sides of 0/360
+    bool below = false, above = false;
     for (const CachedSample& s : nearest) {
       below = below || s.pose.theta_deg < 10.0;
       above = above || s.pose.theta_deg > 350.0;

@@ -1,5 +1,6 @@
 #include "guidefield/global_surrogate.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -127,6 +128,29 @@ TEST(GlobalSurrogate, ReproducesAQuadraticBowlAndItsGradient) {
   }
 }
 
+// Above 2000 control values the fit uses conjugate gradients instead of a
+// sparse factorization: it must still find the bowl (to the smoothness
+// penalty's small bias: 1e-5 here).
+TEST(GlobalSurrogate, LargeGridReproducesTheBowlToo) {
+  const auto samples = Sample(kBowlBox, 8000, 12, Bowl);
+  GlobalFitReport report;
+  const auto g = GlobalSurrogate::Fit(samples, kBowlBox, Single({0.3, 30.0}, 1e-5), 7, &report);
+  ASSERT_EQ(report.candidates.size(), 1u);
+  EXPECT_EQ(report.candidates[0].control_points, 17u * 17u * 12u);  // (14 + 3)² × 12
+  EXPECT_LT(report.candidates[0].holdout_rms, 5e-4);
+  std::mt19937_64 rng(98);
+  double worst_value = 0.0, worst_gradient = 0.0;
+  for (int k = 0; k < 200; ++k) {
+    Pose p{Uniform(rng, 0.3, 3.7), Uniform(rng, 1.3, 4.7), Uniform(rng, 0.0, 360.0)};
+    const FieldGradient gr = g.Gradient(p);
+    worst_value = std::max(worst_value, std::fabs(gr.phi - Bowl(p)));
+    worst_gradient = std::max({worst_gradient, std::fabs(gr.gradient.d_dx - 2.0 * (p.x_m - 2.0)),
+                               std::fabs(gr.gradient.d_dy - (p.y_m - 3.0)), 100.0 * std::fabs(gr.gradient.d_dtheta)});
+  }
+  EXPECT_LT(worst_value, 2e-3);
+  EXPECT_LT(worst_gradient, 2e-2);
+}
+
 TEST(GlobalSurrogate, ConstantFieldIsReproducedEverywhere) {
   const auto samples = Sample(kBowlBox, 1000, 3, [](const Pose&) { return 0.375; });
   const auto g = GlobalSurrogate::Fit(samples, kBowlBox, Single({0.6, 45.0}, 1e-3), 7);
@@ -191,14 +215,15 @@ TEST(GlobalSurrogate, GradientMatchesCentralDifferenceOfValue) {
 
 TEST(GlobalSurrogate, SmoothBowlKeepsTheCoarsestSpacing) {
   const auto samples = Sample(kBowlBox, 4000, 41, Bowl);
-  GlobalSurrogateOptions options;
+  GlobalSurrogateOptions options;  // the default candidates
   options.tolerance = 1e-3;
+  options.smoothness = 1e-6;  // the default's bias on a quadratic is ≈ 2e-3 at 0.6 m
   GlobalFitReport report;
   const auto g = GlobalSurrogate::Fit(samples, kBowlBox, options, 7, &report);
   EXPECT_DOUBLE_EQ(g.Grid().spacing_m, 0.6);
   EXPECT_DOUBLE_EQ(g.Grid().spacing_deg, 60.0);
   EXPECT_DOUBLE_EQ(report.chosen.spacing_m, 0.6);
-  ASSERT_GE(report.candidates.size(), 1u);
+  ASSERT_EQ(report.candidates.size(), 1u);  // the finer ones are not tried
   EXPECT_LE(report.candidates[0].holdout_rms, 1e-3);
   EXPECT_EQ(report.samples, samples.size());
   EXPECT_GT(report.fit_seconds, 0.0);
@@ -210,23 +235,26 @@ TEST(GlobalSurrogate, FineStructureChoosesAFinerSpacing) {
   const auto samples = Sample(box, 6000, 51, phi);
   GlobalSurrogateOptions options;
   options.smoothness = 1e-6;
-  options.tolerance = 2e-3;
-  options.candidates = {{0.6, 90.0}, {0.4, 90.0}, {0.2, 90.0}, {0.1, 90.0}};
+  options.tolerance = 1e-3;
+  options.candidates = {{0.6, 90.0}, {0.4, 90.0}, {0.2, 90.0}, {0.1, 90.0}, {0.075, 90.0}};
   GlobalFitReport report;
   const auto g = GlobalSurrogate::Fit(samples, box, options, 7, &report);
-  ASSERT_GE(report.candidates.size(), 2u);
-  EXPECT_GT(report.candidates[0].holdout_rms, options.tolerance);
-  EXPECT_LT(g.Grid().spacing_m, 0.6);
-  EXPECT_LE(g.Grid().spacing_m, 0.2);
-  // The chosen one is the first to meet the tolerance; coarser ones did not.
-  const auto& last = report.candidates.back();
-  EXPECT_DOUBLE_EQ(last.grid.spacing_m, g.Grid().spacing_m);
-  EXPECT_LE(last.holdout_rms, options.tolerance);
-  for (std::size_t k = 0; k + 1 < report.candidates.size(); ++k) {
-    EXPECT_GT(report.candidates[k].holdout_rms, options.tolerance);
+  // A 0.5 m wave needs knots well under its half period: 0.1 m is the first
+  // spacing within the tolerance; coarser ones are not, finer ones are not tried.
+  EXPECT_DOUBLE_EQ(g.Grid().spacing_m, 0.1);
+  EXPECT_DOUBLE_EQ(report.chosen.spacing_m, 0.1);
+  ASSERT_EQ(report.candidates.size(), 4u);
+  EXPECT_LE(report.candidates[3].holdout_rms, options.tolerance);
+  for (std::size_t k = 0; k < 3; ++k) {
+    EXPECT_GT(report.candidates[k].holdout_rms, options.tolerance) << k;
+    EXPECT_GT(report.candidates[k].holdout_rms, report.candidates[3].holdout_rms) << k;
   }
-  const Pose p{1.3, 1.7, 40.0};
-  EXPECT_NEAR(g.Value(p).phi, phi(p), 5e-3);
+  EXPECT_LE(report.candidates[3].train_rms, report.candidates[3].holdout_rms);
+  std::mt19937_64 rng(6);
+  for (int k = 0; k < 50; ++k) {
+    const Pose p{Uniform(rng, 0.2, 2.8), Uniform(rng, 0.2, 2.8), Uniform(rng, 0.0, 360.0)};
+    EXPECT_NEAR(g.Value(p).phi, phi(p), 5e-3);
+  }
 }
 
 TEST(GlobalSurrogate, NoCandidateMeetsToleranceTakesLowestHoldoutError) {

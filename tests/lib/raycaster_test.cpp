@@ -1,5 +1,6 @@
 #include "guidefield/raycaster.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <optional>
@@ -121,31 +122,6 @@ TEST(RaycasterOccluded16, ValidLanesByDistanceInvalidLanesZero) {
   }
 }
 
-TEST(RaycasterOccluded16, AgreesWithOccludedOneByOne) {
-  std::vector<glm::vec3> v;
-  std::vector<glm::uvec3> t;
-  test::AddBox(v, t, {1, 1, 0}, {2, 2, 1});
-  const Raycaster rc(Mesh::FromTriangles(v, t));
-  glm::dvec3 origins[16], directions[16];
-  double max_distances[16];
-  int valid[16];
-  std::uint8_t occluded[16];
-  for (int lane = 0; lane < 16; ++lane) {
-    const double angle = 0.39 * lane;
-    origins[lane] = {0.2, 0.3, 0.5};
-    directions[lane] = glm::normalize(glm::dvec3(std::cos(angle), std::sin(angle), 0.05 * (lane % 3)));
-    max_distances[lane] = 0.5 + 0.25 * lane;
-    valid[lane] = 1;
-  }
-  rc.Occluded16(origins, directions, max_distances, valid, occluded);
-  int any = 0;
-  for (int lane = 0; lane < 16; ++lane) {
-    EXPECT_EQ(occluded[lane] == 1, rc.Occluded(origins[lane], directions[lane], max_distances[lane])) << lane;
-    any += occluded[lane];
-  }
-  EXPECT_GT(any, 0);  // the packet is not trivially all-free
-}
-
 TEST(RaycasterCastView, FacingTheWallEveryPixelHitsIt) {
   const Raycaster rc(BigWall());
   const ViewFrame frame = MakeViewFrame({0, 0, 0}, 0.0, View(8, 8, 70));
@@ -203,6 +179,53 @@ std::optional<double> RayTriangle(const glm::dvec3& o, const glm::dvec3& d, cons
   return t;
 }
 
+// The nearest hit of any face of `mesh` along o + t·d, by brute force.
+double NearestHit(const Mesh& mesh, const glm::dvec3& o, const glm::dvec3& d) {
+  double best = INFINITY;
+  for (std::size_t k = 0; k < mesh.FaceCount(); ++k) {
+    const glm::uvec3 tri = mesh.Triangles()[k];
+    const auto t = RayTriangle(o, d, glm::dvec3(mesh.Vertices()[tri.x]), glm::dvec3(mesh.Vertices()[tri.y]),
+                               glm::dvec3(mesh.Vertices()[tri.z]));
+    if (t) best = std::min(best, *t);
+  }
+  return best;
+}
+
+TEST(RaycasterOccluded16, AgreesWithBruteForceAndWithOccluded) {
+  // A box [1, 2]² × [0, 1] seen from (0.2, 0.3, 0.5): horizontal rays at
+  // angles in (0.371, 1.131) rad meet it (the corners (2, 1) and (1, 2));
+  // the lanes fan from 0.28 to 1.18 rad, none within 0.01 rad of a corner.
+  std::vector<glm::vec3> v;
+  std::vector<glm::uvec3> t;
+  test::AddBox(v, t, {1, 1, 0}, {2, 2, 1});
+  const Mesh mesh = Mesh::FromTriangles(v, t);
+  const Raycaster rc(mesh);
+  glm::dvec3 origins[16], directions[16];
+  double max_distances[16];
+  int valid[16];
+  std::uint8_t occluded[16];
+  for (int lane = 0; lane < 16; ++lane) {
+    const double angle = 0.28 + 0.06 * lane;
+    origins[lane] = {0.2, 0.3, 0.5};
+    directions[lane] = {std::cos(angle), std::sin(angle), 0.0};
+    max_distances[lane] = lane % 2 == 0 ? 1.0 + 0.1 * lane : 3.0;
+    valid[lane] = 1;
+  }
+  rc.Occluded16(origins, directions, max_distances, valid, occluded);
+  int hits = 0;
+  for (int lane = 0; lane < 16; ++lane) {
+    const double t_hit = NearestHit(mesh, origins[lane], directions[lane]);
+    ASSERT_GT(std::fabs(t_hit - max_distances[lane]), 1e-3) << "lane " << lane << " is too close to call";
+    const bool expected = t_hit < max_distances[lane];
+    EXPECT_EQ(occluded[lane], expected ? 1 : 0) << "lane " << lane << ", hit at " << t_hit;
+    EXPECT_EQ(rc.Occluded(origins[lane], directions[lane], max_distances[lane]), expected) << "lane " << lane;
+    hits += expected;
+  }
+  // Both outcomes occur, so neither "always 0" nor "always 1" passes.
+  EXPECT_GT(hits, 0);
+  EXPECT_LT(hits, 16);
+}
+
 TEST(RaycasterCastView, MatchesBruteForceInABoxRoom) {
   // Every pixel's face must be at the brute-force nearest distance (a ray
   // through a shared edge may report either neighbour, both at that distance).
@@ -216,13 +239,7 @@ TEST(RaycasterCastView, MatchesBruteForceInABoxRoom) {
     for (int j = 0; j < 15; ++j) {
       for (int i = 0; i < 20; ++i) {
         const glm::dvec3 d = frame.PixelDirection(i, j);
-        double best = INFINITY;
-        for (std::size_t k = 0; k < mesh.FaceCount(); ++k) {
-          const glm::uvec3 tri = mesh.Triangles()[k];
-          const auto t = RayTriangle(frame.eye, d, glm::dvec3(mesh.Vertices()[tri.x]),
-                                     glm::dvec3(mesh.Vertices()[tri.y]), glm::dvec3(mesh.Vertices()[tri.z]));
-          if (t) best = std::min(best, *t);
-        }
+        const double best = NearestHit(mesh, frame.eye, d);
         ASSERT_TRUE(std::isfinite(best));  // a closed room: every ray hits something
         const std::uint32_t face = ids[j * 20 + i];
         ASSERT_LT(face, mesh.FaceCount()) << i << "," << j;

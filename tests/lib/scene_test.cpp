@@ -191,9 +191,6 @@ TEST(SceneLoadErrors, CamerasFileMissingNamesTheCamerasFile) {
 }
 
 TEST(SceneLoadErrors, NonFiniteNumberIsAnInputErrorNamingTheFile) {
-  GTEST_SKIP() << "BUG: a number that overflows a double (1e999) in scene.json escapes Scene::Load as "
-                  "nlohmann::json::out_of_range (406), not gf::InputError: json_util::ParseFile catches only "
-                  "json::parse_error";
   const std::string dir = SceneFolder();
   for (const std::string extra : {R"(, "eye_height": 1e999)", R"(, "c_invisible": -1e999)",
                                   R"(, "view": {"fov_deg": 1e999})", R"(, "bounds": [0, 0, 1e999, 1])"}) {
