@@ -21,6 +21,7 @@ add_library(guidefield
   src/json_util.cpp
   src/local_surrogate.cpp
   src/mesh.cpp
+  src/mesh_validate.cpp
   src/progress.cpp
   src/quality.cpp
   src/quality_kernel.cpp

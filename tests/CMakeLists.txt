@@ -6,6 +6,7 @@ target_include_directories(guidefield_lib_tests PRIVATE ${CMAKE_CURRENT_SOURCE_D
   ${CMAKE_SOURCE_DIR}/lib/src)
 target_link_libraries(guidefield_lib_tests PRIVATE guidefield gf_warnings GTest::gtest_main
   embree TBB::tbb nlohmann_json::nlohmann_json)
+target_compile_definitions(guidefield_lib_tests PRIVATE GF_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 gtest_discover_tests(guidefield_lib_tests DISCOVERY_TIMEOUT 60
   PROPERTIES ENVIRONMENT "GF_TEST_TMP=${CMAKE_CURRENT_BINARY_DIR}/tmp")
 

@@ -234,11 +234,13 @@ double EvaluateValue(const Geometry& geometry, const std::vector<double>& contro
 // Linear solvers. The system is linear, so one Levenberg–Marquardt step with
 // an (effectively) unbounded trust region is the Gauss–Newton solution.
 //  * Sparse normal Cholesky for up to kDirectMaxControl control values: exact,
-//    but the factor of a 3-D tensor spline fills in heavily (≈ 25 s for 17,000
-//    values on two cores), so
-//  * above that, CGNR with a Jacobi preconditioner to a relative residual of
-//    kCgTolerance (≈ 100–1000 iterations, the same cost to ~1e-10); if it
-//    has not converged within kMaxCgIterations the Cholesky step finishes.
+//    but the factor of a 3-D tensor spline fills in heavily (tens of seconds
+//    for 17,000 values on two cores), so
+//  * above that, CGNR with a Jacobi preconditioner and Ceres's relative
+//    tolerance eta = kCgTolerance: typically 100–1000 iterations, a few
+//    seconds, the same cost as the factorization to ~1e-10. If it has not
+//    converged within kMaxCgIterations (an ill-conditioned system: tiny
+//    smoothness with little data), the factorization finishes the job.
 constexpr std::size_t kDirectMaxControl = 2000;
 constexpr int kMaxCgIterations = 2000;
 constexpr double kCgTolerance = 1e-10;
@@ -255,7 +257,7 @@ bool SparseCholeskyAvailable(ceres::SparseLinearAlgebraLibraryType* library) {
   return false;
 }
 
-ceres::Solver::Options SolverOptions(bool direct) {
+ceres::Solver::Options SolverOptions(bool direct, int iterations) {
   ceres::Solver::Options options;
   ceres::SparseLinearAlgebraLibraryType library = ceres::SUITE_SPARSE;
   if (direct && SparseCholeskyAvailable(&library)) {
@@ -271,7 +273,7 @@ ceres::Solver::Options SolverOptions(bool direct) {
   options.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
   options.initial_trust_region_radius = 1e16;
   options.max_trust_region_radius = 1e16;
-  options.max_num_iterations = 1;
+  options.max_num_iterations = iterations;
   options.function_tolerance = 1e-12;
   options.gradient_tolerance = 1e-14;
   options.parameter_tolerance = 1e-12;
@@ -365,18 +367,19 @@ std::vector<double> FitControl(const Geometry& geometry, const std::vector<Cache
 
   ceres::SparseLinearAlgebraLibraryType library;
   const bool can_factor = SparseCholeskyAvailable(&library);
-  bool direct = can_factor && layout.Count() <= kDirectMaxControl;
+  const bool direct = can_factor && layout.Count() <= kDirectMaxControl;
   ceres::Solver::Summary summary;
-  ceres::Solve(SolverOptions(direct), &problem, &summary);
+  ceres::Solve(SolverOptions(direct, 1), &problem, &summary);
   const auto stalled = [&summary] {
     if (summary.iterations.size() < 2) return false;  // the start was already the optimum
     const ceres::IterationSummary& step = summary.iterations.back();
     return !step.step_is_successful || step.linear_solver_iterations >= kMaxCgIterations;
   };
-  if (!direct && can_factor && summary.IsSolutionUsable() && stalled()) {
-    // Conjugate gradients did not converge: finish with the factorization.
-    direct = true;
-    ceres::Solve(SolverOptions(direct), &problem, &summary);
+  if (summary.IsSolutionUsable() && stalled()) {
+    // Conjugate gradients did not converge, or the step was rejected (a
+    // numerically singular system): continue from here with the
+    // factorization, letting Levenberg–Marquardt regularize if it must.
+    ceres::Solve(SolverOptions(can_factor, 10), &problem, &summary);
   }
   if (!summary.IsSolutionUsable()) {
     throw RuntimeFailure("global surrogate: Ceres could not fit the spline: " + summary.message);

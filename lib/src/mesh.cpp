@@ -14,6 +14,7 @@
 #include <glm/geometric.hpp>
 
 #include "guidefield/error.h"
+#include "mesh_validate.h"
 
 namespace gf {
 namespace {
@@ -82,6 +83,7 @@ Mesh Mesh::Load(const std::string& path) {
       ext != ".OBJ" && ext != ".OFF" && ext != ".STL") {
     throw InputError(path + ": unsupported mesh format '" + ext + "' (use .ply, .obj, .off or .stl)");
   }
+  detail::ValidateMeshFile(path);
   using OMesh = OpenMesh::TriMesh_ArrayKernelT<>;
   OMesh om;
   OpenMesh::IO::Options options;
