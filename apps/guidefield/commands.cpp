@@ -6,6 +6,8 @@
 #include <iostream>
 #include <memory>
 #include <fstream>
+#include <algorithm>
+#include <mutex>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
@@ -325,7 +327,8 @@ std::unique_ptr<Scenario> MakeScenario(const std::string& name, const std::strin
   return LoadScriptedScenario(name, ParsePose(start, "--start"));
 }
 
-GuidanceOptions MakeGuidanceOptions(const SimulateArgs& args) {
+template <typename Args>
+GuidanceOptions MakeGuidanceOptions(const Args& args) {
   GuidanceOptions options = args.guidance_config.empty() ? GuidanceOptions{} : GuidanceOptions::LoadJson(args.guidance_config);
   if (args.alpha) options.alpha = *args.alpha;
   if (args.cap_mps) options.max_correction_mps = *args.cap_mps;
@@ -366,6 +369,56 @@ int RunSimulate(const SimulateArgs& args) {
   std::printf("largest step correction %.4f m / %.3f deg, chatter %.1f flips/s, step %.3f ms median, %.3f ms p99\n",
               c.max_step_correction_m, c.max_step_correction_deg, c.chatter_per_s, c.step_ms_median, c.step_ms_p99);
   std::cout << "wrote " << args.out_dir << "/trajectory.csv, phi_t.*, paths.png, views_*.png, comparison.json\n";
+  return 0;
+}
+
+int RunBatch(const BatchArgs& args) {
+  const GuidanceOptions guidance_options = MakeGuidanceOptions(args);
+  BatchOptions batch;
+  batch.walks = args.walks;
+  batch.seed = args.seed;
+  batch.dt_s = args.dt_s;
+  batch.Validate("--walks/--dt");
+  const auto threads = LimitThreads(args.threads);
+  const Scene scene = LoadScene(args.scene_path);
+  FieldOptions options = FieldOptions::FromScene(scene);
+  options.threads = 1;
+  const FieldEvaluator field(scene, options);
+  FieldStore store(field, args.cache_dir.empty() ? FieldStore::DefaultDirectory(args.scene_path) : args.cache_dir);
+  store.MakeGradientSource(args.gradient);  // builds or loads a shared model (grid, global) once, up front
+  const MotionModel motion(scene, field.GetRaycaster());
+  // Each walk gets its own planner, and its own cache for cache-based
+  // methods, so the batch is deterministic for a seed on any thread count.
+  struct OwningGreedy final : Planner {
+    std::unique_ptr<FieldSource> source;
+    GreedyGuidance greedy;
+    OwningGreedy(std::unique_ptr<FieldSource> s, const GuidanceOptions& o) : source(std::move(s)), greedy(*source, o) {}
+    std::string Name() const override { return greedy.Name(); }
+    PlannerOutput Step(const PlannerState& state, const Velocity& input) override { return greedy.Step(state, input); }
+  };
+  std::mutex store_mutex;
+  const std::vector<BatchWalk> walks = gf::RunBatch(
+      [&]() -> std::unique_ptr<Planner> {
+        std::lock_guard<std::mutex> lock(store_mutex);
+        return std::make_unique<OwningGreedy>(store.MakePrivateGradientSource(args.gradient), guidance_options);
+      },
+      store.Direct(), motion, field, batch);
+  WriteBatch(args.out_dir, walks);
+  std::vector<double> reductions, deviations;
+  int helped = 0;
+  for (const BatchWalk& w : walks) {
+    reductions.push_back(w.mean_phi_reduction);
+    deviations.push_back(w.comparison.mean_deviation_m);
+    helped += w.mean_phi_reduction > 0.0 ? 1 : 0;
+  }
+  std::sort(reductions.begin(), reductions.end());
+  std::sort(deviations.begin(), deviations.end());
+  std::printf("%zu walks (seed %llu), guidance by %s: mean-phi reduction median %.4f (guidance helped in %d), "
+              "mean deviation median %.3f m\n",
+              walks.size(), static_cast<unsigned long long>(args.seed), args.gradient.c_str(),
+              reductions[reductions.size() / 2], helped, deviations[deviations.size() / 2]);
+  std::cout << "wrote " << args.out_dir << "/batch.csv, batch.gp" << (GnuplotAvailable() ? ", batch.svg, batch.png" : "")
+            << "\n";
   return 0;
 }
 

@@ -84,6 +84,20 @@ struct SimulateArgs {
 };
 int RunSimulate(const SimulateArgs& args);
 
+struct BatchArgs {
+  std::string scene_path;
+  int walks = 100;
+  std::uint64_t seed = 1;
+  std::string gradient = "global";
+  double dt_s = 1.0 / 90.0;
+  std::string guidance_config;
+  std::optional<double> alpha, cap_mps, cap_dps;
+  std::string cache_dir;
+  std::string out_dir;
+  int threads = 0;
+};
+int RunBatch(const BatchArgs& args);
+
 struct DemoArgs {
   std::string out_dir = "out";
   std::uint64_t seed = 1;

@@ -100,6 +100,22 @@ int main(int argc, char** argv) {
   simulate->add_option("--out", simulate_args.out_dir, "output folder")->required();
   simulate->add_option("--threads", simulate_args.threads, "worker threads (0 = all cores)")->check(CLI::Range(0, 1024));
 
+  gf::cli::BatchArgs batch_args;
+  double batch_alpha = 0.0, batch_cap_mps = 0.0, batch_cap_dps = 0.0;
+  CLI::App* batch = app.add_subcommand("batch", "seeded random walks with and without guidance: distributions");
+  batch->add_option("--scene", batch_args.scene_path, "scene.json")->required();
+  batch->add_option("--walks", batch_args.walks, "number of walks")->check(CLI::Range(1, 100000));
+  batch->add_option("--seed", batch_args.seed, "seed of the walks");
+  batch->add_option("--gradient", batch_args.gradient, "gradient method")->check(CLI::IsMember(gf::GradientMethodNames()));
+  batch->add_option("--dt", batch_args.dt_s, "time step in seconds (default 1/90)");
+  batch->add_option("--guidance-config", batch_args.guidance_config, "JSON with the Eq. 5 constants");
+  CLI::Option* batch_alpha_option = batch->add_option("--alpha", batch_alpha, "g(Phi) = alpha*|Phi|");
+  CLI::Option* batch_cap_mps_option = batch->add_option("--cap-mps", batch_cap_mps, "cap on the correction, m/s");
+  CLI::Option* batch_cap_dps_option = batch->add_option("--cap-dps", batch_cap_dps, "cap on the correction, deg/s");
+  batch->add_option("--cache", batch_args.cache_dir, "folder for the kept models (default: beside the scene)");
+  batch->add_option("--out", batch_args.out_dir, "output folder")->required();
+  batch->add_option("--threads", batch_args.threads, "worker threads (0 = all cores)")->check(CLI::Range(0, 1024));
+
   gf::cli::DemoArgs demo_args;
   CLI::App* demo = app.add_subcommand("demo", "make the reference scene and write pictures and a summary");
   demo->add_option("--out", demo_args.out_dir, "output folder");
@@ -127,6 +143,12 @@ int main(int argc, char** argv) {
     }
     if (*demo) return gf::cli::RunDemo(demo_args);
     if (*reference) return gf::cli::RunReference(reference_args);
+    if (*batch) {
+      if (*batch_alpha_option) batch_args.alpha = batch_alpha;
+      if (*batch_cap_mps_option) batch_args.cap_mps = batch_cap_mps;
+      if (*batch_cap_dps_option) batch_args.cap_dps = batch_cap_dps;
+      return gf::cli::RunBatch(batch_args);
+    }
     if (*simulate) {
       if (*alpha_option) simulate_args.alpha = alpha;
       if (*cap_mps_option) simulate_args.cap_mps = cap_mps;

@@ -76,34 +76,48 @@ namespace {
 // Owns what a source needs besides the store's models.
 class OwningSource final : public FieldSource {
  public:
-  OwningSource(std::shared_ptr<void> owned, const FieldSource& source) : owned_(std::move(owned)), source_(source) {}
+  OwningSource(std::vector<std::shared_ptr<void>> owned, const FieldSource& source)
+      : owned_(std::move(owned)), source_(source) {}
   std::string Name() const override { return source_.Name(); }
   FieldValue Value(const Pose& pose) const override { return source_.Value(pose); }
   FieldGradient Gradient(const Pose& pose) const override { return source_.Gradient(pose); }
 
  private:
-  std::shared_ptr<void> owned_;
+  std::vector<std::shared_ptr<void>> owned_;
   const FieldSource& source_;
 };
 }  // namespace
 
-std::unique_ptr<FieldSource> FieldStore::MakeGradientSource(const std::string& method) {
-  if (method == "direct-fd") return std::make_unique<OwningSource>(nullptr, direct_);
-  if (method == "cached-fd") return std::make_unique<OwningSource>(nullptr, Cache());
+namespace {
+// A source built over `cache`, owning the cache too if `owned_cache` is set.
+std::unique_ptr<FieldSource> OverCache(const std::string& method, const CachedField& cache,
+                                       std::shared_ptr<CachedField> owned_cache) {
+  if (method == "cached-fd") return std::make_unique<OwningSource>(std::vector<std::shared_ptr<void>>{owned_cache}, cache);
   if (method == "ridders") {
     FdOptions options;
     options.scheme = FdScheme::kRidders;
     options.step_m = 0.05;
     options.step_deg = 5.0;
-    auto ridders = std::make_shared<FiniteDifference>(Cache(), options);
-    return std::make_unique<OwningSource>(ridders, *ridders);
+    auto ridders = std::make_shared<FiniteDifference>(cache, options);
+    return std::make_unique<OwningSource>(std::vector<std::shared_ptr<void>>{owned_cache, ridders}, *ridders);
   }
-  if (method == "local") {
-    auto local = std::make_shared<LocalSurrogate>(Cache(), LocalSurrogateOptions{});
-    return std::make_unique<OwningSource>(local, *local);
-  }
-  if (method == "global") return std::make_unique<OwningSource>(nullptr, Global());
-  if (method == "grid") return std::make_unique<OwningSource>(nullptr, Grid());
+  auto local = std::make_shared<LocalSurrogate>(cache, LocalSurrogateOptions{});
+  return std::make_unique<OwningSource>(std::vector<std::shared_ptr<void>>{owned_cache, local}, *local);
+}
+bool UsesCache(const std::string& method) { return method == "cached-fd" || method == "ridders" || method == "local"; }
+}  // namespace
+
+std::unique_ptr<FieldSource> FieldStore::MakePrivateGradientSource(const std::string& method) {
+  if (!UsesCache(method)) return MakeGradientSource(method);
+  auto cache = std::make_shared<CachedField>(direct_, fingerprint_);
+  return OverCache(method, *cache, cache);
+}
+
+std::unique_ptr<FieldSource> FieldStore::MakeGradientSource(const std::string& method) {
+  if (method == "direct-fd") return std::make_unique<OwningSource>(std::vector<std::shared_ptr<void>>{}, direct_);
+  if (UsesCache(method)) return OverCache(method, Cache(), nullptr);
+  if (method == "global") return std::make_unique<OwningSource>(std::vector<std::shared_ptr<void>>{}, Global());
+  if (method == "grid") return std::make_unique<OwningSource>(std::vector<std::shared_ptr<void>>{}, Grid());
   std::string names;
   for (const std::string& name : GradientMethodNames()) names += (names.empty() ? "" : ", ") + name;
   throw InputError("--gradient: unknown method '" + method + "' (known: " + names + ")");

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <cmath>
 #include <fstream>
 #include <functional>
@@ -223,7 +224,16 @@ std::vector<StudyRow> RunGradientStudy(const FieldEvaluator& field, const Refere
   ProgressBar progress("gradient methods", methods.size(), options.progress);
   for (const Method& method : methods) {
     const auto build_start = Clock::now();
-    const Stack stack = method.make();
+    Stack stack;
+    try {
+      stack = method.make();
+    } catch (const InputError& e) {
+      // A setting the data cannot support (e.g. more spline control points
+      // than samples): reported, not fatal.
+      std::fprintf(stderr, "guidefield: skipped %s (%s): %s\n", method.name.c_str(), method.parameters.c_str(), e.what());
+      progress.Advance();
+      continue;
+    }
     const double build_us = MicrosecondsSince(build_start);
     std::vector<double> cold, warm, open_errors, open_angles, open_value_errors, hard_errors, evaluations;
     std::size_t low = 0;

@@ -4,8 +4,13 @@
 #include <sstream>
 
 #include <nlohmann/json.hpp>
+#include <tbb/parallel_for.h>
 
+#include "guidefield/chart.h"
+#include "guidefield/error.h"
 #include "guidefield/files.h"
+#include "guidefield/progress.h"
+#include "guidefield/sampling.h"
 #include "guidefield/report.h"
 #include "guidefield/slice.h"
 
@@ -100,6 +105,75 @@ void WriteExperiment(const std::string& directory, const ExperimentResult& resul
   j["blocked_fraction"] = c.blocked_fraction;
   j["capped_fraction"] = c.capped_fraction;
   WriteFileAtomically(directory + "/comparison.json", j.dump(2) + "\n");
+}
+
+void BatchOptions::Validate(const std::string& context) const {
+  if (walks < 1 || walks > 100000) throw InputError(context + ": walks must be in [1, 100000]");
+  if (!(std::isfinite(duration_s) && duration_s > 0.0 && duration_s <= 3600.0)) {
+    throw InputError(context + ": duration must be in (0, 3600] seconds");
+  }
+  SimulationOptions sim;
+  sim.dt_s = dt_s;
+  sim.Validate(context);
+}
+
+std::vector<BatchWalk> RunBatch(const std::function<std::unique_ptr<Planner>()>& make_planner,
+                                const FieldSource& values, const MotionModel& motion, const FieldEvaluator& evaluator,
+                                const BatchOptions& options) {
+  options.Validate("batch");
+  const std::vector<Pose> starts = RandomWalkablePoses(evaluator.GetScene(), evaluator.GetRaycaster(),
+                                                       static_cast<std::size_t>(options.walks), options.seed);
+  std::vector<BatchWalk> walks(starts.size());
+  ProgressBar progress("random walks", starts.size(), options.progress);
+  tbb::parallel_for(std::size_t(0), starts.size(), [&](std::size_t n) {
+    const auto scenario = MakeRandomWalk(starts[n], options.seed + n, options.duration_s);
+    const auto planner = make_planner();
+    const ExperimentResult result = RunExperiment(*scenario, *planner, values, motion, evaluator, options.dt_s);
+    walks[n].start = starts[n];
+    walks[n].comparison = result.comparison;
+    walks[n].mean_phi_reduction = result.comparison.mean_phi_unguided - result.comparison.mean_phi;
+    progress.Advance();
+  });
+  progress.Finish();
+  return walks;
+}
+
+void WriteBatch(const std::string& directory, const std::vector<BatchWalk>& walks) {
+  MakeDirectories(directory);
+  std::ostringstream csv;
+  csv.precision(9);
+  csv << "walk,start_x,start_y,start_theta,mean_phi_unguided,mean_phi_guided,mean_phi_reduction,reversal_fraction,"
+         "mean_deviation_m,final_deviation_m,chatter_per_s,step_ms_median\n";
+  for (std::size_t n = 0; n < walks.size(); ++n) {
+    const BatchWalk& w = walks[n];
+    const WalkComparison& c = w.comparison;
+    csv << n << ',' << w.start.x_m << ',' << w.start.y_m << ',' << w.start.theta_deg << ',' << c.mean_phi_unguided
+        << ',' << c.mean_phi << ',' << w.mean_phi_reduction << ',' << c.reversal_fraction << ','
+        << c.mean_deviation_m << ',' << c.final_deviation_m << ',' << c.chatter_per_s << ',' << c.step_ms_median
+        << '\n';
+  }
+  WriteFileAtomically(directory + "/batch.csv", csv.str());
+  const std::string gp =
+      "# Re-plot with: gnuplot batch.gp (reads batch.csv)\n"
+      "set datafile separator ','\nset grid\nset style fill solid 0.6 border -1\n"
+      "bin(x, w) = w * floor(x / w + 0.5)\n"
+      "stats 'batch.csv' using 7 nooutput name 'R'\nstats 'batch.csv' using 9 nooutput name 'D'\n"
+      "rw = (R_max - R_min) / 20.0 + 1e-12\ndw = (D_max - D_min) / 20.0 + 1e-12\n"
+      "set terminal svg size 1000,450 dynamic font 'Helvetica,13'\nset output 'batch.svg'\n"
+      "set multiplot layout 1,2 title 'Random walks: with against without guidance'\n"
+      "set xlabel 'mean Phi reduction (unguided - guided)'\nset ylabel 'walks'\n"
+      "plot 'batch.csv' using (bin($7, rw)):(1.0) smooth frequency with boxes notitle\n"
+      "set xlabel 'mean deviation from the unguided path (m)'\n"
+      "plot 'batch.csv' using (bin($9, dw)):(1.0) smooth frequency with boxes notitle\n"
+      "unset multiplot\n"
+      "set terminal pngcairo size 1000,450 font 'Helvetica,12'\nset output 'batch.png'\n"
+      "set multiplot layout 1,2 title 'Random walks: with against without guidance'\n"
+      "set xlabel 'mean Phi reduction (unguided - guided)'\n"
+      "plot 'batch.csv' using (bin($7, rw)):(1.0) smooth frequency with boxes notitle\n"
+      "set xlabel 'mean deviation from the unguided path (m)'\n"
+      "plot 'batch.csv' using (bin($9, dw)):(1.0) smooth frequency with boxes notitle\n"
+      "unset multiplot\n";
+  RunGnuplot(directory, "batch", gp);
 }
 
 }  // namespace gf

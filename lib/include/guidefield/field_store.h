@@ -44,6 +44,11 @@ class FieldStore {
   // A field source for one of GradientMethodNames(); InputError otherwise.
   // The source may refer to the store's models: keep the store alive.
   std::unique_ptr<FieldSource> MakeGradientSource(const std::string& method);
+  // The same, but methods that cache (cached-fd, ridders, local) get a fresh
+  // private cache instead of the store's shared one, so that parallel users
+  // (batch walks) get answers that do not depend on which thread filled the
+  // cache first. Grid and global share the store's (read-only) models.
+  std::unique_ptr<FieldSource> MakePrivateGradientSource(const std::string& method);
 
   // Writes the cache if it grew.
   void Save();

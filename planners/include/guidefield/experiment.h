@@ -2,6 +2,9 @@
 // and without guidance, compared, and drawn as the paper's Fig. 6 and 7.
 #pragma once
 
+#include <cstdint>
+#include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -30,5 +33,32 @@ ExperimentResult RunExperiment(const Scenario& scenario, Planner& planner, const
 // s (Fig. 6c/7c), and comparison.json.
 void WriteExperiment(const std::string& directory, const ExperimentResult& result, const FieldEvaluator& evaluator,
                      bool guided_is_primary, bool progress);
+
+// N seeded random walks, each with and without guidance (batch statistics).
+struct BatchOptions {
+  int walks = 100;
+  std::uint64_t seed = 1;
+  double duration_s = 4.0;
+  double dt_s = 1.0 / 90.0;
+  bool progress = true;
+  void Validate(const std::string& context) const;
+};
+
+struct BatchWalk {
+  Pose start;
+  WalkComparison comparison;
+  double mean_phi_reduction = 0.0;  // unguided mean Φ − guided mean Φ (positive: guidance helped)
+};
+
+// Walk n starts at the n-th of RandomWalkablePoses(seed) and follows
+// MakeRandomWalk(start, seed + n). `make_planner` makes one planner per walk
+// (walks run in parallel); the unguided walks use `values`.
+std::vector<BatchWalk> RunBatch(const std::function<std::unique_ptr<Planner>()>& make_planner,
+                                const FieldSource& values, const MotionModel& motion, const FieldEvaluator& evaluator,
+                                const BatchOptions& options);
+
+// batch.csv (one row per walk) and batch.gp with batch.svg/png: the
+// distributions of the mean-Φ reduction and of the mean deviation.
+void WriteBatch(const std::string& directory, const std::vector<BatchWalk>& walks);
 
 }  // namespace gf
