@@ -353,7 +353,8 @@ int RunSimulate(const SimulateArgs& args) {
   options.threads = 1;
   const FieldEvaluator field(scene, options);
   FieldStore store(field, args.cache_dir.empty() ? FieldStore::DefaultDirectory(args.scene_path) : args.cache_dir);
-  const auto source = store.MakeGradientSource(args.gradient);
+  // A private cache: the walk must not depend on what earlier runs cached.
+  const auto source = store.MakePrivateGradientSource(args.gradient);
   const MotionModel motion(scene, field.GetRaycaster());
   GreedyGuidance greedy(*source, guidance_options);
   const ExperimentResult result = RunExperiment(*scenario, greedy, store.Direct(), motion, field, sim.dt_s);
@@ -498,7 +499,56 @@ int RunDemo(const DemoArgs& args) {
   WriteTextFile(args.out_dir + "/slice_min_theta.csv", SliceCsv(slice_min));
   WriteSlicePng(args.out_dir + "/slice_min_theta.png", slice_min, scene, "min over 36 headings of Phi");
 
+  // The paper's experiment (Sect. 4.2): Scene 1 and Scene 2 with and without
+  // greedy guidance, with the paper's α and with α scaled to this scene.
+  struct DemoRun {
+    std::string name;
+    std::unique_ptr<Scenario> scenario;
+    double alpha;
+    double paper_without, paper_with;
+  };
+  std::vector<DemoRun> runs;
+  runs.push_back({"scene1", MakeScene1(), 4.8e3, 0.015, 0.012});
+  runs.push_back({"scene1_alpha20", MakeScene1(), 20.0, 0.015, 0.012});
+  runs.push_back({"scene2", MakeScene2(), 4.8e3, 0.021, 0.0078});
+  runs.push_back({"scene2_alpha20", MakeScene2(), 20.0, 0.021, 0.0078});
+  FieldStore store(field, scene_dir + "/guidefield-cache", /*progress=*/false);
+  const MotionModel motion(scene, field.GetRaycaster());
+  std::ostringstream table;
+  table.precision(4);
+  table << "| run | alpha | mean Phi without | mean Phi with | paper (without -> with) | mean deviation m | "
+           "final deviation m | final heading diff deg | chatter flips/s | largest step correction m | step ms (median) |\n"
+        << "|---|---|---|---|---|---|---|---|---|---|---|\n";
+  t = Clock::now();
+  for (const DemoRun& run : runs) {
+    GuidanceOptions guidance;
+    guidance.alpha = run.alpha;
+    const auto source = store.MakePrivateGradientSource("local");
+    GreedyGuidance greedy(*source, guidance);
+    const ExperimentResult result = RunExperiment(*run.scenario, greedy, store.Direct(), motion, field, 1.0 / 90.0);
+    WriteExperiment(args.out_dir + "/" + run.name, result, field, true, false);
+    const WalkComparison& c = result.comparison;
+    table << "| " << run.name << " | " << run.alpha << " | " << c.mean_phi_unguided << " | " << c.mean_phi << " | "
+          << run.paper_without << " -> " << run.paper_with << " | " << c.mean_deviation_m << " | "
+          << c.final_deviation_m << " | " << c.final_heading_difference_deg << " | " << c.chatter_per_s << " | "
+          << c.max_step_correction_m << " | " << c.step_ms_median << " |\n";
+    summary["guidance"][run.name] = {{"alpha", run.alpha},
+                                     {"mean_phi_unguided", c.mean_phi_unguided},
+                                     {"mean_phi_guided", c.mean_phi},
+                                     {"paper_mean_phi_unguided", run.paper_without},
+                                     {"paper_mean_phi_guided", run.paper_with},
+                                     {"mean_deviation_m", c.mean_deviation_m},
+                                     {"final_deviation_m", c.final_deviation_m},
+                                     {"final_heading_difference_deg", c.final_heading_difference_deg},
+                                     {"chatter_per_s", c.chatter_per_s},
+                                     {"max_step_correction_m", c.max_step_correction_m},
+                                     {"step_ms_median", c.step_ms_median}};
+  }
+  const double guidance_seconds = SecondsSince(t);
+  WriteTextFile(args.out_dir + "/guidance_table.md", table.str());
+
   summary["timings_s"] = {{"make_scene", make_seconds},
+                          {"guidance_experiments", guidance_seconds},
                           {"load_scene", load_seconds},
                           {"build_bvh_visibility_quality", build_seconds},
                           {"field_eval_ms", eval_ms},
@@ -521,6 +571,7 @@ int RunDemo(const DemoArgs& args) {
          << "), nearest texture " << p["nearest_texture"].get<int>() << ": " << p["phi_nearest"].get<double>()
          << ", outside " << p["outside_fraction"].get<double>() << "\n";
   }
+  text << "\nGuidance (Eq. 4-5, gradient by surrogate L), mean Phi over 4 s:\n" << table.str();
   text << "  total " << SecondsSince(start) << " s; pictures and summary.json in " << args.out_dir << "/\n";
   WriteTextFile(args.out_dir + "/summary.txt", text.str());
   std::cout << text.str();

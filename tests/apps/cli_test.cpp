@@ -489,5 +489,59 @@ TEST_F(Cli, FailedPngWriteLeavesNoCsv) {
   EXPECT_FALSE(fs::exists(dir + "/s.png.tmp"));
 }
 
+// simulate (issue 4): a short scripted walk, with the paper's columns.
+TEST_F(Cli, SimulateWritesTheTrajectoryAndThePictures) {
+  const std::string dir = test::ScratchDir();
+  const std::string csv = test::WriteFile(dir, "walk.csv", "t,vx,vy,omega\n0,0.5,0,0\n0.2,0,0,-20\n0.3,0,0,0\n");
+  const Result r = RunCli(dir, "simulate --scene " + Quote(scene_path_) + " --scenario " + Quote(csv) +
+                                   " --start 3,3,0 --gradient direct-fd --alpha 20 --out " + Quote(dir + "/sim"));
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::vector<std::string> rows = Lines(test::ReadFile(dir + "/sim/trajectory.csv"));
+  ASSERT_FALSE(rows.empty());
+  EXPECT_EQ(rows[0].rfind("t,x,y,theta,vin_x,vin_y,vin_theta,vout_x,vout_y,vout_theta,phi,texture", 0), 0u);
+  // One row per step of 1/90 s over 0.3 s, the first at t = 0 with the start pose.
+  EXPECT_EQ(rows.size(), 1u + 28u);
+  EXPECT_EQ(rows[1].rfind("0,3,3,0,0.5,0,0,", 0), 0u) << rows[1];
+  for (const char* file : {"/sim/paths.png", "/sim/phi_t.csv", "/sim/views_guided_t0.png", "/sim/comparison.json",
+                           "/sim/trajectory_unguided.csv"}) {
+    EXPECT_TRUE(fs::exists(dir + file)) << file;
+  }
+  const json comparison = json::parse(test::ReadFile(dir + "/sim/comparison.json"));
+  for (const char* key : {"mean_phi_guided", "mean_phi_unguided", "mean_deviation_m", "final_deviation_m",
+                          "final_heading_difference_deg", "chatter_per_s", "max_step_correction_m", "step_ms_median"}) {
+    EXPECT_TRUE(comparison.contains(key)) << key;
+  }
+}
+
+TEST_F(Cli, SimulateWithoutGuidanceFollowsTheInput) {
+  const std::string dir = test::ScratchDir();
+  const std::string csv = test::WriteFile(dir, "walk.csv", "t,vx,vy,omega\n0,0.3,0.1,5\n0.1,0.3,0.1,5\n");
+  const Result r = RunCli(dir, "simulate --scene " + Quote(scene_path_) + " --scenario " + Quote(csv) +
+                                   " --start 3,3,0 --guidance off --gradient direct-fd --out " + Quote(dir + "/sim"));
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::vector<std::string> rows = Lines(test::ReadFile(dir + "/sim/trajectory.csv"));
+  ASSERT_GT(rows.size(), 2u);
+  for (std::size_t k = 1; k < rows.size(); ++k) {
+    std::vector<double> v;
+    std::stringstream line(rows[k]);
+    std::string field;
+    while (std::getline(line, field, ',') && v.size() < 10) v.push_back(std::atof(field.c_str()));
+    EXPECT_EQ(v[4], v[7]);  // vout = vin without guidance
+    EXPECT_EQ(v[5], v[8]);
+    EXPECT_EQ(v[6], v[9]);
+  }
+}
+
+TEST_F(Cli, SimulateRefusesABadScenarioWithItsLineNumber) {
+  const std::string dir = test::ScratchDir();
+  const std::string csv = test::WriteFile(dir, "bad.csv", "t,vx,vy\n0,1,2\n");
+  const Result r = RunCli(dir, "simulate --scene " + Quote(scene_path_) + " --scenario " + Quote(csv) +
+                                   " --start 3,3,0 --out " + Quote(dir + "/sim"));
+  EXPECT_CLEAN_FAILURE(r);
+  EXPECT_CONTAINS(r.err, "bad.csv:1");
+  EXPECT_CONTAINS(r.err, "omega");
+  EXPECT_FALSE(fs::exists(dir + "/sim/trajectory.csv"));
+}
+
 }  // namespace
 }  // namespace gf

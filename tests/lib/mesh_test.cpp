@@ -520,13 +520,14 @@ TEST(MeshValidate, ValidPlysStillLoad) {
       "property double z\nproperty uchar red\nproperty uchar green\nproperty uchar blue\nelement face 1\n"
       "property list uint8 uint32 vertex_indices\nend_header\n";
   Bytes b;
-  for (const double v : {0.0, 0.0, 0.0}) b.Double(v);
-  b.U8(1), b.U8(2), b.U8(3);
-  for (const double v : {2.0, 0.0, 0.0}) b.Double(v);
-  b.U8(1), b.U8(2), b.U8(3);
-  for (const double v : {0.0, 1.0, 0.0}) b.Double(v);
-  b.U8(1), b.U8(2), b.U8(3);
-  b.U8(3), b.U32(0), b.U32(1), b.U32(2);
+  for (const glm::dvec3 p : {glm::dvec3(0, 0, 0), glm::dvec3(2, 0, 0), glm::dvec3(0, 1, 0)}) {
+    b.Double(p.x);
+    b.Double(p.y);
+    b.Double(p.z);
+    for (const unsigned colour : {10u, 20u, 30u}) b.U8(colour);
+  }
+  b.U8(3);
+  for (const std::uint32_t index : {0u, 1u, 2u}) b.U32(index);
   ExpectTheHandTriangle(Mesh::Load(test::WriteFile(dir, "double.ply", header + b.data)));
 }
 
