@@ -5,10 +5,11 @@
 add_library(guidefield_planners
   src/experiment.cpp
   src/guidance.cpp
+  src/lookahead.cpp
   src/motion.cpp
   src/scenario.cpp
   src/simulation.cpp
 )
 target_include_directories(guidefield_planners PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_include_directories(guidefield_planners PRIVATE ${CMAKE_SOURCE_DIR}/lib/src)
-target_link_libraries(guidefield_planners PUBLIC guidefield PRIVATE gf_warnings TBB::tbb nlohmann_json::nlohmann_json)
+target_link_libraries(guidefield_planners PUBLIC guidefield PRIVATE gf_warnings TBB::tbb nlohmann_json::nlohmann_json Ceres::ceres)

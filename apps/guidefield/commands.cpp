@@ -47,6 +47,14 @@ FieldOptions MakeFieldOptions(const Scene& scene, const FieldOverrides& override
   return options;
 }
 
+// The scene's field options, evaluated on one thread per pose (commands
+// that evaluate many poses parallelise over poses instead).
+FieldOptions OneThreadPerPose(const Scene& scene) {
+  FieldOptions options = FieldOptions::FromScene(scene);
+  options.threads = 1;
+  return options;
+}
+
 // Keeps TBB to `threads` workers for the whole command (0 = all cores).
 std::unique_ptr<tbb::global_control> LimitThreads(int threads) {
   if (threads < 0) throw InputError("--threads: must be >= 0");
@@ -199,8 +207,7 @@ int RunEval(const EvalArgs& args) {
 int RunReference(const ReferenceArgs& args) {
   const auto threads = LimitThreads(args.threads);
   const Scene scene = LoadScene(args.scene_path);
-  FieldOptions options = FieldOptions::FromScene(scene);
-  options.threads = 1;
+  FieldOptions options = OneThreadPerPose(scene);
   const FieldEvaluator field(scene, options);
   ReferenceOptions reference_options;
   reference_options.seed = args.seed;
@@ -217,8 +224,7 @@ int RunReference(const ReferenceArgs& args) {
 int RunGradients(const GradientsArgs& args) {
   const auto threads = LimitThreads(args.threads);
   const Scene scene = LoadScene(args.scene_path);
-  FieldOptions options = FieldOptions::FromScene(scene);
-  options.threads = 1;
+  FieldOptions options = OneThreadPerPose(scene);
   const FieldEvaluator field(scene, options);
   MakeDirectory(args.out_dir);
   ReferenceSet reference;
@@ -349,8 +355,7 @@ int RunSimulate(const SimulateArgs& args) {
   sim.Validate("--dt");
   const auto threads = LimitThreads(args.threads);
   const Scene scene = LoadScene(args.scene_path);
-  FieldOptions options = FieldOptions::FromScene(scene);
-  options.threads = 1;
+  FieldOptions options = OneThreadPerPose(scene);
   const FieldEvaluator field(scene, options);
   FieldStore store(field, args.cache_dir.empty() ? FieldStore::DefaultDirectory(args.scene_path) : args.cache_dir);
   // A private cache: the walk must not depend on what earlier runs cached.
@@ -382,8 +387,7 @@ int RunBatch(const BatchArgs& args) {
   batch.Validate("--walks/--dt");
   const auto threads = LimitThreads(args.threads);
   const Scene scene = LoadScene(args.scene_path);
-  FieldOptions options = FieldOptions::FromScene(scene);
-  options.threads = 1;
+  FieldOptions options = OneThreadPerPose(scene);
   const FieldEvaluator field(scene, options);
   FieldStore store(field, args.cache_dir.empty() ? FieldStore::DefaultDirectory(args.scene_path) : args.cache_dir);
   store.MakeGradientSource(args.gradient);  // builds or loads a shared model (grid, global) once, up front
@@ -442,8 +446,7 @@ int RunDemo(const DemoArgs& args) {
   const Scene scene = LoadScene(scene_path);
   const double load_seconds = SecondsSince(t);
   t = Clock::now();
-  FieldOptions options = FieldOptions::FromScene(scene);
-  options.threads = 1;
+  FieldOptions options = OneThreadPerPose(scene);
   const FieldEvaluator field(scene, options);
   const double build_seconds = SecondsSince(t);
 

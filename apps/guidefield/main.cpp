@@ -22,6 +22,34 @@ void AddFieldOverrides(CLI::App* command, gf::cli::FieldOverrides* overrides) {
   command->add_option("--threads", overrides->threads, "worker threads (0 = all cores)")->check(CLI::Range(0, 1024));
 }
 
+// The Eq. 5 constants shared by simulate and batch; the optional ones are
+// copied into `args` after parsing (ApplyGuidanceOverrides).
+struct GuidanceFlags {
+  double alpha = 0.0, cap_mps = 0.0, cap_dps = 0.0;
+  CLI::Option *alpha_option = nullptr, *cap_mps_option = nullptr, *cap_dps_option = nullptr;
+};
+
+template <typename Args>
+void AddGuidanceOptions(CLI::App* command, Args* args, GuidanceFlags* flags) {
+  command->add_option("--gradient", args->gradient, "gradient method")->check(CLI::IsMember(gf::GradientMethodNames()));
+  command->add_option("--dt", args->dt_s, "time step in seconds (default 1/90)");
+  command->add_option("--guidance-config", args->guidance_config,
+                      "JSON with alpha, gain_x, gain_y, gain_theta, max_correction_mps, max_correction_dps");
+  flags->alpha_option = command->add_option("--alpha", flags->alpha, "g(Phi) = alpha*|Phi| (default 4.8e3)");
+  flags->cap_mps_option = command->add_option("--cap-mps", flags->cap_mps, "cap on the correction's translation, m/s");
+  flags->cap_dps_option = command->add_option("--cap-dps", flags->cap_dps, "cap on the correction's rotation, deg/s");
+  command->add_option("--cache", args->cache_dir, "folder for the kept models (default: beside the scene)");
+  command->add_option("--out", args->out_dir, "output folder")->required();
+  command->add_option("--threads", args->threads, "worker threads (0 = all cores)")->check(CLI::Range(0, 1024));
+}
+
+template <typename Args>
+void ApplyGuidanceOverrides(const GuidanceFlags& flags, Args* args) {
+  if (*flags.alpha_option) args->alpha = flags.alpha;
+  if (*flags.cap_mps_option) args->cap_mps = flags.cap_mps;
+  if (*flags.cap_dps_option) args->cap_dps = flags.cap_dps;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -82,39 +110,22 @@ int main(int argc, char** argv) {
   gradients->add_option("--threads", gradients_args.threads, "worker threads (0 = all cores)")->check(CLI::Range(0, 1024));
 
   gf::cli::SimulateArgs simulate_args;
-  double alpha = 0.0, cap_mps = 0.0, cap_dps = 0.0;
   CLI::App* simulate = app.add_subcommand("simulate", "a virtual user walked with and without Eq. 4-5 guidance");
   simulate->add_option("--scene", simulate_args.scene_path, "scene.json")->required();
   simulate->add_option("--scenario", simulate_args.scenario, "scene1, scene2, or a CSV with columns t,vx,vy,omega");
   simulate->add_option("--start", simulate_args.start, "start pose X,Y,THETA of a CSV scenario");
   simulate->add_option("--guidance", simulate_args.guidance, "off or greedy (which walk trajectory.csv holds)")
       ->check(CLI::IsMember({"off", "greedy"}));
-  simulate->add_option("--gradient", simulate_args.gradient, "gradient method")
-      ->check(CLI::IsMember(gf::GradientMethodNames()));
-  simulate->add_option("--dt", simulate_args.dt_s, "time step in seconds (default 1/90)");
-  simulate->add_option("--guidance-config", simulate_args.guidance_config, "JSON with alpha, gain_x, gain_y, gain_theta, max_correction_mps, max_correction_dps");
-  CLI::Option* alpha_option = simulate->add_option("--alpha", alpha, "g(Phi) = alpha*|Phi| (default 4.8e3)");
-  CLI::Option* cap_mps_option = simulate->add_option("--cap-mps", cap_mps, "cap on the correction's translation, m/s");
-  CLI::Option* cap_dps_option = simulate->add_option("--cap-dps", cap_dps, "cap on the correction's rotation, deg/s");
-  simulate->add_option("--cache", simulate_args.cache_dir, "folder for the kept cache (default: beside the scene)");
-  simulate->add_option("--out", simulate_args.out_dir, "output folder")->required();
-  simulate->add_option("--threads", simulate_args.threads, "worker threads (0 = all cores)")->check(CLI::Range(0, 1024));
+  GuidanceFlags simulate_flags;
+  AddGuidanceOptions(simulate, &simulate_args, &simulate_flags);
 
   gf::cli::BatchArgs batch_args;
-  double batch_alpha = 0.0, batch_cap_mps = 0.0, batch_cap_dps = 0.0;
   CLI::App* batch = app.add_subcommand("batch", "seeded random walks with and without guidance: distributions");
   batch->add_option("--scene", batch_args.scene_path, "scene.json")->required();
   batch->add_option("--walks", batch_args.walks, "number of walks")->check(CLI::Range(1, 100000));
   batch->add_option("--seed", batch_args.seed, "seed of the walks");
-  batch->add_option("--gradient", batch_args.gradient, "gradient method")->check(CLI::IsMember(gf::GradientMethodNames()));
-  batch->add_option("--dt", batch_args.dt_s, "time step in seconds (default 1/90)");
-  batch->add_option("--guidance-config", batch_args.guidance_config, "JSON with the Eq. 5 constants");
-  CLI::Option* batch_alpha_option = batch->add_option("--alpha", batch_alpha, "g(Phi) = alpha*|Phi|");
-  CLI::Option* batch_cap_mps_option = batch->add_option("--cap-mps", batch_cap_mps, "cap on the correction, m/s");
-  CLI::Option* batch_cap_dps_option = batch->add_option("--cap-dps", batch_cap_dps, "cap on the correction, deg/s");
-  batch->add_option("--cache", batch_args.cache_dir, "folder for the kept models (default: beside the scene)");
-  batch->add_option("--out", batch_args.out_dir, "output folder")->required();
-  batch->add_option("--threads", batch_args.threads, "worker threads (0 = all cores)")->check(CLI::Range(0, 1024));
+  GuidanceFlags batch_flags;
+  AddGuidanceOptions(batch, &batch_args, &batch_flags);
 
   gf::cli::DemoArgs demo_args;
   CLI::App* demo = app.add_subcommand("demo", "make the reference scene and write pictures and a summary");
@@ -144,15 +155,11 @@ int main(int argc, char** argv) {
     if (*demo) return gf::cli::RunDemo(demo_args);
     if (*reference) return gf::cli::RunReference(reference_args);
     if (*batch) {
-      if (*batch_alpha_option) batch_args.alpha = batch_alpha;
-      if (*batch_cap_mps_option) batch_args.cap_mps = batch_cap_mps;
-      if (*batch_cap_dps_option) batch_args.cap_dps = batch_cap_dps;
+      ApplyGuidanceOverrides(batch_flags, &batch_args);
       return gf::cli::RunBatch(batch_args);
     }
     if (*simulate) {
-      if (*alpha_option) simulate_args.alpha = alpha;
-      if (*cap_mps_option) simulate_args.cap_mps = cap_mps;
-      if (*cap_dps_option) simulate_args.cap_dps = cap_dps;
+      ApplyGuidanceOverrides(simulate_flags, &simulate_args);
       return gf::cli::RunSimulate(simulate_args);
     }
     if (*gradients) return gf::cli::RunGradients(gradients_args);

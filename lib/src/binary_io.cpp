@@ -6,6 +6,7 @@
 #include <iterator>
 
 #include "guidefield/error.h"
+#include "guidefield/files.h"
 #include "guidefield/fingerprint.h"
 
 namespace gf::binary {
@@ -23,23 +24,9 @@ void Writer::PutDoubles(const std::vector<double>& values) {
 
 void Writer::Commit(const std::string& path) {
   const std::uint64_t checksum = Fnv1a(buffer_.data(), buffer_.size());
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    out.write(reinterpret_cast<const char*>(buffer_.data()), static_cast<std::streamsize>(buffer_.size()));
-    out.write(reinterpret_cast<const char*>(&checksum), sizeof checksum);
-    if (!out) {
-      std::error_code ec;
-      std::filesystem::remove(tmp, ec);
-      throw RuntimeFailure(path + ": cannot write");
-    }
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::filesystem::remove(tmp, ec);
-    throw RuntimeFailure(path + ": cannot write (" + ec.message() + ")");
-  }
+  std::string bytes(reinterpret_cast<const char*>(buffer_.data()), buffer_.size());
+  bytes.append(reinterpret_cast<const char*>(&checksum), sizeof checksum);
+  WriteFileAtomically(path, bytes);
 }
 
 Reader::Reader(const std::string& path, const char magic[8], std::uint32_t version, std::uint64_t fingerprint,
