@@ -1,11 +1,13 @@
 #include "test_util.h"
 
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
 
+#include <glm/geometric.hpp>
 #include <gtest/gtest.h>
 
 namespace gf::test {
@@ -39,6 +41,22 @@ std::string ReadFile(const std::string& path) {
   std::stringstream buffer;
   buffer << in.rdbuf();
   return buffer.str();
+}
+
+std::optional<double> RayTriangle(const glm::dvec3& o, const glm::dvec3& d, const glm::dvec3& a,
+                                  const glm::dvec3& b, const glm::dvec3& c) {
+  const glm::dvec3 e1 = b - a, e2 = c - a, p = glm::cross(d, e2);
+  const double det = glm::dot(e1, p);
+  if (std::fabs(det) < 1e-15) return std::nullopt;
+  const glm::dvec3 s = o - a;
+  const double u = glm::dot(s, p) / det;
+  if (u < 0.0 || u > 1.0) return std::nullopt;
+  const glm::dvec3 q = glm::cross(s, e1);
+  const double v = glm::dot(d, q) / det;
+  if (v < 0.0 || u + v > 1.0) return std::nullopt;
+  const double t = glm::dot(e2, q) / det;
+  if (t <= 0.0) return std::nullopt;
+  return t;
 }
 
 }  // namespace gf::test

@@ -1,7 +1,14 @@
 // Helpers shared by the tests: scratch folders and small files.
 #pragma once
 
+#include <exception>
+#include <optional>
 #include <string>
+
+#include <glm/vec3.hpp>
+#include <gtest/gtest.h>
+
+#include "guidefield/error.h"
 
 namespace gf::test {
 
@@ -15,4 +22,31 @@ std::string WriteFile(const std::string& directory, const std::string& name, con
 // Reads a whole file (for checking what a command wrote).
 std::string ReadFile(const std::string& path);
 
+// Runs `f`, expects a gf::InputError, and returns its message (checked to be
+// one line starting with `prefix`).
+template <typename F>
+std::string InputErrorMessage(const std::string& prefix, F&& f) {
+  try {
+    f();
+  } catch (const InputError& e) {
+    const std::string message = e.what();
+    EXPECT_EQ(message.rfind(prefix, 0), 0u) << "message does not start with " << prefix << ": " << message;
+    EXPECT_EQ(message.find('\n'), std::string::npos) << "message is not one line: " << message;
+    return message;
+  } catch (const std::exception& e) {
+    ADD_FAILURE() << "expected gf::InputError, got another exception: " << e.what();
+    return "";
+  }
+  ADD_FAILURE() << "expected gf::InputError, nothing was thrown";
+  return "";
+}
+
+// Möller–Trumbore in double, independent of Embree: the distance along
+// o + t·d (t > 0) to triangle (a, b, c), if the ray hits it.
+std::optional<double> RayTriangle(const glm::dvec3& o, const glm::dvec3& d, const glm::dvec3& a,
+                                  const glm::dvec3& b, const glm::dvec3& c);
+
 }  // namespace gf::test
+
+#define EXPECT_CONTAINS(haystack, needle) \
+  EXPECT_NE(std::string(haystack).find(needle), std::string::npos) << (haystack)

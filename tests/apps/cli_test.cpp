@@ -80,8 +80,6 @@ bool HasPngSignature(const std::string& path) {
   return in.gcount() == 8 && std::string(bytes, 8) == std::string("\x89PNG\r\n\x1a\n", 8);
 }
 
-#define EXPECT_CONTAINS(haystack, needle) \
-  EXPECT_NE(std::string(haystack).find(needle), std::string::npos) << (haystack)
 
 // A failure as the tool promises it: non-zero exit, one line on stderr,
 // nothing on stdout.

@@ -28,8 +28,6 @@ constexpr double kPi = 3.14159265358979323846;
 const double kR = 180.0 / (kPi * kDegreesPerMetre);
 double Radians(double degrees) { return degrees * kPi / 180.0; }
 
-#define EXPECT_CONTAINS(haystack, needle) \
-  EXPECT_NE(std::string(haystack).find(needle), std::string::npos) << (haystack)
 
 // A field given by a formula that counts its evaluations (thread-safe).
 struct CountingField {

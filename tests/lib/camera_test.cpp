@@ -32,8 +32,6 @@ std::string InputErrorMessage(const std::string& path, F&& f) {
   return "";
 }
 
-#define EXPECT_CONTAINS(haystack, needle) \
-  EXPECT_NE(std::string(haystack).find(needle), std::string::npos) << (haystack)
 
 // glm is column-major: m[col][row]. This builds a matrix from its rows.
 glm::dmat3 FromRows(double r00, double r01, double r02, double r10, double r11, double r12,

@@ -17,27 +17,8 @@
 namespace gf {
 namespace {
 
-// Runs `f`, expects a gf::InputError, and returns its message (checked to be
-// one line starting with `prefix`).
-template <typename F>
-std::string InputErrorMessage(const std::string& prefix, F&& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    const std::string message = e.what();
-    EXPECT_EQ(message.rfind(prefix, 0), 0u) << "message does not start with " << prefix << ": " << message;
-    EXPECT_EQ(message.find('\n'), std::string::npos) << "message is not one line: " << message;
-    return message;
-  } catch (const std::exception& e) {
-    ADD_FAILURE() << "expected gf::InputError, got another exception: " << e.what();
-    return "";
-  }
-  ADD_FAILURE() << "expected gf::InputError, nothing was thrown";
-  return "";
-}
+using test::InputErrorMessage;
 
-#define EXPECT_CONTAINS(haystack, needle) \
-  EXPECT_NE(std::string(haystack).find(needle), std::string::npos) << (haystack)
 
 // The triangle (0,0,0), (2,0,0), (0,1,0): counter-clockwise seen from +z, so
 // by hand n = (b − a) × (c − a) / |…| = (2,0,0) × (0,1,0) / 2 = (0,0,1);

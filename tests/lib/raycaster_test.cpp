@@ -9,6 +9,8 @@
 #include <glm/geometric.hpp>
 #include <gtest/gtest.h>
 
+#include "test_util.h"
+
 #include "scene_fixtures.h"
 
 namespace gf {
@@ -162,22 +164,7 @@ TEST(RaycasterCastView, TileRowRangeWritesOnlyItsRows) {
   }
 }
 
-// Möller–Trumbore in double: the distance to triangle (a, b, c), if hit.
-std::optional<double> RayTriangle(const glm::dvec3& o, const glm::dvec3& d, const glm::dvec3& a, const glm::dvec3& b,
-                                  const glm::dvec3& c) {
-  const glm::dvec3 e1 = b - a, e2 = c - a, p = glm::cross(d, e2);
-  const double det = glm::dot(e1, p);
-  if (std::fabs(det) < 1e-15) return std::nullopt;
-  const glm::dvec3 s = o - a;
-  const double u = glm::dot(s, p) / det;
-  if (u < 0.0 || u > 1.0) return std::nullopt;
-  const glm::dvec3 q = glm::cross(s, e1);
-  const double w = glm::dot(d, q) / det;
-  if (w < 0.0 || u + w > 1.0) return std::nullopt;
-  const double t = glm::dot(e2, q) / det;
-  if (t <= 0.0) return std::nullopt;
-  return t;
-}
+using test::RayTriangle;
 
 // The nearest hit of any face of `mesh` along o + t·d, by brute force.
 double NearestHit(const Mesh& mesh, const glm::dvec3& o, const glm::dvec3& d) {
