@@ -1,1 +1,462 @@
-// placeholder: being written (issue 5)
+#include "guidefield/lookahead.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <numeric>
+
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wshadow"
+#pragma GCC diagnostic ignored "-Wpedantic"
+#pragma GCC diagnostic ignored "-Wunused-parameter"
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#include <ceres/ceres.h>
+#pragma GCC diagnostic pop
+
+#include "guidefield/check.h"
+#include "guidefield/error.h"
+
+namespace gf {
+
+// What the field calls of one solve cost, and the least trust they earned.
+struct detail::LookaheadTally {
+  FieldCost cost;
+  Confidence confidence = Confidence::kExact;
+  void Add(const FieldCost& c, Confidence k) {
+    cost += c;
+    confidence = std::max(confidence, k);  // the enum is ordered from most to least trusted
+  }
+};
+
+namespace {
+
+using Tally = detail::LookaheadTally;
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr int kMaxKnots = 1000;
+// Keeps the Φ residual √(2·dt·Φ + ε²) differentiable where Φ = 0; adds
+// N·ε²/2 to Ceres' cost, which is subtracted again when J is reported.
+constexpr double kResidualEpsilon = 1e-6;
+
+// Per-component weights of |·|² over (x, y, θ): θ counted in metres.
+constexpr double kScale[3] = {1.0, 1.0, 1.0 / kDegreesPerMetre};
+
+double Component(const Velocity& v, int c) { return c == 0 ? v.vx_mps : (c == 1 ? v.vy_mps : v.omega_dps); }
+
+double Bound(const LookaheadOptions& o, int c) { return c == 2 ? o.max_correction_dps : o.max_correction_mps; }
+
+std::vector<double> Flatten(const std::vector<Velocity>& v) {
+  std::vector<double> x(3 * v.size());
+  for (std::size_t k = 0; k < v.size(); ++k) {
+    x[3 * k] = v[k].vx_mps;
+    x[3 * k + 1] = v[k].vy_mps;
+    x[3 * k + 2] = v[k].omega_dps;
+  }
+  return x;
+}
+
+std::vector<Velocity> Unflatten(const double* x, int knots) {
+  std::vector<Velocity> v(static_cast<std::size_t>(knots));
+  for (int k = 0; k < knots; ++k) v[static_cast<std::size_t>(k)] = {x[3 * k], x[3 * k + 1], x[3 * k + 2]};
+  return v;
+}
+
+// States s_1 … s_N of the rollout of `problem` under corrections `x` (3N).
+void Rollout(const LookaheadProblem& problem, double dt, const double* x, std::vector<Pose>& states) {
+  const int knots = static_cast<int>(problem.input.size());
+  states.resize(static_cast<std::size_t>(knots));
+  Pose s = problem.start;
+  s.theta_deg = WrapDegrees(s.theta_deg);
+  for (int k = 0; k < knots; ++k) {
+    const Velocity& v = problem.input[static_cast<std::size_t>(k)];
+    s.x_m += (v.vx_mps + x[3 * k]) * dt;
+    s.y_m += (v.vy_mps + x[3 * k + 1]) * dt;
+    s.theta_deg = WrapDegrees(s.theta_deg + (v.omega_dps + x[3 * k + 2]) * dt);
+    states[static_cast<std::size_t>(k)] = s;
+  }
+}
+
+// The quadratic terms of J (deviation, correction, smoothness) for `x`.
+double QuadraticTerms(const LookaheadOptions& o, const LookaheadProblem& problem, const double* x) {
+  const int knots = static_cast<int>(problem.input.size());
+  const double dt = o.dt_plan_s;
+  double deviation[3] = {0.0, 0.0, 0.0};
+  double j = 0.0;
+  for (int k = 0; k < knots; ++k) {
+    for (int c = 0; c < 3; ++c) {
+      const double u = x[3 * k + c];
+      const double previous = k == 0 ? Component(problem.previous_correction, c) : x[3 * (k - 1) + c];
+      deviation[c] += u * dt;  // s_{k+1} − s_{k+1}^input
+      const double w2 = kScale[c] * kScale[c];
+      j += w2 * (o.lambda_dev * deviation[c] * deviation[c] + o.lambda_u * u * u +
+                 o.lambda_smooth * (u - previous) * (u - previous));
+    }
+  }
+  return j;
+}
+
+double CostOf(const FieldSource& field, const LookaheadOptions& o, const LookaheadProblem& problem, const double* x,
+              std::vector<Pose>& states, Tally& tally) {
+  Rollout(problem, o.dt_plan_s, x, states);
+  double j = QuadraticTerms(o, problem, x);
+  for (const Pose& s : states) {
+    const FieldValue v = field.Value(s);
+    tally.Add(v.cost, v.confidence);
+    j += v.phi * o.dt_plan_s;
+  }
+  return j;
+}
+
+// All of J as one least-squares cost over one parameter block of 3N
+// corrections, with analytic Jacobians. Residuals, in order:
+//   N   Φ terms          √(2·dt·max(Φ(s_k), 0) + ε²),            k = 1..N
+//   3N  deviation        √(2λ_dev)·w_c·dt·Σ_{j<k} u_{j,c}
+//   3N  correction       √(2λ_u)·w_c·u_{k,c}
+//   3N  smoothness       √(2λ_smooth)·w_c·(u_{k,c} − u_{k−1,c})
+// so that ½Σr² = J + N·ε²/2 (Ceres' cost is ½Σr²).
+class LookaheadCostFunction final : public ceres::CostFunction {
+ public:
+  LookaheadCostFunction(const FieldSource& field, const LookaheadOptions& options, const LookaheadProblem& problem)
+      : field_(field), options_(options), problem_(problem), knots_(static_cast<int>(problem.input.size())) {
+    set_num_residuals(10 * knots_);
+    mutable_parameter_block_sizes()->push_back(3 * knots_);
+  }
+
+  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
+    const double* x = parameters[0];
+    const int n = knots_;
+    const int cols = 3 * n;
+    const double dt = options_.dt_plan_s;
+    Rollout(problem_, dt, x, states_);
+    double* jac = jacobians != nullptr ? jacobians[0] : nullptr;
+    if (jac != nullptr) std::fill(jac, jac + static_cast<std::ptrdiff_t>(num_residuals()) * cols, 0.0);
+
+    // Φ terms: ∂s_k/∂u_j = dt·I for j < k.
+    for (int k = 0; k < n; ++k) {
+      const FieldGradient g = field_.Gradient(states_[static_cast<std::size_t>(k)]);
+      tally_.Add(g.cost, g.confidence);
+      const double phi = std::max(g.phi, 0.0);
+      const double r = std::sqrt(2.0 * dt * phi + kResidualEpsilon * kResidualEpsilon);
+      residuals[k] = r;
+      if (jac != nullptr && g.phi > 0.0) {
+        // ∂r/∂u_{j,c} = dt·∂Φ/∂s_c·dt / r for every j ≤ k (state index k + 1).
+        const double grad[3] = {g.gradient.d_dx, g.gradient.d_dy, g.gradient.d_dtheta};
+        for (int j = 0; j <= k; ++j) {
+          for (int c = 0; c < 3; ++c) jac[k * cols + 3 * j + c] = dt * dt * grad[c] / r;
+        }
+      }
+    }
+    const double a_dev = std::sqrt(2.0 * options_.lambda_dev);
+    const double a_u = std::sqrt(2.0 * options_.lambda_u);
+    const double a_smooth = std::sqrt(2.0 * options_.lambda_smooth);
+    double deviation[3] = {0.0, 0.0, 0.0};
+    for (int k = 0; k < n; ++k) {
+      for (int c = 0; c < 3; ++c) {
+        const double u = x[3 * k + c];
+        const double previous = k == 0 ? Component(problem_.previous_correction, c) : x[3 * (k - 1) + c];
+        deviation[c] += u * dt;
+        const int row_dev = n + 3 * k + c;
+        const int row_u = 4 * n + 3 * k + c;
+        const int row_smooth = 7 * n + 3 * k + c;
+        residuals[row_dev] = a_dev * kScale[c] * deviation[c];
+        residuals[row_u] = a_u * kScale[c] * u;
+        residuals[row_smooth] = a_smooth * kScale[c] * (u - previous);
+        if (jac != nullptr) {
+          for (int j = 0; j <= k; ++j) jac[row_dev * cols + 3 * j + c] = a_dev * kScale[c] * dt;
+          jac[row_u * cols + 3 * k + c] = a_u * kScale[c];
+          jac[row_smooth * cols + 3 * k + c] = a_smooth * kScale[c];
+          if (k > 0) jac[row_smooth * cols + 3 * (k - 1) + c] = -a_smooth * kScale[c];
+        }
+      }
+    }
+    return true;
+  }
+
+  const Tally& Spent() const { return tally_; }
+
+ private:
+  const FieldSource& field_;
+  const LookaheadOptions& options_;
+  const LookaheadProblem& problem_;
+  int knots_;
+  mutable std::vector<Pose> states_;
+  mutable Tally tally_;  // Ceres evaluates on this thread only (num_threads = 1)
+};
+
+// A standard normal deviate by Box–Muller from two uniforms (the second
+// deviate of each pair is kept for the next call).
+class Gaussian {
+ public:
+  explicit Gaussian(SeededRandom& random) : random_(random) {}
+  double Next() {
+    if (has_spare_) {
+      has_spare_ = false;
+      return spare_;
+    }
+    const double u1 = 1.0 - random_.Uniform();  // (0, 1]
+    const double u2 = random_.Uniform();
+    const double radius = std::sqrt(-2.0 * std::log(u1));
+    spare_ = radius * std::sin(2.0 * kPi * u2);
+    has_spare_ = true;
+    return radius * std::cos(2.0 * kPi * u2);
+  }
+
+ private:
+  SeededRandom& random_;
+  double spare_ = 0.0;
+  bool has_spare_ = false;
+};
+
+double MillisecondsSince(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+}
+
+}  // namespace
+
+const char* LookaheadSolverName(LookaheadSolver solver) {
+  switch (solver) {
+    case LookaheadSolver::kCeres:
+      return "ceres";
+    case LookaheadSolver::kSampling:
+      return "sampling";
+  }
+  return "unknown";
+}
+
+void LookaheadOptions::Validate(const std::string& context) const {
+  if (!std::isfinite(horizon_s) || horizon_s <= 0.0) throw InputError(context + ": the horizon must be a number > 0 s");
+  if (!std::isfinite(dt_plan_s) || dt_plan_s <= 0.0) throw InputError(context + ": dt_plan must be a number > 0 s");
+  if (dt_plan_s > horizon_s * (1.0 + 1e-9)) throw InputError(context + ": dt_plan must not exceed the horizon");
+  if (horizon_s / dt_plan_s > kMaxKnots + 0.5) {
+    throw InputError(context + ": the horizon holds more than " + std::to_string(kMaxKnots) + " knots");
+  }
+  const double weights[] = {lambda_dev, lambda_u, lambda_smooth};
+  for (double w : weights) {
+    if (!std::isfinite(w) || w < 0.0) throw InputError(context + ": the weights must be finite numbers >= 0");
+  }
+  const double bounds[] = {max_correction_mps, max_correction_dps};
+  for (double b : bounds) {
+    if (!std::isfinite(b) || b <= 0.0) throw InputError(context + ": the correction bounds must be finite numbers > 0");
+  }
+  if (max_iterations < 1 || samples < 1 || sampling_iterations < 1) {
+    throw InputError(context + ": iterations and samples must be >= 1");
+  }
+  if (!std::isfinite(elite_fraction) || elite_fraction <= 0.0 || elite_fraction > 1.0) {
+    throw InputError(context + ": the elite fraction must be in (0, 1]");
+  }
+  if (!std::isfinite(sigma_fraction) || sigma_fraction <= 0.0) {
+    throw InputError(context + ": the sigma fraction must be a finite number > 0");
+  }
+}
+
+int LookaheadOptions::Knots() const { return std::max(1, static_cast<int>(std::lround(horizon_s / dt_plan_s))); }
+
+double LookaheadCost(const FieldSource& field, const LookaheadOptions& options, const LookaheadProblem& problem,
+                     const std::vector<Velocity>& corrections) {
+  if (corrections.size() != problem.input.size()) {
+    throw InputError("lookahead: " + std::to_string(corrections.size()) + " corrections for " +
+                     std::to_string(problem.input.size()) + " knots");
+  }
+  const std::vector<double> x = Flatten(corrections);
+  std::vector<Pose> states;
+  Tally tally;
+  return CostOf(field, options, problem, x.data(), states, tally);
+}
+
+LookaheadPlanner::LookaheadPlanner(const FieldSource& field, const LookaheadOptions& options, InputPredictor predictor)
+    : field_(field), options_(options), predictor_(std::move(predictor)), random_(options.seed) {
+  options_.Validate("lookahead");
+}
+
+std::string LookaheadPlanner::Name() const { return std::string("planned-") + LookaheadSolverName(options_.solver); }
+
+void LookaheadPlanner::Reset() {
+  random_ = SeededRandom(options_.seed);
+  plan_.clear();
+  plan_t_s_ = 0.0;
+  applied_ = {};
+  diagnostics_ = {};
+}
+
+std::vector<Velocity> LookaheadPlanner::WarmStart(double t_s) const {
+  const int n = options_.Knots();
+  std::vector<Velocity> warm(static_cast<std::size_t>(n));
+  if (plan_.size() != warm.size()) return warm;  // nothing to start from: zero
+  const double shift = std::max(0.0, (t_s - plan_t_s_) / options_.dt_plan_s);
+  for (int k = 0; k < n; ++k) {
+    const double at = std::min(static_cast<double>(n - 1), k + shift);
+    const int lo = static_cast<int>(std::floor(at));
+    const int hi = std::min(n - 1, lo + 1);
+    const double f = at - lo;
+    const Velocity& a = plan_[static_cast<std::size_t>(lo)];
+    const Velocity& b = plan_[static_cast<std::size_t>(hi)];
+    warm[static_cast<std::size_t>(k)] = {a.vx_mps + f * (b.vx_mps - a.vx_mps), a.vy_mps + f * (b.vy_mps - a.vy_mps),
+                                         a.omega_dps + f * (b.omega_dps - a.omega_dps)};
+  }
+  return warm;
+}
+
+void LookaheadPlanner::SolveCeres(const LookaheadProblem& problem, std::vector<Velocity>& plan, Tally& tally) {
+  const int n = static_cast<int>(plan.size());
+  std::vector<double> x = Flatten(plan);
+  LookaheadCostFunction function(field_, options_, problem);
+  ceres::Problem::Options problem_options;
+  problem_options.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  ceres::Problem ceres_problem(problem_options);
+  ceres_problem.AddResidualBlock(&function, nullptr, x.data());
+  for (int i = 0; i < 3 * n; ++i) {
+    const double b = Bound(options_, i % 3);
+    ceres_problem.SetParameterLowerBound(x.data(), i, -b);
+    ceres_problem.SetParameterUpperBound(x.data(), i, b);
+  }
+  ceres::Solver::Options solver_options;
+  solver_options.minimizer_type = ceres::TRUST_REGION;
+  solver_options.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
+  solver_options.linear_solver_type = ceres::DENSE_QR;
+  solver_options.max_num_iterations = options_.max_iterations;
+  solver_options.num_threads = 1;
+  solver_options.logging_type = ceres::SILENT;
+  solver_options.minimizer_progress_to_stdout = false;
+  solver_options.check_gradients = options_.check_gradients;
+  ceres::Solver::Summary summary;
+  ceres::Solve(solver_options, &ceres_problem, &summary);
+  tally.Add(function.Spent().cost, function.Spent().confidence);
+  const double offset = 0.5 * n * kResidualEpsilon * kResidualEpsilon;
+  for (const ceres::IterationSummary& it : summary.iterations) {
+    diagnostics_.cost_history.push_back(it.cost - offset);
+  }
+  diagnostics_.iterations = std::max(0, static_cast<int>(summary.iterations.size()) - 1);
+  diagnostics_.solver_message = summary.BriefReport();
+  if (summary.termination_type == ceres::FAILURE) {
+    diagnostics_.solver_failed = true;
+    return;  // keep the warm start
+  }
+  plan = Unflatten(x.data(), n);
+}
+
+void LookaheadPlanner::SolveSampling(const LookaheadProblem& problem, std::vector<Velocity>& plan, Tally& tally) {
+  const int n = static_cast<int>(plan.size());
+  const int dims = 3 * n;
+  std::vector<double> mean = Flatten(plan);
+  std::vector<double> sigma(static_cast<std::size_t>(dims));
+  for (int i = 0; i < dims; ++i) sigma[static_cast<std::size_t>(i)] = options_.sigma_fraction * Bound(options_, i % 3);
+  std::vector<Pose> states;
+  std::vector<double> best = mean;
+  double best_cost = CostOf(field_, options_, problem, best.data(), states, tally);
+  diagnostics_.cost_history.push_back(best_cost);
+
+  const auto samples = static_cast<std::size_t>(options_.samples);
+  const std::size_t elite =
+      std::clamp<std::size_t>(static_cast<std::size_t>(std::lround(options_.elite_fraction * options_.samples)), 1,
+                              samples);
+  std::vector<std::vector<double>> drawn(samples, std::vector<double>(static_cast<std::size_t>(dims)));
+  std::vector<double> drawn_cost(samples);
+  std::vector<std::size_t> order(samples);
+  Gaussian gaussian(random_);
+  for (int iteration = 0; iteration < options_.sampling_iterations; ++iteration) {
+    for (std::size_t s = 0; s < samples; ++s) {
+      std::vector<double>& u = drawn[s];
+      for (int i = 0; i < dims; ++i) {
+        const auto ii = static_cast<std::size_t>(i);
+        const double b = Bound(options_, i % 3);
+        u[ii] = std::clamp(mean[ii] + sigma[ii] * gaussian.Next(), -b, b);
+      }
+      drawn_cost[s] = CostOf(field_, options_, problem, u.data(), states, tally);
+      if (drawn_cost[s] < best_cost) {
+        best_cost = drawn_cost[s];
+        best = u;
+      }
+    }
+    std::iota(order.begin(), order.end(), std::size_t{0});
+    std::stable_sort(order.begin(), order.end(),
+                     [&](std::size_t a, std::size_t b) { return drawn_cost[a] < drawn_cost[b]; });
+    for (int i = 0; i < dims; ++i) {
+      const auto ii = static_cast<std::size_t>(i);
+      double m = 0.0;
+      for (std::size_t e = 0; e < elite; ++e) m += drawn[order[e]][ii];
+      m /= static_cast<double>(elite);
+      double var = 0.0;
+      for (std::size_t e = 0; e < elite; ++e) var += (drawn[order[e]][ii] - m) * (drawn[order[e]][ii] - m);
+      var /= static_cast<double>(elite);
+      mean[ii] = m;
+      // A floor keeps the search alive when the elite collapse.
+      sigma[ii] = std::max(std::sqrt(var), 0.02 * options_.sigma_fraction * Bound(options_, i % 3));
+    }
+    // The elite mean is often better than any one sample: try it too.
+    const double mean_cost = CostOf(field_, options_, problem, mean.data(), states, tally);
+    if (mean_cost < best_cost) {
+      best_cost = mean_cost;
+      best = mean;
+    }
+    diagnostics_.cost_history.push_back(best_cost);
+  }
+  diagnostics_.iterations = options_.sampling_iterations;
+  plan = Unflatten(best.data(), n);
+}
+
+PlannerOutput LookaheadPlanner::Step(const PlannerState& state, const Velocity& input) {
+  const auto start = std::chrono::steady_clock::now();
+  const double given[] = {state.pose.x_m, state.pose.y_m, state.pose.theta_deg, state.t_s,
+                          input.vx_mps,   input.vy_mps,   input.omega_dps};
+  for (double v : given) {
+    if (!std::isfinite(v)) throw InputError("lookahead: the pose, time and input must be finite");
+  }
+  const int n = options_.Knots();
+  LookaheadProblem problem;
+  problem.start = state.pose;
+  problem.previous_correction = applied_;
+  problem.input.resize(static_cast<std::size_t>(n));
+  for (int k = 0; k < n; ++k) {
+    problem.input[static_cast<std::size_t>(k)] =
+        predictor_ ? predictor_(state, input, k * options_.dt_plan_s) : input;
+  }
+  std::vector<Velocity> plan = WarmStart(state.t_s);
+  for (Velocity& u : plan) {  // the shifted plan already lies in the box; keep it so
+    u.vx_mps = std::clamp(u.vx_mps, -options_.max_correction_mps, options_.max_correction_mps);
+    u.vy_mps = std::clamp(u.vy_mps, -options_.max_correction_mps, options_.max_correction_mps);
+    u.omega_dps = std::clamp(u.omega_dps, -options_.max_correction_dps, options_.max_correction_dps);
+  }
+
+  diagnostics_ = {};
+  PlannerOutput out;
+  const FieldValue here = field_.Value(state.pose);
+  out.phi = here.phi;
+  Tally tally;
+  tally.Add(here.cost, here.confidence);
+  if (options_.solver == LookaheadSolver::kCeres) {
+    SolveCeres(problem, plan, tally);
+  } else {
+    SolveSampling(problem, plan, tally);
+  }
+  out.cost = tally.cost;
+  out.confidence = tally.confidence;
+  GF_CHECK_EQ(plan.size(), static_cast<std::size_t>(n));
+
+  // The first correction, capped as greedy guidance caps its own.
+  Velocity correction = plan.front();
+  const double speed = std::hypot(correction.vx_mps, correction.vy_mps);
+  if (speed > options_.max_correction_mps) {
+    correction.vx_mps *= options_.max_correction_mps / speed;
+    correction.vy_mps *= options_.max_correction_mps / speed;
+  }
+  correction.omega_dps = std::clamp(correction.omega_dps, -options_.max_correction_dps, options_.max_correction_dps);
+  const double tight = 1.0 - 1e-9;
+  out.capped = speed >= options_.max_correction_mps * tight ||
+               std::fabs(plan.front().vx_mps) >= options_.max_correction_mps * tight ||
+               std::fabs(plan.front().vy_mps) >= options_.max_correction_mps * tight ||
+               std::fabs(plan.front().omega_dps) >= options_.max_correction_dps * tight;
+  out.correction = correction;
+  out.output = {input.vx_mps + correction.vx_mps, input.vy_mps + correction.vy_mps,
+                input.omega_dps + correction.omega_dps};
+
+  applied_ = correction;
+  plan_ = plan;
+  plan_t_s_ = state.t_s;
+  diagnostics_.problem = std::move(problem);
+  diagnostics_.plan = std::move(plan);
+  diagnostics_.solve_ms = MillisecondsSince(start);
+  return out;
+}
+
+}  // namespace gf

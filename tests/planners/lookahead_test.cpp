@@ -1,0 +1,373 @@
+#include "guidefield/lookahead.h"
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "guidefield/direct_field.h"
+#include "guidefield/error.h"
+
+namespace gf {
+namespace {
+
+AnalyticField Constant() {
+  return AnalyticField("constant", [](const Pose&) { return 0.05; }, [](const Pose&) { return PoseGradient{}; });
+}
+
+// Φ = (x − 2)² + (y − 1)²: minimum 0 at (2, 1), any heading.
+AnalyticField Bowl() {
+  return AnalyticField(
+      "bowl", [](const Pose& p) { return (p.x_m - 2.0) * (p.x_m - 2.0) + (p.y_m - 1.0) * (p.y_m - 1.0); },
+      [](const Pose& p) { return PoseGradient{2.0 * (p.x_m - 2.0), 2.0 * (p.y_m - 1.0), 0.0}; });
+}
+
+// Φ with a heading term too, so that every component of the correction matters:
+// Φ = 0.1·(x − 1)² + 0.05·(y + 0.5)² + 1e-5·(θ − 90)² near θ = 90.
+AnalyticField Tilted() {
+  return AnalyticField(
+      "tilted",
+      [](const Pose& p) {
+        const double dth = AngleDifferenceDegrees(p.theta_deg, 90.0);
+        return 0.1 * (p.x_m - 1.0) * (p.x_m - 1.0) + 0.05 * (p.y_m + 0.5) * (p.y_m + 0.5) + 1e-5 * dth * dth;
+      },
+      [](const Pose& p) {
+        const double dth = AngleDifferenceDegrees(p.theta_deg, 90.0);
+        return PoseGradient{0.2 * (p.x_m - 1.0), 0.1 * (p.y_m + 0.5), 2e-5 * dth};
+      });
+}
+
+LookaheadOptions WithSolver(LookaheadSolver solver) {
+  LookaheadOptions o;
+  o.solver = solver;
+  return o;
+}
+
+double Norm(const Velocity& v) { return std::sqrt(v.vx_mps * v.vx_mps + v.vy_mps * v.vy_mps + v.omega_dps * v.omega_dps); }
+
+std::vector<Velocity> Zeros(std::size_t n) { return std::vector<Velocity>(n); }
+
+TEST(LookaheadOptions, RejectsABadHorizonAndBadWeights) {
+  LookaheadOptions o;
+  EXPECT_NO_THROW(o.Validate("test"));
+  EXPECT_EQ(o.Knots(), 10);
+  o.horizon_s = 0.0;
+  EXPECT_THROW(o.Validate("test"), InputError);
+  const AnalyticField field = Constant();
+  EXPECT_THROW(LookaheadPlanner(field, o), InputError);
+  o = {};
+  o.horizon_s = -1.0;
+  EXPECT_THROW(o.Validate("test"), InputError);
+  o = {};
+  o.lambda_dev = std::nan("");
+  EXPECT_THROW(o.Validate("test"), InputError);
+  o = {};
+  o.lambda_smooth = INFINITY;
+  EXPECT_THROW(o.Validate("test"), InputError);
+  o = {};
+  o.lambda_u = -0.1;
+  EXPECT_THROW(o.Validate("test"), InputError);
+  o = {};
+  o.max_correction_mps = 0.0;
+  EXPECT_THROW(o.Validate("test"), InputError);
+  o = {};
+  o.dt_plan_s = 2.0;  // longer than the horizon
+  EXPECT_THROW(o.Validate("test"), InputError);
+}
+
+TEST(LookaheadCost, MatchesTheFormulaByHand) {
+  // One knot of 0.5 s from (0, 0, 0) with input (1, 0, 10) and correction
+  // (0.2, −0.4, 20): s_1 = (0.6, −0.2, 15); deviation dt·u = (0.1, −0.2, 10°).
+  LookaheadOptions o;
+  o.horizon_s = 0.5;
+  o.dt_plan_s = 0.5;
+  o.lambda_dev = 2.0;
+  o.lambda_u = 3.0;
+  o.lambda_smooth = 5.0;
+  const AnalyticField bowl = Bowl();
+  LookaheadProblem problem;
+  problem.start = {0.0, 0.0, 0.0};
+  problem.input = {{1.0, 0.0, 10.0}};
+  problem.previous_correction = {0.1, 0.0, 0.0};
+  const double phi = (0.6 - 2.0) * (0.6 - 2.0) + (-0.2 - 1.0) * (-0.2 - 1.0);
+  const double theta_m = 1.0 / kDegreesPerMetre;
+  const double dev2 = 0.01 + 0.04 + (10.0 * theta_m) * (10.0 * theta_m);
+  const double u2 = 0.04 + 0.16 + (20.0 * theta_m) * (20.0 * theta_m);
+  const double du2 = 0.01 + 0.16 + (20.0 * theta_m) * (20.0 * theta_m);
+  const double expected = phi * 0.5 + 2.0 * dev2 + 3.0 * u2 + 5.0 * du2;
+  EXPECT_NEAR(LookaheadCost(bowl, o, problem, {{0.2, -0.4, 20.0}}), expected, 1e-12);
+  EXPECT_THROW(LookaheadCost(bowl, o, problem, Zeros(2)), InputError);
+}
+
+TEST(LookaheadPlanner, ConstantFieldGivesNoCorrection) {
+  const AnalyticField field = Constant();
+  const Velocity input{0.5, -0.2, 15.0};
+  for (LookaheadSolver solver : {LookaheadSolver::kCeres, LookaheadSolver::kSampling}) {
+    SCOPED_TRACE(LookaheadSolverName(solver));
+    LookaheadPlanner planner(field, WithSolver(solver));
+    double t = 0.0;
+    for (int step = 0; step < 5; ++step, t += 1.0 / 90.0) {
+      const PlannerOutput out = planner.Step({{1.0, 2.0, 30.0}, t}, input);
+      EXPECT_LT(Norm(out.correction), 1e-9);
+      EXPECT_NEAR(out.output.vx_mps, input.vx_mps, 1e-9);
+      EXPECT_NEAR(out.output.omega_dps, input.omega_dps, 1e-9);
+      EXPECT_DOUBLE_EQ(out.phi, 0.05);
+      const LookaheadDiagnostics& d = planner.Diagnostics();
+      ASSERT_EQ(d.plan.size(), 10u);
+      EXPECT_LE(LookaheadCost(field, planner.Options(), d.problem, d.plan),
+                LookaheadCost(field, planner.Options(), d.problem, Zeros(10)) + 1e-15);
+    }
+  }
+}
+
+// Zero input; Euler integration of the planner's output at 30 Hz.
+Pose WalkTheBowl(LookaheadSolver solver, double seconds) {
+  const AnalyticField field = Bowl();
+  LookaheadOptions o = WithSolver(solver);
+  o.max_correction_mps = 1.0;
+  o.max_correction_dps = 30.0;
+  LookaheadPlanner planner(field, o);
+  const double dt = 1.0 / 30.0;
+  Pose pose{0.0, 0.0, 0.0};
+  for (double t = 0.0; t < seconds; t += dt) {
+    const PlannerOutput out = planner.Step({pose, t}, {});
+    pose.x_m += out.output.vx_mps * dt;
+    pose.y_m += out.output.vy_mps * dt;
+    pose.theta_deg = WrapDegrees(pose.theta_deg + out.output.omega_dps * dt);
+  }
+  return pose;
+}
+
+TEST(LookaheadPlanner, CeresReachesTheMinimumOfABowl) {
+  const Pose end = WalkTheBowl(LookaheadSolver::kCeres, 15.0);
+  EXPECT_LT(std::hypot(end.x_m - 2.0, end.y_m - 1.0), 0.1) << end.x_m << ", " << end.y_m;
+}
+
+TEST(LookaheadPlanner, SamplingReachesTheMinimumOfABowl) {
+  const Pose end = WalkTheBowl(LookaheadSolver::kSampling, 15.0);
+  EXPECT_LT(std::hypot(end.x_m - 2.0, end.y_m - 1.0), 0.1) << end.x_m << ", " << end.y_m;
+}
+
+TEST(LookaheadPlanner, CeresCostDoesNotIncreaseOverItsIterations) {
+  const AnalyticField field = Tilted();
+  LookaheadPlanner planner(field, WithSolver(LookaheadSolver::kCeres));
+  Pose pose{-0.5, 1.0, 60.0};
+  const Velocity input{0.4, 0.1, -5.0};
+  bool improved = false;
+  for (int step = 0; step < 10; ++step) {
+    const double t = step / 30.0;
+    const PlannerOutput out = planner.Step({pose, t}, input);
+    const LookaheadDiagnostics& d = planner.Diagnostics();
+    ASSERT_GE(d.cost_history.size(), 2u);
+    for (std::size_t i = 1; i < d.cost_history.size(); ++i) {
+      EXPECT_LE(d.cost_history[i], d.cost_history[i - 1] + 1e-12) << "step " << step << " iteration " << i;
+    }
+    // The recorded cost is J of the returned plan, as LookaheadCost computes it.
+    EXPECT_NEAR(d.cost_history.back(), LookaheadCost(field, planner.Options(), d.problem, d.plan), 1e-9);
+    improved = improved || d.cost_history.back() < d.cost_history.front() - 1e-6;
+    pose.x_m += out.output.vx_mps / 30.0;
+    pose.y_m += out.output.vy_mps / 30.0;
+    pose.theta_deg = WrapDegrees(pose.theta_deg + out.output.omega_dps / 30.0);
+  }
+  EXPECT_TRUE(improved);
+}
+
+TEST(LookaheadPlanner, CeresJacobiansMatchNumericOnes) {
+  const AnalyticField field = Tilted();
+  LookaheadOptions o = WithSolver(LookaheadSolver::kCeres);
+  o.check_gradients = true;
+  LookaheadPlanner planner(field, o);
+  // A pose away from the minimum, turning through the heading term's wrap.
+  planner.Step({{-0.5, 1.0, 268.0}, 0.0}, {0.4, 0.1, -5.0});
+  EXPECT_FALSE(planner.Diagnostics().solver_failed) << planner.Diagnostics().solver_message;
+  EXPECT_GE(planner.Diagnostics().iterations, 1);
+}
+
+TEST(LookaheadPlanner, SamplingCostDoesNotIncreaseAndBeatsTheWarmStart) {
+  const AnalyticField field = Tilted();
+  LookaheadPlanner planner(field, WithSolver(LookaheadSolver::kSampling));
+  const PlannerOutput out = planner.Step({{-0.5, 1.0, 60.0}, 0.0}, {0.4, 0.1, -5.0});
+  const LookaheadDiagnostics& d = planner.Diagnostics();
+  ASSERT_EQ(d.cost_history.size(), 4u);  // warm start + 3 iterations
+  for (std::size_t i = 1; i < d.cost_history.size(); ++i) EXPECT_LE(d.cost_history[i], d.cost_history[i - 1]);
+  EXPECT_LT(d.cost_history.back(), d.cost_history.front());
+  EXPECT_NEAR(d.cost_history.back(), LookaheadCost(field, planner.Options(), d.problem, d.plan), 1e-12);
+  EXPECT_GT(Norm(out.correction), 0.0);
+}
+
+std::vector<Velocity> SamplingOutputs(std::uint64_t seed) {
+  const AnalyticField field = Tilted();
+  LookaheadOptions o = WithSolver(LookaheadSolver::kSampling);
+  o.seed = seed;
+  LookaheadPlanner planner(field, o);
+  std::vector<Velocity> outputs;
+  Pose pose{-0.5, 1.0, 60.0};
+  for (int step = 0; step < 5; ++step) {
+    const PlannerOutput out = planner.Step({pose, step / 30.0}, {0.4, 0.1, -5.0});
+    outputs.push_back(out.output);
+    pose.x_m += out.output.vx_mps / 30.0;
+    pose.y_m += out.output.vy_mps / 30.0;
+  }
+  return outputs;
+}
+
+TEST(LookaheadPlanner, SamplingIsDeterministicForASeed) {
+  const std::vector<Velocity> a = SamplingOutputs(7), b = SamplingOutputs(7), c = SamplingOutputs(8);
+  ASSERT_EQ(a.size(), b.size());
+  bool differs = false;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a[i].vx_mps, b[i].vx_mps);
+    EXPECT_EQ(a[i].vy_mps, b[i].vy_mps);
+    EXPECT_EQ(a[i].omega_dps, b[i].omega_dps);
+    differs = differs || a[i].vx_mps != c[i].vx_mps || a[i].vy_mps != c[i].vy_mps || a[i].omega_dps != c[i].omega_dps;
+  }
+  EXPECT_TRUE(differs);
+}
+
+TEST(LookaheadPlanner, ResetRestartsTheSamplingSequence) {
+  const AnalyticField field = Tilted();
+  LookaheadPlanner planner(field, WithSolver(LookaheadSolver::kSampling));
+  const PlannerOutput first = planner.Step({{-0.5, 1.0, 60.0}, 0.0}, {0.4, 0.1, -5.0});
+  planner.Step({{-0.4, 1.0, 60.0}, 0.1}, {0.4, 0.1, -5.0});
+  planner.Reset();
+  const PlannerOutput again = planner.Step({{-0.5, 1.0, 60.0}, 0.0}, {0.4, 0.1, -5.0});
+  EXPECT_EQ(first.output.vx_mps, again.output.vx_mps);
+  EXPECT_EQ(first.output.omega_dps, again.output.omega_dps);
+}
+
+TEST(LookaheadPlanner, CorrectionNeverExceedsTheBounds) {
+  // A steep bowl far away pushes both solvers against the bounds.
+  const AnalyticField field = Bowl();
+  for (LookaheadSolver solver : {LookaheadSolver::kCeres, LookaheadSolver::kSampling}) {
+    SCOPED_TRACE(LookaheadSolverName(solver));
+    LookaheadOptions o = WithSolver(solver);
+    o.max_correction_mps = 0.3;
+    o.max_correction_dps = 10.0;
+    o.lambda_dev = 0.0;
+    o.lambda_u = 0.0;
+    o.lambda_smooth = 0.0;
+    LookaheadPlanner planner(field, o);
+    Pose pose{-8.0, 9.0, 0.0};
+    bool capped = false;
+    for (int step = 0; step < 30; ++step) {
+      const Velocity input{0.2, 0.0, 40.0};
+      const PlannerOutput out = planner.Step({pose, step / 30.0}, input);
+      EXPECT_LE(std::hypot(out.correction.vx_mps, out.correction.vy_mps), 0.3 + 1e-12);
+      EXPECT_LE(std::fabs(out.correction.omega_dps), 10.0 + 1e-12);
+      EXPECT_NEAR(out.output.vx_mps - input.vx_mps, out.correction.vx_mps, 1e-12);
+      for (const Velocity& u : planner.Diagnostics().plan) {
+        EXPECT_LE(std::fabs(u.vx_mps), 0.3 + 1e-12);
+        EXPECT_LE(std::fabs(u.vy_mps), 0.3 + 1e-12);
+        EXPECT_LE(std::fabs(u.omega_dps), 10.0 + 1e-12);
+      }
+      capped = capped || out.capped;
+      pose.x_m += out.output.vx_mps / 30.0;
+      pose.y_m += out.output.vy_mps / 30.0;
+      pose.theta_deg = WrapDegrees(pose.theta_deg + out.output.omega_dps / 30.0);
+    }
+    EXPECT_TRUE(capped);
+  }
+}
+
+TEST(LookaheadPlanner, WarmStartsFromTheLastPlanShiftedByTheElapsedTime) {
+  const AnalyticField field = Tilted();
+  for (LookaheadSolver solver : {LookaheadSolver::kCeres, LookaheadSolver::kSampling}) {
+    SCOPED_TRACE(LookaheadSolverName(solver));
+    LookaheadPlanner planner(field, WithSolver(solver));
+    const Velocity input{0.4, 0.1, -5.0};
+    const PlannerOutput applied = planner.Step({{-0.5, 1.0, 60.0}, 0.0}, input);
+    const std::vector<Velocity> first = planner.Diagnostics().plan;
+    ASSERT_EQ(first.size(), 10u);
+    // One knot (0.1 s) later: the warm start is the plan moved up by one knot, the last held.
+    planner.Step({{-0.45, 1.0, 59.5}, 0.1}, input);
+    std::vector<Velocity> shifted(first.begin() + 1, first.end());
+    shifted.push_back(first.back());
+    const LookaheadDiagnostics& d = planner.Diagnostics();
+    EXPECT_NEAR(d.cost_history.front(), LookaheadCost(field, planner.Options(), d.problem, shifted), 1e-9);
+    // u_{−1} of the smoothness term is the correction applied at the last Step.
+    EXPECT_EQ(d.problem.previous_correction.vx_mps, applied.correction.vx_mps);
+    EXPECT_EQ(d.problem.previous_correction.omega_dps, applied.correction.omega_dps);
+    // Half a knot later: halfway between neighbouring knots.
+    const std::vector<Velocity> second = d.plan;
+    planner.Step({{-0.43, 1.0, 59.0}, 0.15}, input);
+    std::vector<Velocity> half(10);
+    for (std::size_t k = 0; k < 10; ++k) {
+      const Velocity& a = second[k];
+      const Velocity& b = second[std::min<std::size_t>(k + 1, 9)];
+      half[k] = {0.5 * (a.vx_mps + b.vx_mps), 0.5 * (a.vy_mps + b.vy_mps), 0.5 * (a.omega_dps + b.omega_dps)};
+    }
+    const LookaheadDiagnostics& e = planner.Diagnostics();
+    EXPECT_NEAR(e.cost_history.front(), LookaheadCost(field, planner.Options(), e.problem, half), 1e-9);
+  }
+}
+
+TEST(LookaheadPlanner, UsesThePredictorForTheInputAhead) {
+  const AnalyticField field = Tilted();
+  // The user is predicted to slow down linearly to a stop over the horizon.
+  LookaheadPlanner planner(field, {}, [](const PlannerState&, const Velocity& now, double ahead_s) {
+    return Velocity{now.vx_mps * (1.0 - ahead_s), now.vy_mps * (1.0 - ahead_s), now.omega_dps};
+  });
+  const PlannerOutput out = planner.Step({{0.0, 0.0, 90.0}, 0.0}, {0.5, 0.2, 3.0});
+  const LookaheadDiagnostics& d = planner.Diagnostics();
+  ASSERT_EQ(d.problem.input.size(), 10u);
+  for (std::size_t k = 0; k < 10; ++k) {
+    EXPECT_NEAR(d.problem.input[k].vx_mps, 0.5 * (1.0 - 0.1 * static_cast<double>(k)), 1e-12);
+    EXPECT_EQ(d.problem.input[k].omega_dps, 3.0);
+  }
+  // The output adds the correction to the input now, not to a predicted one.
+  EXPECT_NEAR(out.output.vx_mps, 0.5 + out.correction.vx_mps, 1e-15);
+}
+
+// Φ = x, trusted only for x < 1.
+class EdgeField final : public FieldSource {
+ public:
+  std::string Name() const override { return "edge"; }
+  FieldValue Value(const Pose& p) const override {
+    FieldValue v;
+    v.phi = std::fabs(p.x_m);
+    v.cost.evaluations = 1;
+    v.confidence = p.x_m < 1.0 ? Confidence::kHigh : Confidence::kOutsideData;
+    return v;
+  }
+  FieldGradient Gradient(const Pose& p) const override {
+    FieldGradient g;
+    g.phi = std::fabs(p.x_m);
+    g.gradient.d_dx = p.x_m < 0.0 ? -1.0 : 1.0;
+    g.cost.evaluations = 1;
+    g.confidence = p.x_m < 1.0 ? Confidence::kHigh : Confidence::kOutsideData;
+    return g;
+  }
+};
+
+TEST(LookaheadPlanner, ReportsTheCostAndTheWorstConfidenceOfTheSolve) {
+  const EdgeField field;
+  LookaheadPlanner sampling(field, WithSolver(LookaheadSolver::kSampling));
+  const PlannerOutput a = sampling.Step({{0.5, 0.0, 0.0}, 0.0}, {});
+  EXPECT_EQ(a.confidence, Confidence::kHigh);
+  // 1 at the pose + 10 knots × (warm start + 64 × 3 samples + 3 elite means).
+  EXPECT_EQ(a.cost.evaluations, 1u + 10u * (1u + 64u * 3u + 3u));
+  // Walking toward x = 1 at 1 m/s: the rollout leaves the trusted region.
+  const PlannerOutput b = sampling.Step({{0.5, 0.0, 0.0}, 1.0}, {1.0, 0.0, 0.0});
+  EXPECT_EQ(b.confidence, Confidence::kOutsideData);
+  LookaheadPlanner ceres(field, WithSolver(LookaheadSolver::kCeres));
+  const PlannerOutput c = ceres.Step({{0.5, 0.0, 0.0}, 0.0}, {1.0, 0.0, 0.0});
+  EXPECT_EQ(c.confidence, Confidence::kOutsideData);
+  EXPECT_GT(c.cost.evaluations, 10u);
+}
+
+TEST(LookaheadPlanner, RejectsANonFiniteStateOrInput) {
+  const AnalyticField field = Constant();
+  LookaheadPlanner planner(field);
+  EXPECT_THROW(planner.Step({{std::nan(""), 0.0, 0.0}, 0.0}, {}), InputError);
+  EXPECT_THROW(planner.Step({{0.0, 0.0, 0.0}, 0.0}, {INFINITY, 0.0, 0.0}), InputError);
+}
+
+TEST(LookaheadPlanner, NamesItsSolver) {
+  const AnalyticField field = Constant();
+  EXPECT_EQ(LookaheadPlanner(field, WithSolver(LookaheadSolver::kCeres)).Name(), "planned-ceres");
+  EXPECT_EQ(LookaheadPlanner(field, WithSolver(LookaheadSolver::kSampling)).Name(), "planned-sampling");
+}
+
+}  // namespace
+}  // namespace gf
