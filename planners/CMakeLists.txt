@@ -6,6 +6,7 @@ add_library(guidefield_planners
   src/experiment.cpp
   src/guidance.cpp
   src/lookahead.cpp
+  src/offline.cpp
   src/motion.cpp
   src/scenario.cpp
   src/simulation.cpp
