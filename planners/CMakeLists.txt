@@ -3,6 +3,7 @@
 # field only through gf::FieldSource and cast no ray themselves (the motion
 # model asks lib's Raycaster about walls).
 add_library(guidefield_planners
+  src/comparison.cpp
   src/experiment.cpp
   src/guidance.cpp
   src/lookahead.cpp

@@ -19,7 +19,9 @@
 #include "guidefield/error.h"
 #include "guidefield/field.h"
 #include "guidefield/field_store.h"
+#include "guidefield/comparison.h"
 #include "guidefield/experiment.h"
+#include "guidefield/lookahead.h"
 #include "guidefield/fingerprint.h"
 #include "guidefield/scenario.h"
 #include "guidefield/gradient_study.h"
@@ -424,6 +426,62 @@ int RunBatch(const BatchArgs& args) {
               reductions[reductions.size() / 2], helped, deviations[deviations.size() / 2]);
   std::cout << "wrote " << args.out_dir << "/batch.csv, batch.gp" << (GnuplotAvailable() ? ", batch.svg, batch.png" : "")
             << "\n";
+  return 0;
+}
+
+int RunCompare(const CompareArgs& args) {
+  const auto threads = LimitThreads(args.threads);
+  const Scene scene = LoadScene(args.scene_path);
+  const FieldOptions options = OneThreadPerPose(scene);
+  const FieldEvaluator field(scene, options);
+  FieldStore store(field, args.cache_dir.empty() ? FieldStore::DefaultDirectory(args.scene_path) : args.cache_dir);
+  store.MakeGradientSource(args.gradient);  // build or load a shared model once
+  const MotionModel motion(scene, field.GetRaycaster());
+  GuidanceOptions greedy_options;
+  greedy_options.alpha = args.alpha;
+  greedy_options.Validate("--alpha");
+  std::mutex store_mutex;
+  // Each planner owns its source (a private cache for cache-based methods).
+  struct Owning final : Planner {
+    std::unique_ptr<FieldSource> source;
+    std::unique_ptr<Planner> planner;
+    std::string Name() const override { return planner->Name(); }
+    PlannerOutput Step(const PlannerState& s, const Velocity& v) override { return planner->Step(s, v); }
+    void Reset() override { planner->Reset(); }
+  };
+  auto make = [&](std::function<std::unique_ptr<Planner>(const FieldSource&)> build) {
+    return [&, build](const Scenario&) -> std::unique_ptr<Planner> {
+      auto owning = std::make_unique<Owning>();
+      {
+        std::lock_guard<std::mutex> lock(store_mutex);
+        owning->source = store.MakePrivateGradientSource(args.gradient);
+      }
+      owning->planner = build(*owning->source);
+      return owning;
+    };
+  };
+  std::vector<GuidanceMethod> methods;
+  methods.push_back({"greedy", make([&](const FieldSource& s) { return std::make_unique<GreedyGuidance>(s, greedy_options); })});
+  for (LookaheadSolver solver : {LookaheadSolver::kCeres, LookaheadSolver::kSampling}) {
+    LookaheadOptions lookahead;
+    lookahead.solver = solver;
+    methods.push_back({solver == LookaheadSolver::kCeres ? "planned-ceres" : "planned-sampling",
+                       make([lookahead](const FieldSource& s) { return std::make_unique<LookaheadPlanner>(s, lookahead); })});
+  }
+  ComparisonOptions comparison;
+  comparison.walks = args.walks;
+  comparison.seed = args.seed;
+  const ComparisonResult result = RunComparison(methods, store.Direct(), motion, field, comparison);
+  WriteComparison(args.out_dir, result, field, true);
+  std::printf("%-8s %-17s %9s %8s %9s %10s %9s %9s\n", "scenario", "method", "mean_phi", "reversal", "mean_dev",
+              "correction", "step_med", "step_p99");
+  for (const auto& [scenario, methods_table] : result.table) {
+    for (const auto& [method, c] : methods_table) {
+      std::printf("%-8s %-17s %9.4f %8.2f %9.3f %10.3f %9.3f %9.3f\n", scenario.c_str(), method.c_str(), c.mean_phi,
+                  c.reversal_fraction, c.mean_deviation_m, c.mean_correction, c.step_ms_median, c.step_ms_p99);
+    }
+  }
+  std::cout << "wrote " << args.out_dir << "/summary.json, phi_t_*.{csv,png,svg}, paths_*.png, batch_mean_phi.*\n";
   return 0;
 }
 

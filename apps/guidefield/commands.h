@@ -98,6 +98,18 @@ struct BatchArgs {
 };
 int RunBatch(const BatchArgs& args);
 
+struct CompareArgs {
+  std::string scene_path;
+  int walks = 20;
+  std::uint64_t seed = 1;
+  std::string gradient = "global";
+  double alpha = 20.0;
+  std::string cache_dir;
+  std::string out_dir;
+  int threads = 0;
+};
+int RunCompare(const CompareArgs& args);
+
 struct DemoArgs {
   std::string out_dir = "out";
   std::uint64_t seed = 1;

@@ -127,6 +127,18 @@ int main(int argc, char** argv) {
   GuidanceFlags batch_flags;
   AddGuidanceOptions(batch, &batch_args, &batch_flags);
 
+  gf::cli::CompareArgs compare_args;
+  CLI::App* compare = app.add_subcommand("compare", "none, greedy and look-ahead guidance on Scene 1, Scene 2 and random walks");
+  compare->add_option("--scene", compare_args.scene_path, "scene.json")->required();
+  compare->add_option("--walks", compare_args.walks, "random walks in the batch")->check(CLI::Range(1, 100000));
+  compare->add_option("--seed", compare_args.seed, "seed of the walks");
+  compare->add_option("--gradient", compare_args.gradient, "field source of every planner")
+      ->check(CLI::IsMember(gf::GradientMethodNames()));
+  compare->add_option("--alpha", compare_args.alpha, "greedy guidance's alpha (default 20, see docs/guidance.md)");
+  compare->add_option("--cache", compare_args.cache_dir, "folder for the kept models (default: beside the scene)");
+  compare->add_option("--out", compare_args.out_dir, "output folder")->required();
+  compare->add_option("--threads", compare_args.threads, "worker threads (0 = all cores)")->check(CLI::Range(0, 1024));
+
   gf::cli::DemoArgs demo_args;
   CLI::App* demo = app.add_subcommand("demo", "make the reference scene and write pictures and a summary");
   demo->add_option("--out", demo_args.out_dir, "output folder");
@@ -154,6 +166,7 @@ int main(int argc, char** argv) {
     }
     if (*demo) return gf::cli::RunDemo(demo_args);
     if (*reference) return gf::cli::RunReference(reference_args);
+    if (*compare) return gf::cli::RunCompare(compare_args);
     if (*batch) {
       ApplyGuidanceOverrides(batch_flags, &batch_args);
       return gf::cli::RunBatch(batch_args);
