@@ -465,6 +465,13 @@ int RunCompare(const CompareArgs& args) {
   for (LookaheadSolver solver : {LookaheadSolver::kCeres, LookaheadSolver::kSampling}) {
     LookaheadOptions lookahead;
     lookahead.solver = solver;
+    lookahead.horizon_s = args.horizon_s;
+    lookahead.lambda_dev = args.lambda_dev;
+    lookahead.lambda_u = args.lambda_u;
+    lookahead.lambda_smooth = args.lambda_smooth;
+    lookahead.max_correction_mps = args.plan_cap_mps;
+    lookahead.max_correction_dps = args.plan_cap_dps;
+    lookahead.Validate("--horizon/--lambda-*/--plan-cap-*");
     methods.push_back({solver == LookaheadSolver::kCeres ? "planned-ceres" : "planned-sampling",
                        make([lookahead](const FieldSource& s) { return std::make_unique<LookaheadPlanner>(s, lookahead); })});
   }

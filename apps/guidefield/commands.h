@@ -104,6 +104,9 @@ struct CompareArgs {
   std::uint64_t seed = 1;
   std::string gradient = "global";
   double alpha = 20.0;
+  double horizon_s = 1.0;
+  double lambda_dev = 0.1, lambda_u = 0.02, lambda_smooth = 0.05;
+  double plan_cap_mps = 0.3, plan_cap_dps = 10.0;
   std::string cache_dir;
   std::string out_dir;
   int threads = 0;

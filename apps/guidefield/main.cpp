@@ -135,6 +135,12 @@ int main(int argc, char** argv) {
   compare->add_option("--gradient", compare_args.gradient, "field source of every planner")
       ->check(CLI::IsMember(gf::GradientMethodNames()));
   compare->add_option("--alpha", compare_args.alpha, "greedy guidance's alpha (default 20, see docs/guidance.md)");
+  compare->add_option("--horizon", compare_args.horizon_s, "look-ahead horizon, seconds");
+  compare->add_option("--lambda-dev", compare_args.lambda_dev, "weight of the deviation from the input's path (per m^2)");
+  compare->add_option("--lambda-u", compare_args.lambda_u, "weight of the correction (per (m/s)^2)");
+  compare->add_option("--lambda-smooth", compare_args.lambda_smooth, "weight of the change of correction");
+  compare->add_option("--plan-cap-mps", compare_args.plan_cap_mps, "bound on the planners' correction, m/s");
+  compare->add_option("--plan-cap-dps", compare_args.plan_cap_dps, "bound on the planners' rotation correction, deg/s");
   compare->add_option("--cache", compare_args.cache_dir, "folder for the kept models (default: beside the scene)");
   compare->add_option("--out", compare_args.out_dir, "output folder")->required();
   compare->add_option("--threads", compare_args.threads, "worker threads (0 = all cores)")->check(CLI::Range(0, 1024));
