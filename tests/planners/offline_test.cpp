@@ -1,0 +1,308 @@
+#include "guidefield/offline.h"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "guidefield/direct_field.h"
+#include "guidefield/error.h"
+#include "guidefield/guidance.h"
+
+namespace gf {
+namespace {
+
+AnalyticField Constant() {
+  return AnalyticField("constant", [](const Pose&) { return 0.05; }, [](const Pose&) { return PoseGradient{}; });
+}
+
+// Φ = (x − 2)² + (y − 1)²: minimum 0 at (2, 1), any heading.
+AnalyticField Bowl() {
+  return AnalyticField(
+      "bowl", [](const Pose& p) { return (p.x_m - 2.0) * (p.x_m - 2.0) + (p.y_m - 1.0) * (p.y_m - 1.0); },
+      [](const Pose& p) { return PoseGradient{2.0 * (p.x_m - 2.0), 2.0 * (p.y_m - 1.0), 0.0}; });
+}
+
+// A shallower bowl with a heading term, smooth everywhere:
+// Φ = 0.05·((x − 2)² + (y − 1)²) + 1e-5·(θ − 90)².
+AnalyticField Smooth() {
+  return AnalyticField(
+      "smooth",
+      [](const Pose& p) {
+        const double dth = AngleDifferenceDegrees(p.theta_deg, 90.0);
+        return 0.05 * ((p.x_m - 2.0) * (p.x_m - 2.0) + (p.y_m - 1.0) * (p.y_m - 1.0)) + 1e-5 * dth * dth;
+      },
+      [](const Pose& p) {
+        const double dth = AngleDifferenceDegrees(p.theta_deg, 90.0);
+        return PoseGradient{0.1 * (p.x_m - 2.0), 0.1 * (p.y_m - 1.0), 2e-5 * dth};
+      });
+}
+
+// A scripted input: `input` held for `duration_s` from `start`.
+class ConstantInput final : public Scenario {
+ public:
+  ConstantInput(Pose start, Velocity input, double duration_s)
+      : start_(start), input_(input), duration_s_(duration_s) {}
+  std::string Name() const override { return "constant-input"; }
+  Pose Start() const override { return start_; }
+  double DurationS() const override { return duration_s_; }
+  Velocity Input(double, const Pose&) const override { return input_; }
+
+ private:
+  Pose start_;
+  Velocity input_;
+  double duration_s_;
+};
+
+// Walks along y = 0.5 from x = 0.03 to x = 4.03 in 8 s, passing 0.5 m from
+// the bowl's centre, turning slowly (starting off x = 0 keeps the knots off
+// x = 2, where a numeric Jacobian of Φ is rounding noise).
+ConstantInput PastTheCentre() { return ConstantInput({0.03, 0.5, 60.0}, {0.5, 0.0, 5.0}, 8.0); }
+
+double Norm(const Velocity& v) {
+  return std::sqrt(v.vx_mps * v.vx_mps + v.vy_mps * v.vy_mps + v.omega_dps * v.omega_dps);
+}
+
+void ExpectNonIncreasing(const std::vector<double>& history) {
+  ASSERT_GE(history.size(), 1u);
+  for (std::size_t i = 1; i < history.size(); ++i) {
+    EXPECT_LE(history[i], history[i - 1] + 1e-12 * std::max(1.0, std::fabs(history[i - 1]))) << "iteration " << i;
+  }
+}
+
+// Euler integration of a planner's output, the scenario's input and nothing
+// else (no walls): the motion loop of gf::Simulate without a MotionModel.
+struct Walk {
+  std::vector<double> times;
+  std::vector<Pose> poses;  // at times, then the end
+  std::vector<Velocity> corrections;
+};
+
+Walk WalkWith(Planner& planner, const Scenario& scenario, double dt) {
+  Walk walk;
+  Pose pose = scenario.Start();
+  const int steps = static_cast<int>(std::lround(scenario.DurationS() / dt));
+  for (int i = 0; i < steps; ++i) {
+    const double t = i * dt;
+    const Velocity input = scenario.Input(t, pose);
+    const PlannerOutput out = planner.Step({pose, t}, input);
+    walk.times.push_back(t);
+    walk.poses.push_back(pose);
+    walk.corrections.push_back(out.correction);
+    pose.x_m += out.output.vx_mps * dt;
+    pose.y_m += out.output.vy_mps * dt;
+    pose.theta_deg = WrapDegrees(pose.theta_deg + out.output.omega_dps * dt);
+  }
+  walk.poses.push_back(pose);
+  return walk;
+}
+
+TEST(OfflineOptions, RejectsBadSettings) {
+  OfflineOptions o;
+  EXPECT_NO_THROW(o.Validate("test"));
+  o.dt_knot_s = 0.0;
+  EXPECT_THROW(o.Validate("test"), InputError);
+  o = {};
+  o.dt_knot_s = -0.1;
+  EXPECT_THROW(o.Validate("test"), InputError);
+  o = {};
+  o.lambda_dev = std::nan("");
+  EXPECT_THROW(o.Validate("test"), InputError);
+  o = {};
+  o.lambda_smooth = INFINITY;
+  EXPECT_THROW(o.Validate("test"), InputError);
+  o = {};
+  o.lambda_u = -1.0;
+  EXPECT_THROW(o.Validate("test"), InputError);
+  o = {};
+  o.end_weight = INFINITY;
+  EXPECT_THROW(o.Validate("test"), InputError);
+  o = {};
+  o.end_margin = 1.0;
+  EXPECT_THROW(o.Validate("test"), InputError);
+  o = {};
+  o.end_weight = 0.0;
+  EXPECT_THROW(o.Validate("test"), InputError);
+  o = {};
+  o.end_tolerance_m = std::nan("");
+  EXPECT_THROW(o.Validate("test"), InputError);
+  o = {};
+  o.max_correction_dps = 0.0;
+  EXPECT_THROW(o.Validate("test"), InputError);
+}
+
+TEST(OfflineOptimizer, RejectsAZeroDurationAndAZeroKnotSpacing) {
+  const AnalyticField field = Bowl();
+  const ConstantInput zero({0.0, 0.5, 0.0}, {0.5, 0.0, 0.0}, 0.0);
+  EXPECT_THROW(OptimizeOffline(field, zero), InputError);
+  OfflineOptions o;
+  o.dt_knot_s = 0.0;
+  EXPECT_THROW(OptimizeOffline(field, PastTheCentre(), o), InputError);
+  o = {};
+  o.lambda_dev = INFINITY;
+  EXPECT_THROW(OptimizeOffline(field, PastTheCentre(), o), InputError);
+  // A warm start of the wrong length.
+  EXPECT_THROW(OptimizeOffline(field, PastTheCentre(), {}, std::vector<Velocity>(3)), InputError);
+}
+
+TEST(OfflineOptimizer, SamplesTheInputAtTheKnots) {
+  const ConstantInput scenario({1.0, 2.0, 30.0}, {0.5, -0.2, 10.0}, 2.0);
+  const LookaheadProblem problem = MakeOfflineProblem(scenario, {});
+  ASSERT_EQ(problem.input.size(), 20u);
+  EXPECT_DOUBLE_EQ(problem.input[7].vy_mps, -0.2);
+  EXPECT_DOUBLE_EQ(problem.start.x_m, 1.0);
+}
+
+TEST(OfflineOptimizer, ConstantFieldGivesZeroCorrection) {
+  const AnalyticField field = Constant();
+  const ConstantInput scenario({1.0, 2.0, 30.0}, {0.5, -0.2, 15.0}, 3.0);
+  const OfflinePlan plan = OptimizeOffline(field, scenario);
+  ASSERT_EQ(plan.corrections.size(), 30u);
+  ASSERT_EQ(plan.knot_times.size(), 30u);
+  ASSERT_EQ(plan.poses.size(), 31u);
+  for (const Velocity& u : plan.corrections) EXPECT_LT(Norm(u), 1e-9);
+  EXPECT_NEAR(plan.cost_after, plan.cost_before, 1e-12);
+  EXPECT_NEAR(plan.cost_before, 0.05 * 3.0, 1e-12);  // Σ Φ·dt over 30 knots
+  EXPECT_LT(plan.end_error_m, 1e-9);
+  EXPECT_LT(plan.end_error_deg, 1e-9);
+  EXPECT_NEAR(plan.poses.back().x_m, 1.0 + 0.5 * 3.0, 1e-9);
+}
+
+TEST(OfflineOptimizer, QuadraticBowlLowersJAndMeetsTheEndCondition) {
+  const AnalyticField field = Bowl();
+  const ConstantInput scenario = PastTheCentre();
+  const OfflineOptions o;
+  const OfflinePlan plan = OptimizeOffline(field, scenario, o);
+  EXPECT_GE(plan.iterations, 1) << plan.solver_message;
+  EXPECT_LT(plan.cost_after, plan.cost_before - 0.05) << plan.cost_before << " -> " << plan.cost_after;
+  ExpectNonIncreasing(plan.cost_history);
+  // The history is J + P: it starts at J(0) and ends at J + P of the plan.
+  EXPECT_NEAR(plan.cost_history.front(), plan.cost_before, 1e-9);
+  EXPECT_NEAR(plan.cost_history.back(), plan.cost_after + plan.end_penalty, 1e-9);
+  EXPECT_LE(plan.end_error_m, o.end_tolerance_m + 1e-9);
+  EXPECT_LE(plan.end_error_deg, o.end_tolerance_deg + 1e-9);
+  // The plan does something: it leans towards the centre on the way past.
+  double largest = 0.0;
+  for (const Velocity& u : plan.corrections) {
+    largest = std::max(largest, std::fabs(u.vy_mps));
+    EXPECT_LE(std::fabs(u.vx_mps), o.max_correction_mps + 1e-12);
+    EXPECT_LE(std::fabs(u.vy_mps), o.max_correction_mps + 1e-12);
+    EXPECT_LE(std::fabs(u.omega_dps), o.max_correction_dps + 1e-12);
+  }
+  EXPECT_GT(largest, 0.05);
+  EXPECT_NEAR(OfflineCost(field, o, plan.problem, plan.corrections), plan.cost_after, 1e-12);
+}
+
+TEST(OfflineOptimizer, NeverWorseThanGreedyOnTheSameInput) {
+  const AnalyticField field = Smooth();
+  const ConstantInput scenario = PastTheCentre();
+  OfflineOptions o;
+  GuidanceOptions g;
+  g.alpha = 20.0;
+  g.max_correction_mps = o.max_correction_mps;  // within the offline bounds
+  g.max_correction_dps = o.max_correction_dps;
+  GreedyGuidance greedy(field, g);
+  const Walk walk = WalkWith(greedy, scenario, 1.0 / 90.0);
+  const LookaheadProblem problem = MakeOfflineProblem(scenario, o);
+  const int knots = static_cast<int>(problem.input.size());
+  const std::vector<Velocity> greedy_knots = ResampleCorrections(walk.times, walk.corrections, o.dt_knot_s, knots);
+  double greedy_correction = 0.0;
+  for (const Velocity& u : greedy_knots) greedy_correction = std::max(greedy_correction, Norm(u));
+  ASSERT_GT(greedy_correction, 0.01);  // greedy did act
+  const double j_greedy = OfflineCost(field, o, problem, greedy_knots);
+
+  // Like for like: greedy's own trajectory must be a feasible candidate, so
+  // the end penalty's dead zone, (1 − end_margin)·tolerance, admits where
+  // greedy's corrections end.
+  double e[3] = {0.0, 0.0, 0.0};
+  for (const Velocity& u : greedy_knots) {
+    e[0] += u.vx_mps * o.dt_knot_s;
+    e[1] += u.vy_mps * o.dt_knot_s;
+    e[2] += u.omega_dps * o.dt_knot_s;
+  }
+  o.end_tolerance_m = std::max(o.end_tolerance_m, (std::hypot(e[0], e[1]) + 1e-6) / (1.0 - o.end_margin));
+  o.end_tolerance_deg = std::max(o.end_tolerance_deg, (std::fabs(e[2]) + 1e-6) / (1.0 - o.end_margin));
+
+  const OfflinePlan plan = OptimizeOffline(field, scenario, o, greedy_knots);
+  EXPECT_NEAR(plan.cost_warm_start, j_greedy, 1e-12);
+  EXPECT_LE(plan.cost_after, j_greedy) << "offline " << plan.cost_after << " vs greedy " << j_greedy;
+  EXPECT_LT(plan.cost_after, plan.cost_before);
+  ExpectNonIncreasing(plan.cost_history);
+}
+
+TEST(OfflineOptimizer, JacobiansMatchNumericOnes) {
+  // Short, so that Ceres' gradient checker stays quick; a zero tolerance
+  // keeps the end penalty active (away from its dead zone's kink) from the
+  // non-zero warm start on. A Jacobian mismatch makes Ceres fail
+  // (RuntimeFailure); the weak end weight then leaves it infeasible.
+  const AnalyticField field = Smooth();
+  const ConstantInput scenario({0.5, 0.2, 60.0}, {0.5, 0.3, 5.0}, 1.0);
+  OfflineOptions o;
+  o.check_gradients = true;
+  o.end_tolerance_m = 0.0;
+  o.end_tolerance_deg = 0.0;
+  o.end_weight = 0.1;
+  o.max_iterations = 5;
+  std::vector<Velocity> warm(10, Velocity{0.1, -0.05, 2.0});
+  EXPECT_THROW(OptimizeOffline(field, scenario, o, warm), InputError);
+}
+
+TEST(OfflineOptimizer, InfeasibleEndFailsWithAClearError) {
+  // Zero tolerance with a weak end penalty: the bowl pulls the end away from
+  // where the input ends, and nothing pulls it back exactly.
+  const AnalyticField field = Bowl();
+  OfflineOptions o;
+  o.end_tolerance_m = 0.0;
+  o.end_tolerance_deg = 0.0;
+  o.end_weight = 1.0;
+  try {
+    OptimizeOffline(field, PastTheCentre(), o);
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("infeasible"), std::string::npos) << e.what();
+  }
+}
+
+TEST(OfflinePlanner, ReproducesThePlansRollout) {
+  const AnalyticField field = Bowl();
+  const ConstantInput scenario = PastTheCentre();
+  const OfflinePlan plan = OptimizeOffline(field, scenario);
+  OfflinePlanner planner(field, plan);
+  EXPECT_EQ(planner.Name(), "offline");
+  // Ten motion steps per knot: Euler steps of a piecewise-constant velocity
+  // land on the knots' rollout exactly (up to rounding).
+  const Walk walk = WalkWith(planner, scenario, plan.dt_s / 10.0);
+  ASSERT_EQ(walk.poses.size(), 10 * (plan.poses.size() - 1) + 1);
+  for (std::size_t k = 0; k < plan.poses.size(); ++k) {
+    const Pose& a = walk.poses[10 * k];
+    const Pose& b = plan.poses[k];
+    EXPECT_NEAR(a.x_m, b.x_m, 1e-9) << "knot " << k;
+    EXPECT_NEAR(a.y_m, b.y_m, 1e-9) << "knot " << k;
+    EXPECT_NEAR(AngleDifferenceDegrees(a.theta_deg, b.theta_deg), 0.0, 1e-7) << "knot " << k;
+  }
+  // Piecewise constant in t, zero after the plan.
+  EXPECT_DOUBLE_EQ(planner.CorrectionAt(0.25).vy_mps, plan.corrections[2].vy_mps);
+  EXPECT_DOUBLE_EQ(planner.CorrectionAt(0.2).vy_mps, plan.corrections[2].vy_mps);
+  EXPECT_DOUBLE_EQ(Norm(planner.CorrectionAt(100.0)), 0.0);
+  const PlannerOutput out = planner.Step({{2.0, 1.0, 0.0}, 0.25}, {0.5, 0.0, 5.0});
+  EXPECT_DOUBLE_EQ(out.output.vy_mps, plan.corrections[2].vy_mps);
+  EXPECT_DOUBLE_EQ(out.phi, 0.0);
+}
+
+TEST(OfflinePlanner, ResamplesAPiecewiseConstantSignal) {
+  // 0.05 s steps: 1 for the first 0.15 s, then 3; knots of 0.1 s.
+  const std::vector<double> times{0.0, 0.05, 0.1, 0.15, 0.2, 0.25};
+  const std::vector<Velocity> u{{1, 0, 0}, {1, 0, 0}, {1, 0, 0}, {3, 0, 0}, {3, 0, 0}, {3, 0, 0}};
+  const std::vector<Velocity> k = ResampleCorrections(times, u, 0.1, 3);
+  ASSERT_EQ(k.size(), 3u);
+  EXPECT_NEAR(k[0].vx_mps, 1.0, 1e-12);
+  EXPECT_NEAR(k[1].vx_mps, 2.0, 1e-12);
+  EXPECT_NEAR(k[2].vx_mps, 3.0, 1e-12);  // the last value holds
+  EXPECT_THROW(ResampleCorrections(times, u, 0.0, 3), InputError);
+  EXPECT_THROW(ResampleCorrections({0.0, 0.0}, {{}, {}}, 0.1, 3), InputError);
+}
+
+}  // namespace
+}  // namespace gf
