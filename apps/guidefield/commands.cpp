@@ -22,6 +22,7 @@
 #include "guidefield/comparison.h"
 #include "guidefield/experiment.h"
 #include "guidefield/lookahead.h"
+#include "guidefield/offline.h"
 #include "guidefield/fingerprint.h"
 #include "guidefield/scenario.h"
 #include "guidefield/gradient_study.h"
@@ -475,6 +476,24 @@ int RunCompare(const CompareArgs& args) {
     methods.push_back({solver == LookaheadSolver::kCeres ? "planned-ceres" : "planned-sampling",
                        make([lookahead](const FieldSource& s) { return std::make_unique<LookaheadPlanner>(s, lookahead); })});
   }
+  OfflineOptions offline;
+  offline.lambda_dev = args.lambda_dev;
+  offline.lambda_u = args.lambda_u;
+  offline.lambda_smooth = args.lambda_smooth;
+  offline.max_correction_mps = args.plan_cap_mps;
+  offline.max_correction_dps = args.plan_cap_dps;
+  offline.Validate("offline options");
+  // The offline optimum knows the whole input: it plans when it is made.
+  methods.push_back({"offline", [&, offline](const Scenario& scenario) -> std::unique_ptr<Planner> {
+                       auto owning = std::make_unique<Owning>();
+                       {
+                         std::lock_guard<std::mutex> lock(store_mutex);
+                         owning->source = store.MakePrivateGradientSource(args.gradient);
+                       }
+                       owning->planner = std::make_unique<OfflinePlanner>(
+                           *owning->source, OptimizeOffline(*owning->source, scenario, offline));
+                       return owning;
+                     }});
   ComparisonOptions comparison;
   comparison.walks = args.walks;
   comparison.seed = args.seed;
@@ -489,6 +508,33 @@ int RunCompare(const CompareArgs& args) {
     }
   }
   std::cout << "wrote " << args.out_dir << "/summary.json, phi_t_*.{csv,png,svg}, paths_*.png, batch_mean_phi.*\n";
+  return 0;
+}
+
+int RunOptimize(const OptimizeArgs& args) {
+  const std::unique_ptr<Scenario> scenario = MakeScenario(args.scenario, args.start);
+  const auto threads = LimitThreads(args.threads);
+  const Scene scene = LoadScene(args.scene_path);
+  const FieldOptions options = OneThreadPerPose(scene);
+  const FieldEvaluator field(scene, options);
+  FieldStore store(field, args.cache_dir.empty() ? FieldStore::DefaultDirectory(args.scene_path) : args.cache_dir);
+  const auto source = store.MakePrivateGradientSource(args.gradient);
+  OfflineOptions offline;
+  offline.end_tolerance_m = args.end_tolerance_m;
+  offline.Validate("--end-tolerance");
+  const auto start = Clock::now();
+  OfflinePlanner planner(*source, OptimizeOffline(*source, *scenario, offline));
+  const double optimise_s = SecondsSince(start);
+  const MotionModel motion(scene, field.GetRaycaster());
+  const ExperimentResult result = RunExperiment(*scenario, planner, store.Direct(), motion, field, 1.0 / 90.0);
+  WriteExperiment(args.out_dir, result, field, true, true);
+  const OfflinePlan& plan = planner.Plan();
+  std::printf("%s optimised offline by %s in %.2f s: J %.5f -> %.5f, end %.3f m / %.2f deg from the input's end\n",
+              scenario->Name().c_str(), args.gradient.c_str(), optimise_s, plan.cost_before, plan.cost_after,
+              plan.end_error_m, plan.end_error_deg);
+  std::printf("mean phi: %.4f optimised, %.4f without guidance; mean deviation %.3f m\n", result.comparison.mean_phi,
+              result.comparison.mean_phi_unguided, result.comparison.mean_deviation_m);
+  std::cout << "wrote " << args.out_dir << "/trajectory.csv, phi_t.*, paths.png, views_*.png, comparison.json\n";
   return 0;
 }
 

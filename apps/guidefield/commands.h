@@ -113,6 +113,18 @@ struct CompareArgs {
 };
 int RunCompare(const CompareArgs& args);
 
+struct OptimizeArgs {
+  std::string scene_path;
+  std::string scenario = "scene1";
+  std::string start;
+  std::string gradient = "global";
+  double end_tolerance_m = 0.1;
+  std::string cache_dir;
+  std::string out_dir;
+  int threads = 0;
+};
+int RunOptimize(const OptimizeArgs& args);
+
 struct DemoArgs {
   std::string out_dir = "out";
   std::uint64_t seed = 1;

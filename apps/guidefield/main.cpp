@@ -145,6 +145,17 @@ int main(int argc, char** argv) {
   compare->add_option("--out", compare_args.out_dir, "output folder")->required();
   compare->add_option("--threads", compare_args.threads, "worker threads (0 = all cores)")->check(CLI::Range(0, 1024));
 
+  gf::cli::OptimizeArgs optimize_args;
+  CLI::App* optimize = app.add_subcommand("optimize", "the whole walk optimised offline, knowing the future input");
+  optimize->add_option("--scene", optimize_args.scene_path, "scene.json")->required();
+  optimize->add_option("--scenario", optimize_args.scenario, "scene1, scene2, or a CSV with columns t,vx,vy,omega");
+  optimize->add_option("--start", optimize_args.start, "start pose X,Y,THETA of a CSV scenario");
+  optimize->add_option("--gradient", optimize_args.gradient, "field source")->check(CLI::IsMember(gf::GradientMethodNames()));
+  optimize->add_option("--end-tolerance", optimize_args.end_tolerance_m, "how near the input's own end the walk must end, m");
+  optimize->add_option("--cache", optimize_args.cache_dir, "folder for the kept models (default: beside the scene)");
+  optimize->add_option("--out", optimize_args.out_dir, "output folder")->required();
+  optimize->add_option("--threads", optimize_args.threads, "worker threads (0 = all cores)")->check(CLI::Range(0, 1024));
+
   gf::cli::DemoArgs demo_args;
   CLI::App* demo = app.add_subcommand("demo", "make the reference scene and write pictures and a summary");
   demo->add_option("--out", demo_args.out_dir, "output folder");
@@ -173,6 +184,7 @@ int main(int argc, char** argv) {
     if (*demo) return gf::cli::RunDemo(demo_args);
     if (*reference) return gf::cli::RunReference(reference_args);
     if (*compare) return gf::cli::RunCompare(compare_args);
+    if (*optimize) return gf::cli::RunOptimize(optimize_args);
     if (*batch) {
       ApplyGuidanceOverrides(batch_flags, &batch_args);
       return gf::cli::RunBatch(batch_args);

@@ -541,5 +541,41 @@ TEST_F(Cli, SimulateRefusesABadScenarioWithItsLineNumber) {
   EXPECT_FALSE(fs::exists(dir + "/sim/trajectory.csv"));
 }
 
+// optimize and compare (issue 5): the contract's files and keys.
+TEST_F(Cli, OptimizeWritesATrajectoryWithTheSimulateColumns) {
+  const std::string dir = test::ScratchDir();
+  const std::string csv = test::WriteFile(dir, "walk.csv", "t,vx,vy,omega\n0,0.5,0,0\n0.5,0,0,0\n");
+  const Result r = RunCli(dir, "optimize --scene " + Quote(scene_path_) + " --scenario " + Quote(csv) +
+                                   " --start 3,3,0 --gradient direct-fd --out " + Quote(dir + "/opt"));
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::vector<std::string> rows = Lines(test::ReadFile(dir + "/opt/trajectory.csv"));
+  ASSERT_EQ(rows.size(), 1u + 46u);  // 0.5 s at 1/90 s, both ends included
+  EXPECT_EQ(rows[0].rfind("t,x,y,theta,vin_x,vin_y,vin_theta,vout_x,vout_y,vout_theta,phi,texture", 0), 0u);
+  EXPECT_TRUE(fs::exists(dir + "/opt/paths.png"));
+}
+
+TEST_F(Cli, CompareWritesEveryScenarioAndMethod) {
+  const std::string dir = test::ScratchDir();
+  const Result r = RunCli(dir, "compare --scene " + Quote(scene_path_) + " --walks 1 --out " + Quote(dir + "/cmp"));
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json summary = json::parse(test::ReadFile(dir + "/cmp/summary.json"));
+  for (const char* scenario : {"scene1", "scene2", "batch"}) {
+    for (const char* method : {"none", "greedy", "planned-ceres", "planned-sampling", "offline"}) {
+      ASSERT_TRUE(summary.contains(scenario) && summary[scenario].contains(method)) << scenario << " " << method;
+      for (const char* key : {"mean_phi", "max_phi", "reversal_fraction", "mean_deviation_m", "final_deviation_m",
+                              "mean_correction", "chatter_per_s", "step_ms_median", "step_ms_p99"}) {
+        EXPECT_TRUE(summary[scenario][method].contains(key)) << scenario << " " << method << " " << key;
+      }
+      // The unguided walk compared with itself: no deviation, no reversal.
+      if (std::string(method) == "none") {
+        EXPECT_EQ(summary[scenario][method]["mean_deviation_m"].get<double>(), 0.0);
+        EXPECT_EQ(summary[scenario][method]["reversal_fraction"].get<double>(), 0.0);
+      }
+    }
+  }
+  EXPECT_TRUE(fs::exists(dir + "/cmp/phi_t_scene1.csv"));
+  EXPECT_TRUE(fs::exists(dir + "/cmp/paths_scene2.png"));
+}
+
 }  // namespace
 }  // namespace gf
