@@ -523,8 +523,20 @@ int RunOptimize(const OptimizeArgs& args) {
   offline.end_tolerance_m = args.end_tolerance_m;
   offline.Validate("--end-tolerance");
   const auto start = Clock::now();
-  OfflinePlanner planner(*source, OptimizeOffline(*source, *scenario, offline));
+  OfflinePlan plan_made = OptimizeOffline(*source, *scenario, offline);
   const double optimise_s = SecondsSince(start);
+  // The goal is where the input alone ends; one inside geometry or out of
+  // bounds cannot be reached by a walking visitor.
+  const Pose goal = plan_made.input_poses.back();
+  if (!IsWalkable(scene, field.GetRaycaster(), goal.x_m, goal.y_m)) {
+    char message[200];
+    std::snprintf(message, sizeof message,
+                  "--scenario: infeasible: the input's own walk ends at (%.2f, %.2f), inside geometry or outside the "
+                  "walkable bounds",
+                  goal.x_m, goal.y_m);
+    throw InputError(message);
+  }
+  OfflinePlanner planner(*source, std::move(plan_made));
   const MotionModel motion(scene, field.GetRaycaster());
   const ExperimentResult result = RunExperiment(*scenario, planner, store.Direct(), motion, field, 1.0 / 90.0);
   WriteExperiment(args.out_dir, result, field, true, true);

@@ -577,5 +577,17 @@ TEST_F(Cli, CompareWritesEveryScenarioAndMethod) {
   EXPECT_TRUE(fs::exists(dir + "/cmp/paths_scene2.png"));
 }
 
+TEST_F(Cli, OptimizeRefusesAGoalInsideAWall) {
+  // From (3, 3) at 2 m/s along +x for 2 s: the input alone would end at x = 7,
+  // beyond the wall x = 6.
+  const std::string dir = test::ScratchDir();
+  const std::string csv = test::WriteFile(dir, "into_wall.csv", "t,vx,vy,omega\n0,2,0,0\n2,0,0,0\n");
+  const Result r = RunCli(dir, "optimize --scene " + Quote(scene_path_) + " --scenario " + Quote(csv) +
+                                   " --start 3,3,0 --gradient direct-fd --out " + Quote(dir + "/opt"));
+  EXPECT_CLEAN_FAILURE(r);
+  EXPECT_CONTAINS(r.err, "infeasible");
+  EXPECT_FALSE(fs::exists(dir + "/opt/trajectory.csv"));
+}
+
 }  // namespace
 }  // namespace gf
