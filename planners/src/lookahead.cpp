@@ -146,20 +146,9 @@ void LookaheadPlanner::SolveCeres(const LookaheadProblem& problem, std::vector<V
   problem_options.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
   ceres::Problem ceres_problem(problem_options);
   ceres_problem.AddResidualBlock(&function, nullptr, x.data());
-  for (int i = 0; i < 3 * n; ++i) {
-    const double b = Bound(options_, i % 3);
-    ceres_problem.SetParameterLowerBound(x.data(), i, -b);
-    ceres_problem.SetParameterUpperBound(x.data(), i, b);
-  }
-  ceres::Solver::Options solver_options;
-  solver_options.minimizer_type = ceres::TRUST_REGION;
-  solver_options.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
-  solver_options.linear_solver_type = ceres::DENSE_QR;
-  solver_options.max_num_iterations = options_.max_iterations;
-  solver_options.num_threads = 1;
-  solver_options.logging_type = ceres::SILENT;
-  solver_options.minimizer_progress_to_stdout = false;
-  solver_options.check_gradients = options_.check_gradients;
+  detail::BoundCorrections(ceres_problem, x.data(), n, options_);
+  const ceres::Solver::Options solver_options =
+      detail::CorrectionSolverOptions(options_.max_iterations, options_.check_gradients);
   ceres::Solver::Summary summary;
   ceres::Solve(solver_options, &ceres_problem, &summary);
   tally.Add(function.Spent().cost, function.Spent().confidence);

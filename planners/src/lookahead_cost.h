@@ -45,6 +45,29 @@ inline double Component(const Velocity& v, int c) { return c == 0 ? v.vx_mps : (
 
 inline double Bound(const LookaheadOptions& o, int c) { return c == 2 ? o.max_correction_dps : o.max_correction_mps; }
 
+// Bounds every correction component of the 3·n parameters at x by ±Bound.
+inline void BoundCorrections(ceres::Problem& problem, double* x, int n, const LookaheadOptions& o) {
+  for (int i = 0; i < 3 * n; ++i) {
+    problem.SetParameterLowerBound(x, i, -Bound(o, i % 3));
+    problem.SetParameterUpperBound(x, i, Bound(o, i % 3));
+  }
+}
+
+// The solver both planners use: Levenberg–Marquardt on a small dense problem,
+// one thread, silent.
+inline ceres::Solver::Options CorrectionSolverOptions(int max_iterations, bool check_gradients) {
+  ceres::Solver::Options options;
+  options.minimizer_type = ceres::TRUST_REGION;
+  options.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
+  options.linear_solver_type = ceres::DENSE_QR;
+  options.max_num_iterations = max_iterations;
+  options.num_threads = 1;
+  options.logging_type = ceres::SILENT;
+  options.minimizer_progress_to_stdout = false;
+  options.check_gradients = check_gradients;
+  return options;
+}
+
 inline std::vector<double> Flatten(const std::vector<Velocity>& v) {
   std::vector<double> x(3 * v.size());
   for (std::size_t k = 0; k < v.size(); ++k) {

@@ -235,20 +235,9 @@ OfflinePlan OptimizeOffline(const FieldSource& field, const Scenario& scenario, 
   ceres::Problem ceres_problem(problem_options);
   ceres_problem.AddResidualBlock(&cost_function, nullptr, x.data());
   ceres_problem.AddResidualBlock(&end_function, nullptr, x.data());
-  for (int i = 0; i < 3 * n; ++i) {
-    const double b = detail::Bound(cost_options, i % 3);
-    ceres_problem.SetParameterLowerBound(x.data(), i, -b);
-    ceres_problem.SetParameterUpperBound(x.data(), i, b);
-  }
-  ceres::Solver::Options solver_options;
-  solver_options.minimizer_type = ceres::TRUST_REGION;
-  solver_options.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
-  solver_options.linear_solver_type = ceres::DENSE_QR;
-  solver_options.max_num_iterations = options.max_iterations;
-  solver_options.num_threads = 1;
-  solver_options.logging_type = ceres::SILENT;
-  solver_options.minimizer_progress_to_stdout = false;
-  solver_options.check_gradients = options.check_gradients;
+  detail::BoundCorrections(ceres_problem, x.data(), n, cost_options);
+  const ceres::Solver::Options solver_options =
+      detail::CorrectionSolverOptions(options.max_iterations, options.check_gradients);
   ceres::Solver::Summary summary;
   ceres::Solve(solver_options, &ceres_problem, &summary);
   plan.solver_message = summary.BriefReport();

@@ -8,20 +8,13 @@
 
 #include "guidefield/direct_field.h"
 #include "guidefield/error.h"
+#include "test_fields.h"
 
 namespace gf {
 namespace {
 
-AnalyticField Constant() {
-  return AnalyticField("constant", [](const Pose&) { return 0.05; }, [](const Pose&) { return PoseGradient{}; });
-}
-
-// Φ = (x − 2)² + (y − 1)²: minimum 0 at (2, 1), any heading.
-AnalyticField Bowl() {
-  return AnalyticField(
-      "bowl", [](const Pose& p) { return (p.x_m - 2.0) * (p.x_m - 2.0) + (p.y_m - 1.0) * (p.y_m - 1.0); },
-      [](const Pose& p) { return PoseGradient{2.0 * (p.x_m - 2.0), 2.0 * (p.y_m - 1.0), 0.0}; });
-}
+AnalyticField Constant() { return test::ConstantField(); }
+AnalyticField Bowl() { return test::BowlField(); }
 
 // Φ with a heading term too, so that every component of the correction matters:
 // Φ = 0.1·(x − 1)² + 0.05·(y + 0.5)² + 1e-5·(θ − 90)² near θ = 90.
