@@ -431,6 +431,11 @@ int RunBatch(const BatchArgs& args) {
 }
 
 int RunCompare(const CompareArgs& args) {
+  // Bad settings fail before any model is built.
+  args.planning.Validate("--horizon/--lambda-*/--phi-reference/--plan-cap-*");
+  GuidanceOptions greedy_options;
+  greedy_options.alpha = args.alpha;
+  greedy_options.Validate("--alpha");
   const auto threads = LimitThreads(args.threads);
   const Scene scene = LoadScene(args.scene_path);
   const FieldOptions options = OneThreadPerPose(scene);
@@ -438,9 +443,6 @@ int RunCompare(const CompareArgs& args) {
   FieldStore store(field, args.cache_dir.empty() ? FieldStore::DefaultDirectory(args.scene_path) : args.cache_dir);
   store.MakeGradientSource(args.gradient);  // build or load a shared model once
   const MotionModel motion(scene, field.GetRaycaster());
-  GuidanceOptions greedy_options;
-  greedy_options.alpha = args.alpha;
-  greedy_options.Validate("--alpha");
   std::mutex store_mutex;
   // Each planner owns its source (a private cache for cache-based methods).
   struct Owning final : Planner {
@@ -464,24 +466,18 @@ int RunCompare(const CompareArgs& args) {
   std::vector<GuidanceMethod> methods;
   methods.push_back({"greedy", make([&](const FieldSource& s) { return std::make_unique<GreedyGuidance>(s, greedy_options); })});
   for (LookaheadSolver solver : {LookaheadSolver::kCeres, LookaheadSolver::kSampling}) {
-    LookaheadOptions lookahead;
+    LookaheadOptions lookahead = args.planning;
     lookahead.solver = solver;
-    lookahead.horizon_s = args.horizon_s;
-    lookahead.lambda_dev = args.lambda_dev;
-    lookahead.lambda_u = args.lambda_u;
-    lookahead.lambda_smooth = args.lambda_smooth;
-    lookahead.max_correction_mps = args.plan_cap_mps;
-    lookahead.max_correction_dps = args.plan_cap_dps;
-    lookahead.Validate("--horizon/--lambda-*/--plan-cap-*");
     methods.push_back({solver == LookaheadSolver::kCeres ? "planned-ceres" : "planned-sampling",
                        make([lookahead](const FieldSource& s) { return std::make_unique<LookaheadPlanner>(s, lookahead); })});
   }
   OfflineOptions offline;
-  offline.lambda_dev = args.lambda_dev;
-  offline.lambda_u = args.lambda_u;
-  offline.lambda_smooth = args.lambda_smooth;
-  offline.max_correction_mps = args.plan_cap_mps;
-  offline.max_correction_dps = args.plan_cap_dps;
+  offline.lambda_dev = args.planning.lambda_dev;
+  offline.lambda_u = args.planning.lambda_u;
+  offline.lambda_smooth = args.planning.lambda_smooth;
+  offline.lambda_reversal = args.planning.lambda_reversal;
+  offline.max_correction_mps = args.planning.max_correction_mps;
+  offline.max_correction_dps = args.planning.max_correction_dps;
   offline.Validate("offline options");
   // The offline optimum knows the whole input: it plans when it is made.
   methods.push_back({"offline", [&, offline](const Scenario& scenario) -> std::unique_ptr<Planner> {

@@ -6,6 +6,8 @@
 #include <optional>
 #include <string>
 
+#include "guidefield/lookahead.h"
+
 namespace gf::cli {
 
 // Settings a command may override from the scene file.
@@ -104,9 +106,9 @@ struct CompareArgs {
   std::uint64_t seed = 1;
   std::string gradient = "global";
   double alpha = 20.0;
-  double horizon_s = 1.0;
-  double lambda_dev = 0.1, lambda_u = 0.02, lambda_smooth = 0.05;
-  double plan_cap_mps = 0.3, plan_cap_dps = 10.0;
+  // The planners' horizon, weights and bounds (the solver is set per method);
+  // the offline optimum shares the weights and bounds.
+  gf::LookaheadOptions planning;
   std::string cache_dir;
   std::string out_dir;
   int threads = 0;

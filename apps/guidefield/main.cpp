@@ -135,12 +135,19 @@ int main(int argc, char** argv) {
   compare->add_option("--gradient", compare_args.gradient, "field source of every planner")
       ->check(CLI::IsMember(gf::GradientMethodNames()));
   compare->add_option("--alpha", compare_args.alpha, "greedy guidance's alpha (default 20, see docs/guidance.md)");
-  compare->add_option("--horizon", compare_args.horizon_s, "look-ahead horizon, seconds");
-  compare->add_option("--lambda-dev", compare_args.lambda_dev, "weight of the deviation from the input's path (per m^2)");
-  compare->add_option("--lambda-u", compare_args.lambda_u, "weight of the correction (per (m/s)^2)");
-  compare->add_option("--lambda-smooth", compare_args.lambda_smooth, "weight of the change of correction");
-  compare->add_option("--plan-cap-mps", compare_args.plan_cap_mps, "bound on the planners' correction, m/s");
-  compare->add_option("--plan-cap-dps", compare_args.plan_cap_dps, "bound on the planners' rotation correction, deg/s");
+  gf::LookaheadOptions& planning = compare_args.planning;
+  compare->add_option("--horizon", planning.horizon_s, "look-ahead horizon, seconds");
+  compare->add_option("--lambda-dev", planning.lambda_dev, "weight of the deviation from the visitor's own path (per m^2)");
+  compare->add_option("--lambda-u", planning.lambda_u, "weight of the correction (per (m/s)^2)");
+  compare->add_option("--lambda-smooth", planning.lambda_smooth, "weight of the change of correction");
+  compare->add_option("--lambda-reversal", planning.lambda_reversal,
+                      "weight of a predicted view worse than the own path's (per Phi^2)");
+  compare->add_option("--phi-reference", planning.deviation_phi_reference,
+                      "scale the deviation weight by this over the own view's Phi (0 = fixed weight)");
+  compare->add_option("--plan-cap-mps", planning.max_correction_mps, "bound on the planners' correction, m/s");
+  compare->add_option("--plan-cap-dps", planning.max_correction_dps, "bound on the planners' rotation correction, deg/s");
+  compare->add_flag("!--no-anchor", planning.anchor_to_own_path,
+                    "measure deviation from where the input leads from the current pose, not from the own path");
   compare->add_option("--cache", compare_args.cache_dir, "folder for the kept models (default: beside the scene)");
   compare->add_option("--out", compare_args.out_dir, "output folder")->required();
   compare->add_option("--threads", compare_args.threads, "worker threads (0 = all cores)")->check(CLI::Range(0, 1024));

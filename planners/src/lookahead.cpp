@@ -24,6 +24,7 @@ using detail::Unflatten;
 
 constexpr double kPi = 3.14159265358979323846;
 constexpr int kMaxKnots = 1000;
+constexpr double kMaxDeviationScale = 4.0;  // LookaheadOptions::deviation_phi_reference's clamp
 
 // A standard normal deviate by Box–Muller from two uniforms (the second
 // deviate of each pair is kept for the next call).
@@ -72,13 +73,16 @@ void LookaheadOptions::Validate(const std::string& context) const {
   if (horizon_s / dt_plan_s > kMaxKnots + 0.5) {
     throw InputError(context + ": the horizon holds more than " + std::to_string(kMaxKnots) + " knots");
   }
-  const double weights[] = {lambda_dev, lambda_u, lambda_smooth};
+  const double weights[] = {lambda_dev, lambda_u, lambda_smooth, lambda_reversal, deviation_phi_reference};
   for (double w : weights) {
     if (!std::isfinite(w) || w < 0.0) throw InputError(context + ": the weights must be finite numbers >= 0");
   }
   const double bounds[] = {max_correction_mps, max_correction_dps};
   for (double b : bounds) {
     if (!std::isfinite(b) || b <= 0.0) throw InputError(context + ": the correction bounds must be finite numbers > 0");
+  }
+  if (!std::isfinite(degrees_per_metre) || degrees_per_metre <= 0.0) {
+    throw InputError(context + ": degrees_per_metre must be a finite number > 0");
   }
   if (max_iterations < 1 || samples < 1 || sampling_iterations < 1) {
     throw InputError(context + ": iterations and samples must be >= 1");
@@ -99,10 +103,15 @@ double LookaheadCost(const FieldSource& field, const LookaheadOptions& options, 
     throw InputError("lookahead: " + std::to_string(corrections.size()) + " corrections for " +
                      std::to_string(problem.input.size()) + " knots");
   }
+  if (!problem.own_input.empty() && problem.own_input.size() != problem.input.size()) {
+    throw InputError("lookahead: " + std::to_string(problem.own_input.size()) + " own-path inputs for " +
+                     std::to_string(problem.input.size()) + " knots");
+  }
   const std::vector<double> x = Flatten(corrections);
   std::vector<Pose> states;
   Tally tally;
-  return CostOf(field, options, problem, x.data(), states, tally);
+  const std::vector<double> own_phi = detail::OwnPathPhi(field, options, problem, tally);
+  return CostOf(field, options, problem, x.data(), own_phi, states, tally);
 }
 
 LookaheadPlanner::LookaheadPlanner(const FieldSource& field, const LookaheadOptions& options, InputPredictor predictor)
@@ -153,8 +162,10 @@ void LookaheadPlanner::SolveCeres(const LookaheadProblem& problem, std::vector<V
   ceres::Solve(solver_options, &ceres_problem, &summary);
   tally.Add(function.Spent().cost, function.Spent().confidence);
   const double offset = 0.5 * n * kResidualEpsilon * kResidualEpsilon;
-  for (const ceres::IterationSummary& it : summary.iterations) {
-    diagnostics_.cost_history.push_back(it.cost - offset);
+  for (std::size_t i = 0; i < summary.iterations.size(); ++i) {
+    // A rejected step's cost is the trial point's, not the iterate's.
+    const ceres::IterationSummary& it = summary.iterations[i];
+    if (i == 0 || it.step_is_successful) diagnostics_.cost_history.push_back(it.cost - offset);
   }
   diagnostics_.iterations = std::max(0, static_cast<int>(summary.iterations.size()) - 1);
   diagnostics_.solver_message = summary.BriefReport();
@@ -172,8 +183,9 @@ void LookaheadPlanner::SolveSampling(const LookaheadProblem& problem, std::vecto
   std::vector<double> sigma(static_cast<std::size_t>(dims));
   for (int i = 0; i < dims; ++i) sigma[static_cast<std::size_t>(i)] = options_.sigma_fraction * Bound(options_, i % 3);
   std::vector<Pose> states;
+  const std::vector<double> own_phi = detail::OwnPathPhi(field_, options_, problem, tally);
   std::vector<double> best = mean;
-  double best_cost = CostOf(field_, options_, problem, best.data(), states, tally);
+  double best_cost = CostOf(field_, options_, problem, best.data(), own_phi, states, tally);
   diagnostics_.cost_history.push_back(best_cost);
 
   const auto samples = static_cast<std::size_t>(options_.samples);
@@ -192,7 +204,7 @@ void LookaheadPlanner::SolveSampling(const LookaheadProblem& problem, std::vecto
         const double b = Bound(options_, i % 3);
         u[ii] = std::clamp(mean[ii] + sigma[ii] * gaussian.Next(), -b, b);
       }
-      drawn_cost[s] = CostOf(field_, options_, problem, u.data(), states, tally);
+      drawn_cost[s] = CostOf(field_, options_, problem, u.data(), own_phi, states, tally);
       if (drawn_cost[s] < best_cost) {
         best_cost = drawn_cost[s];
         best = u;
@@ -214,7 +226,7 @@ void LookaheadPlanner::SolveSampling(const LookaheadProblem& problem, std::vecto
       sigma[ii] = std::max(std::sqrt(var), 0.02 * options_.sigma_fraction * Bound(options_, i % 3));
     }
     // The elite mean is often better than any one sample: try it too.
-    const double mean_cost = CostOf(field_, options_, problem, mean.data(), states, tally);
+    const double mean_cost = CostOf(field_, options_, problem, mean.data(), own_phi, states, tally);
     if (mean_cost < best_cost) {
       best_cost = mean_cost;
       best = mean;
@@ -241,6 +253,21 @@ PlannerOutput LookaheadPlanner::Step(const PlannerState& state, const Velocity& 
     problem.input[static_cast<std::size_t>(k)] =
         predictor_ ? predictor_(state, input, k * options_.dt_plan_s) : input;
   }
+  if (options_.anchor_to_own_path && state.own_path) {
+    const OwnPath& own = *state.own_path;
+    const double own_given[] = {own.pose.x_m, own.pose.y_m, own.pose.theta_deg,
+                                own.input.vx_mps, own.input.vy_mps, own.input.omega_dps};
+    for (double v : own_given) {
+      if (!std::isfinite(v)) throw InputError("lookahead: the own path's pose and input must be finite");
+    }
+    problem.start_deviation = {state.pose.x_m - own.pose.x_m, state.pose.y_m - own.pose.y_m,
+                               AngleDifferenceDegrees(state.pose.theta_deg, own.pose.theta_deg)};
+    problem.own_input.resize(static_cast<std::size_t>(n));
+    for (int k = 0; k < n; ++k) {
+      problem.own_input[static_cast<std::size_t>(k)] =
+          predictor_ ? predictor_(state, own.input, k * options_.dt_plan_s) : own.input;
+    }
+  }
   std::vector<Velocity> plan = WarmStart(state.t_s);
   for (Velocity& u : plan) {  // the shifted plan already lies in the box; keep it so
     u.vx_mps = std::clamp(u.vx_mps, -options_.max_correction_mps, options_.max_correction_mps);
@@ -254,6 +281,16 @@ PlannerOutput LookaheadPlanner::Step(const PlannerState& state, const Velocity& 
   out.phi = here.phi;
   Tally tally;
   tally.Add(here.cost, here.confidence);
+  if (options_.deviation_phi_reference > 0.0) {
+    double own_phi = here.phi;
+    if (state.own_path) {
+      const FieldValue own = field_.Value(state.own_path->pose);
+      tally.Add(own.cost, own.confidence);
+      own_phi = own.phi;
+    }
+    const double ratio = own_phi > 0.0 ? options_.deviation_phi_reference / own_phi : kMaxDeviationScale;
+    problem.deviation_weight_scale = std::clamp(ratio, 1.0 / kMaxDeviationScale, kMaxDeviationScale);
+  }
   if (options_.solver == LookaheadSolver::kCeres) {
     SolveCeres(problem, plan, tally);
   } else {

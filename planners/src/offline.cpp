@@ -13,7 +13,6 @@ namespace gf {
 namespace {
 
 using detail::kResidualEpsilon;
-using detail::kScale;
 
 // e = s_N − s_N^input = dt·Σ u_k (heading unwrapped).
 void EndError(const double* x, int knots, double dt, double e[3]) {
@@ -48,7 +47,7 @@ class EndCostFunction final : public ceres::CostFunction {
     const double excess_deg = std::max(0.0, std::fabs(e[2]) - DeadZoneDeg(options_));
     const double sign = e[2] < 0.0 ? -1.0 : 1.0;
     residuals[0] = a * excess_m;
-    residuals[1] = a * kScale[2] * sign * excess_deg;
+    residuals[1] = a * sign * excess_deg / options_.degrees_per_metre;
     double* jac = jacobians != nullptr ? jacobians[0] : nullptr;
     if (jac == nullptr) return true;
     std::fill(jac, jac + 2 * cols, 0.0);
@@ -57,7 +56,7 @@ class EndCostFunction final : public ceres::CostFunction {
         jac[3 * k] = a * dt * e[0] / distance;
         jac[3 * k + 1] = a * dt * e[1] / distance;
       }
-      if (excess_deg > 0.0) jac[cols + 3 * k + 2] = a * kScale[2] * dt;
+      if (excess_deg > 0.0) jac[cols + 3 * k + 2] = a * dt / options_.degrees_per_metre;
     }
     return true;
   }
@@ -71,7 +70,7 @@ double EndPenalty(const OfflineOptions& o, const double* x, int knots) {
   double e[3];
   EndError(x, knots, o.dt_knot_s, e);
   const double excess_m = std::max(0.0, std::hypot(e[0], e[1]) - DeadZoneM(o));
-  const double excess_m_theta = kScale[2] * std::max(0.0, std::fabs(e[2]) - DeadZoneDeg(o));
+  const double excess_m_theta = std::max(0.0, std::fabs(e[2]) - DeadZoneDeg(o)) / o.degrees_per_metre;
   return o.end_weight * (excess_m * excess_m + excess_m_theta * excess_m_theta);
 }
 
@@ -96,7 +95,7 @@ void OfflineOptions::Validate(const std::string& context) const {
   if (!std::isfinite(dt_knot_s) || dt_knot_s <= 0.0) {
     throw InputError(context + ": the knot spacing must be a number > 0 s");
   }
-  const double weights[] = {lambda_dev, lambda_u, lambda_smooth};
+  const double weights[] = {lambda_dev, lambda_u, lambda_smooth, lambda_reversal};
   for (double w : weights) {
     if (!std::isfinite(w) || w < 0.0) throw InputError(context + ": the weights must be finite numbers >= 0");
   }
@@ -110,6 +109,9 @@ void OfflineOptions::Validate(const std::string& context) const {
   const double bounds[] = {max_correction_mps, max_correction_dps};
   for (double b : bounds) {
     if (!std::isfinite(b) || b <= 0.0) throw InputError(context + ": the correction bounds must be finite numbers > 0");
+  }
+  if (!std::isfinite(degrees_per_metre) || degrees_per_metre <= 0.0) {
+    throw InputError(context + ": degrees_per_metre must be a finite number > 0");
   }
   if (!std::isfinite(end_margin) || end_margin < 0.0 || end_margin >= 1.0) {
     throw InputError(context + ": the end margin must be in [0, 1)");
@@ -125,6 +127,8 @@ LookaheadOptions OfflineOptions::CostOptions() const {
   o.lambda_dev = lambda_dev;
   o.lambda_u = lambda_u;
   o.lambda_smooth = lambda_smooth;
+  o.lambda_reversal = lambda_reversal;
+  o.degrees_per_metre = degrees_per_metre;
   o.max_correction_mps = max_correction_mps;
   o.max_correction_dps = max_correction_dps;
   o.max_iterations = max_iterations;
@@ -246,7 +250,11 @@ OfflinePlan OptimizeOffline(const FieldSource& field, const Scenario& scenario, 
   }
   // Ceres' cost is ½Σr² = J + P + N·ε²/2 (the Φ residuals' ε).
   const double offset = 0.5 * n * kResidualEpsilon * kResidualEpsilon;
-  for (const ceres::IterationSummary& it : summary.iterations) plan.cost_history.push_back(it.cost - offset);
+  for (std::size_t i = 0; i < summary.iterations.size(); ++i) {
+    // A rejected step's cost is the trial point's, not the iterate's.
+    const ceres::IterationSummary& it = summary.iterations[i];
+    if (i == 0 || it.step_is_successful) plan.cost_history.push_back(it.cost - offset);
+  }
   plan.iterations = std::max(0, static_cast<int>(summary.iterations.size()) - 1);
 
   std::vector<Velocity> corrections = detail::Unflatten(x.data(), n);

@@ -29,6 +29,7 @@ Trajectory Simulate(const Scenario& scenario, Planner& planner, const MotionMode
   const int steps = static_cast<int>(std::lround(scenario.DurationS() / options.dt_s));
   Pose pose = scenario.Start();
   pose.theta_deg = WrapDegrees(pose.theta_deg);
+  Pose own_pose = pose;  // the unguided walk, kept beside the guided one (planner.h)
   FieldEvaluator::Workspace workspace;
   FieldSample sample;
   for (int k = 0; k <= steps; ++k) {
@@ -36,8 +37,9 @@ Trajectory Simulate(const Scenario& scenario, Planner& planner, const MotionMode
     row.t_s = k * options.dt_s;
     row.pose = pose;
     row.input = scenario.Input(row.t_s, pose);
+    const Velocity own_input = scenario.Input(row.t_s, own_pose);
     const auto start = std::chrono::steady_clock::now();
-    const PlannerOutput out = planner.Step({pose, row.t_s}, row.input);
+    const PlannerOutput out = planner.Step({pose, row.t_s, OwnPath{own_pose, own_input}}, row.input);
     row.step_us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count();
     row.output = out.output;
     row.capped = out.capped;
@@ -50,6 +52,7 @@ Trajectory Simulate(const Scenario& scenario, Planner& planner, const MotionMode
       const MotionResult moved = motion.Step(pose, row.output, options.dt_s);
       row.blocked = moved.blocked;
       pose = moved.pose;
+      own_pose = motion.Step(own_pose, own_input, options.dt_s).pose;
     }
     trajectory.rows.push_back(row);
   }

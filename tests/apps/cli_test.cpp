@@ -577,6 +577,17 @@ TEST_F(Cli, CompareWritesEveryScenarioAndMethod) {
   EXPECT_TRUE(fs::exists(dir + "/cmp/paths_scene2.png"));
 }
 
+TEST_F(Cli, CompareRefusesBadPlannerSettingsBeforeWork) {
+  const std::string dir = test::ScratchDir();
+  for (const char* flags : {"--horizon 0", "--lambda-reversal -1", "--phi-reference nan", "--plan-cap-mps 0"}) {
+    SCOPED_TRACE(flags);
+    const Result r = RunCli(dir, "compare --scene " + Quote(scene_path_) + " " + flags + " --out " + Quote(dir + "/cmp"));
+    EXPECT_CLEAN_FAILURE(r);
+    EXPECT_CONTAINS(r.err, "--horizon/--lambda-*");
+    EXPECT_FALSE(fs::exists(dir + "/cmp/summary.json"));
+  }
+}
+
 TEST_F(Cli, OptimizeRefusesAGoalInsideAWall) {
   // From (3, 3) at 2 m/s along +x for 2 s: the input alone would end at x = 7,
   // beyond the wall x = 6.

@@ -34,6 +34,7 @@ AnalyticField Tilted() {
 LookaheadOptions WithSolver(LookaheadSolver solver) {
   LookaheadOptions o;
   o.solver = solver;
+  o.lambda_reversal = 0.0;
   return o;
 }
 
@@ -78,19 +79,115 @@ TEST(LookaheadCost, MatchesTheFormulaByHand) {
   o.lambda_dev = 2.0;
   o.lambda_u = 3.0;
   o.lambda_smooth = 5.0;
+  o.lambda_reversal = 0.0;
+  o.degrees_per_metre = 100.0;
   const AnalyticField bowl = Bowl();
   LookaheadProblem problem;
   problem.start = {0.0, 0.0, 0.0};
   problem.input = {{1.0, 0.0, 10.0}};
   problem.previous_correction = {0.1, 0.0, 0.0};
   const double phi = (0.6 - 2.0) * (0.6 - 2.0) + (-0.2 - 1.0) * (-0.2 - 1.0);
-  const double theta_m = 1.0 / kDegreesPerMetre;
+  const double theta_m = 1.0 / 100.0;
   const double dev2 = 0.01 + 0.04 + (10.0 * theta_m) * (10.0 * theta_m);
   const double u2 = 0.04 + 0.16 + (20.0 * theta_m) * (20.0 * theta_m);
   const double du2 = 0.01 + 0.16 + (20.0 * theta_m) * (20.0 * theta_m);
   const double expected = phi * 0.5 + 2.0 * dev2 + 3.0 * u2 + 5.0 * du2;
   EXPECT_NEAR(LookaheadCost(bowl, o, problem, {{0.2, -0.4, 20.0}}), expected, 1e-12);
   EXPECT_THROW(LookaheadCost(bowl, o, problem, Zeros(2)), InputError);
+}
+
+TEST(LookaheadCost, OwnPathDeviationAndReversalByHand) {
+  // Two knots of 0.5 s. The visitor stands 0.3 m east and 6° left of their own
+  // path (start_deviation), walks (1, 0, 0) where the own path walks
+  // (0.8, 0, 0), and is corrected by u_0 = (0, 0.2, 0), u_1 = (−0.2, 0, 12).
+  LookaheadOptions o;
+  o.horizon_s = 1.0;
+  o.dt_plan_s = 0.5;
+  o.lambda_dev = 2.0;
+  o.lambda_u = 0.0;
+  o.lambda_smooth = 0.0;
+  o.lambda_reversal = 7.0;
+  o.degrees_per_metre = 300.0;
+  const AnalyticField bowl = Bowl();  // Φ = (x − 2)² + (y − 1)²
+  LookaheadProblem problem;
+  problem.start = {1.3, 0.0, 6.0};
+  problem.start_deviation = {0.3, 0.0, 6.0};
+  problem.input = {{1.0, 0.0, 0.0}, {1.0, 0.0, 0.0}};
+  problem.own_input = {{0.8, 0.0, 0.0}, {0.8, 0.0, 0.0}};
+  // Rollout: s_1 = (1.8, 0.1, 6), s_2 = (2.2, 0.1, 12).
+  // Own path from (1.0, 0, 0): (1.4, 0, 0), (1.8, 0, 0).
+  // Deviations: d_1 = (0.3 + 0.5·0.2, 0 + 0.1, 6) = (0.4, 0.1, 6);
+  //             d_2 = (0.4 + 0.5·(0.2 − 0.2), 0.1, 6 + 6) = (0.4, 0.1, 12).
+  const double phi1 = 0.2 * 0.2 + 0.9 * 0.9;
+  const double phi2 = 0.2 * 0.2 + 0.9 * 0.9;
+  const double own1 = 0.6 * 0.6 + 1.0;
+  const double own2 = 0.2 * 0.2 + 1.0;
+  const double d1 = 0.16 + 0.01 + (6.0 / 300.0) * (6.0 / 300.0);
+  const double d2 = 0.16 + 0.01 + (12.0 / 300.0) * (12.0 / 300.0);
+  const double worse1 = std::max(0.0, phi1 - own1);  // 0: better than the own path
+  const double worse2 = phi2 - own2;                 // 0.81 + 0.04 − 1.04 < 0 too
+  ASSERT_EQ(worse1, 0.0);
+  const double expected = (phi1 + phi2) * 0.5 + 2.0 * (d1 + d2) + 7.0 * std::max(0.0, worse2) * std::max(0.0, worse2);
+  const std::vector<Velocity> u = {{0.0, 0.2, 0.0}, {-0.2, 0.0, 12.0}};
+  EXPECT_NEAR(LookaheadCost(bowl, o, problem, u), expected, 1e-12);
+  // Where the rollout's view is worse than the own path's, the hinge charges:
+  // the own path now runs through the bowl's minimum (2, 1).
+  problem.start_deviation = {-0.7, -1.0, 6.0};  // own path from (2.0, 1.0, 0)
+  problem.own_input = {{0.0, 0.0, 0.0}, {0.0, 0.0, 0.0}};
+  // Deviations: d_1 = (−0.7 + 0.5·1.0, −1.0 + 0.1, 6) = (−0.2, −0.9, 6);
+  //             d_2 = (−0.2 + 0.5·0.8, −0.9, 12) = (0.2, −0.9, 12).
+  const double e1 = 0.04 + 0.81 + (6.0 / 300.0) * (6.0 / 300.0);
+  const double e2 = 0.04 + 0.81 + (12.0 / 300.0) * (12.0 / 300.0);
+  const double hinge = 7.0 * (phi1 * phi1 + phi2 * phi2);  // Φ on the own path is 0
+  EXPECT_NEAR(LookaheadCost(bowl, o, problem, u), (phi1 + phi2) * 0.5 + 2.0 * (e1 + e2) + hinge, 1e-12);
+  problem.own_input = {{0.0, 0.0, 0.0}};  // one own input for two knots
+  EXPECT_THROW(LookaheadCost(bowl, o, problem, u), InputError);
+}
+
+TEST(LookaheadPlanner, SteersBackTowardTheOwnPathOnAConstantField) {
+  // Nothing to gain from Φ: the only reason to correct is the 0.4 m the
+  // visitor has already been led east of their own path.
+  const AnalyticField field = Constant();
+  const OwnPath own{{1.0, 2.0, 30.0}, {0.5, 0.0, 0.0}};
+  for (LookaheadSolver solver : {LookaheadSolver::kCeres, LookaheadSolver::kSampling}) {
+    SCOPED_TRACE(LookaheadSolverName(solver));
+    LookaheadPlanner planner(field, WithSolver(solver));
+    const PlannerOutput out = planner.Step({{1.4, 2.0, 30.0}, 0.0, own}, {0.5, 0.0, 0.0});
+    EXPECT_LT(out.correction.vx_mps, -0.05);  // westward, back toward the own path
+    EXPECT_NEAR(out.correction.vy_mps, 0.0, 0.05);
+    const LookaheadDiagnostics& d = planner.Diagnostics();
+    EXPECT_DOUBLE_EQ(d.problem.start_deviation.dx_m, 0.4 + 0.0);
+    EXPECT_LT(LookaheadCost(field, planner.Options(), d.problem, d.plan),
+              LookaheadCost(field, planner.Options(), d.problem, Zeros(10)));
+    // Without the anchor, the deviation already made is sunk: no correction.
+    LookaheadOptions free = WithSolver(solver);
+    free.anchor_to_own_path = false;
+    LookaheadPlanner unanchored(field, free);
+    EXPECT_LT(Norm(unanchored.Step({{1.4, 2.0, 30.0}, 0.0, own}, {0.5, 0.0, 0.0}).correction), 1e-9);
+  }
+}
+
+TEST(LookaheadPlanner, DeviationWeightScalesWithTheOwnViewsPhi) {
+  const AnalyticField bowl = Bowl();  // Φ = (x − 2)² + (y − 1)²
+  LookaheadOptions o = WithSolver(LookaheadSolver::kCeres);
+  // Own path at (2, 0): Φ = 1 there; the visitor at the minimum (Φ = 0).
+  const OwnPath own{{2.0, 0.0, 0.0}, {}};
+  const std::pair<double, double> reference_and_scale[] = {{0.5, 0.5}, {2.0, 2.0}, {100.0, 4.0}, {0.01, 0.25}};
+  for (const auto& [reference, scale] : reference_and_scale) {
+    o.deviation_phi_reference = reference;
+    LookaheadPlanner planner(bowl, o);
+    planner.Step({{2.0, 1.0, 0.0}, 0.0, own}, {});
+    EXPECT_DOUBLE_EQ(planner.Diagnostics().problem.deviation_weight_scale, scale) << reference;
+  }
+  // Without an own path, the Φ at the pose decides: 0.25 at (2.5, 1).
+  o.deviation_phi_reference = 0.5;
+  LookaheadPlanner planner(bowl, o);
+  planner.Step({{2.5, 1.0, 0.0}, 0.0}, {});
+  EXPECT_DOUBLE_EQ(planner.Diagnostics().problem.deviation_weight_scale, 2.0);
+  o.deviation_phi_reference = 0.0;  // off: λ_dev as given
+  LookaheadPlanner fixed(bowl, o);
+  fixed.Step({{2.5, 1.0, 0.0}, 0.0, own}, {});
+  EXPECT_DOUBLE_EQ(fixed.Diagnostics().problem.deviation_weight_scale, 1.0);
 }
 
 TEST(LookaheadPlanner, ConstantFieldGivesNoCorrection) {
@@ -175,6 +272,26 @@ TEST(LookaheadPlanner, CeresJacobiansMatchNumericOnes) {
   planner.Step({{-0.5, 1.0, 268.0}, 0.0}, {0.4, 0.1, -5.0});
   EXPECT_FALSE(planner.Diagnostics().solver_failed) << planner.Diagnostics().solver_message;
   EXPECT_GE(planner.Diagnostics().iterations, 1);
+}
+
+TEST(LookaheadPlanner, CeresJacobiansMatchNumericOnesWithTheOwnPathAndReversal) {
+  const AnalyticField field = Tilted();
+  LookaheadOptions o = WithSolver(LookaheadSolver::kCeres);
+  o.check_gradients = true;
+  o.lambda_reversal = 50.0;
+  o.max_iterations = 2;  // checked where the hinge is surely active, not at iterates near its kink
+  LookaheadPlanner planner(field, o);
+  // The own path passes nearer the minimum (1, −0.5) than the visitor, so
+  // every knot's view is worse than the own path's and the hinge is active
+  // (away from its kink, where numeric derivatives would disagree).
+  const OwnPath own{{0.2, 0.0, 80.0}, {0.3, -0.1, 2.0}};
+  planner.Step({{-0.5, 1.0, 268.0}, 0.0, own}, {0.4, 0.1, -5.0});
+  const LookaheadDiagnostics& d = planner.Diagnostics();
+  EXPECT_FALSE(d.solver_failed) << d.solver_message;
+  EXPECT_GE(d.iterations, 1);
+  ASSERT_EQ(d.problem.own_input.size(), 10u);
+  EXPECT_DOUBLE_EQ(d.problem.start_deviation.dx_m, -0.7);
+  EXPECT_DOUBLE_EQ(d.problem.start_deviation.dtheta_deg, -172.0);  // 268 − 80 wrapped
 }
 
 TEST(LookaheadPlanner, SamplingCostDoesNotIncreaseAndBeatsTheWarmStart) {

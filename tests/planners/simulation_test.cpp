@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <memory>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -100,6 +101,59 @@ TEST(Simulation, AWallStopsTheUserAndTheBoundsHold) {
     blocked = blocked || row.blocked;
   }
   EXPECT_TRUE(blocked);
+}
+
+// A planner that pushes the visitor at a constant velocity and records the
+// own path the simulator hands it.
+class PushAndRecord final : public Planner {
+ public:
+  explicit PushAndRecord(Velocity push) : push_(push) {}
+  std::string Name() const override { return "push"; }
+  PlannerOutput Step(const PlannerState& state, const Velocity& input) override {
+    seen.push_back(state);
+    PlannerOutput out;
+    out.correction = push_;
+    out.output = {input.vx_mps + push_.vx_mps, input.vy_mps + push_.vy_mps, input.omega_dps + push_.omega_dps};
+    return out;
+  }
+  std::vector<PlannerState> seen;
+
+ private:
+  Velocity push_;
+};
+
+TEST(Simulation, HandsThePlannerTheUnguidedOwnPath) {
+  Room& room = GetRoom();
+  // Own input (0.3, 0, 5) from (1, 1, 0); the planner adds (0, 0.2, 0), so the
+  // guided walk drifts 0.2 m/s in y while the own path stays on y = 1.
+  PushAndRecord planner({0.0, 0.2, 0.0});
+  const ConstantInput input({1.0, 1.0, 0.0}, {0.3, 0.0, 5.0}, 1.0);
+  SimulationOptions options;
+  options.dt_s = 0.1;
+  const Trajectory t = Simulate(input, planner, room.motion, room.field, options);
+  ASSERT_EQ(planner.seen.size(), t.rows.size());
+  for (std::size_t k = 0; k < t.rows.size(); ++k) {
+    const PlannerState& s = planner.seen[k];
+    ASSERT_TRUE(s.own_path.has_value());
+    const double time = 0.1 * static_cast<double>(k);
+    EXPECT_NEAR(s.own_path->pose.x_m, 1.0 + 0.3 * time, 1e-9);
+    EXPECT_NEAR(s.own_path->pose.y_m, 1.0, 1e-9);
+    EXPECT_NEAR(s.own_path->pose.theta_deg, 5.0 * time, 1e-9);
+    EXPECT_NEAR(s.own_path->input.vx_mps, 0.3, 1e-12);
+    EXPECT_NEAR(s.pose.y_m - s.own_path->pose.y_m, 0.2 * time, 1e-9);  // the guided walk's drift
+  }
+}
+
+// Into the wall x = 4 at 2 m/s: the own path meets the same wall as the walk.
+TEST(Simulation, TheOwnPathStopsAtWallsToo) {
+  Room& room = GetRoom();
+  PushAndRecord planner({0.0, 0.0, 0.0});
+  const ConstantInput input({3.0, 1.0, 0.0}, {2.0, 0.0, 0.0}, 1.0);
+  const Trajectory t = Simulate(input, planner, room.motion, room.field, {});
+  for (std::size_t k = 0; k < t.rows.size(); ++k) {
+    EXPECT_LE(planner.seen[k].own_path->pose.x_m, 4.0 - room.motion.Options().body_radius_m + 1e-9);
+    EXPECT_EQ(planner.seen[k].own_path->pose.x_m, t.rows[k].pose.x_m);  // no guidance: the same walk
+  }
 }
 
 // Every gradient source, every time step from 1/30 to 1/240 s: the guided

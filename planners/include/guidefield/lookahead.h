@@ -6,19 +6,31 @@
 // input over a horizon H, sampled at N = round(H / dt_plan) knots, and
 // chooses corrections u_0 … u_{N−1} (3-vectors: m/s, m/s, °/s) minimising
 //
-//   J(u) = Σ_{k=1..N} [ Φ(s_k)·dt + λ_dev·|s_k − s_k^input|² ]
+//   J(u) = Σ_{k=1..N} [ Φ(s_k)·dt + λ_dev·|s_k − s_k^input|²
+//                       + λ_reversal·max(0, Φ(s_k) − Φ(s_k^input))² ]
 //        + Σ_{k=0..N−1} [ λ_u·|u_k|² + λ_smooth·|u_k − u_{k−1}|² ]
 //
 // with dt = dt_plan, s_0 the current pose, s_{k+1} = s_k + (v_k + u_k)·dt
-// (θ wrapped), v_k the predicted input at t + k·dt, s_k^input the rollout of
-// the input alone (so s_k − s_k^input = dt·Σ_{j<k} u_j), and u_{−1} the
+// (θ wrapped), v_k the predicted input at t + k·dt, and u_{−1} the
 // correction applied at the previous Step (zero after Reset), so that the
 // smoothness term also holds across re-plans.
 //
-// Units. |·|² over (x, y, θ) counts θ in metres through kDegreesPerMetre
-// (field_source.h): |(a, b, c)|² = a² + b² + (c / kDegreesPerMetre)², so
-// 1 m of deviation weighs as much as 100° and 1 m/s of correction as much as
-// 100 °/s. The Φ term is per second (Φ·dt); the other terms are per knot.
+// s_k^input is where the visitor's own input alone leads: by default
+// (anchor_to_own_path) the own path kept since the walk began
+// (PlannerState::own_path: the unguided walk through the same walls, rolled
+// ahead under its own predicted input), so that the deviation the visitor
+// has already been led is still paid for and the planner steers back toward
+// their own path where guidance gains little. Without an own path (or with
+// the anchor off) s_k^input is the rollout of the input alone from s_0, so
+// s_k − s_k^input = dt·Σ_{j<k} u_j.
+//
+// Units. |·|² over (x, y, θ) counts θ in metres through degrees_per_metre:
+// |(a, b, c)|² = a² + b² + (c / degrees_per_metre)², so with the default
+// 300 °/m, 1 m of deviation weighs as much as 300° and 1 m/s of correction as
+// much as 300 °/s (heading is cheaper than in the cache's metric, 100 °/m,
+// because the deviation a visitor feels is mostly where they stand; see
+// docs/planning.md). The Φ term is per second (Φ·dt); the other terms are
+// per knot.
 //
 // Only u_0 is applied; the next Step re-plans, warm-started from the last
 // plan shifted by the time elapsed between the two Steps (in knots, linearly
@@ -51,7 +63,7 @@
 // gradient). Step throws InputError for a non-finite pose, time or input.
 //
 // Walls and bounds are the motion model's business, as for greedy guidance:
-// the rollout ignores them.
+// the rollout ignores them (the own path, kept by the caller, does not).
 #pragma once
 
 #include <cstdint>
@@ -71,17 +83,36 @@ struct LookaheadTally;  // what a solve's field calls cost (lookahead.cpp)
 enum class LookaheadSolver { kCeres, kSampling };
 const char* LookaheadSolverName(LookaheadSolver solver);  // "ceres", "sampling"
 
-// The defaults of the weights are untuned starting points sized for Φ ≈ 0.03
-// and |∇Φ| ≈ 0.3 per metre (the reference scene, docs/guidance.md).
+// The defaults were chosen by the sweep in docs/planning.md on the reference
+// scene (Φ ≈ 0.03–0.2, |∇Φ| ≈ 0.3 per metre): they are a starting point for
+// another scene, not a law.
 struct LookaheadOptions {
   LookaheadSolver solver = LookaheadSolver::kCeres;
   double horizon_s = 1.0;  // H
   double dt_plan_s = 0.1;  // knot spacing; N = round(H / dt_plan) knots
-  double lambda_dev = 0.1;      // per m² of deviation from the input's own path
-  double lambda_u = 0.02;       // per (m/s)² of correction
+  double lambda_dev = 0.033;    // per m² of deviation from the visitor's own path
+  double lambda_u = 0.005;      // per (m/s)² of correction
   double lambda_smooth = 0.05;  // per (m/s)² of change of correction between knots
-  double max_correction_mps = 0.3;  // bound on the translation of the correction
-  double max_correction_dps = 10.0;  // bound on its rotation
+  // Per knot, per unit Φ²: how much J charges for a predicted view worse than
+  // the own path's at the same knot, λ_reversal·max(0, Φ(s_k) − Φ(s_k^input))².
+  // Guidance exists to lower Φ; this term keeps it from trading a worse view
+  // now for a better one later. 0 turns it off (no own-path evaluations).
+  double lambda_reversal = 10.0;
+  double degrees_per_metre = 300.0;  // how |·|² counts heading (see Units above)
+  double max_correction_mps = 0.5;   // bound on the translation of the correction
+  double max_correction_dps = 30.0;  // bound on its rotation
+  // Measure the deviation from the visitor's own path since the walk began
+  // (PlannerState::own_path, when the caller keeps it) rather than from
+  // where the input alone would lead from the current pose: the planner then
+  // steers back toward the visitor's own path where guidance gains little.
+  bool anchor_to_own_path = true;
+  // Deviation costs more where there is little to gain: when > 0, each Step
+  // scales λ_dev by Φ_ref / Φ(own pose), clamped to [1/4, 4], with Φ(own pose)
+  // the source's Φ where the visitor's own input alone would be now (the
+  // current pose without an own path). So a visitor whose own view is poor
+  // (Φ above Φ_ref) may be led further than one whose view is already good,
+  // as greedy guidance's gain g(Φ) = α·|Φ| (Eq. 5) grows with Φ. 0: fixed λ_dev.
+  double deviation_phi_reference = 0.0;
   // Ceres: at most this many Levenberg–Marquardt iterations per Step.
   int max_iterations = 10;
   // Ceres: compare the analytic Jacobians with numeric ones at every
@@ -97,12 +128,20 @@ struct LookaheadOptions {
   double sigma_fraction = 0.5;
   std::uint64_t seed = 1;
   // Throws InputError naming `context` for a horizon or dt_plan that is not
-  // finite and > 0, dt_plan > horizon, more than 1000 knots, a weight that is
-  // not finite and ≥ 0, a bound that is not finite and > 0, or solver
+  // finite and > 0, dt_plan > horizon, more than 1000 knots, a weight (or
+  // deviation_phi_reference) that is not finite and ≥ 0, a bound or
+  // degrees_per_metre that is not finite and > 0, or solver
   // settings out of range (iterations and samples ≥ 1, elite fraction in
   // (0, 1], sigma fraction finite and > 0).
   void Validate(const std::string& context) const;
   int Knots() const;  // N; valid after Validate
+};
+
+// A difference of two poses: metres, metres, degrees.
+struct PoseOffset {
+  double dx_m = 0.0;
+  double dy_m = 0.0;
+  double dtheta_deg = 0.0;
 };
 
 // One look-ahead problem: where the rollout starts, the predicted input at
@@ -111,6 +150,16 @@ struct LookaheadProblem {
   Pose start;
   std::vector<Velocity> input;  // N knots
   Velocity previous_correction;
+  // s_0 − s_0^input, how far the visitor already is from their own path
+  // (metres, metres, degrees wrapped to [−180, 180)); zero anchors the
+  // deviation term at the start pose.
+  PoseOffset start_deviation;
+  // The own path's predicted input at each knot (N knots), or empty for the
+  // same as `input`. s_k − s_k^input = start_deviation
+  //   + dt·Σ_{j<k} (input_j − own_input_j + u_j).
+  std::vector<Velocity> own_input;
+  // λ_dev of this problem = LookaheadOptions::lambda_dev × this (> 0).
+  double deviation_weight_scale = 1.0;
 };
 
 // J of `corrections` (N knots) for `problem`, with Φ from FieldSource::Value.
@@ -122,7 +171,7 @@ double LookaheadCost(const FieldSource& field, const LookaheadOptions& options, 
 struct LookaheadDiagnostics {
   LookaheadProblem problem;       // the problem solved
   std::vector<Velocity> plan;     // the corrections chosen (before the final cap)
-  std::vector<double> cost_history;  // J at the warm start, then after each iteration
+  std::vector<double> cost_history;  // J at the warm start, then after each accepted iteration
   int iterations = 0;
   bool solver_failed = false;  // Ceres reported a failure (the warm start is then kept)
   std::string solver_message;  // Ceres' one-line report; empty for sampling

@@ -12,7 +12,7 @@
 // lookahead_cost.h), with u_{−1} = 0, plus an end condition:
 //
 //   minimise  J(u) + P(u),
-//   P(u) = w_end·[ max(0, |e_xy| − z_m)² + (max(0, |e_θ| − z_deg) / kDegreesPerMetre)² ]
+//   P(u) = w_end·[ max(0, |e_xy| − z_m)² + (max(0, |e_θ| − z_deg) / degrees_per_metre)² ]
 //   z = (1 − end_margin)·tolerance
 //
 // where e = s_N − s_N^input = dt·Σ u_k is where the optimised rollout ends
@@ -58,12 +58,14 @@ struct OfflineOptions {
   double lambda_dev = LookaheadOptions{}.lambda_dev;
   double lambda_u = LookaheadOptions{}.lambda_u;
   double lambda_smooth = LookaheadOptions{}.lambda_smooth;
+  double lambda_reversal = LookaheadOptions{}.lambda_reversal;
   double max_correction_mps = LookaheadOptions{}.max_correction_mps;
   double max_correction_dps = LookaheadOptions{}.max_correction_dps;
+  double degrees_per_metre = LookaheadOptions{}.degrees_per_metre;
   // The end condition: within end_tolerance_m (position) and
   // end_tolerance_deg (heading) of where the input alone ends, enforced by
   // the dead-zone penalty P above with weight end_weight per m² (heading in
-  // metres through kDegreesPerMetre).
+  // metres through degrees_per_metre).
   double end_tolerance_m = 0.1;
   double end_tolerance_deg = 5.0;
   double end_weight = 1e4;
@@ -74,7 +76,8 @@ struct OfflineOptions {
   // Throws InputError naming `context` for a knot spacing that is not finite
   // and > 0, a weight that is not finite and ≥ 0, an end weight that is not
   // finite and > 0, a tolerance that is not finite and ≥ 0, a bound that is
-  // not finite and > 0, an end margin outside [0, 1), or max_iterations < 1.
+  // not finite and > 0 (degrees_per_metre too), an end margin outside
+  // [0, 1), or max_iterations < 1.
   void Validate(const std::string& context) const;
   // The same weights and bounds as LookaheadOptions (horizon = dt = dt_knot),
   // for LookaheadCost.

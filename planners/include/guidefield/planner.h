@@ -4,16 +4,34 @@
 // look-ahead planner and the offline optimiser (issue 5) build on it.
 #pragma once
 
+#include <optional>
 #include <string>
+#include <utility>
 
 #include "guidefield/field_source.h"
 #include "guidefield/motion.h"
 
 namespace gf {
 
+// Where the visitor's own input alone would have taken them: the same input
+// device mapped to motion without any guidance, from the same start, through
+// the same walls. An application knows its own input mapping, so it can keep
+// this "own path" beside the guided one; the simulator does (Simulate).
+struct OwnPath {
+  Pose pose;       // where the own input alone would be now
+  Velocity input;  // the own input there (differs from the guided input when
+                   // the input turns with the heading, as a joystick's does)
+};
+
 struct PlannerState {
+  PlannerState() = default;
+  PlannerState(const Pose& pose_now, double t_now_s, std::optional<OwnPath> own = std::nullopt)
+      : pose(pose_now), t_s(t_now_s), own_path(std::move(own)) {}
   Pose pose;
   double t_s = 0.0;
+  // Absent when the caller does not keep it; planners that anchor to the
+  // visitor's own path (lookahead.h) then anchor to the current pose.
+  std::optional<OwnPath> own_path;
 };
 
 struct PlannerOutput {

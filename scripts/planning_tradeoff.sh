@@ -1,0 +1,68 @@
+#!/usr/bin/env bash
+# Mean Φ against mean deviation for greedy guidance (a sweep of α) and the
+# look-ahead planners (a sweep of λ_dev), on Scene 1, Scene 2 and the batch:
+# runs `guidefield compare` once per pair of settings and writes
+#   OUT/tradeoff.csv   scenario,method,setting,mean_phi,mean_deviation_m,reversal_fraction
+#   OUT/tradeoff.gp    the gnuplot script, and OUT/tradeoff.png / .svg from it.
+# Usage: scripts/planning_tradeoff.sh SCENE_JSON OUT_DIR [WALKS]
+# Takes about 30 s per setting on two cores (5 settings).
+set -euo pipefail
+if [[ $# -lt 2 || "$1" == "-h" || "$1" == "--help" ]]; then
+  sed -n '2,8p' "$0" | sed 's/^# \{0,1\}//'
+  exit $([[ $# -lt 2 ]] && echo 2 || echo 0)
+fi
+scene=$1
+out=$2
+walks=${3:-20}
+cli="$(dirname "$0")/../build/bin/guidefield"
+[[ -x "$cli" ]] || { echo "planning_tradeoff: $cli not built (run scripts/build.sh)" >&2; exit 1; }
+[[ -f "$scene" ]] || { echo "planning_tradeoff: $scene: no such scene file" >&2; exit 1; }
+mkdir -p "$out"
+alphas=(5 10 20 40 80)
+lambdas=(0.12 0.06 0.033 0.02 0.01)
+csv="$out/tradeoff.csv.part"
+echo "scenario,method,setting,mean_phi,mean_deviation_m,reversal_fraction" > "$csv"
+for i in "${!alphas[@]}"; do
+  a=${alphas[$i]}
+  l=${lambdas[$i]}
+  echo "planning_tradeoff: alpha $a, lambda_dev $l ($((i + 1))/${#alphas[@]})" >&2
+  "$cli" compare --scene "$scene" --walks "$walks" --alpha "$a" --lambda-dev "$l" --out "$out/run_$i" > "$out/run_$i.log"
+  python3 - "$out/run_$i/summary.json" "$a" "$l" >> "$csv" <<'PY'
+import json, sys
+summary = json.load(open(sys.argv[1]))
+for scenario in ("scene1", "scene2", "batch"):
+    for method, setting in (("none", "-"), ("greedy", "alpha=" + sys.argv[2]),
+                            ("planned-ceres", "lambda_dev=" + sys.argv[3]),
+                            ("planned-sampling", "lambda_dev=" + sys.argv[3])):
+        c = summary[scenario][method]
+        print(f"{scenario},{method},{setting},{c['mean_phi']:.6f},{c['mean_deviation_m']:.6f},{c['reversal_fraction']:.4f}")
+PY
+done
+mv "$csv" "$out/tradeoff.csv"
+cat > "$out/tradeoff.gp" <<'GP'
+# Re-plot with: gnuplot tradeoff.gp (reads tradeoff.csv beside it)
+set datafile separator ","
+set key outside right top
+set grid
+set xlabel "mean deviation from the visitor's own walk (m)"
+set ylabel "mean Phi of the rendered view"
+do for [fmt in "pngcairo svg"] {
+  if (fmt eq "svg") { set terminal svg size 1500,460 dynamic background rgb "white"; set output "tradeoff.svg" } \
+  else { set terminal pngcairo size 1500,460; set output "tradeoff.png" }
+  set multiplot layout 1,3
+  do for [s in "scene1 scene2 batch"] {
+    set title s
+    plot "< grep '^".s.",greedy,' tradeoff.csv" using 5:4 with linespoints pt 7 lc rgb "#d62728" title "greedy (alpha 5..80)", \
+         "< grep '^".s.",planned-ceres,' tradeoff.csv" using 5:4 with linespoints pt 5 lc rgb "#1f77b4" title "planned-ceres (lambda_dev 0.12..0.01)", \
+         "< grep '^".s.",planned-sampling,' tradeoff.csv" using 5:4 with linespoints pt 9 lc rgb "#2ca02c" title "planned-sampling", \
+         "< grep '^".s.",none,' tradeoff.csv | head -1" using 5:4 with points pt 3 ps 2 lc rgb "black" title "none"
+  }
+  unset multiplot
+}
+GP
+if command -v gnuplot > /dev/null; then
+  (cd "$out" && gnuplot tradeoff.gp)
+  echo "wrote $out/tradeoff.csv, tradeoff.gp, tradeoff.png, tradeoff.svg"
+else
+  echo "wrote $out/tradeoff.csv, tradeoff.gp (gnuplot not found: no pictures)"
+fi
