@@ -6,3 +6,7 @@ target_link_libraries(guidefield_bench PRIVATE guidefield gf_warnings benchmark:
 add_executable(guidefield_gradient_bench gradient_bench.cpp)
 set_target_properties(guidefield_gradient_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 target_link_libraries(guidefield_gradient_bench PRIVATE guidefield gf_warnings benchmark::benchmark)
+
+add_executable(guidefield_planner_bench planner_bench.cpp)
+set_target_properties(guidefield_planner_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+target_link_libraries(guidefield_planner_bench PRIVATE guidefield_planners guidefield gf_warnings benchmark::benchmark)

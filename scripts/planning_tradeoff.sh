@@ -42,13 +42,14 @@ mv "$csv" "$out/tradeoff.csv"
 cat > "$out/tradeoff.gp" <<'GP'
 # Re-plot with: gnuplot tradeoff.gp (reads tradeoff.csv beside it)
 set datafile separator ","
-set key outside right top
+set key inside top right noenhanced font ",9"
 set grid
+set xrange [0:0.6]  # greedy at alpha 80 leaves Scene 1's chart (1.5 m): see tradeoff.csv
 set xlabel "mean deviation from the visitor's own walk (m)"
 set ylabel "mean Phi of the rendered view"
 do for [fmt in "pngcairo svg"] {
-  if (fmt eq "svg") { set terminal svg size 1500,460 dynamic background rgb "white"; set output "tradeoff.svg" } \
-  else { set terminal pngcairo size 1500,460; set output "tradeoff.png" }
+  if (fmt eq "svg") { set terminal svg size 1500,500 dynamic background rgb "white" noenhanced; set output "tradeoff.svg" } \
+  else { set terminal pngcairo size 1500,500 noenhanced; set output "tradeoff.png" }
   set multiplot layout 1,3
   do for [s in "scene1 scene2 batch"] {
     set title s

@@ -1,0 +1,107 @@
+// Microbenchmarks of one guidance step, side by side in one run: greedy
+// Eq. 4–5 against the look-ahead planner (Ceres and sampling solvers, the
+// default H = 1 s, 10 knots), all on the global surrogate of the reference
+// bathhouse scene, one thread. Each iteration is one step of a walk at
+// 0.83 m/s along the heading, warm-started from the step before, with the
+// visitor 5 cm off their own path (so the deviation and reversal terms are
+// live); the walk restarts from the next random pose every 90 steps (1 s).
+//
+//   build/bin/guidefield_planner_bench
+//
+// The surrogate is fitted once, outside the timed loop (about 10 s).
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <memory>
+#include <vector>
+
+#include "guidefield/bathhouse.h"
+#include "guidefield/cache.h"
+#include "guidefield/direct_field.h"
+#include "guidefield/field.h"
+#include "guidefield/fingerprint.h"
+#include "guidefield/global_surrogate.h"
+#include "guidefield/guidance.h"
+#include "guidefield/lookahead.h"
+#include "guidefield/sampling.h"
+
+namespace {
+
+constexpr double kDtS = 1.0 / 90.0;
+constexpr double kPi = 3.14159265358979323846;
+
+struct Fixture {
+  gf::Scene scene = gf::MakeBathhouse();
+  std::unique_ptr<gf::FieldEvaluator> field;
+  std::unique_ptr<gf::GlobalSurrogate> global;
+  std::vector<gf::Pose> starts;
+  Fixture() {
+    gf::FieldOptions options = gf::FieldOptions::FromScene(scene);
+    options.threads = 1;
+    field = std::make_unique<gf::FieldEvaluator>(scene, options);
+    const std::uint64_t fingerprint = gf::FieldFingerprint(scene, options);
+    gf::DirectField direct(*field);
+    gf::CachedField cache(direct, fingerprint);
+    const auto samples =
+        gf::SampleField(cache, gf::RandomWalkablePoses(scene, field->GetRaycaster(), 12000, 1), "samples", false);
+    global = std::make_unique<gf::GlobalSurrogate>(
+        gf::GlobalSurrogate::Fit(samples, scene.Settings().bounds, gf::GlobalSurrogateOptions{}, fingerprint));
+    starts = gf::RandomWalkablePoses(scene, field->GetRaycaster(), 64, 3);
+  }
+};
+
+Fixture& Get() {
+  static Fixture fixture;
+  return fixture;
+}
+
+// Steps `planner` along straight walks from the fixture's starts.
+void StepAlongWalks(benchmark::State& state, gf::Planner& planner) {
+  Fixture& f = Get();
+  std::size_t walk = 0;
+  int step = 0;
+  gf::Pose pose = f.starts[0];
+  for (auto _ : state) {
+    if (step == 90) {
+      step = 0;
+      walk = (walk + 1) % f.starts.size();
+      pose = f.starts[walk];
+      planner.Reset();
+    }
+    const double heading = pose.theta_deg * kPi / 180.0;
+    const gf::Velocity input{0.83 * std::cos(heading), 0.83 * std::sin(heading), 0.0};
+    gf::OwnPath own{{pose.x_m - 0.05, pose.y_m, pose.theta_deg}, input};
+    const gf::PlannerOutput out = planner.Step({pose, step * kDtS, own}, input);
+    benchmark::DoNotOptimize(out);
+    pose.x_m += out.output.vx_mps * kDtS;
+    pose.y_m += out.output.vy_mps * kDtS;
+    pose.theta_deg = gf::WrapDegrees(pose.theta_deg + out.output.omega_dps * kDtS);
+    ++step;
+  }
+}
+
+void BM_Step_Greedy(benchmark::State& state) {
+  gf::GuidanceOptions options;
+  options.alpha = 20.0;
+  gf::GreedyGuidance greedy(*Get().global, options);
+  StepAlongWalks(state, greedy);
+}
+
+void BM_Step_PlannedCeres(benchmark::State& state) {
+  gf::LookaheadPlanner planner(*Get().global, {});
+  StepAlongWalks(state, planner);
+}
+
+void BM_Step_PlannedSampling(benchmark::State& state) {
+  gf::LookaheadOptions options;
+  options.solver = gf::LookaheadSolver::kSampling;
+  gf::LookaheadPlanner planner(*Get().global, options);
+  StepAlongWalks(state, planner);
+}
+
+}  // namespace
+
+BENCHMARK(BM_Step_Greedy)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Step_PlannedCeres)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Step_PlannedSampling)->Unit(benchmark::kMicrosecond);
+BENCHMARK_MAIN();
