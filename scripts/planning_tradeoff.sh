@@ -7,10 +7,9 @@
 # Usage: scripts/planning_tradeoff.sh SCENE_JSON OUT_DIR [WALKS]
 # Takes about 30 s per setting on two cores (5 settings).
 set -euo pipefail
-if [[ $# -lt 2 || "$1" == "-h" || "$1" == "--help" ]]; then
-  sed -n '2,8p' "$0" | sed 's/^# \{0,1\}//'
-  exit $([[ $# -lt 2 ]] && echo 2 || echo 0)
-fi
+usage() { sed -n '2,8p' "$0" | sed 's/^# \{0,1\}//'; }
+if [[ "${1:-}" == "-h" || "${1:-}" == "--help" ]]; then usage; exit 0; fi
+if [[ $# -lt 2 ]]; then usage >&2; exit 2; fi
 scene=$1
 out=$2
 walks=${3:-20}
