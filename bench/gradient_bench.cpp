@@ -12,6 +12,7 @@
 #include <memory>
 #include <vector>
 
+#include "bench_fixtures.h"
 #include "guidefield/bathhouse.h"
 #include "guidefield/cache.h"
 #include "guidefield/direct_field.h"
@@ -34,11 +35,9 @@ struct Fixture {
   std::unique_ptr<gf::SampledGrid> grid;
   std::unique_ptr<gf::GlobalSurrogate> global;
   Fixture() {
-    gf::FieldOptions options = gf::FieldOptions::FromScene(scene);
-    options.threads = 1;
-    field = std::make_unique<gf::FieldEvaluator>(scene, options);
+    field = gf::bench::OneThreadField(scene);
     direct = std::make_unique<gf::DirectField>(*field);
-    fingerprint = gf::FieldFingerprint(scene, options);
+    fingerprint = gf::FieldFingerprint(scene, field->Options());
     poses = gf::RandomWalkablePoses(scene, field->GetRaycaster(), 256, 7);
   }
   const gf::SampledGrid& Grid() {
@@ -50,13 +49,7 @@ struct Fixture {
     return *grid;
   }
   const gf::GlobalSurrogate& Global() {
-    if (!global) {
-      gf::CachedField cache(*direct, fingerprint);
-      const auto samples = gf::SampleField(cache, gf::RandomWalkablePoses(scene, field->GetRaycaster(), 12000, 1),
-                                           "samples", false);
-      global = std::make_unique<gf::GlobalSurrogate>(
-          gf::GlobalSurrogate::Fit(samples, scene.Settings().bounds, gf::GlobalSurrogateOptions{}, fingerprint));
-    }
+    if (!global) global = gf::bench::FitGlobal(scene, *field, *direct, fingerprint);
     return *global;
   }
 };

@@ -15,12 +15,9 @@
 #include <memory>
 #include <vector>
 
+#include "bench_fixtures.h"
 #include "guidefield/bathhouse.h"
-#include "guidefield/cache.h"
-#include "guidefield/direct_field.h"
-#include "guidefield/field.h"
 #include "guidefield/fingerprint.h"
-#include "guidefield/global_surrogate.h"
 #include "guidefield/guidance.h"
 #include "guidefield/lookahead.h"
 #include "guidefield/sampling.h"
@@ -36,16 +33,9 @@ struct Fixture {
   std::unique_ptr<gf::GlobalSurrogate> global;
   std::vector<gf::Pose> starts;
   Fixture() {
-    gf::FieldOptions options = gf::FieldOptions::FromScene(scene);
-    options.threads = 1;
-    field = std::make_unique<gf::FieldEvaluator>(scene, options);
-    const std::uint64_t fingerprint = gf::FieldFingerprint(scene, options);
-    gf::DirectField direct(*field);
-    gf::CachedField cache(direct, fingerprint);
-    const auto samples =
-        gf::SampleField(cache, gf::RandomWalkablePoses(scene, field->GetRaycaster(), 12000, 1), "samples", false);
-    global = std::make_unique<gf::GlobalSurrogate>(
-        gf::GlobalSurrogate::Fit(samples, scene.Settings().bounds, gf::GlobalSurrogateOptions{}, fingerprint));
+    field = gf::bench::OneThreadField(scene);
+    const gf::DirectField direct(*field);
+    global = gf::bench::FitGlobal(scene, *field, direct, gf::FieldFingerprint(scene, field->Options()));
     starts = gf::RandomWalkablePoses(scene, field->GetRaycaster(), 64, 3);
   }
 };

@@ -471,13 +471,7 @@ int RunCompare(const CompareArgs& args) {
     methods.push_back({solver == LookaheadSolver::kCeres ? "planned-ceres" : "planned-sampling",
                        make([lookahead](const FieldSource& s) { return std::make_unique<LookaheadPlanner>(s, lookahead); })});
   }
-  OfflineOptions offline;
-  offline.lambda_dev = args.planning.lambda_dev;
-  offline.lambda_u = args.planning.lambda_u;
-  offline.lambda_smooth = args.planning.lambda_smooth;
-  offline.lambda_reversal = args.planning.lambda_reversal;
-  offline.max_correction_mps = args.planning.max_correction_mps;
-  offline.max_correction_dps = args.planning.max_correction_dps;
+  const OfflineOptions offline = OfflineOptions{}.WithCostOf(args.planning);
   offline.Validate("offline options");
   // The offline optimum knows the whole input: it plans when it is made.
   methods.push_back({"offline", [&, offline](const Scenario& scenario) -> std::unique_ptr<Planner> {

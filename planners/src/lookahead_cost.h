@@ -100,19 +100,28 @@ inline double InputDrift(const LookaheadProblem& problem, int k, int c) {
          Component(problem.own_input[static_cast<std::size_t>(k)], c);
 }
 
-// States s_1 … s_N of the rollout of `problem` under corrections `x` (3N).
-inline void Rollout(const LookaheadProblem& problem, double dt, const double* x, std::vector<Pose>& states) {
-  const int knots = static_cast<int>(problem.input.size());
+// States s_1 … s_N from `start` under `inputs` plus corrections `x` (3N;
+// null for none): s_{k+1} = s_k + (v_k + u_k)·dt, θ wrapped.
+inline void Integrate(const Pose& start, const std::vector<Velocity>& inputs, double dt, const double* x,
+                      std::vector<Pose>& states) {
+  const int knots = static_cast<int>(inputs.size());
   states.resize(static_cast<std::size_t>(knots));
-  Pose s = problem.start;
+  Pose s = start;
   s.theta_deg = WrapDegrees(s.theta_deg);
   for (int k = 0; k < knots; ++k) {
-    const Velocity& v = problem.input[static_cast<std::size_t>(k)];
-    s.x_m += (v.vx_mps + x[3 * k]) * dt;
-    s.y_m += (v.vy_mps + x[3 * k + 1]) * dt;
-    s.theta_deg = WrapDegrees(s.theta_deg + (v.omega_dps + x[3 * k + 2]) * dt);
+    const Velocity& v = inputs[static_cast<std::size_t>(k)];
+    const double u[3] = {x != nullptr ? x[3 * k] : 0.0, x != nullptr ? x[3 * k + 1] : 0.0,
+                         x != nullptr ? x[3 * k + 2] : 0.0};
+    s.x_m += (v.vx_mps + u[0]) * dt;
+    s.y_m += (v.vy_mps + u[1]) * dt;
+    s.theta_deg = WrapDegrees(s.theta_deg + (v.omega_dps + u[2]) * dt);
     states[static_cast<std::size_t>(k)] = s;
   }
+}
+
+// States s_1 … s_N of the rollout of `problem` under corrections `x` (3N).
+inline void Rollout(const LookaheadProblem& problem, double dt, const double* x, std::vector<Pose>& states) {
+  Integrate(problem.start, problem.input, dt, x, states);
 }
 
 // The quadratic terms of J (deviation, correction, smoothness) for `x`.
@@ -139,18 +148,10 @@ inline double QuadraticTerms(const LookaheadOptions& o, const LookaheadProblem& 
 // The own path's states s_1^input … s_N^input: from s_0 − start_deviation
 // under own_input (or input when own_input is empty), no corrections.
 inline void OwnRollout(const LookaheadProblem& problem, double dt, std::vector<Pose>& states) {
-  const int knots = static_cast<int>(problem.input.size());
-  const std::vector<Velocity>& own = problem.own_input.empty() ? problem.input : problem.own_input;
-  states.resize(static_cast<std::size_t>(knots));
-  Pose s{problem.start.x_m - problem.start_deviation.dx_m, problem.start.y_m - problem.start_deviation.dy_m,
-         WrapDegrees(problem.start.theta_deg - problem.start_deviation.dtheta_deg)};
-  for (int k = 0; k < knots; ++k) {
-    const Velocity& v = own[static_cast<std::size_t>(k)];
-    s.x_m += v.vx_mps * dt;
-    s.y_m += v.vy_mps * dt;
-    s.theta_deg = WrapDegrees(s.theta_deg + v.omega_dps * dt);
-    states[static_cast<std::size_t>(k)] = s;
-  }
+  const Pose own_start{problem.start.x_m - problem.start_deviation.dx_m,
+                       problem.start.y_m - problem.start_deviation.dy_m,
+                       problem.start.theta_deg - problem.start_deviation.dtheta_deg};
+  Integrate(own_start, problem.own_input.empty() ? problem.input : problem.own_input, dt, nullptr, states);
 }
 
 // Φ(s_k^input) for the reversal term; empty when lambda_reversal is 0 (the

@@ -136,6 +136,18 @@ LookaheadOptions OfflineOptions::CostOptions() const {
   return o;
 }
 
+OfflineOptions OfflineOptions::WithCostOf(const LookaheadOptions& lookahead) const {
+  OfflineOptions o = *this;
+  o.lambda_dev = lookahead.lambda_dev;
+  o.lambda_u = lookahead.lambda_u;
+  o.lambda_smooth = lookahead.lambda_smooth;
+  o.lambda_reversal = lookahead.lambda_reversal;
+  o.degrees_per_metre = lookahead.degrees_per_metre;
+  o.max_correction_mps = lookahead.max_correction_mps;
+  o.max_correction_dps = lookahead.max_correction_dps;
+  return o;
+}
+
 LookaheadProblem MakeOfflineProblem(const Scenario& scenario, const OfflineOptions& options) {
   options.Validate("offline");
   const std::string context = "offline: scenario " + scenario.Name();

@@ -92,6 +92,30 @@ Walk WalkWith(Planner& planner, const Scenario& scenario, double dt) {
   return walk;
 }
 
+TEST(OfflineOptions, TakesTheLookaheadCostAndGivesItBack) {
+  LookaheadOptions lookahead;
+  lookahead.lambda_dev = 0.7;
+  lookahead.lambda_u = 0.6;
+  lookahead.lambda_smooth = 0.5;
+  lookahead.lambda_reversal = 40.0;
+  lookahead.degrees_per_metre = 150.0;
+  lookahead.max_correction_mps = 0.4;
+  lookahead.max_correction_dps = 12.0;
+  OfflineOptions base;
+  base.end_tolerance_m = 0.3;
+  const OfflineOptions offline = base.WithCostOf(lookahead);
+  EXPECT_EQ(offline.end_tolerance_m, 0.3);  // its own settings are kept
+  const LookaheadOptions back = offline.CostOptions();
+  EXPECT_EQ(back.lambda_dev, 0.7);
+  EXPECT_EQ(back.lambda_u, 0.6);
+  EXPECT_EQ(back.lambda_smooth, 0.5);
+  EXPECT_EQ(back.lambda_reversal, 40.0);
+  EXPECT_EQ(back.degrees_per_metre, 150.0);
+  EXPECT_EQ(back.max_correction_mps, 0.4);
+  EXPECT_EQ(back.max_correction_dps, 12.0);
+  EXPECT_EQ(back.horizon_s, offline.dt_knot_s);
+}
+
 TEST(OfflineOptions, RejectsBadSettings) {
   OfflineOptions o;
   EXPECT_NO_THROW(o.Validate("test"));

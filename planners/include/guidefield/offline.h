@@ -82,6 +82,10 @@ struct OfflineOptions {
   // The same weights and bounds as LookaheadOptions (horizon = dt = dt_knot),
   // for LookaheadCost.
   LookaheadOptions CostOptions() const;
+  // These options with J's weights, degrees_per_metre and the correction
+  // bounds taken from `lookahead` (the inverse of CostOptions), so that the
+  // offline optimum minimises the same J as a look-ahead planner.
+  OfflineOptions WithCostOf(const LookaheadOptions& lookahead) const;
 };
 
 struct OfflinePlan {
