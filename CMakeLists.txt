@@ -9,9 +9,19 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(GNUInstallDirs)
 
-option(GF_BUILD_TESTS "Build the GoogleTest suite" ON)
-option(GF_BUILD_BENCH "Build the Google Benchmark executable" ON)
+# Tests and benchmarks are for guidefield's own developers: on when guidefield
+# is the top-level project, off when another project adds it as a
+# subdirectory (so that a consumer needs neither GoogleTest nor Benchmark).
+if(CMAKE_SOURCE_DIR STREQUAL CMAKE_CURRENT_SOURCE_DIR)
+  set(GF_IS_TOP_LEVEL ON)
+else()
+  set(GF_IS_TOP_LEVEL OFF)
+endif()
+option(GF_BUILD_TESTS "Build the GoogleTest suite" ${GF_IS_TOP_LEVEL})
+option(GF_BUILD_BENCH "Build the Google Benchmark executables" ${GF_IS_TOP_LEVEL})
+option(GF_BUILD_EXAMPLES "Build the example programs" ON)
 option(GF_WERROR "Treat warnings as errors" OFF)
 
 # Every dependency is a Debian package (scripts/install-deps.sh).
@@ -36,6 +46,21 @@ endif()
 add_subdirectory(lib)
 add_subdirectory(planners)
 add_subdirectory(apps)
+if(GF_BUILD_EXAMPLES)
+  add_subdirectory(examples)
+endif()
+
+# The installed package: find_package(guidefield) gives guidefield::guidefield,
+# guidefield::planners and the optional guidefield::{scenes,viz,study,experiments}.
+include(CMakePackageConfigHelpers)
+set(GF_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/guidefield)
+install(EXPORT guidefieldTargets NAMESPACE guidefield:: DESTINATION ${GF_CMAKE_DIR})
+configure_package_config_file(cmake/guidefieldConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/guidefieldConfig.cmake INSTALL_DESTINATION ${GF_CMAKE_DIR})
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/guidefieldConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/guidefieldConfig.cmake
+  ${CMAKE_CURRENT_BINARY_DIR}/guidefieldConfigVersion.cmake DESTINATION ${GF_CMAKE_DIR})
 if(GF_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)

@@ -1,12 +1,11 @@
 add_executable(guidefield_bench field_bench.cpp)
 set_target_properties(guidefield_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
-target_include_directories(guidefield_bench PRIVATE ${CMAKE_SOURCE_DIR}/lib/src)
-target_link_libraries(guidefield_bench PRIVATE guidefield gf_warnings benchmark::benchmark TBB::tbb embree)
+target_link_libraries(guidefield_bench PRIVATE guidefield guidefield_scenes guidefield_internal gf_warnings benchmark::benchmark TBB::tbb embree)
 
 add_executable(guidefield_gradient_bench gradient_bench.cpp)
 set_target_properties(guidefield_gradient_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
-target_link_libraries(guidefield_gradient_bench PRIVATE guidefield gf_warnings benchmark::benchmark)
+target_link_libraries(guidefield_gradient_bench PRIVATE guidefield guidefield_scenes gf_warnings benchmark::benchmark)
 
 add_executable(guidefield_planner_bench planner_bench.cpp)
 set_target_properties(guidefield_planner_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
-target_link_libraries(guidefield_planner_bench PRIVATE guidefield_planners guidefield gf_warnings benchmark::benchmark)
+target_link_libraries(guidefield_planner_bench PRIVATE guidefield_planners guidefield guidefield_scenes gf_warnings benchmark::benchmark)

@@ -5,11 +5,11 @@
 #include <cstdint>
 #include <memory>
 
-#include "guidefield/cache.h"
-#include "guidefield/direct_field.h"
-#include "guidefield/field.h"
-#include "guidefield/global_surrogate.h"
-#include "guidefield/sampling.h"
+#include "guidefield/sources/cache.h"
+#include "guidefield/sources/direct_field.h"
+#include "guidefield/field/field.h"
+#include "guidefield/sources/global_surrogate.h"
+#include "guidefield/sources/sampling.h"
 
 namespace gf::bench {
 
@@ -25,7 +25,7 @@ inline std::unique_ptr<FieldEvaluator> OneThreadField(const Scene& scene) {
 inline std::unique_ptr<GlobalSurrogate> FitGlobal(const Scene& scene, const FieldEvaluator& field,
                                                   const DirectField& direct, std::uint64_t fingerprint) {
   CachedField cache(direct, fingerprint);
-  const auto samples = SampleField(cache, RandomWalkablePoses(scene, field.GetRaycaster(), 12000, 1), "samples", false);
+  const auto samples = SampleField(cache, RandomWalkablePoses(scene, field.GetRaycaster(), 12000, 1), "samples", {});
   return std::make_unique<GlobalSurrogate>(
       GlobalSurrogate::Fit(samples, scene.Settings().bounds, GlobalSurrogateOptions{}, fingerprint));
 }

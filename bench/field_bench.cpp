@@ -15,9 +15,9 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
-#include "guidefield/bathhouse.h"
-#include "guidefield/field.h"
-#include "guidefield/sampling.h"
+#include "guidefield/scenes/bathhouse.h"
+#include "guidefield/field/field.h"
+#include "guidefield/sources/sampling.h"
 
 namespace {
 

@@ -13,16 +13,16 @@
 #include <vector>
 
 #include "bench_fixtures.h"
-#include "guidefield/bathhouse.h"
-#include "guidefield/cache.h"
-#include "guidefield/direct_field.h"
-#include "guidefield/field.h"
-#include "guidefield/fingerprint.h"
-#include "guidefield/finite_difference.h"
-#include "guidefield/global_surrogate.h"
-#include "guidefield/grid.h"
-#include "guidefield/local_surrogate.h"
-#include "guidefield/sampling.h"
+#include "guidefield/scenes/bathhouse.h"
+#include "guidefield/sources/cache.h"
+#include "guidefield/sources/direct_field.h"
+#include "guidefield/field/field.h"
+#include "guidefield/store/fingerprint.h"
+#include "guidefield/sources/finite_difference.h"
+#include "guidefield/sources/global_surrogate.h"
+#include "guidefield/sources/grid.h"
+#include "guidefield/sources/local_surrogate.h"
+#include "guidefield/sources/sampling.h"
 
 namespace {
 
@@ -43,7 +43,6 @@ struct Fixture {
   const gf::SampledGrid& Grid() {
     if (!grid) {
       gf::GridOptions options;
-      options.progress = false;
       grid = std::make_unique<gf::SampledGrid>(*direct, scene.Settings().bounds, options, fingerprint);
     }
     return *grid;

@@ -1,48 +1,56 @@
-# libguidefield: everything from scene files up to the field sources.
-add_library(guidefield
-  src/bathhouse.cpp
-  src/binary_io.cpp
-  src/cache.cpp
-  src/camera.cpp
-  src/chart.cpp
-  src/colormap.cpp
-  src/direct_field.cpp
-  src/field.cpp
-  src/field_source.cpp
-  src/field_store.cpp
-  src/files.cpp
-  src/fingerprint.cpp
-  src/finite_difference.cpp
-  src/global_surrogate.cpp
-  src/gradient_study.cpp
-  src/grid.cpp
-  src/heatmap.cpp
-  src/image.cpp
-  src/json_util.cpp
-  src/local_surrogate.cpp
-  src/mesh.cpp
-  src/mesh_validate.cpp
-  src/progress.cpp
-  src/quality.cpp
-  src/quality_kernel.cpp
-  src/raycaster.cpp
-  src/reference.cpp
-  src/report.cpp
-  src/sampling.cpp
-  src/scene.cpp
-  src/slice.cpp
-  src/view.cpp
-  src/visibility.cpp
-  src/walkable.cpp
-)
-add_library(guidefield::guidefield ALIAS guidefield)
-target_include_directories(guidefield
-  PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+# The libraries up to the field sources, one target per job:
+#   guidefield           core, scene, raycast, field, sources, store (+ the private internal/)
+#   guidefield_scenes    the built-in reference scene
+#   guidefield_viz       pictures: PNG images, heatmaps, gnuplot charts
+#   guidefield_study     the accuracy reference and the speed-accuracy study
+# The core links none of the others; headers live in include/guidefield/<layer>/,
+# sources mirror them in src/<layer>/.
+
+# Build-only: the project's private helpers (src/internal/: checks, the one
+# file writer, binary container, hash, JSON and number parsing, progress
+# counting). Every target of this project may use them; they are never
+# installed, and no public header includes one.
+add_library(guidefield_internal INTERFACE)
+target_include_directories(guidefield_internal INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+
+function(gf_library target export_name)
+  set_target_properties(${target} PROPERTIES EXPORT_NAME ${export_name} POSITION_INDEPENDENT_CODE ON)
+  add_library(guidefield::${export_name} ALIAS ${target})
+  target_include_directories(${target} PUBLIC
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  target_link_libraries(${target} PRIVATE $<BUILD_INTERFACE:guidefield_internal> $<BUILD_INTERFACE:gf_warnings>)
+endfunction()
+
+file(GLOB GF_CORE_SOURCES CONFIGURE_DEPENDS
+  src/core/*.cpp src/scene/*.cpp src/raycast/*.cpp src/field/*.cpp src/sources/*.cpp src/store/*.cpp
+  src/internal/*.cpp)
+add_library(guidefield ${GF_CORE_SOURCES})
+gf_library(guidefield guidefield)
 target_link_libraries(guidefield
   PUBLIC glm::glm
-  PRIVATE gf_warnings embree Ceres::ceres OpenMeshCore OpenMeshTools flann::flann_cpp
-          TBB::tbb nlohmann_json::nlohmann_json stb::stb)
+  PRIVATE embree Ceres::ceres OpenMeshCore OpenMeshTools flann::flann_cpp TBB::tbb
+          $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
 # OpenMesh's headers want _USE_MATH_DEFINES on some platforms; harmless here.
 target_compile_definitions(guidefield PRIVATE _USE_MATH_DEFINES)
-set_target_properties(guidefield PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+add_library(guidefield_scenes src/scenes/bathhouse.cpp)
+gf_library(guidefield_scenes scenes)
+target_link_libraries(guidefield_scenes PUBLIC guidefield)
+
+file(GLOB GF_VIZ_SOURCES CONFIGURE_DEPENDS src/viz/*.cpp)
+add_library(guidefield_viz ${GF_VIZ_SOURCES})
+gf_library(guidefield_viz viz)
+target_link_libraries(guidefield_viz PUBLIC guidefield PRIVATE $<BUILD_INTERFACE:stb::stb>)
+
+file(GLOB GF_STUDY_SOURCES CONFIGURE_DEPENDS src/study/*.cpp)
+add_library(guidefield_study ${GF_STUDY_SOURCES})
+gf_library(guidefield_study study)
+target_link_libraries(guidefield_study PUBLIC guidefield PRIVATE guidefield_viz TBB::tbb
+  $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
+
+install(TARGETS guidefield guidefield_scenes guidefield_viz guidefield_study EXPORT guidefieldTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

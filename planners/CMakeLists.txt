@@ -1,17 +1,22 @@
-# Planners: everything that moves a visitor (Eq. 4-5 guidance, virtual users,
-# and, from issue 5 on, look-ahead and offline optimisation). They see the
-# field only through gf::FieldSource and cast no ray themselves (the motion
-# model asks lib's Raycaster about walls).
-add_library(guidefield_planners
-  src/comparison.cpp
-  src/experiment.cpp
-  src/guidance.cpp
-  src/lookahead.cpp
-  src/offline.cpp
-  src/motion.cpp
-  src/scenario.cpp
-  src/simulation.cpp
-)
-target_include_directories(guidefield_planners PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
-target_include_directories(guidefield_planners PRIVATE ${CMAKE_SOURCE_DIR}/lib/src)
-target_link_libraries(guidefield_planners PUBLIC guidefield PRIVATE gf_warnings TBB::tbb nlohmann_json::nlohmann_json Ceres::ceres)
+# Planners: everything that moves a visitor (Eq. 4-5 guidance, look-ahead and
+# offline optimisation, motion through walls, virtual users, simulation).
+# They see Phi only through gf::FieldSource and walls only through the ray
+# caster. Experiments (the paper's pictures, batches, comparisons) are a
+# target of their own on top of planners and viz.
+file(GLOB GF_PLANNER_SOURCES CONFIGURE_DEPENDS src/planners/*.cpp)
+add_library(guidefield_planners ${GF_PLANNER_SOURCES})
+gf_library(guidefield_planners planners)
+target_link_libraries(guidefield_planners PUBLIC guidefield PRIVATE TBB::tbb Ceres::ceres
+  $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
+
+file(GLOB GF_EXPERIMENT_SOURCES CONFIGURE_DEPENDS src/experiments/*.cpp)
+add_library(guidefield_experiments ${GF_EXPERIMENT_SOURCES})
+gf_library(guidefield_experiments experiments)
+target_link_libraries(guidefield_experiments PUBLIC guidefield_planners PRIVATE guidefield_viz TBB::tbb
+  $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
+
+install(TARGETS guidefield_planners guidefield_experiments EXPORT guidefieldTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

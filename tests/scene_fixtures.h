@@ -7,7 +7,7 @@
 
 #include <glm/vec3.hpp>
 
-#include "guidefield/scene.h"
+#include "guidefield/scene/scene.h"
 
 namespace gf::test {
 

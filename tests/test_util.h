@@ -8,7 +8,7 @@
 #include <glm/vec3.hpp>
 #include <gtest/gtest.h>
 
-#include "guidefield/error.h"
+#include "guidefield/core/error.h"
 
 namespace gf::test {
 

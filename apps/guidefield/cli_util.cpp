@@ -8,8 +8,8 @@
 #include <sstream>
 #include <vector>
 
-#include "guidefield/error.h"
-#include "guidefield/files.h"
+#include "guidefield/core/error.h"
+#include "internal/files.h"
 
 namespace gf::cli {
 

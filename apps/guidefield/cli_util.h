@@ -3,7 +3,7 @@
 
 #include <string>
 
-#include "guidefield/pose.h"
+#include "guidefield/core/pose.h"
 
 namespace gf::cli {
 

@@ -14,22 +14,23 @@
 #include <tbb/global_control.h>
 
 #include "cli_util.h"
-#include "guidefield/bathhouse.h"
-#include "guidefield/chart.h"
-#include "guidefield/error.h"
-#include "guidefield/field.h"
-#include "guidefield/field_store.h"
-#include "guidefield/comparison.h"
-#include "guidefield/experiment.h"
-#include "guidefield/lookahead.h"
-#include "guidefield/offline.h"
-#include "guidefield/fingerprint.h"
-#include "guidefield/scenario.h"
-#include "guidefield/gradient_study.h"
-#include "guidefield/reference.h"
-#include "guidefield/report.h"
-#include "guidefield/slice.h"
-#include "guidefield/walkable.h"
+#include "progress_bar.h"
+#include "guidefield/scenes/bathhouse.h"
+#include "guidefield/viz/chart.h"
+#include "guidefield/core/error.h"
+#include "guidefield/field/field.h"
+#include "guidefield/store/field_store.h"
+#include "guidefield/experiments/comparison.h"
+#include "guidefield/experiments/experiment.h"
+#include "guidefield/planners/lookahead.h"
+#include "guidefield/planners/offline.h"
+#include "guidefield/store/fingerprint.h"
+#include "guidefield/planners/scenario.h"
+#include "guidefield/study/gradient_study.h"
+#include "guidefield/study/reference.h"
+#include "guidefield/viz/report.h"
+#include "guidefield/field/slice.h"
+#include "guidefield/raycast/walkable.h"
 
 namespace gf::cli {
 namespace {
@@ -171,7 +172,7 @@ int RunEval(const EvalArgs& args) {
   nlohmann::json out = SampleJson(scene, field, pose, sample);
   if (!args.gradient.empty()) {
     FieldStore store(field, args.cache_dir.empty() ? FieldStore::DefaultDirectory(args.scene_path) : args.cache_dir,
-                     /*progress=*/true);
+                     TerminalProgress());
     const auto source = store.MakeGradientSource(args.gradient);
     const auto start = Clock::now();
     const FieldGradient g = source->Gradient(pose);
@@ -213,6 +214,7 @@ int RunReference(const ReferenceArgs& args) {
   FieldOptions options = OneThreadPerPose(scene);
   const FieldEvaluator field(scene, options);
   ReferenceOptions reference_options;
+  reference_options.progress = TerminalProgress();
   reference_options.seed = args.seed;
   ReferenceSet reference = ComputeReference(field, reference_options);
   reference.command = "guidefield reference --scene " + args.scene_path + " --seed " + std::to_string(args.seed) +
@@ -232,6 +234,7 @@ int RunGradients(const GradientsArgs& args) {
   MakeDirectory(args.out_dir);
   ReferenceSet reference;
   ReferenceOptions reference_options;
+  reference_options.progress = TerminalProgress();
   FieldOptions fine = options;
   fine.view.width = reference_options.width;
   fine.view.height = reference_options.height;
@@ -252,6 +255,7 @@ int RunGradients(const GradientsArgs& args) {
     SaveReferenceJson(reference, args.out_dir + "/reference.json");
   }
   StudyOptions study;
+  study.progress = TerminalProgress();
   study.quick = args.quick;
   std::vector<StudyMeasurement> detail;
   const std::vector<StudyRow> rows = RunGradientStudy(field, reference, study, &detail);
@@ -304,6 +308,7 @@ int RunSlice(const SliceArgs& args) {
   overrides.threads = 1;  // parallel over grid points instead
   const FieldEvaluator field(scene, MakeFieldOptions(scene, overrides));
   SliceOptions options;
+  options.progress = TerminalProgress();
   options.step_m = args.step_m;
   options.theta_deg = args.theta_deg;
   options.Validate("--step/--theta", scene.Settings().bounds);
@@ -360,14 +365,15 @@ int RunSimulate(const SimulateArgs& args) {
   const Scene scene = LoadScene(args.scene_path);
   FieldOptions options = OneThreadPerPose(scene);
   const FieldEvaluator field(scene, options);
-  FieldStore store(field, args.cache_dir.empty() ? FieldStore::DefaultDirectory(args.scene_path) : args.cache_dir);
+  FieldStore store(field, args.cache_dir.empty() ? FieldStore::DefaultDirectory(args.scene_path) : args.cache_dir,
+                   TerminalProgress());
   // A private cache: the walk must not depend on what earlier runs cached.
   const auto source = store.MakePrivateGradientSource(args.gradient);
   const MotionModel motion(scene, field.GetRaycaster());
   GreedyGuidance greedy(*source, guidance_options);
   const ExperimentResult result = RunExperiment(*scenario, greedy, store.Direct(), motion, field, sim.dt_s);
   store.Save();
-  WriteExperiment(args.out_dir, result, field, args.guidance == "greedy", true);
+  WriteExperiment(args.out_dir, result, field, args.guidance == "greedy", TerminalProgress());
   const WalkComparison& c = result.comparison;
   std::printf("%s, %s guidance by %s, dt %.4g s, %zu steps\n", scenario->Name().c_str(), args.guidance.c_str(),
               args.gradient.c_str(), sim.dt_s, result.guided.rows.size());
@@ -384,6 +390,7 @@ int RunSimulate(const SimulateArgs& args) {
 int RunBatch(const BatchArgs& args) {
   const GuidanceOptions guidance_options = MakeGuidanceOptions(args);
   BatchOptions batch;
+  batch.progress = TerminalProgress();
   batch.walks = args.walks;
   batch.seed = args.seed;
   batch.dt_s = args.dt_s;
@@ -392,7 +399,8 @@ int RunBatch(const BatchArgs& args) {
   const Scene scene = LoadScene(args.scene_path);
   FieldOptions options = OneThreadPerPose(scene);
   const FieldEvaluator field(scene, options);
-  FieldStore store(field, args.cache_dir.empty() ? FieldStore::DefaultDirectory(args.scene_path) : args.cache_dir);
+  FieldStore store(field, args.cache_dir.empty() ? FieldStore::DefaultDirectory(args.scene_path) : args.cache_dir,
+                   TerminalProgress());
   store.MakeGradientSource(args.gradient);  // builds or loads a shared model (grid, global) once, up front
   const MotionModel motion(scene, field.GetRaycaster());
   // Each walk gets its own planner, and its own cache for cache-based
@@ -440,7 +448,8 @@ int RunCompare(const CompareArgs& args) {
   const Scene scene = LoadScene(args.scene_path);
   const FieldOptions options = OneThreadPerPose(scene);
   const FieldEvaluator field(scene, options);
-  FieldStore store(field, args.cache_dir.empty() ? FieldStore::DefaultDirectory(args.scene_path) : args.cache_dir);
+  FieldStore store(field, args.cache_dir.empty() ? FieldStore::DefaultDirectory(args.scene_path) : args.cache_dir,
+                   TerminalProgress());
   store.MakeGradientSource(args.gradient);  // build or load a shared model once
   const MotionModel motion(scene, field.GetRaycaster());
   std::mutex store_mutex;
@@ -485,10 +494,11 @@ int RunCompare(const CompareArgs& args) {
                        return owning;
                      }});
   ComparisonOptions comparison;
+  comparison.progress = TerminalProgress();
   comparison.walks = args.walks;
   comparison.seed = args.seed;
   const ComparisonResult result = RunComparison(methods, store.Direct(), motion, field, comparison);
-  WriteComparison(args.out_dir, result, field, true);
+  WriteComparison(args.out_dir, result, field, TerminalProgress());
   std::printf("%-8s %-17s %9s %8s %9s %10s %9s %9s\n", "scenario", "method", "mean_phi", "reversal", "mean_dev",
               "correction", "step_med", "step_p99");
   for (const auto& [scenario, methods_table] : result.table) {
@@ -507,7 +517,8 @@ int RunOptimize(const OptimizeArgs& args) {
   const Scene scene = LoadScene(args.scene_path);
   const FieldOptions options = OneThreadPerPose(scene);
   const FieldEvaluator field(scene, options);
-  FieldStore store(field, args.cache_dir.empty() ? FieldStore::DefaultDirectory(args.scene_path) : args.cache_dir);
+  FieldStore store(field, args.cache_dir.empty() ? FieldStore::DefaultDirectory(args.scene_path) : args.cache_dir,
+                   TerminalProgress());
   const auto source = store.MakePrivateGradientSource(args.gradient);
   OfflineOptions offline;
   offline.end_tolerance_m = args.end_tolerance_m;
@@ -529,7 +540,7 @@ int RunOptimize(const OptimizeArgs& args) {
   OfflinePlanner planner(*source, std::move(plan_made));
   const MotionModel motion(scene, field.GetRaycaster());
   const ExperimentResult result = RunExperiment(*scenario, planner, store.Direct(), motion, field, 1.0 / 90.0);
-  WriteExperiment(args.out_dir, result, field, true, true);
+  WriteExperiment(args.out_dir, result, field, true, TerminalProgress());
   const OfflinePlan& plan = planner.Plan();
   std::printf("%s optimised offline by %s in %.2f s: J %.5f -> %.5f, end %.3f m / %.2f deg from the input's end\n",
               scenario->Name().c_str(), args.gradient.c_str(), optimise_s, plan.cost_before, plan.cost_after,
@@ -598,6 +609,7 @@ int RunDemo(const DemoArgs& args) {
   const double eval_ms = 1e3 * SecondsSince(t) / timing_evaluations;
 
   SliceOptions slice_options;
+  slice_options.progress = TerminalProgress();
   slice_options.theta_deg = 225.0;
   t = Clock::now();
   const FieldSlice slice225 = ComputeSlice(field, slice_options);
@@ -628,7 +640,7 @@ int RunDemo(const DemoArgs& args) {
   runs.push_back({"scene1_alpha20", MakeScene1(), 20.0, 0.015, 0.012});
   runs.push_back({"scene2", MakeScene2(), 4.8e3, 0.021, 0.0078});
   runs.push_back({"scene2_alpha20", MakeScene2(), 20.0, 0.021, 0.0078});
-  FieldStore store(field, scene_dir + "/guidefield-cache", /*progress=*/false);
+  FieldStore store(field, scene_dir + "/guidefield-cache", {});
   const MotionModel motion(scene, field.GetRaycaster());
   std::ostringstream table;
   table.precision(4);
@@ -642,7 +654,7 @@ int RunDemo(const DemoArgs& args) {
     const auto source = store.MakePrivateGradientSource("local");
     GreedyGuidance greedy(*source, guidance);
     const ExperimentResult result = RunExperiment(*run.scenario, greedy, store.Direct(), motion, field, 1.0 / 90.0);
-    WriteExperiment(args.out_dir + "/" + run.name, result, field, true, false);
+    WriteExperiment(args.out_dir + "/" + run.name, result, field, true, {});
     const WalkComparison& c = result.comparison;
     table << "| " << run.name << " | " << run.alpha << " | " << c.mean_phi_unguided << " | " << c.mean_phi << " | "
           << run.paper_without << " -> " << run.paper_with << " | " << c.mean_deviation_m << " | "

@@ -6,7 +6,7 @@
 #include <optional>
 #include <string>
 
-#include "guidefield/lookahead.h"
+#include "guidefield/planners/lookahead.h"
 
 namespace gf::cli {
 

@@ -7,8 +7,8 @@
 #include <CLI/CLI.hpp>
 
 #include "commands.h"
-#include "guidefield/error.h"
-#include "guidefield/field_store.h"
+#include "guidefield/core/error.h"
+#include "guidefield/store/field_store.h"
 
 namespace {
 

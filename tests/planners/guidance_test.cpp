@@ -1,11 +1,11 @@
-#include "guidefield/guidance.h"
+#include "guidefield/planners/guidance.h"
 
 #include <cmath>
 
 #include <gtest/gtest.h>
 
-#include "guidefield/direct_field.h"
-#include "guidefield/error.h"
+#include "guidefield/sources/direct_field.h"
+#include "guidefield/core/error.h"
 #include "test_util.h"
 
 namespace gf {

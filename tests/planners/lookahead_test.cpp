@@ -1,4 +1,4 @@
-#include "guidefield/lookahead.h"
+#include "guidefield/planners/lookahead.h"
 
 #include <algorithm>
 #include <cmath>
@@ -6,8 +6,8 @@
 
 #include <gtest/gtest.h>
 
-#include "guidefield/direct_field.h"
-#include "guidefield/error.h"
+#include "guidefield/sources/direct_field.h"
+#include "guidefield/core/error.h"
 #include "test_fields.h"
 
 namespace gf {

@@ -1,4 +1,4 @@
-#include "guidefield/motion.h"
+#include "guidefield/planners/motion.h"
 
 #include <cmath>
 #include <limits>
@@ -6,8 +6,8 @@
 #include <glm/vec3.hpp>
 #include <gtest/gtest.h>
 
-#include "guidefield/error.h"
-#include "guidefield/sampling.h"
+#include "guidefield/core/error.h"
+#include "guidefield/sources/sampling.h"
 #include "scene_fixtures.h"
 
 namespace gf {

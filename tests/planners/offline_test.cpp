@@ -1,4 +1,4 @@
-#include "guidefield/offline.h"
+#include "guidefield/planners/offline.h"
 
 #include <algorithm>
 #include <cmath>
@@ -7,10 +7,10 @@
 
 #include <gtest/gtest.h>
 
-#include "guidefield/direct_field.h"
-#include "guidefield/error.h"
+#include "guidefield/sources/direct_field.h"
+#include "guidefield/core/error.h"
 #include "test_fields.h"
-#include "guidefield/guidance.h"
+#include "guidefield/planners/guidance.h"
 
 namespace gf {
 namespace {

@@ -1,4 +1,4 @@
-#include "guidefield/scenario.h"
+#include "guidefield/planners/scenario.h"
 
 #include <cmath>
 #include <string>
@@ -6,7 +6,7 @@
 
 #include <gtest/gtest.h>
 
-#include "guidefield/error.h"
+#include "guidefield/core/error.h"
 #include "test_util.h"
 
 namespace gf {

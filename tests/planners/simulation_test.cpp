@@ -1,4 +1,4 @@
-#include "guidefield/simulation.h"
+#include "guidefield/planners/simulation.h"
 
 #include <cmath>
 #include <memory>
@@ -6,15 +6,15 @@
 
 #include <gtest/gtest.h>
 
-#include "guidefield/cache.h"
-#include "guidefield/direct_field.h"
-#include "guidefield/fingerprint.h"
-#include "guidefield/finite_difference.h"
-#include "guidefield/global_surrogate.h"
-#include "guidefield/grid.h"
-#include "guidefield/guidance.h"
-#include "guidefield/local_surrogate.h"
-#include "guidefield/sampling.h"
+#include "guidefield/sources/cache.h"
+#include "guidefield/sources/direct_field.h"
+#include "guidefield/store/fingerprint.h"
+#include "guidefield/sources/finite_difference.h"
+#include "guidefield/sources/global_surrogate.h"
+#include "guidefield/sources/grid.h"
+#include "guidefield/planners/guidance.h"
+#include "guidefield/sources/local_surrogate.h"
+#include "guidefield/sources/sampling.h"
 #include "scene_fixtures.h"
 #include "test_util.h"
 
@@ -172,12 +172,11 @@ TEST(SimulationStability, FiniteAndBoundedForEverySourceAndTimeStep) {
   grid_options.columns = grid_options.rows = 10;
   grid_options.headings = 12;
   grid_options.spacing_m = 0.4;
-  grid_options.progress = false;
   SampledGrid grid(room.direct, room.scene.Settings().bounds, grid_options, fingerprint);
   GlobalSurrogateOptions global_options;
   global_options.candidates = {{1.0, 60.0}};
   const GlobalSurrogate global = GlobalSurrogate::Fit(
-      SampleField(cache, RandomWalkablePoses(room.scene, room.field.GetRaycaster(), 1500, 3), "samples", false),
+      SampleField(cache, RandomWalkablePoses(room.scene, room.field.GetRaycaster(), 1500, 3), "samples", {}),
       room.scene.Settings().bounds, global_options, fingerprint);
   const FieldSource* sources[] = {&room.direct, &cache, &ridders, &local, &grid, &global};
   const Bounds& b = room.scene.Settings().bounds;

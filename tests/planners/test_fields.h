@@ -1,7 +1,7 @@
 // Small analytic fields shared by the planner tests.
 #pragma once
 
-#include "guidefield/direct_field.h"
+#include "guidefield/sources/direct_field.h"
 
 namespace gf::test {
 

@@ -1,0 +1,90 @@
+// guidefield — the rendering quality of one face seen from one viewpoint with
+// one camera's texture (Sect. 3.3). Smaller is better; angles in radians.
+//
+//   v̂_v = normalize(c_k − p_v),   v̂_c = normalize(c_k − p_c)
+//   Eq. 1 (ULR, Buehler et al.):  φ = acos(v̂_c·v̂_v)
+//   Eq. 2 (proposed):             φ = acos(v̂_c·v̂_v) · acos(−n·v̂_c)
+// A face the camera does not see gets C_invisible.
+//
+// FaceQuality is the plain double-precision definition (the reference). The
+// QualityTable holds what does not depend on the viewpoint — v̂_c, the factor
+// acos(−n·v̂_c) and visibility for every (face, camera) — so that a view's
+// evaluation costs one dot product and one acos per (face, camera).
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include <glm/vec3.hpp>
+
+#include "guidefield/scene/scene.h"
+#include "guidefield/raycast/visibility.h"
+
+namespace gf {
+
+// acos with its argument clamped to [−1, 1], so rounding never makes a NaN.
+double ClampedAcos(double cosine);
+
+// The angle between unit vectors a and b, acos(a·b), computed as
+// atan2(|a × b|, a·b) so that it stays accurate near 0 and π.
+double AngleBetween(const glm::dvec3& a, const glm::dvec3& b);
+
+// The reference definition of Eq. 1 / Eq. 2 for one face (centre, unit
+// normal), one camera centre and one viewpoint. If `visible` is false the
+// result is c_invisible. A viewpoint or camera exactly on the face centre
+// gives angle 0 for the undefined direction (never a NaN).
+double FaceQuality(Metric metric, const glm::dvec3& face_centre, const glm::dvec3& face_normal,
+                   const glm::dvec3& camera_position, const glm::dvec3& viewpoint, bool visible,
+                   double c_invisible);
+
+// Per-(face, camera) constants for the vectorised kernel. What depends only
+// on the face and the camera — visibility and, for Eq. 2, the factor
+// acos(−n·v̂_c) — is precomputed: one float per pair, the weight w
+// (acos(−n·v̂_c) for Eq. 2, 1 for Eq. 1, −1 marking an invisible pair whose
+// quality is C_invisible). v̂_c itself is recomputed in the kernel from the
+// face centre and the camera centres (which stay in L1): a view touches
+// thousands of faces, and 4 bytes per pair instead of 16 is what keeps the
+// kernel from waiting on memory. Cameras are padded to a multiple of kLanes
+// with invisible entries that are never read back.
+class QualityTable {
+ public:
+  // Cameras are padded to a multiple of this (the AVX-512 width).
+  static constexpr int kLanes = 16;
+
+  QualityTable(const Scene& scene, const VisibilityTable& visibility, Metric metric, double c_invisible);
+
+  std::size_t FaceCount() const { return face_count_; }
+  std::size_t CameraCount() const { return camera_count_; }
+  std::size_t PaddedCameraCount() const { return padded_cameras_; }
+  double CInvisible() const { return c_invisible_; }
+  Metric GetMetric() const { return metric_; }
+
+  // Accumulates, for every camera c, sums[c] += weights[n] · φ(faces[n], c)
+  // over the listed faces, with v̂_v computed from `viewpoint`. `weights` is
+  // the number of pixels that see each face; `sums` has PaddedCameraCount()
+  // entries. Uses AVX-512, else AVX2 + FMA, when the processor has them
+  // (checked once), else a scalar loop with the same formula. Accumulates in double, face by
+  // face in the order given.
+  void AccumulateViewQuality(const glm::dvec3& viewpoint, const std::uint32_t* faces,
+                             const std::uint32_t* weights, std::size_t face_count, double* sums) const;
+
+  // φ for one (face, camera) through the table, with the kernel's formula
+  // (single precision, the fast arc cosine). Within 2e−6 of FaceQuality.
+  double Quality(std::size_t face, std::size_t camera, const glm::dvec3& viewpoint) const;
+
+ private:
+  // v̂_v = normalize(c_k − viewpoint); −n_k if the viewpoint is on the centre.
+  glm::dvec3 ViewDirection(std::size_t face, const glm::dvec3& viewpoint) const;
+
+  std::size_t face_count_, camera_count_, padded_cameras_;
+  Metric metric_;
+  double c_invisible_;
+  std::vector<glm::dvec3> face_centres_;
+  std::vector<glm::dvec3> face_normals_;
+  std::vector<float> face_centres_f_;  // x, y, z per face
+  std::vector<float> camera_x_, camera_y_, camera_z_;  // padded to PaddedCameraCount()
+  std::vector<float> weights_;         // [face][padded camera]
+};
+
+}  // namespace gf

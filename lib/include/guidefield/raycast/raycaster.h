@@ -1,0 +1,68 @@
+// guidefield — Embree ray casting over one mesh.
+//
+// One Embree device and one committed scene per mesh (build quality high,
+// robust flag, so that rays through shared edges do not slip through).
+// Queries on a committed scene are thread-safe; every query method here is
+// const and may be called from many threads at once. Embree errors become
+// gf::RuntimeFailure through rtcSetDeviceErrorFunction.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+
+#include <glm/vec3.hpp>
+
+#include "guidefield/scene/mesh.h"
+#include "guidefield/scene/view.h"
+
+namespace gf {
+
+// Face index written for a ray that hits nothing.
+inline constexpr std::uint32_t kNoHit = 0xFFFFFFFFu;
+
+struct RayHit {
+  std::uint32_t face = kNoHit;  // kNoHit if nothing was hit
+  double distance = 0.0;        // along the normalised direction, metres
+};
+
+class Raycaster {
+ public:
+  // Builds the BVH. Throws RuntimeFailure if Embree cannot.
+  explicit Raycaster(const Mesh& mesh);
+  ~Raycaster();
+  Raycaster(const Raycaster&) = delete;
+  Raycaster& operator=(const Raycaster&) = delete;
+
+  // Casts the primary ray of every pixel in tile rows [first_tile_row,
+  // end_tile_row) of `frame` (a tile is 4 × 4 pixels, one rtcIntersect16
+  // packet with the coherent flag) and writes the first face hit, or kNoHit,
+  // to face_ids[j * width + i]. Sets flush-to-zero / denormals-are-zero on
+  // the calling thread, as Embree asks.
+  void CastTileRows(const ViewFrame& frame, int first_tile_row, int end_tile_row,
+                    std::uint32_t* face_ids) const;
+  // All tile rows of the frame, on the calling thread.
+  void CastView(const ViewFrame& frame, std::uint32_t* face_ids) const {
+    CastTileRows(frame, 0, TileRows(frame.height), face_ids);
+  }
+  static constexpr int kTileSize = 4;
+  static int TileRows(int height) { return (height + kTileSize - 1) / kTileSize; }
+
+  // First hit along origin + t·direction for t in (0, max_distance]; the
+  // direction need not be normalised (distance is reported in metres).
+  RayHit Intersect(const glm::dvec3& origin, const glm::dvec3& direction,
+                   double max_distance = 1e30) const;
+
+  // True if anything is hit along origin + t·unit_direction, t ∈ (0, max_distance).
+  bool Occluded(const glm::dvec3& origin, const glm::dvec3& unit_direction, double max_distance) const;
+
+  // Sixteen occlusion rays as one packet (lanes with valid[i] == 0 are
+  // skipped); writes occluded[i] = 1 or 0. Arrays are indexed by lane.
+  void Occluded16(const glm::dvec3 origins[16], const glm::dvec3 unit_directions[16],
+                  const double max_distances[16], const int valid[16], std::uint8_t occluded[16]) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace gf

@@ -1,0 +1,24 @@
+// guidefield — where a visitor can stand.
+//
+// The floor is z = 0 (the eye is at eye_height above it). A position (x, y)
+// is walkable when it lies within the scene's bounds, the ground straight
+// below the eye is no higher than max_step_m (so not on a bench or a bath
+// block), and the eye is not inside a solid: of the rays cast from the eye
+// up, down and in eight horizontal directions, fewer than half meet the back
+// of a face first (a ray that meets a back face first started inside an
+// object; one grazing a corner may do so by accident).
+#pragma once
+
+#include "guidefield/raycast/raycaster.h"
+#include "guidefield/scene/scene.h"
+
+namespace gf {
+
+struct WalkableOptions {
+  double max_step_m = 0.3;  // highest ground the visitor may stand on, metres
+};
+
+bool IsWalkable(const Scene& scene, const Raycaster& raycaster, double x_m, double y_m,
+                const WalkableOptions& options = {});
+
+}  // namespace gf

@@ -1,0 +1,79 @@
+// guidefield — a reconstructed site: its mesh, its cameras and the settings of
+// the visitor's view. Validated once, at load; immutable afterwards.
+//
+// Scene file (JSON; paths relative to the file):
+//   {"mesh": "mesh.ply", "cameras": "cameras.json", "eye_height": 1.5,
+//    "bounds": [xmin, ymin, xmax, ymax],
+//    "view": {"width": 160, "height": 120, "fov_deg": 70, "fov_axis": "horizontal"},
+//    "c_invisible": 0.25, "metric": "proposed"}
+// Defaults: eye_height 1.5 m; bounds the x–y extent of the mesh; view as
+// shown (the paper's 4:3 at 70°); c_invisible 0.25 (Sect. 4.1); metric
+// "proposed" (Eq. 2; "ulr" is Eq. 1). "mesh" and "cameras" are required;
+// "cameras" names a cameras JSON file or a directory holding a COLMAP text
+// model (cameras.txt, images.txt). Unknown keys are errors: a typo must not
+// silently change the field.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "guidefield/scene/camera.h"
+#include "guidefield/scene/mesh.h"
+#include "guidefield/scene/view.h"
+
+namespace gf {
+
+enum class Metric {
+  kProposed,  // Eq. 2: acos(v̂_c·v̂_v) · acos(−n·v̂_c)
+  kUlr,       // Eq. 1: acos(v̂_c·v̂_v) (Buehler et al.'s angular error)
+};
+
+// "proposed" / "ulr". ParseMetric throws InputError naming `context`.
+Metric ParseMetric(const std::string& name, const std::string& context);
+const char* MetricName(Metric metric);
+
+// The walkable box on the floor, metres.
+struct Bounds {
+  double xmin = 0.0, ymin = 0.0, xmax = 0.0, ymax = 0.0;
+  bool Contains(double x_m, double y_m) const {
+    return x_m >= xmin && x_m <= xmax && y_m >= ymin && y_m <= ymax;
+  }
+};
+
+struct SceneSettings {
+  double eye_height_m = 1.5;  // metres above z = 0
+  Bounds bounds;              // metres
+  ViewSettings view;
+  double c_invisible = 0.25;  // quality of a face no camera textures (Sect. 3.3), radians²
+  Metric metric = Metric::kProposed;
+};
+
+class Scene {
+ public:
+  // Takes ownership; throws InputError naming `source` if there are no faces,
+  // no cameras, a non-finite camera centre, or invalid settings.
+  Scene(Mesh mesh, std::vector<Camera> cameras, SceneSettings settings,
+        std::string source = "scene");
+
+  // Loads and validates a scene file (format above). Every problem is an
+  // InputError whose message starts with the offending file's path.
+  static Scene Load(const std::string& path);
+
+  // Writes `directory`/mesh.ply, cameras.json and scene.json (format above).
+  void Write(const std::string& directory) const;
+
+  const Mesh& GetMesh() const { return mesh_; }
+  const std::vector<Camera>& Cameras() const { return cameras_; }
+  const SceneSettings& Settings() const { return settings_; }
+  // Where the scene came from (its file, or a name given by the caller).
+  const std::string& Source() const { return source_; }
+
+ private:
+  Mesh mesh_;
+  std::vector<Camera> cameras_;
+  SceneSettings settings_;
+  std::string source_;
+};
+
+}  // namespace gf

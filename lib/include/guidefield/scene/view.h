@@ -1,0 +1,55 @@
+// guidefield — the visitor's virtual camera: resolution, field of view, and
+// the ray through each pixel.
+//
+// A pose (x, y, θ) puts the eye at (x, y, eye_height) looking along
+// f = (cos θ, sin θ, 0), with r = (sin θ, −cos θ, 0) to the right and
+// u = (0, 0, 1) up: no roll, no pitch (Sect. 4.1). Pixel (i, j) of W × H, with
+// j = 0 the top row, looks along
+//   f + ((i + ½)/W·2 − 1)·t_x·r + (1 − (j + ½)/H·2)·t_y·u,
+// with t = tan(fov/2) on the fov axis and the other half-extent scaled by the
+// aspect W/H.
+#pragma once
+
+#include <string>
+
+#include <glm/vec3.hpp>
+
+#include "guidefield/core/pose.h"
+
+namespace gf {
+
+enum class FovAxis { kHorizontal, kVertical };
+
+struct ViewSettings {
+  int width = 160;            // pixels
+  int height = 120;           // pixels
+  double fov_deg = 70.0;      // degrees, along fov_axis; the paper's 70°
+  FovAxis fov_axis = FovAxis::kHorizontal;
+
+  // Throws InputError naming `context` if a size is not in [1, 16384] or the
+  // field of view is not in (0, 179] degrees.
+  void Validate(const std::string& context) const;
+};
+
+// The eye and the (unnormalised) direction of every pixel's ray.
+struct ViewFrame {
+  glm::dvec3 eye{0.0};      // metres
+  glm::dvec3 forward{0.0};  // unit
+  glm::dvec3 right{0.0};    // unit
+  glm::dvec3 up{0.0};       // unit
+  double half_extent_x = 0.0;  // tan of the horizontal half angle
+  double half_extent_y = 0.0;  // tan of the vertical half angle
+  int width = 0;
+  int height = 0;
+
+  // Direction of pixel (i, j); not normalised (|d| ≥ 1).
+  glm::dvec3 PixelDirection(int i, int j) const {
+    const double a = ((i + 0.5) / width * 2.0 - 1.0) * half_extent_x;
+    const double b = (1.0 - (j + 0.5) / height * 2.0) * half_extent_y;
+    return forward + a * right + b * up;
+  }
+};
+
+ViewFrame MakeViewFrame(const Pose& pose, double eye_height_m, const ViewSettings& view);
+
+}  // namespace gf

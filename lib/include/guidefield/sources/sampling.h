@@ -1,0 +1,30 @@
+// guidefield — seeded samples of Φ over the walkable region, for fitting
+// surrogates and for batch studies.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "guidefield/core/progress.h"
+#include "guidefield/core/random.h"
+#include "guidefield/sources/cache.h"
+#include "guidefield/field/field_source.h"
+#include "guidefield/raycast/raycaster.h"
+#include "guidefield/scene/scene.h"
+
+namespace gf {
+
+// `count` poses drawn uniformly over the bounds × [0°, 360°), keeping the
+// walkable ones (walkable.h), in draw order. Fewer if after 50·count draws
+// not enough were walkable.
+std::vector<Pose> RandomWalkablePoses(const Scene& scene, const Raycaster& raycaster, std::size_t count,
+                                      std::uint64_t seed);
+
+// Φ at every pose through `source` (usually a cache), on TBB threads, with a
+// progress reported under `label`. Sample n belongs to pose n.
+std::vector<CachedSample> SampleField(const FieldSource& source, const std::vector<Pose>& poses,
+                                      const std::string& label,
+                                      const ProgressCallback& progress);
+
+}  // namespace gf

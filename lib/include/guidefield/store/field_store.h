@@ -1,0 +1,74 @@
+// guidefield — the field's models kept on disk between runs: the FLANN cache
+// of evaluated poses, the paper's sampled grid, and the fitted global
+// surrogate, each in a file named for the scene-and-settings fingerprint in
+// one folder (by default `guidefield-cache` beside the scene file). A second
+// run finds them and costs milliseconds instead of a rebuild or refit.
+#pragma once
+
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "guidefield/core/progress.h"
+#include "guidefield/sources/cache.h"
+#include "guidefield/sources/direct_field.h"
+#include "guidefield/field/field.h"
+#include "guidefield/sources/global_surrogate.h"
+#include "guidefield/sources/grid.h"
+
+namespace gf {
+
+// The gradient methods of `guidefield eval --gradient`.
+inline const std::vector<std::string>& GradientMethodNames() {
+  static const std::vector<std::string> names = {"direct-fd", "cached-fd", "ridders", "local", "global", "grid"};
+  return names;
+}
+
+class FieldStore {
+ public:
+  // `field` must outlive the store. Creates `directory` if needed.
+  FieldStore(const FieldEvaluator& field, std::string directory, ProgressCallback progress = {});
+  ~FieldStore();
+
+  // Default folder for a scene file: <its folder>/guidefield-cache.
+  static std::string DefaultDirectory(const std::string& scene_path);
+
+  const DirectField& Direct() const { return direct_; }
+  // Loaded from disk on first use if a file exists.
+  const CachedField& Cache();
+  // Loaded, or built (57,600 evaluations) and saved.
+  const SampledGrid& Grid();
+  // Loaded, or fitted to `samples` fresh walkable samples and saved.
+  const GlobalSurrogate& Global(int samples = 12000);
+
+  // A field source for one of GradientMethodNames(); InputError otherwise.
+  // The source may refer to the store's models: keep the store alive.
+  std::unique_ptr<FieldSource> MakeGradientSource(const std::string& method);
+  // The same, but methods that cache (cached-fd, ridders, local) get a fresh
+  // private cache instead of the store's shared one, so that parallel users
+  // (batch walks) get answers that do not depend on which thread filled the
+  // cache first. Grid and global share the store's (read-only) models.
+  std::unique_ptr<FieldSource> MakePrivateGradientSource(const std::string& method);
+
+  // Writes the cache if it grew.
+  void Save();
+
+  std::uint64_t Fingerprint() const { return fingerprint_; }
+  std::string CachePath() const;
+  std::string GridPath() const;
+  std::string GlobalPath() const;
+
+ private:
+  const FieldEvaluator& field_;
+  std::string directory_;
+  ProgressCallback progress_;
+  std::uint64_t fingerprint_;
+  DirectField direct_;
+  std::unique_ptr<CachedField> cache_;
+  std::size_t saved_cache_size_ = 0;
+  std::unique_ptr<SampledGrid> grid_;
+  std::unique_ptr<GlobalSurrogate> global_;
+};
+
+}  // namespace gf

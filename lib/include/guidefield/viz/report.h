@@ -1,0 +1,44 @@
+// guidefield — the pictures the tools write, in one place so that no app
+// draws by itself.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "guidefield/field/field.h"
+#include "guidefield/viz/image.h"
+#include "guidefield/field/slice.h"
+
+namespace gf {
+
+// The paper's Fig. 3(c): per-pixel φ of a view (FieldEvaluator::PixelQuality)
+// as a heatmap with a colour bar; pixels that see nothing are grey.
+void WriteViewPng(const std::string& path, const std::vector<double>& pixel_quality,
+                  const std::vector<std::uint8_t>& outside, int width, int height, const std::string& title,
+                  Metric metric, double vmin = 0.0, double vmax = 0.0);
+
+// The paper's Fig. 4/5: Φ over the floor, +y up, obstacles grey, cameras as
+// white dots (those within the bounds).
+void WriteSlicePng(const std::string& path, const FieldSlice& slice, const Scene& scene, const std::string& title);
+
+// A path drawn over a slice: (x, y) in metres.
+struct PathOverlay {
+  std::vector<Pose> poses;
+  Rgb colour;
+};
+// WriteSlicePng with paths drawn over it (start marked with a ring).
+void WriteSliceWithPathsPng(const std::string& path, const FieldSlice& slice, const Scene& scene,
+                            const std::string& title, const std::vector<PathOverlay>& paths);
+
+// A line chart drawn by gnuplot from `directory`/`csv_name` (kept for
+// re-plotting): x from column 1, one line per named column (1-based index).
+// Writes `name`.gp, and `name`.svg and `name`.png if gnuplot is present.
+struct ChartSeries {
+  int column;
+  std::string title;
+};
+void WriteLineChart(const std::string& directory, const std::string& name, const std::string& csv_name,
+                    const std::string& title, const std::string& xlabel, const std::string& ylabel,
+                    const std::vector<ChartSeries>& series);
+
+}  // namespace gf

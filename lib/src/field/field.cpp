@@ -1,0 +1,231 @@
+#include "guidefield/field/field.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <glm/geometric.hpp>
+#include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include "internal/check.h"
+#include "guidefield/core/error.h"
+
+namespace gf {
+
+FieldOptions FieldOptions::FromScene(const Scene& scene) {
+  FieldOptions options;
+  options.view = scene.Settings().view;
+  options.metric = scene.Settings().metric;
+  options.c_invisible = scene.Settings().c_invisible;
+  return options;
+}
+
+void FieldOptions::Validate(const std::string& context) const {
+  view.Validate(context);
+  if (!std::isfinite(c_invisible) || c_invisible < 0.0) {
+    throw InputError(context + ": c_invisible must be a finite number >= 0");
+  }
+  if (threads < 0) throw InputError(context + ": threads must be >= 0");
+}
+
+// Scratch of one caller: the face each pixel sees, a pixel count per face and
+// a bit per face (all zero between calls), the distinct faces in index order.
+struct FieldEvaluator::Workspace::Buffers {
+  std::vector<std::uint32_t> face_ids;
+  std::vector<std::uint32_t> pixels_per_face;
+  std::vector<std::uint64_t> seen_bits;
+  std::vector<std::uint32_t> faces_seen;
+  std::vector<std::uint32_t> weights;
+  std::vector<double> chunk_sums;
+  std::vector<double> sums;
+};
+
+namespace {
+// Faces per unit of parallel work in the quality kernel (~20 µs each).
+constexpr std::size_t kFacesPerChunk = 512;
+}  // namespace
+
+FieldEvaluator::Workspace::Workspace() : buffers_(std::make_unique<Buffers>()) {}
+FieldEvaluator::Workspace::~Workspace() = default;
+FieldEvaluator::Workspace::Workspace(Workspace&&) noexcept = default;
+FieldEvaluator::Workspace& FieldEvaluator::Workspace::operator=(Workspace&&) noexcept = default;
+
+struct FieldEvaluator::Arena {
+  explicit Arena(int threads) : arena(threads) {}
+  tbb::task_arena arena;
+};
+
+FieldEvaluator::FieldEvaluator(const Scene& scene, const FieldOptions& options)
+    : FieldEvaluator(scene, options, nullptr, nullptr) {}
+
+FieldEvaluator::FieldEvaluator(const Scene& scene, const FieldOptions& options,
+                               std::shared_ptr<const Raycaster> raycaster,
+                               std::shared_ptr<const VisibilityTable> visibility)
+    : scene_(scene), options_(options) {
+  options_.Validate(scene.Source());
+  raycaster_ = raycaster ? std::move(raycaster) : std::make_shared<const Raycaster>(scene.GetMesh());
+  visibility_ = visibility ? std::move(visibility) : std::make_shared<const VisibilityTable>(scene, *raycaster_);
+  table_ = std::make_unique<QualityTable>(scene, *visibility_, options_.metric, options_.c_invisible);
+  // One arena for the evaluator's lifetime: making one per call costs more
+  // than a 160 × 120 cast on two threads.
+  if (options_.threads > 1) arena_ = std::make_shared<Arena>(options_.threads);
+  for (const Camera& camera : scene.Cameras()) camera_positions_.push_back(camera.position);
+}
+
+FieldEvaluator::~FieldEvaluator() = default;
+
+std::unique_ptr<FieldEvaluator> FieldEvaluator::WithOptions(const FieldOptions& options) const {
+  return std::unique_ptr<FieldEvaluator>(new FieldEvaluator(scene_, options, raycaster_, visibility_));
+}
+
+int FieldEvaluator::NearestCamera(const glm::dvec3& eye) const {
+  int best = 0;
+  double best_distance = INFINITY;
+  for (std::size_t c = 0; c < camera_positions_.size(); ++c) {
+    const glm::dvec3 d = camera_positions_[c] - eye;
+    const double distance = glm::dot(d, d);
+    if (distance < best_distance) {
+      best_distance = distance;
+      best = static_cast<int>(c);
+    }
+  }
+  return best;
+}
+
+template <typename Body>
+void FieldEvaluator::ForEach(int count, const Body& body) const {
+  if (options_.threads == 1 || count < 2) {
+    body(0, count);
+    return;
+  }
+  auto run = [&] {
+    // Each index writes only its own output, so results do not depend on
+    // the schedule. isolate() keeps this thread from picking up an unrelated
+    // outer task (which could reuse its workspace) while it waits.
+    tbb::this_task_arena::isolate([&] {
+      tbb::parallel_for(tbb::blocked_range<int>(0, count, 1),
+                        [&](const tbb::blocked_range<int>& range) { body(range.begin(), range.end()); });
+    });
+  };
+  if (arena_) {
+    arena_->arena.execute(run);
+  } else {
+    run();
+  }
+}
+
+void FieldEvaluator::CastView(const ViewFrame& frame, std::uint32_t* face_ids) const {
+  ForEach(Raycaster::TileRows(frame.height),
+          [&](int begin, int end) { raycaster_->CastTileRows(frame, begin, end, face_ids); });
+}
+
+void FieldEvaluator::Evaluate(const Pose& pose, Workspace& workspace, FieldSample* sample) const {
+  GF_CHECK(sample != nullptr);
+  auto& b = *workspace.buffers_;
+  const ViewSettings& view = options_.view;
+  const std::size_t pixels = static_cast<std::size_t>(view.width) * view.height;
+  const std::size_t cameras = table_->CameraCount();
+  if (b.face_ids.size() != pixels) b.face_ids.assign(pixels, kNoHit);
+  if (b.pixels_per_face.size() != table_->FaceCount()) {
+    b.pixels_per_face.assign(table_->FaceCount(), 0);
+    b.seen_bits.assign((table_->FaceCount() + 63) / 64, 0);
+  }
+  b.sums.assign(table_->PaddedCameraCount(), 0.0);
+  b.faces_seen.clear();
+  b.weights.clear();
+
+  const ViewFrame frame = MakeViewFrame(pose, scene_.Settings().eye_height_m, view);
+  CastView(frame, b.face_ids.data());
+
+  // Pixels that see the same face share its φ: count them once per face.
+  // The distinct faces are then listed in index order (a bitmap scan), which
+  // is deterministic whatever the casting threads did, and walks the quality
+  // table forwards, as the memory prefetcher likes (measured: 1.3x faster
+  // kernel than pixel order).
+  std::size_t outside = 0;
+  for (const std::uint32_t face : b.face_ids) {
+    if (face == kNoHit) {
+      ++outside;
+      continue;
+    }
+    ++b.pixels_per_face[face];
+    b.seen_bits[face >> 6] |= std::uint64_t(1) << (face & 63);
+  }
+  for (std::size_t word = 0; word < b.seen_bits.size(); ++word) {
+    std::uint64_t bits = b.seen_bits[word];
+    b.seen_bits[word] = 0;
+    while (bits) {
+      const std::uint32_t face = static_cast<std::uint32_t>(word * 64 + __builtin_ctzll(bits));
+      bits &= bits - 1;
+      b.faces_seen.push_back(face);
+      b.weights.push_back(b.pixels_per_face[face]);
+      b.pixels_per_face[face] = 0;  // leave the counts zero for the next call
+    }
+  }
+  // Fixed-size chunks of faces, each summed on its own and then added in
+  // chunk order: the same sums, bit for bit, on any number of threads.
+  const std::size_t padded = table_->PaddedCameraCount();
+  const std::size_t chunks = (b.faces_seen.size() + kFacesPerChunk - 1) / kFacesPerChunk;
+  b.chunk_sums.assign(chunks * padded, 0.0);
+  ForEach(static_cast<int>(chunks), [&](int begin, int end) {
+    for (int chunk = begin; chunk < end; ++chunk) {
+      const std::size_t first = static_cast<std::size_t>(chunk) * kFacesPerChunk;
+      const std::size_t count = std::min(kFacesPerChunk, b.faces_seen.size() - first);
+      table_->AccumulateViewQuality(frame.eye, b.faces_seen.data() + first, b.weights.data() + first, count,
+                                    b.chunk_sums.data() + static_cast<std::size_t>(chunk) * padded);
+    }
+  });
+  for (std::size_t chunk = 0; chunk < chunks; ++chunk) {
+    for (std::size_t c = 0; c < padded; ++c) b.sums[c] += b.chunk_sums[chunk * padded + c];
+  }
+
+  // Eq. 3: the plain mean over all W·H pixels; a pixel that sees nothing
+  // counts C_invisible.
+  sample->per_texture.resize(cameras);
+  const double inverse_pixels = 1.0 / static_cast<double>(pixels);
+  const double outside_sum = static_cast<double>(outside) * options_.c_invisible;
+  int best = 0;
+  for (std::size_t c = 0; c < cameras; ++c) {
+    const double phi_c = (b.sums[c] + outside_sum) * inverse_pixels;
+    sample->per_texture[c] = phi_c;
+    if (phi_c < sample->per_texture[best]) best = static_cast<int>(c);
+  }
+  sample->phi = sample->per_texture[best];
+  sample->texture = best;
+  sample->nearest_texture = NearestCamera(frame.eye);
+  sample->phi_nearest = sample->per_texture[sample->nearest_texture];
+  sample->outside_fraction = static_cast<double>(outside) * inverse_pixels;
+}
+
+FieldSample FieldEvaluator::Evaluate(const Pose& pose) const {
+  // One workspace per thread; Evaluate's nested parallelism is isolated, so
+  // a thread never re-enters while its workspace is in use.
+  static tbb::enumerable_thread_specific<Workspace> workspaces;
+  FieldSample sample;
+  Evaluate(pose, workspaces.local(), &sample);
+  return sample;
+}
+
+std::vector<double> FieldEvaluator::PixelQuality(const Pose& pose, int camera,
+                                                 std::vector<std::uint8_t>* outside) const {
+  GF_CHECK(camera >= 0 && static_cast<std::size_t>(camera) < table_->CameraCount());
+  const ViewSettings& view = options_.view;
+  const std::size_t pixels = static_cast<std::size_t>(view.width) * view.height;
+  std::vector<std::uint32_t> face_ids(pixels, kNoHit);
+  const ViewFrame frame = MakeViewFrame(pose, scene_.Settings().eye_height_m, view);
+  CastView(frame, face_ids.data());
+  std::vector<double> quality(pixels, options_.c_invisible);
+  if (outside) outside->assign(pixels, 0);
+  for (std::size_t p = 0; p < pixels; ++p) {
+    if (face_ids[p] == kNoHit) {
+      if (outside) (*outside)[p] = 1;
+      continue;
+    }
+    quality[p] = table_->Quality(face_ids[p], static_cast<std::size_t>(camera), frame.eye);
+  }
+  return quality;
+}
+
+}  // namespace gf

@@ -1,0 +1,106 @@
+#include "guidefield/field/quality.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <glm/geometric.hpp>
+#include <tbb/parallel_for.h>
+
+#include "fast_acos.h"
+#include "internal/check.h"
+
+namespace gf {
+namespace {
+
+// Below this length (metres) a direction between two points is undefined.
+constexpr double kDegenerateLengthM = 1e-12;
+
+// Weight marking an invisible (face, camera) pair in the table.
+constexpr float kInvisibleWeight = -1.0f;
+
+}  // namespace
+
+double ClampedAcos(double cosine) { return std::acos(std::clamp(cosine, -1.0, 1.0)); }
+
+double AngleBetween(const glm::dvec3& a, const glm::dvec3& b) {
+  return std::atan2(glm::length(glm::cross(a, b)), glm::dot(a, b));
+}
+
+double FaceQuality(Metric metric, const glm::dvec3& face_centre, const glm::dvec3& face_normal,
+                   const glm::dvec3& camera_position, const glm::dvec3& viewpoint, bool visible,
+                   double c_invisible) {
+  if (!visible) return c_invisible;
+  const glm::dvec3 to_face_c = face_centre - camera_position;
+  const double length_c = glm::length(to_face_c);
+  // A camera on the face centre cannot see the face (visibility says so);
+  // if asked anyway, treat it as head-on.
+  const glm::dvec3 v_c = length_c > kDegenerateLengthM ? to_face_c / length_c : -face_normal;
+  const glm::dvec3 to_face_v = face_centre - viewpoint;
+  const double length_v = glm::length(to_face_v);
+  // A viewpoint on the face centre: defined as viewing it head-on (−n), the
+  // same convention as the kernel.
+  const glm::dvec3 v_v = length_v > kDegenerateLengthM ? to_face_v / length_v : -face_normal;
+  // acos(v̂_c·v̂_v) as atan2(|v̂_c × v̂_v|, v̂_c·v̂_v): the same angle, but
+  // exact at the cusp (viewpoint on a camera) where acos(1 − ε) is not.
+  const double angle = AngleBetween(v_c, v_v);  // Eq. 1
+  if (metric == Metric::kUlr) return angle;
+  return angle * AngleBetween(-face_normal, v_c);  // Eq. 2
+}
+
+QualityTable::QualityTable(const Scene& scene, const VisibilityTable& visibility, Metric metric,
+                           double c_invisible)
+    : face_count_(scene.GetMesh().FaceCount()),
+      camera_count_(scene.Cameras().size()),
+      padded_cameras_((camera_count_ + kLanes - 1) / kLanes * kLanes),
+      metric_(metric),
+      c_invisible_(c_invisible),
+      face_centres_(scene.GetMesh().FaceCentres()),
+      face_normals_(scene.GetMesh().FaceNormals()),
+      face_centres_f_(3 * face_count_),
+      camera_x_(padded_cameras_, 0.0f),
+      camera_y_(padded_cameras_, 0.0f),
+      camera_z_(padded_cameras_, 0.0f),
+      weights_(face_count_ * padded_cameras_, kInvisibleWeight) {
+  GF_CHECK_EQ(visibility.FaceCount(), face_count_);
+  GF_CHECK_EQ(visibility.CameraCount(), camera_count_);
+  const auto& cameras = scene.Cameras();
+  for (std::size_t c = 0; c < camera_count_; ++c) {
+    camera_x_[c] = static_cast<float>(cameras[c].position.x);
+    camera_y_[c] = static_cast<float>(cameras[c].position.y);
+    camera_z_[c] = static_cast<float>(cameras[c].position.z);
+  }
+  tbb::parallel_for(std::size_t(0), face_count_, [&](std::size_t k) {
+    face_centres_f_[3 * k + 0] = static_cast<float>(face_centres_[k].x);
+    face_centres_f_[3 * k + 1] = static_cast<float>(face_centres_[k].y);
+    face_centres_f_[3 * k + 2] = static_cast<float>(face_centres_[k].z);
+    float* w = weights_.data() + k * padded_cameras_;
+    for (std::size_t c = 0; c < camera_count_; ++c) {
+      if (!visibility.Visible(k, c)) continue;  // stays kInvisibleWeight
+      // The second factor of Eq. 2 does not depend on the viewpoint.
+      const glm::dvec3 v_c = glm::normalize(face_centres_[k] - cameras[c].position);
+      w[c] = metric == Metric::kUlr ? 1.0f : static_cast<float>(AngleBetween(-face_normals_[k], v_c));
+    }
+  });
+}
+
+glm::dvec3 QualityTable::ViewDirection(std::size_t face, const glm::dvec3& viewpoint) const {
+  const glm::dvec3 to_face = face_centres_[face] - viewpoint;
+  const double length = glm::length(to_face);
+  return length > kDegenerateLengthM ? to_face / length : -face_normals_[face];
+}
+
+double QualityTable::Quality(std::size_t face, std::size_t camera, const glm::dvec3& viewpoint) const {
+  GF_CHECK_LT(face, face_count_);
+  GF_CHECK_LT(camera, camera_count_);
+  const float w = weights_[face * padded_cameras_ + camera];
+  if (w < 0.0f) return c_invisible_;
+  const glm::dvec3 v = ViewDirection(face, viewpoint);
+  const glm::vec3 b(v);
+  const glm::vec3 to_face(face_centres_f_[3 * face] - camera_x_[camera],
+                          face_centres_f_[3 * face + 1] - camera_y_[camera],
+                          face_centres_f_[3 * face + 2] - camera_z_[camera]);
+  const glm::vec3 a = to_face / std::sqrt(glm::dot(to_face, to_face));
+  return static_cast<double>(detail::AngleBetweenUnit(glm::dot(a, b), glm::dot(a - b, a - b), glm::dot(a + b, a + b)) * w);
+}
+
+}  // namespace gf

@@ -1,0 +1,40 @@
+#include "guidefield/raycast/walkable.h"
+
+#include <cmath>
+
+#include <glm/geometric.hpp>
+
+namespace gf {
+namespace {
+// True if the first face along the ray is seen from behind.
+bool MeetsBackFace(const Scene& scene, const Raycaster& raycaster, const glm::dvec3& origin,
+                   const glm::dvec3& direction, RayHit* hit_out = nullptr) {
+  const RayHit hit = raycaster.Intersect(origin, direction);
+  if (hit_out) *hit_out = hit;
+  if (hit.face == kNoHit) return false;
+  return glm::dot(scene.GetMesh().FaceNormals()[hit.face], direction) > 0.0;
+}
+}  // namespace
+
+bool IsWalkable(const Scene& scene, const Raycaster& raycaster, double x_m, double y_m,
+                const WalkableOptions& options) {
+  const SceneSettings& settings = scene.Settings();
+  if (!settings.bounds.Contains(x_m, y_m)) return false;
+  const glm::dvec3 eye(x_m, y_m, settings.eye_height_m);
+  RayHit ground;
+  int back_faces = MeetsBackFace(scene, raycaster, eye, {0.0, 0.0, -1.0}, &ground) ? 1 : 0;
+  if (ground.face != kNoHit && ground.distance < settings.eye_height_m - options.max_step_m) return false;
+  back_faces += MeetsBackFace(scene, raycaster, eye, {0.0, 0.0, 1.0}) ? 1 : 0;
+  // Eight horizontal rays, turned off the axes by an odd angle so that they
+  // rarely graze the corners of axis-aligned boxes on a regular grid; a
+  // grazing ray may report the far face of a corner, so a single back face
+  // is not proof: inside a solid, most rays meet back faces.
+  constexpr double kOffsetRad = 0.1234;
+  for (int k = 0; k < 8; ++k) {
+    const double angle = kOffsetRad + k * M_PI / 4.0;
+    back_faces += MeetsBackFace(scene, raycaster, eye, {std::cos(angle), std::sin(angle), 0.0}) ? 1 : 0;
+  }
+  return back_faces < 5;
+}
+
+}  // namespace gf

@@ -1,0 +1,555 @@
+#include "guidefield/sources/cache.h"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <array>
+#include <cerrno>
+#include <cmath>
+#include <condition_variable>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <limits>
+#include <mutex>
+#include <shared_mutex>
+#include <system_error>
+#include <thread>
+#include <utility>
+
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wshadow"
+#pragma GCC diagnostic ignored "-Wpedantic"
+#pragma GCC diagnostic ignored "-Wunused-parameter"
+#pragma GCC diagnostic ignored "-Wunknown-pragmas"
+#pragma GCC diagnostic ignored "-Wsign-compare"
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#include <flann/algorithms/dist.h>
+#include <flann/algorithms/kdtree_single_index.h>
+#include <flann/util/matrix.h>
+#include <flann/util/params.h>
+#include <flann/util/result_set.h>
+#pragma GCC diagnostic pop
+
+#include "internal/check.h"
+#include "guidefield/core/error.h"
+#include "guidefield/store/fingerprint.h"
+#include "guidefield/sources/finite_difference.h"
+
+// Design.
+//
+// FLANN's randomised KDTreeIndex adds points incrementally, but its "exact"
+// search (checks = FLANN_CHECKS_UNLIMITED) is not exact: it adds the squared
+// distance to every splitting plane on the way down, also when the same
+// coordinate is split twice, overestimates the distance to a cell and prunes
+// true neighbours (measured: 2 of 2,000 single-nearest and 55 of 2,000
+// 8-nearest queries wrong over 20,000 poses). KDTreeSingleIndex tracks the
+// distance per coordinate and is exact, but addPoints rebuilds it.
+//
+// So the samples are indexed the logarithmic way (Bentley & Saxe): the newest
+// samples (fewer than kBufferSize) sit in a buffer that is scanned linearly;
+// the others are split into runs of consecutive samples, each with its own
+// static KDTreeSingleIndex, every run at least twice as long as the next newer
+// one (so there are at most log2(n / kBufferSize) + 1 of them). When the
+// buffer is full it becomes a run, merged with the newer runs that would break
+// that rule. A sample is rebuilt into O(log n) trees over its life, so an
+// insert costs amortised O(log² n); a query searches the buffer and every run
+// with one shared k-best list (later trees are pruned by what earlier ones
+// found), O(log² n).
+//
+// Distances are computed in double, in the same embedding and with the same
+// arithmetic (((d0² + d1²) + d2²) + d3²) as flann::L2<double>, so the order
+// FLANN sees is the order EmbeddedDistance gives; ties go to the older sample.
+//
+// Concurrency: one std::shared_mutex; searches share it, inserts take it
+// alone. A miss computes the base value with no lock held. So that two
+// threads missing the same pose do not both pay for it, a miss first records
+// its pose as "in flight"; a thread missing within the tolerance of a pose in
+// flight waits (condition variable) for that value instead. Each pose is
+// therefore evaluated once however many threads ask for it.
+//
+// Each run owns the contiguous copy of its embedded points that its FLANN tree
+// points into; the copy lives and dies with the tree and is never moved.
+
+namespace gf {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+// R = 180 / (π · kDegreesPerMetre): one degree of turning ≈ 1/kDegreesPerMetre m.
+constexpr double kRadiusM = 180.0 / (kPi * kDegreesPerMetre);
+
+using Embedded = std::array<double, 4>;
+using Tree = flann::KDTreeSingleIndex<flann::L2<double>>;
+
+constexpr std::size_t kBufferSize = 64;  // newest samples scanned linearly
+constexpr int kLeafSize = 8;             // points per kd-tree leaf
+
+Pose Wrapped(const Pose& pose) { return Pose{pose.x_m, pose.y_m, WrapDegrees(pose.theta_deg)}; }
+
+bool IsFinite(const Pose& pose) {
+  return std::isfinite(pose.x_m) && std::isfinite(pose.y_m) && std::isfinite(pose.theta_deg);
+}
+
+Embedded Embed(const Pose& pose) {
+  const double theta = WrapDegrees(pose.theta_deg) * (kPi / 180.0);
+  return {pose.x_m, pose.y_m, kRadiusM * std::cos(theta), kRadiusM * std::sin(theta)};
+}
+
+// Squared distance, evaluated exactly as flann::L2<double> does.
+double Distance2(const Embedded& a, const Embedded& b) {
+  const double d0 = a[0] - b[0], d1 = a[1] - b[1], d2 = a[2] - b[2], d3 = a[3] - b[3];
+  return d0 * d0 + d1 * d1 + d2 * d2 + d3 * d3;
+}
+
+// The k best (squared distance, sample index) pairs, shared by the buffer
+// scan and every tree: FLANN reports indices local to a run, `offset` makes
+// them global.
+class KBest final : public flann::ResultSet<double> {
+ public:
+  struct Entry {
+    double d2;
+    std::size_t index;
+    bool operator<(const Entry& other) const {
+      return d2 < other.d2 || (d2 == other.d2 && index < other.index);
+    }
+  };
+
+  explicit KBest(std::size_t k) : k_(k) { heap_.reserve(k); }
+  void SetOffset(std::size_t offset) { offset_ = offset; }
+
+  bool full() const override { return heap_.size() == k_; }
+  void addPoint(double dist, size_t index) override { Add(dist, offset_ + index); }
+  // FLANN only offers points strictly closer than this; one step above the
+  // worst lets an equally distant older sample in, to break the tie.
+  double worstDist() const override {
+    return full() ? std::nextafter(heap_.front().d2, std::numeric_limits<double>::max())
+                  : std::numeric_limits<double>::max();
+  }
+
+  void Add(double d2, std::size_t index) {
+    const Entry entry{d2, index};
+    if (!full()) {
+      heap_.push_back(entry);
+      std::push_heap(heap_.begin(), heap_.end());
+    } else if (entry < heap_.front()) {
+      std::pop_heap(heap_.begin(), heap_.end());
+      heap_.back() = entry;
+      std::push_heap(heap_.begin(), heap_.end());
+    }
+  }
+
+  std::vector<Entry> Sorted() && {
+    std::sort_heap(heap_.begin(), heap_.end());
+    return std::move(heap_);
+  }
+
+ private:
+  std::size_t k_;
+  std::size_t offset_ = 0;
+  std::vector<Entry> heap_;  // max-heap: the worst entry at the front
+};
+
+// ---- little-endian encoding --------------------------------------------------
+
+constexpr char kMagic[8] = {'G', 'F', 'C', 'A', 'C', 'H', 'E', '\0'};
+constexpr std::uint32_t kVersion = 1;
+constexpr std::size_t kHeaderBytes = 8 + 4 + 8 + 8 + 8;  // magic, version, fingerprint, tolerance, count
+constexpr std::size_t kRecordBytes = 4 * 8;
+constexpr std::size_t kChecksumBytes = 8;
+
+std::uint64_t Fnv1a(const char* data, std::size_t size) {
+  std::uint64_t hash = 0xcbf29ce484222325ull;
+  for (std::size_t i = 0; i < size; ++i) {
+    hash ^= static_cast<unsigned char>(data[i]);
+    hash *= 0x100000001b3ull;
+  }
+  return hash;
+}
+
+void PutU64(std::string& out, std::uint64_t value) {
+  for (int i = 0; i < 8; ++i) out.push_back(static_cast<char>((value >> (8 * i)) & 0xffu));
+}
+void PutU32(std::string& out, std::uint32_t value) {
+  for (int i = 0; i < 4; ++i) out.push_back(static_cast<char>((value >> (8 * i)) & 0xffu));
+}
+void PutF64(std::string& out, double value) {
+  std::uint64_t bits;
+  std::memcpy(&bits, &value, sizeof bits);
+  PutU64(out, bits);
+}
+std::uint64_t GetU64(const std::string& in, std::size_t at) {
+  std::uint64_t value = 0;
+  for (int i = 7; i >= 0; --i) value = (value << 8) | static_cast<unsigned char>(in[at + i]);
+  return value;
+}
+std::uint32_t GetU32(const std::string& in, std::size_t at) {
+  std::uint32_t value = 0;
+  for (int i = 3; i >= 0; --i) value = (value << 8) | static_cast<unsigned char>(in[at + i]);
+  return value;
+}
+double GetF64(const std::string& in, std::size_t at) {
+  const std::uint64_t bits = GetU64(in, at);
+  double value;
+  std::memcpy(&value, &bits, sizeof value);
+  return value;
+}
+
+std::string ErrnoText(int error) { return std::error_code(error, std::generic_category()).message(); }
+
+// Writes `bytes` to `path` + ".tmp", flushes it to disk and renames it over
+// `path`; on any failure removes the temporary file and throws.
+void WriteFileAtomically(const std::string& path, const std::string& bytes) {
+  const std::string tmp = path + ".tmp";
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) throw RuntimeFailure(path + ": cannot create " + tmp + ": " + ErrnoText(errno));
+  auto fail = [&](const std::string& what, int error, bool close_fd) {
+    if (close_fd) ::close(fd);
+    ::unlink(tmp.c_str());
+    throw RuntimeFailure(path + ": " + what + " " + tmp + ": " + ErrnoText(error));
+  };
+  std::size_t written = 0;
+  while (written < bytes.size()) {
+    const ssize_t n = ::write(fd, bytes.data() + written, bytes.size() - written);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      fail("cannot write", errno, true);
+    }
+    written += static_cast<std::size_t>(n);
+  }
+  if (::fsync(fd) != 0) fail("cannot flush", errno, true);
+  if (::close(fd) != 0) fail("cannot close", errno, false);
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) fail("cannot rename", errno, false);
+}
+
+}  // namespace
+
+// ---- CacheOptions -------------------------------------------------------------
+
+void CacheOptions::Validate(const std::string& context) const {
+  if (!std::isfinite(tolerance_m) || tolerance_m < 0.0) {
+    throw InputError(context + ": cache tolerance_m must be a finite number >= 0 (metres), got " +
+                     std::to_string(tolerance_m));
+  }
+}
+
+// ---- embedding ----------------------------------------------------------------
+
+void EmbedPose(const Pose& pose, float out[4]) {
+  const Embedded e = Embed(pose);
+  for (int i = 0; i < 4; ++i) out[i] = static_cast<float>(e[i]);
+}
+
+double EmbeddedDistance(const Pose& a, const Pose& b) { return std::sqrt(Distance2(Embed(a), Embed(b))); }
+
+// ---- the index ----------------------------------------------------------------
+
+struct CachedField::Index {
+  // A run of consecutive samples [begin, begin + count) with its own tree.
+  struct Run {
+    std::size_t begin = 0;
+    std::size_t count = 0;
+    std::unique_ptr<double[]> points;  // count × 4, row i = sample begin + i; the tree points into it
+    std::unique_ptr<Tree> tree;
+  };
+
+  mutable std::shared_mutex mutex;
+  std::vector<CachedSample> samples;  // insertion order
+  std::vector<Run> runs;              // oldest first, contiguous, each ≥ 2 × the next
+  std::vector<Embedded> buffer;       // embeddings of the newest samples (not in any run)
+
+  // Poses whose value a thread is computing right now (outside the lock).
+  struct InFlight {
+    std::uint64_t ticket;
+    Embedded embedded;
+    std::thread::id thread;
+  };
+  std::vector<InFlight> in_flight;
+  std::uint64_t next_ticket = 0;
+  std::condition_variable_any computed;  // notified whenever a computation ends
+
+  // Caller holds the lock (shared or exclusive).
+  std::vector<KBest::Entry> Search(const Embedded& query, std::size_t k) const {
+    k = std::min(k, samples.size());
+    if (k == 0) return {};
+    KBest best(k);
+    // The newest samples first: a walking visitor's queries are usually
+    // closest to them, which prunes the trees the most.
+    const std::size_t buffer_begin = samples.size() - buffer.size();
+    for (std::size_t i = buffer.size(); i-- > 0;) best.Add(Distance2(query, buffer[i]), buffer_begin + i);
+    flann::SearchParams params;
+    params.eps = 0.0f;  // exact
+    for (std::size_t r = runs.size(); r-- > 0;) {
+      best.SetOffset(runs[r].begin);
+      runs[r].tree->findNeighbors(best, query.data(), params);
+    }
+    return std::move(best).Sorted();
+  }
+
+  // Caller holds the lock exclusively. `pose` is wrapped and finite, `phi` finite.
+  void Append(const Pose& pose, const Embedded& embedded, double phi) {
+    samples.push_back(CachedSample{pose, phi});
+    try {
+      buffer.push_back(embedded);
+    } catch (...) {
+      samples.pop_back();
+      throw;
+    }
+  }
+
+  // Caller holds the lock. True (and the answer in *hit) if a sample lies
+  // within `tolerance` of `query`.
+  bool Lookup(const Embedded& query, double tolerance, FieldValue* hit) const {
+    const auto nearest = Search(query, 1);
+    if (nearest.empty() || !(std::sqrt(nearest[0].d2) <= tolerance)) return false;
+    *hit = FieldValue{};
+    hit->phi = samples[nearest[0].index].phi;
+    hit->cost.cache_hits = 1;
+    hit->confidence = nearest[0].d2 == 0.0 ? Confidence::kExact : Confidence::kHigh;
+    return true;
+  }
+
+  // Caller holds the lock. True if another thread is computing a pose within
+  // `tolerance` of `query` (the calling thread's own computations do not
+  // count, so a base that asks this cache again cannot deadlock).
+  bool OtherThreadComputing(const Embedded& query, double tolerance) const {
+    const std::thread::id self = std::this_thread::get_id();
+    for (const InFlight& f : in_flight) {
+      if (f.thread != self && std::sqrt(Distance2(query, f.embedded)) <= tolerance) return true;
+    }
+    return false;
+  }
+
+  // Ends computation `ticket`: stores *phi (if given) and wakes the waiters.
+  void Finish(std::uint64_t ticket, const Pose& pose, const Embedded& embedded, const double* phi) {
+    struct Notify {
+      std::condition_variable_any& cv;
+      ~Notify() { cv.notify_all(); }
+    } notify{computed};  // after the lock below is released, also on an exception
+    std::unique_lock<std::shared_mutex> lock(mutex);
+    const auto it = std::find_if(in_flight.begin(), in_flight.end(),
+                                 [&](const InFlight& f) { return f.ticket == ticket; });
+    GF_CHECK(it != in_flight.end());
+    in_flight.erase(it);
+    if (phi) {
+      Append(pose, embedded, *phi);
+      MaybeFlush();
+    }
+  }
+
+  // Caller holds the lock exclusively. Turns a full buffer into a run.
+  void MaybeFlush() {
+    if (buffer.size() < kBufferSize) return;
+    std::size_t count = buffer.size();
+    std::size_t first = runs.size();
+    while (first > 0 && runs[first - 1].count < 2 * count) {
+      count += runs[first - 1].count;
+      --first;
+    }
+    Run run;
+    run.begin = samples.size() - count;
+    run.count = count;
+    run.points = std::make_unique<double[]>(count * 4);
+    double* out = run.points.get();
+    for (std::size_t r = first; r < runs.size(); ++r) {
+      out = std::copy(runs[r].points.get(), runs[r].points.get() + runs[r].count * 4, out);
+    }
+    for (const Embedded& e : buffer) out = std::copy(e.begin(), e.end(), out);
+    GF_CHECK_EQ(out, run.points.get() + count * 4);
+    // reorder = false: the tree reads `points` in place (no second copy).
+    run.tree = std::make_unique<Tree>(flann::KDTreeSingleIndexParams(kLeafSize, false));
+    run.tree->buildIndex(flann::Matrix<double>(run.points.get(), count, 4));
+    runs.erase(runs.begin() + static_cast<std::ptrdiff_t>(first), runs.end());
+    runs.push_back(std::move(run));
+    buffer.clear();
+  }
+};
+
+// ---- CachedField --------------------------------------------------------------
+
+CachedField::CachedField(const FieldSource& base, std::uint64_t fingerprint, const CacheOptions& options)
+    : base_(base), fingerprint_(fingerprint), options_(options), index_(std::make_unique<Index>()) {
+  options_.Validate("cache options");
+}
+
+CachedField::~CachedField() = default;
+
+FieldValue CachedField::Value(const Pose& pose) const {
+  // A pose that is not finite cannot be placed in the tree: the base decides
+  // what it means, and nothing is stored.
+  if (!IsFinite(pose)) return base_.Value(pose);
+  const Pose wrapped = Wrapped(pose);
+  const Embedded query = Embed(wrapped);
+  Index& index = *index_;
+  FieldValue hit;
+  {
+    std::shared_lock<std::shared_mutex> lock(index.mutex);
+    if (index.Lookup(query, options_.tolerance_m, &hit)) return hit;
+  }
+  std::uint64_t ticket = 0;
+  {
+    std::unique_lock<std::shared_mutex> lock(index.mutex);
+    // Stored meanwhile, or being computed by another thread for a pose within
+    // the tolerance: wait for that instead of computing it twice.
+    for (;;) {
+      if (index.Lookup(query, options_.tolerance_m, &hit)) return hit;
+      if (!index.OtherThreadComputing(query, options_.tolerance_m)) break;
+      index.computed.wait(lock);
+    }
+    ticket = index.next_ticket++;
+    index.in_flight.push_back(Index::InFlight{ticket, query, std::this_thread::get_id()});
+  }
+  // The expensive part, outside any lock.
+  FieldValue value;
+  try {
+    value = base_.Value(wrapped);
+  } catch (...) {
+    index.Finish(ticket, wrapped, query, nullptr);
+    throw;
+  }
+  // A non-finite value is returned as the base gave it, but never stored.
+  index.Finish(ticket, wrapped, query, std::isfinite(value.phi) ? &value.phi : nullptr);
+  return value;
+}
+
+FieldGradient CachedField::Gradient(const Pose& pose) const {
+  FdOptions options;
+  options.scheme = FdScheme::kCentral;
+  return FiniteDifference(*this, options).Gradient(pose);
+}
+
+void CachedField::Insert(const Pose& pose, double phi) const {
+  GF_CHECK(IsFinite(pose));
+  GF_CHECK(std::isfinite(phi));
+  const Pose wrapped = Wrapped(pose);
+  const Embedded embedded = Embed(wrapped);
+  std::unique_lock<std::shared_mutex> lock(index_->mutex);
+  index_->Append(wrapped, embedded, phi);
+  index_->MaybeFlush();
+}
+
+std::vector<CachedSample> CachedField::Nearest(const Pose& pose, std::size_t k) const {
+  if (k == 0 || !IsFinite(pose)) return {};
+  const Embedded query = Embed(pose);
+  std::shared_lock<std::shared_mutex> lock(index_->mutex);
+  const auto nearest = index_->Search(query, k);
+  std::vector<CachedSample> result;
+  result.reserve(nearest.size());
+  for (const auto& entry : nearest) result.push_back(index_->samples[entry.index]);
+  return result;
+}
+
+std::vector<CachedSample> CachedField::Samples() const {
+  std::shared_lock<std::shared_mutex> lock(index_->mutex);
+  return index_->samples;
+}
+
+std::size_t CachedField::Size() const {
+  std::shared_lock<std::shared_mutex> lock(index_->mutex);
+  return index_->samples.size();
+}
+
+// ---- files --------------------------------------------------------------------
+//
+// Little-endian: magic "GFCACHE\0", u32 version = 1, u64 fingerprint,
+// f64 tolerance_m, u64 count, count × (f64 x, f64 y, f64 theta_deg, f64 phi),
+// u64 FNV-1a 64 of every byte before it.
+
+void CachedField::Save(const std::string& path) const {
+  std::string bytes;
+  {
+    std::shared_lock<std::shared_mutex> lock(index_->mutex);
+    const auto& samples = index_->samples;
+    bytes.reserve(kHeaderBytes + samples.size() * kRecordBytes + kChecksumBytes);
+    bytes.append(kMagic, sizeof kMagic);
+    PutU32(bytes, kVersion);
+    PutU64(bytes, fingerprint_);
+    PutF64(bytes, options_.tolerance_m);
+    PutU64(bytes, samples.size());
+    for (const CachedSample& s : samples) {
+      PutF64(bytes, s.pose.x_m);
+      PutF64(bytes, s.pose.y_m);
+      PutF64(bytes, s.pose.theta_deg);
+      PutF64(bytes, s.phi);
+    }
+  }
+  PutU64(bytes, Fnv1a(bytes.data(), bytes.size()));
+  WriteFileAtomically(path, bytes);
+}
+
+void CachedField::Load(const std::string& path) {
+  std::string bytes;
+  {
+    std::ifstream in(path, std::ios::binary | std::ios::ate);
+    if (!in) throw InputError(path + ": cannot open the cache file: " + ErrnoText(errno));
+    const std::streamoff length = in.tellg();
+    if (length < 0) throw InputError(path + ": cannot read the cache file");
+    bytes.resize(static_cast<std::size_t>(length));
+    in.seekg(0);
+    if (!in.read(bytes.data(), length)) throw InputError(path + ": cannot read the cache file");
+  }
+  const std::size_t size = bytes.size();
+  const std::string size_text = std::to_string(size) + " bytes";
+
+  // What the file is, before anything else.
+  if (size < sizeof kMagic) {
+    const bool prefix = size > 0 && std::memcmp(bytes.data(), kMagic, size) == 0;
+    throw InputError(path + (prefix ? ": truncated (" + size_text + ")" : ": not a guidefield cache"));
+  }
+  if (std::memcmp(bytes.data(), kMagic, sizeof kMagic) != 0) throw InputError(path + ": not a guidefield cache");
+  if (size < sizeof kMagic + 4) throw InputError(path + ": truncated (" + size_text + ")");
+  const std::uint32_t version = GetU32(bytes, 8);
+  if (version != kVersion) {
+    throw InputError(path + ": version " + std::to_string(version) + ", expected " + std::to_string(kVersion));
+  }
+  if (size < kHeaderBytes + kChecksumBytes) throw InputError(path + ": truncated (" + size_text + ")");
+
+  // Its length, from the count in the header.
+  const std::uint64_t count = GetU64(bytes, 28);
+  const std::size_t room = (size - kHeaderBytes - kChecksumBytes) / kRecordBytes;
+  if (count > room) {
+    throw InputError(path + ": truncated (" + size_text + ", too short for the " + std::to_string(count) +
+                     " samples it announces)");
+  }
+  const std::size_t expected = kHeaderBytes + static_cast<std::size_t>(count) * kRecordBytes + kChecksumBytes;
+  if (size != expected) {
+    throw InputError(path + ": " + std::to_string(size - expected) +
+                     " unexpected bytes after the checksum (corrupt)");
+  }
+
+  // Its integrity, then whether it belongs here.
+  if (Fnv1a(bytes.data(), size - kChecksumBytes) != GetU64(bytes, size - kChecksumBytes)) {
+    throw InputError(path + ": checksum mismatch (corrupt)");
+  }
+  const std::uint64_t file_fingerprint = GetU64(bytes, 12);
+  if (file_fingerprint != fingerprint_) {
+    throw InputError(path + ": made for another scene or settings (fingerprint " +
+                     FingerprintHex(file_fingerprint) + ", expected " + FingerprintHex(fingerprint_) + ")");
+  }
+  // The file's tolerance is a record of how it was made; it does not limit
+  // the samples' use (each is an exact value at its pose).
+  const double file_tolerance = GetF64(bytes, 20);
+  if (!std::isfinite(file_tolerance) || file_tolerance < 0.0) {
+    throw InputError(path + ": non-finite or negative tolerance_m (corrupt)");
+  }
+
+  std::vector<CachedSample> loaded;
+  loaded.reserve(static_cast<std::size_t>(count));
+  for (std::size_t i = 0; i < count; ++i) {
+    const std::size_t at = kHeaderBytes + i * kRecordBytes;
+    const double x = GetF64(bytes, at), y = GetF64(bytes, at + 8), theta = GetF64(bytes, at + 16),
+                 phi = GetF64(bytes, at + 24);
+    if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(theta) || !std::isfinite(phi)) {
+      throw InputError(path + ": sample " + std::to_string(i) + " holds a non-finite value (corrupt)");
+    }
+    loaded.push_back(CachedSample{Pose{x, y, WrapDegrees(theta)}, phi});
+  }
+
+  // All or nothing: the file was checked completely before this.
+  std::unique_lock<std::shared_mutex> lock(index_->mutex);
+  index_->samples.reserve(index_->samples.size() + loaded.size());
+  for (const CachedSample& s : loaded) index_->Append(s.pose, Embed(s.pose), s.phi);
+  index_->MaybeFlush();
+}
+
+}  // namespace gf

@@ -1,0 +1,455 @@
+// guidefield — surrogate L: a robust local quadratic fit of Φ (Sect. 3.4's
+// ∇Φ for Eq. 4, from the cached samples around the query).
+//
+// Around the query p the samples are expressed in local coordinates
+//   u = (Δx, Δy, Δθ / kDegreesPerMetre)   (metres; Δθ the signed smallest
+//                                          angle difference, so θ = 0/360 is
+//                                          no seam),
+// divided by their largest |u| (the "scaled design"), and the full quadratic
+//   q(u) = a + g·u + ½ uᵀ H u             (10 parameters)
+// is fitted. An ordinary least-squares solve (normal equations, Eigen) gives
+// the start, a few reweighted least-squares steps refine it cheaply, and
+// Ceres minimises Σ ρ(rᵢ²) with the robust loss ρ from there, one residual
+// block per sample, so that a visibility jump (samples displaced by a step)
+// is down-weighted instead of tilting g. ∇Φ(p) = g, per metre for x, y and
+// per degree for θ.
+//
+// Robustness has a limit worth knowing: the quadratic has 10 terms, and a
+// jump that covers a large share of the neighbourhood (samples beyond it are
+// at its edge, where they steer the quadratic most) can be absorbed by the
+// fit instead of rejected. Such a fit is reported kLow (the share of
+// down-weighted samples exceeds kOutlierShareLimit); a jump that only a few
+// samples see is rejected and the answer stays kHigh.
+#include "guidefield/sources/local_surrogate.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <memory>
+#include <vector>
+
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wshadow"
+#pragma GCC diagnostic ignored "-Wpedantic"
+#pragma GCC diagnostic ignored "-Wunused-parameter"
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#include <Eigen/Core>
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+#include <ceres/ceres.h>
+#pragma GCC diagnostic pop
+
+#include "guidefield/core/error.h"
+
+namespace gf {
+namespace {
+
+constexpr int kTerms = 10;  // 1, u (3), ½u_i² (3), u_i u_j (3)
+using Row = Eigen::Matrix<double, 1, kTerms>;
+using Params = Eigen::Matrix<double, kTerms, 1>;
+using Normal = Eigen::Matrix<double, kTerms, kTerms>;
+
+// Smallest / largest singular value of the scaled design below which the fit
+// is ill-conditioned (compared as eigenvalues of AᵀA, i.e. squared).
+constexpr double kConditionLimit = 1e-6;
+// Share of down-weighted samples above which the neighbourhood holds a jump.
+constexpr double kOutlierShareLimit = 0.25;
+constexpr double kOutlierWeight = 0.5;
+// Reweighting steps before the Ceres solve (see FitAt).
+constexpr int kReweightingSteps = 8;
+
+// The quadratic's basis at scaled local coordinates s.
+Row Basis(const double s[3]) {
+  Row row;
+  row << 1.0, s[0], s[1], s[2], 0.5 * s[0] * s[0], 0.5 * s[1] * s[1], 0.5 * s[2] * s[2], s[0] * s[1], s[0] * s[2],
+      s[1] * s[2];
+  return row;
+}
+
+// One sample's residual q(s) − φ. The model is linear in its parameters, so
+// the Jacobian is the basis row itself.
+class SampleResidual final : public ceres::SizedCostFunction<1, kTerms> {
+ public:
+  void Set(const double* row, double phi) {
+    row_ = row;
+    phi_ = phi;
+  }
+  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
+    const double* beta = parameters[0];
+    double r = -phi_;
+    for (int i = 0; i < kTerms; ++i) r += row_[i] * beta[i];
+    residuals[0] = r;
+    if (jacobians != nullptr && jacobians[0] != nullptr) {
+      for (int i = 0; i < kTerms; ++i) jacobians[0][i] = row_[i];
+    }
+    return true;
+  }
+
+ private:
+  const double* row_ = nullptr;
+  double phi_ = 0.0;
+};
+
+// Per-thread scratch, so that warm queries do not rebuild the cost functions.
+struct Scratch {
+  std::vector<std::array<double, kTerms>> rows;
+  std::vector<double> phi;
+  std::vector<std::array<double, 3>> local;
+  std::vector<std::unique_ptr<SampleResidual>> costs;
+  void Resize(std::size_t n) {
+    rows.resize(n);
+    phi.resize(n);
+    local.resize(n);
+    while (costs.size() < n) costs.push_back(std::make_unique<SampleResidual>());
+  }
+};
+
+Scratch& ThreadScratch() {
+  thread_local Scratch scratch;
+  return scratch;
+}
+
+// Local coordinates of `pose` around `centre`, metres (θ through kDegreesPerMetre).
+void Local(const Pose& centre, const Pose& pose, double u[3]) {
+  u[0] = pose.x_m - centre.x_m;
+  u[1] = pose.y_m - centre.y_m;
+  u[2] = AngleDifferenceDegrees(pose.theta_deg, centre.theta_deg) / kDegreesPerMetre;
+}
+
+Pose FromLocal(const Pose& centre, double u0, double u1, double u2) {
+  return Pose{centre.x_m + u0, centre.y_m + u1, WrapDegrees(centre.theta_deg + u2 * kDegreesPerMetre)};
+}
+
+// The loss as Ceres applies it: ρ(r²); its derivative ρ'(r²) is the
+// sample's weight in the robust fit (1 for plain least squares).
+std::unique_ptr<ceres::LossFunction> MakeLoss(RobustLoss loss, double scale) {
+  switch (loss) {
+    case RobustLoss::kNone: return nullptr;
+    case RobustLoss::kHuber: return std::make_unique<ceres::HuberLoss>(scale);
+    case RobustLoss::kCauchy: return std::make_unique<ceres::CauchyLoss>(scale);
+  }
+  return nullptr;
+}
+
+double Weight(const ceres::LossFunction& loss, double residual) {
+  double rho[3];
+  loss.Evaluate(residual * residual, rho);
+  return rho[1];
+}
+
+bool AllFinite(const Params& p) { return p.allFinite(); }
+
+struct Fit {
+  double phi = 0.0;
+  PoseGradient gradient;
+  FieldCost cost;
+  Confidence confidence = Confidence::kHigh;
+  double error_estimate = 0.0;
+};
+
+// Fills the scratch with the usable samples (finite φ, within the radius)
+// among the k nearest, and returns how many.
+std::size_t Gather(const CachedField& cache, const LocalSurrogateOptions& options, const Pose& p,
+                   std::vector<CachedSample>& samples) {
+  samples = cache.Nearest(p, options.neighbours);
+  const auto outside = [&](const CachedSample& s) {
+    return !std::isfinite(s.phi) || !(EmbeddedDistance(s.pose, p) <= options.radius_m);
+  };
+  samples.erase(std::remove_if(samples.begin(), samples.end(), outside), samples.end());
+  return samples.size();
+}
+
+// The stencil evaluated where the neighbourhood is thin: the centre, the 6
+// axis points at ±radius/2 and the 8 cube corners at distance radius/2.
+constexpr std::size_t kStencilSize = 15;
+std::array<Pose, kStencilSize> Stencil(const Pose& p, double radius_m) {
+  const double h = 0.5 * radius_m;
+  const double c = h / std::sqrt(3.0);
+  std::array<Pose, kStencilSize> poses;
+  std::size_t i = 0;
+  poses[i++] = p;
+  for (int axis = 0; axis < 3; ++axis) {
+    for (double sign : {1.0, -1.0}) {
+      double u[3] = {0.0, 0.0, 0.0};
+      u[axis] = sign * h;
+      poses[i++] = FromLocal(p, u[0], u[1], u[2]);
+    }
+  }
+  for (int corner = 0; corner < 8; ++corner) {
+    poses[i++] = FromLocal(p, (corner & 1) ? c : -c, (corner & 2) ? c : -c, (corner & 4) ? c : -c);
+  }
+  return poses;
+}
+
+// The cache's embedding (cache.h), in double precision.
+std::array<double, 4> Embedded(const Pose& pose) {
+  constexpr double kRadius = 180.0 / (3.14159265358979323846 * kDegreesPerMetre);
+  const double t = pose.theta_deg * (3.14159265358979323846 / 180.0);
+  return {pose.x_m, pose.y_m, kRadius * std::cos(t), kRadius * std::sin(t)};
+}
+
+// Whether every stencil pose has a gathered sample well within the cache's
+// tolerance, so that evaluating the stencil would only produce hits. The
+// gathered set holds every stored sample within the radius (it was thin), so
+// the test is exact when the tolerance is at most half the radius; otherwise
+// it answers false and the stencil is simply evaluated.
+bool StencilStored(const std::array<Pose, kStencilSize>& stencil, const std::vector<CachedSample>& samples,
+                   double tolerance_m, double radius_m) {
+  if (samples.empty() || 2.0 * tolerance_m > radius_m) return false;
+  const double limit = 0.9 * tolerance_m;  // a margin for the cache's float embedding
+  thread_local std::vector<std::array<double, 4>> embedded;
+  embedded.clear();
+  for (const CachedSample& s : samples) embedded.push_back(Embedded(s.pose));
+  for (const Pose& pose : stencil) {
+    const std::array<double, 4> e = Embedded(pose);
+    bool found = false;
+    for (const auto& f : embedded) {
+      const double d2 = (e[0] - f[0]) * (e[0] - f[0]) + (e[1] - f[1]) * (e[1] - f[1]) + (e[2] - f[2]) * (e[2] - f[2]) +
+                        (e[3] - f[3]) * (e[3] - f[3]);
+      if (d2 <= limit * limit) {
+        found = true;
+        break;
+      }
+    }
+    if (!found) return false;
+  }
+  return true;
+}
+
+// Central difference through the cache: the last resort, always kLow.
+Fit CentralFallback(const CachedField& cache, const Pose& p, Fit fit) {
+  const FieldGradient fd = cache.Gradient(p);
+  fit.cost += fd.cost;
+  fit.phi = std::isfinite(fd.phi) ? fd.phi : 0.0;
+  fit.gradient = fd.gradient;
+  if (!std::isfinite(fit.gradient.d_dx)) fit.gradient.d_dx = 0.0;
+  if (!std::isfinite(fit.gradient.d_dy)) fit.gradient.d_dy = 0.0;
+  if (!std::isfinite(fit.gradient.d_dtheta)) fit.gradient.d_dtheta = 0.0;
+  fit.confidence = Confidence::kLow;
+  fit.error_estimate = 0.0;
+  return fit;
+}
+
+// Solves (AᵀWA) β = AᵀWφ through the eigen-decomposition of the normal
+// matrix (a pseudo-inverse, so that a degenerate neighbourhood still gives a
+// finite, minimum-norm answer). Returns λ_min/λ_max of AᵀWA.
+double SolveNormal(const Normal& normal, const Params& rhs, Params& beta, Normal* inverse) {
+  const Eigen::SelfAdjointEigenSolver<Normal> eigen(normal);
+  if (eigen.info() != Eigen::Success) {
+    beta.setConstant(NAN);
+    return 0.0;
+  }
+  const auto& values = eigen.eigenvalues();
+  const double largest = std::max(values.maxCoeff(), 0.0);
+  Params inv_values;
+  for (int i = 0; i < kTerms; ++i) {
+    inv_values[i] = values[i] > 1e-13 * largest && values[i] > 0.0 ? 1.0 / values[i] : 0.0;
+  }
+  const auto& v = eigen.eigenvectors();
+  beta = v * inv_values.asDiagonal() * (v.transpose() * rhs);
+  if (inverse != nullptr) *inverse = v * inv_values.asDiagonal() * v.transpose();
+  return largest > 0.0 ? std::max(values.minCoeff(), 0.0) / largest : 0.0;
+}
+
+Fit FitAt(const CachedField& cache, const LocalSurrogateOptions& options, const Pose& query) {
+  Fit fit;
+  if (!(std::isfinite(query.x_m) && std::isfinite(query.y_m) && std::isfinite(query.theta_deg))) {
+    fit.confidence = Confidence::kLow;  // no neighbourhood: a zero gradient, never NaN
+    return fit;
+  }
+  const Pose p{query.x_m, query.y_m, WrapDegrees(query.theta_deg)};
+
+  // Gather, and if the neighbourhood is thin evaluate the stencil (it is
+  // stored by the cache, so the next query nearby finds it) and gather again.
+  std::vector<CachedSample> samples;
+  std::size_t n = Gather(cache, options, p, samples);
+  if (n < options.neighbours) {
+    const std::array<Pose, kStencilSize> stencil = Stencil(p, options.radius_m);
+    if (StencilStored(stencil, samples, cache.Options().tolerance_m, options.radius_m)) {
+      // Every stencil pose would be a cache hit on a sample already gathered:
+      // nothing would be stored, and gathering again would find the same set.
+      fit.cost.cache_hits += kStencilSize;
+    } else {
+      for (const Pose& pose : stencil) fit.cost += cache.Value(pose).cost;
+      n = Gather(cache, options, p, samples);
+    }
+  } else {
+    fit.cost.cache_hits += n;  // the fit reuses n stored values and evaluates none
+  }
+  if (n == 0) return CentralFallback(cache, p, fit);
+
+  // The scaled design: local coordinates divided by their largest norm.
+  Scratch& scratch = ThreadScratch();
+  scratch.Resize(n);
+  double extent = 0.0;
+  auto& local = scratch.local;
+  for (std::size_t i = 0; i < n; ++i) {
+    Local(p, samples[i].pose, local[i].data());
+    extent = std::max(extent, std::sqrt(local[i][0] * local[i][0] + local[i][1] * local[i][1] +
+                                        local[i][2] * local[i][2]));
+  }
+  const double scale = extent > 0.0 ? extent : 1.0;
+  Normal normal = Normal::Zero();
+  Params rhs = Params::Zero();
+  for (std::size_t i = 0; i < n; ++i) {
+    const double s[3] = {local[i][0] / scale, local[i][1] / scale, local[i][2] / scale};
+    const Row row = Basis(s);
+    Eigen::Map<Row>(scratch.rows[i].data()) = row;
+    scratch.phi[i] = samples[i].phi;
+    normal.noalias() += row.transpose() * row;
+    rhs.noalias() += row.transpose() * samples[i].phi;
+  }
+
+  // Ordinary least squares: the start, and the fallback.
+  Params ols;
+  Normal ols_inverse;
+  const double condition = SolveNormal(normal, rhs, ols, &ols_inverse);
+  const bool ill_conditioned = !(condition >= kConditionLimit * kConditionLimit);
+
+  // The robust fit.
+  const std::unique_ptr<ceres::LossFunction> loss = MakeLoss(options.loss, options.loss_scale);
+  Params beta = ols;
+  // Where every OLS residual lies in Huber's quadratic zone, OLS already is
+  // the Huber minimum (the loss is convex and equals r² there): Ceres would
+  // stop at its start, so it is not called.
+  bool huber_settled = false;
+  if (options.loss == RobustLoss::kHuber && AllFinite(ols)) {
+    double largest = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+      largest = std::max(largest, std::fabs(Eigen::Map<const Row>(scratch.rows[i].data()).dot(ols) - scratch.phi[i]));
+    }
+    huber_settled = largest <= options.loss_scale;
+  }
+  if (loss != nullptr && !ill_conditioned && !huber_settled && AllFinite(ols)) {
+    // Iteratively reweighted least squares from the OLS start walks down the
+    // same robust objective cheaply (a 10 × 10 solve per step), so that Ceres,
+    // which has the last word, starts at (or next to) its minimum and needs
+    // 1–2 iterations instead of ~8 on a jump.
+    for (int step = 0; step < kReweightingSteps; ++step) {
+      Normal weighted = Normal::Zero();
+      Params weighted_rhs = Params::Zero();
+      for (std::size_t i = 0; i < n; ++i) {
+        const Eigen::Map<const Row> row(scratch.rows[i].data());
+        const double w = Weight(*loss, row.dot(beta) - scratch.phi[i]);
+        weighted.noalias() += w * (row.transpose() * row);
+        weighted_rhs.noalias() += (w * scratch.phi[i]) * row.transpose();
+      }
+      const Params next = weighted.ldlt().solve(weighted_rhs);
+      if (!next.allFinite()) break;
+      const double change = (next - beta).norm();
+      beta = next;
+      if (change <= 1e-12 * (1.0 + beta.norm())) break;
+    }
+    if (!AllFinite(beta)) beta = ols;
+    const Params start = beta;
+    ceres::Problem::Options problem_options;
+    problem_options.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+    problem_options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+    problem_options.enable_fast_removal = false;
+    problem_options.disable_all_safety_checks = true;  // one parameter block, built here
+    ceres::Problem problem(problem_options);
+    double* parameters = beta.data();
+    for (std::size_t i = 0; i < n; ++i) {
+      scratch.costs[i]->Set(scratch.rows[i].data(), scratch.phi[i]);
+      problem.AddResidualBlock(scratch.costs[i].get(), loss.get(), parameters);
+    }
+    ceres::Solver::Options solver_options;
+    solver_options.linear_solver_type = ceres::DENSE_QR;
+    solver_options.max_num_iterations = 10;  // from the reweighted start: 1–2
+    solver_options.num_threads = 1;
+    solver_options.minimizer_progress_to_stdout = false;
+    solver_options.logging_type = ceres::SILENT;
+    solver_options.function_tolerance = 1e-8;
+    solver_options.parameter_tolerance = 1e-8;
+    ceres::Solver::Summary summary;
+    ceres::Solve(solver_options, &problem, &summary);
+    if (summary.termination_type == ceres::FAILURE || !AllFinite(beta)) beta = AllFinite(start) ? start : ols;
+  }
+  if (!AllFinite(beta)) return CentralFallback(cache, p, fit);
+
+  // Residuals, robust weights, and the outlier share.
+  const ceres::HuberLoss diagnostic(options.loss_scale);  // for kNone: what Huber would weigh
+  const ceres::LossFunction& weigh = loss != nullptr ? *loss : static_cast<const ceres::LossFunction&>(diagnostic);
+  std::size_t outliers = 0;
+  double weighted_ss = 0.0, weight_sum = 0.0;
+  Normal weighted_normal = Normal::Zero();
+  for (std::size_t i = 0; i < n; ++i) {
+    const Eigen::Map<const Row> row(scratch.rows[i].data());
+    const double r = row.dot(beta) - scratch.phi[i];
+    const double w_diag = Weight(weigh, r);
+    if (w_diag < kOutlierWeight) ++outliers;
+    const double w = loss != nullptr ? w_diag : 1.0;
+    weighted_ss += w * r * r;
+    weight_sum += w;
+    weighted_normal.noalias() += w * (row.transpose() * row);
+  }
+
+  fit.phi = beta[0];
+  const double gu[3] = {beta[1] / scale, beta[2] / scale, beta[3] / scale};  // per metre of u
+  fit.gradient.d_dx = gu[0];
+  fit.gradient.d_dy = gu[1];
+  fit.gradient.d_dtheta = gu[2] / kDegreesPerMetre;
+  if (!(std::isfinite(fit.phi) && std::isfinite(gu[0]) && std::isfinite(gu[1]) && std::isfinite(gu[2]))) {
+    return CentralFallback(cache, p, fit);
+  }
+  fit.confidence = ill_conditioned || static_cast<double>(outliers) > kOutlierShareLimit * static_cast<double>(n)
+                       ? Confidence::kLow
+                       : Confidence::kHigh;
+
+  // Standard error of g: σ² (AᵀWA)⁻¹ with σ² = Σ w r² / (Σ w − 10).
+  const double dof = weight_sum - kTerms;
+  if (!ill_conditioned && dof > 0.5) {
+    Normal inverse = ols_inverse;  // plain least squares: W = I
+    if (loss != nullptr) inverse = weighted_normal.ldlt().solve(Normal::Identity());
+    const double sigma2 = weighted_ss / dof;
+    double e2 = 0.0;
+    for (int i = 1; i <= 3; ++i) e2 += sigma2 * std::max(inverse(i, i), 0.0) / (scale * scale);
+    fit.error_estimate = std::isfinite(e2) ? std::sqrt(e2) : 0.0;
+  }
+  return fit;
+}
+
+}  // namespace
+
+void LocalSurrogateOptions::Validate(const std::string& context) const {
+  if (neighbours < static_cast<std::size_t>(kTerms)) {
+    throw InputError(context + ": neighbours must be at least 10 (the quadratic has 10 terms)");
+  }
+  if (neighbours > 100000) throw InputError(context + ": neighbours must be at most 100000");
+  if (!(std::isfinite(radius_m) && radius_m > 0.0)) {
+    throw InputError(context + ": radius_m must be a positive number of metres");
+  }
+  if (loss != RobustLoss::kNone && loss != RobustLoss::kHuber && loss != RobustLoss::kCauchy) {
+    throw InputError(context + ": loss must be none, huber or cauchy");
+  }
+  if (!(std::isfinite(loss_scale) && loss_scale > 0.0)) {
+    throw InputError(context + ": loss_scale must be a positive value of Φ");
+  }
+}
+
+LocalSurrogate::LocalSurrogate(const CachedField& cache, const LocalSurrogateOptions& options)
+    : cache_(cache), options_(options) {
+  options_.Validate("local surrogate");
+}
+
+FieldValue LocalSurrogate::Value(const Pose& pose) const {
+  const Fit fit = FitAt(cache_, options_, pose);
+  FieldValue value;
+  value.phi = fit.phi;
+  value.cost = fit.cost;
+  value.confidence = fit.confidence;
+  return value;
+}
+
+FieldGradient LocalSurrogate::Gradient(const Pose& pose) const {
+  const Fit fit = FitAt(cache_, options_, pose);
+  FieldGradient gradient;
+  gradient.phi = fit.phi;
+  gradient.gradient = fit.gradient;
+  gradient.cost = fit.cost;
+  gradient.confidence = fit.confidence;
+  gradient.error_estimate = fit.error_estimate;
+  return gradient;
+}
+
+}  // namespace gf

@@ -1,0 +1,133 @@
+#include "guidefield/store/field_store.h"
+
+#include <filesystem>
+
+#include "guidefield/core/error.h"
+#include "guidefield/store/fingerprint.h"
+#include "guidefield/sources/finite_difference.h"
+#include "guidefield/sources/local_surrogate.h"
+#include "guidefield/sources/sampling.h"
+
+namespace gf {
+namespace fs = std::filesystem;
+
+FieldStore::FieldStore(const FieldEvaluator& field, std::string directory, ProgressCallback progress)
+    : field_(field),
+      directory_(std::move(directory)),
+      progress_(std::move(progress)),
+      fingerprint_(FieldFingerprint(field.GetScene(), field.Options())),
+      direct_(field) {
+  std::error_code ec;
+  fs::create_directories(directory_, ec);
+  if (ec || !fs::is_directory(directory_)) throw RuntimeFailure(directory_ + ": cannot create the cache folder");
+}
+
+FieldStore::~FieldStore() = default;
+
+std::string FieldStore::DefaultDirectory(const std::string& scene_path) {
+  const fs::path parent = fs::path(scene_path).parent_path();
+  return ((parent.empty() ? fs::path(".") : parent) / "guidefield-cache").string();
+}
+
+std::string FieldStore::CachePath() const { return directory_ + "/cache-" + FingerprintHex(fingerprint_) + ".bin"; }
+std::string FieldStore::GridPath() const { return directory_ + "/grid-" + FingerprintHex(fingerprint_) + ".bin"; }
+std::string FieldStore::GlobalPath() const { return directory_ + "/global-" + FingerprintHex(fingerprint_) + ".bin"; }
+
+const CachedField& FieldStore::Cache() {
+  if (!cache_) {
+    cache_ = std::make_unique<CachedField>(direct_, fingerprint_);
+    if (fs::exists(CachePath())) cache_->Load(CachePath());
+    saved_cache_size_ = cache_->Size();
+  }
+  return *cache_;
+}
+
+const SampledGrid& FieldStore::Grid() {
+  if (!grid_) {
+    GridOptions options;
+    options.progress = progress_;
+    if (fs::exists(GridPath())) {
+      grid_ = std::make_unique<SampledGrid>(SampledGrid::Load(GridPath(), fingerprint_, options));
+    } else {
+      grid_ = std::make_unique<SampledGrid>(direct_, field_.GetScene().Settings().bounds, options, fingerprint_);
+      grid_->Save(GridPath());
+    }
+  }
+  return *grid_;
+}
+
+const GlobalSurrogate& FieldStore::Global(int samples) {
+  if (!global_) {
+    if (fs::exists(GlobalPath())) {
+      global_ = std::make_unique<GlobalSurrogate>(GlobalSurrogate::Load(GlobalPath(), fingerprint_));
+      return *global_;
+    }
+    const Scene& scene = field_.GetScene();
+    const std::vector<CachedSample> values =
+        SampleField(Cache(), RandomWalkablePoses(scene, field_.GetRaycaster(), samples, /*seed=*/1),
+                    "global surrogate samples", progress_);
+    global_ = std::make_unique<GlobalSurrogate>(GlobalSurrogate::Fit(values, scene.Settings().bounds, GlobalSurrogateOptions{}, fingerprint_));
+    global_->Save(GlobalPath());
+  }
+  return *global_;
+}
+
+namespace {
+// Owns what a source needs besides the store's models.
+class OwningSource final : public FieldSource {
+ public:
+  OwningSource(std::vector<std::shared_ptr<void>> owned, const FieldSource& source)
+      : owned_(std::move(owned)), source_(source) {}
+  std::string Name() const override { return source_.Name(); }
+  FieldValue Value(const Pose& pose) const override { return source_.Value(pose); }
+  FieldGradient Gradient(const Pose& pose) const override { return source_.Gradient(pose); }
+
+ private:
+  std::vector<std::shared_ptr<void>> owned_;
+  const FieldSource& source_;
+};
+}  // namespace
+
+namespace {
+// A source built over `cache`, owning the cache too if `owned_cache` is set.
+std::unique_ptr<FieldSource> OverCache(const std::string& method, const CachedField& cache,
+                                       std::shared_ptr<CachedField> owned_cache) {
+  if (method == "cached-fd") return std::make_unique<OwningSource>(std::vector<std::shared_ptr<void>>{owned_cache}, cache);
+  if (method == "ridders") {
+    FdOptions options;
+    options.scheme = FdScheme::kRidders;
+    options.step_m = 0.05;
+    options.step_deg = 5.0;
+    auto ridders = std::make_shared<FiniteDifference>(cache, options);
+    return std::make_unique<OwningSource>(std::vector<std::shared_ptr<void>>{owned_cache, ridders}, *ridders);
+  }
+  auto local = std::make_shared<LocalSurrogate>(cache, LocalSurrogateOptions{});
+  return std::make_unique<OwningSource>(std::vector<std::shared_ptr<void>>{owned_cache, local}, *local);
+}
+bool UsesCache(const std::string& method) { return method == "cached-fd" || method == "ridders" || method == "local"; }
+}  // namespace
+
+std::unique_ptr<FieldSource> FieldStore::MakePrivateGradientSource(const std::string& method) {
+  if (!UsesCache(method)) return MakeGradientSource(method);
+  auto cache = std::make_shared<CachedField>(direct_, fingerprint_);
+  return OverCache(method, *cache, cache);
+}
+
+std::unique_ptr<FieldSource> FieldStore::MakeGradientSource(const std::string& method) {
+  if (method == "direct-fd") return std::make_unique<OwningSource>(std::vector<std::shared_ptr<void>>{}, direct_);
+  if (UsesCache(method)) return OverCache(method, Cache(), nullptr);
+  if (method == "global") return std::make_unique<OwningSource>(std::vector<std::shared_ptr<void>>{}, Global());
+  if (method == "grid") return std::make_unique<OwningSource>(std::vector<std::shared_ptr<void>>{}, Grid());
+  std::string names;
+  for (const std::string& name : GradientMethodNames()) names += (names.empty() ? "" : ", ") + name;
+  throw InputError("--gradient: unknown method '" + method + "' (known: " + names + ")");
+}
+
+void FieldStore::Save() {
+  if (cache_ && cache_->Size() != saved_cache_size_) {
+    cache_->Save(CachePath());
+    saved_cache_size_ = cache_->Size();
+  }
+}
+
+}  // namespace gf

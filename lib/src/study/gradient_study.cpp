@@ -1,0 +1,357 @@
+#include "guidefield/study/gradient_study.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cmath>
+#include <fstream>
+#include <functional>
+#include <memory>
+#include <sstream>
+
+#include <tbb/parallel_for.h>
+
+#include "guidefield/sources/cache.h"
+#include "guidefield/viz/chart.h"
+#include "guidefield/sources/direct_field.h"
+#include "guidefield/core/error.h"
+#include "internal/files.h"
+#include "guidefield/store/fingerprint.h"
+#include "guidefield/sources/finite_difference.h"
+#include "guidefield/sources/global_surrogate.h"
+#include "guidefield/sources/grid.h"
+#include "guidefield/sources/local_surrogate.h"
+#include "internal/progress_reporter.h"
+#include "guidefield/sources/sampling.h"
+
+namespace gf {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double MicrosecondsSince(Clock::time_point start) {
+  return std::chrono::duration<double, std::micro>(Clock::now() - start).count();
+}
+
+double ScaledNorm(const PoseGradient& g) {
+  const double t = g.d_dtheta * kDegreesPerMetre;
+  return std::sqrt(g.d_dx * g.d_dx + g.d_dy * g.d_dy + t * t);
+}
+
+// What one method with one setting needs alive while it answers: the
+// objects are built by `make` (its time is the method's build time).
+struct Stack {
+  std::vector<std::shared_ptr<void>> keep_alive;
+  const FieldSource* source = nullptr;
+  template <typename T>
+  T* Own(std::shared_ptr<T> object) {
+    keep_alive.push_back(object);
+    return object.get();
+  }
+};
+
+struct Method {
+  std::string name, parameters;
+  std::function<Stack()> make;
+  int warm_repeats = 3;
+};
+
+template <typename... Args>
+std::string Format(const char* format, Args... args) {
+  char text[160];
+  std::snprintf(text, sizeof text, format, args...);
+  return text;
+}
+
+double Median(std::vector<double> values) {
+  if (values.empty()) return 0.0;
+  std::sort(values.begin(), values.end());
+  const std::size_t n = values.size();
+  return n % 2 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
+}
+
+double Percentile(std::vector<double> values, double p) {
+  if (values.empty()) return 0.0;
+  std::sort(values.begin(), values.end());
+  const std::size_t index = std::min(values.size() - 1, static_cast<std::size_t>(std::ceil(p * values.size())) - 1);
+  return values[index];
+}
+
+std::vector<Method> MakeMethods(const FieldEvaluator& field, const StudyOptions& options,
+                                std::vector<std::shared_ptr<FieldEvaluator>>* evaluators) {
+  const Scene& scene = field.GetScene();
+  auto at_width = [&](int width) {
+    FieldOptions o = field.Options();
+    o.view.width = width;
+    o.view.height = width * 3 / 4;
+    o.threads = 1;
+    std::shared_ptr<FieldEvaluator> e(field.WithOptions(o).release());
+    evaluators->push_back(e);
+    return e;
+  };
+  const auto e80 = at_width(80), e160 = at_width(160), e320 = at_width(320);
+  const std::uint64_t fingerprint160 = FieldFingerprint(scene, e160->Options());
+  std::vector<Method> methods;
+  auto fd = [&](std::shared_ptr<FieldEvaluator> e, FdScheme scheme, double step_m, double step_deg, int levels) {
+    return [e, scheme, step_m, step_deg, levels] {
+      Stack s;
+      auto* direct = s.Own(std::make_shared<DirectField>(*e));
+      FdOptions o;
+      o.scheme = scheme;
+      o.step_m = step_m;
+      o.step_deg = step_deg;
+      o.ridders_levels = levels;
+      s.source = s.Own(std::make_shared<FiniteDifference>(*direct, o));
+      return s;
+    };
+  };
+  const std::vector<double> steps = options.quick ? std::vector<double>{0.02} : std::vector<double>{0.005, 0.02, 0.05};
+  const std::vector<std::shared_ptr<FieldEvaluator>> resolutions =
+      options.quick ? std::vector<std::shared_ptr<FieldEvaluator>>{e80} : std::vector<std::shared_ptr<FieldEvaluator>>{e80, e160, e320};
+  for (const auto& e : resolutions) {
+    for (double h : steps) {
+      methods.push_back({"direct-fd", Format("central %dx%d h=%.3gm/%.3gdeg", e->Options().view.width,
+                                             e->Options().view.height, h, h * kDegreesPerMetre),
+                         fd(e, FdScheme::kCentral, h, h * kDegreesPerMetre, 2), 2});
+    }
+  }
+  for (double h : steps) {
+    methods.push_back({"forward-fd", Format("160x120 h=%.3gm/%.3gdeg", h, h * kDegreesPerMetre),
+                       fd(e160, FdScheme::kForward, h, h * kDegreesPerMetre, 2), 2});
+  }
+  for (double h : options.quick ? std::vector<double>{0.05} : std::vector<double>{0.05, 0.1}) {
+    methods.push_back({"ridders", Format("160x120 h0=%.3gm/%.3gdeg levels=5", h, h * kDegreesPerMetre),
+                       fd(e160, FdScheme::kRidders, h, h * kDegreesPerMetre, 5), 1});
+  }
+  for (double tolerance : options.quick ? std::vector<double>{0.005} : std::vector<double>{0.001, 0.005, 0.02}) {
+    methods.push_back({"cached-fd", Format("160x120 h=0.02m/2deg tol=%.3gm", tolerance),
+                       [e160, tolerance, fingerprint160] {
+                         Stack s;
+                         auto* direct = s.Own(std::make_shared<DirectField>(*e160));
+                         CacheOptions co;
+                         co.tolerance_m = tolerance;
+                         s.source = s.Own(std::make_shared<CachedField>(*direct, fingerprint160, co));
+                         return s;
+                       },
+                       20});
+  }
+  const Bounds bounds = scene.Settings().bounds;
+  const ProgressCallback progress = options.progress;
+  if (!options.quick) {
+    methods.push_back({"grid", "paper 40x40x36 at 0.15m/10deg, 160x120",
+                       [e160, bounds, fingerprint160, progress] {
+                         Stack s;
+                         auto* direct = s.Own(std::make_shared<DirectField>(*e160));
+                         GridOptions go;
+                         go.progress = progress;
+                         s.source = s.Own(std::make_shared<SampledGrid>(*direct, bounds, go, fingerprint160));
+                         return s;
+                       },
+                       200});
+  }
+  const std::vector<std::size_t> ks = options.quick ? std::vector<std::size_t>{20} : std::vector<std::size_t>{12, 20, 40};
+  const std::vector<double> radii = options.quick ? std::vector<double>{0.06} : std::vector<double>{0.03, 0.06, 0.12};
+  auto local = [e160, fingerprint160](std::size_t k, double radius, RobustLoss loss) {
+    return [e160, fingerprint160, k, radius, loss] {
+      Stack s;
+      auto* direct = s.Own(std::make_shared<DirectField>(*e160));
+      auto* cache = s.Own(std::make_shared<CachedField>(*direct, fingerprint160));
+      LocalSurrogateOptions lo;
+      lo.neighbours = k;
+      lo.radius_m = radius;
+      lo.loss = loss;
+      s.source = s.Own(std::make_shared<LocalSurrogate>(*cache, lo));
+      return s;
+    };
+  };
+  for (std::size_t k : ks) {
+    for (double r : radii) {
+      methods.push_back({"local", Format("huber k=%zu r=%.3gm", k, r),
+                         local(k, r, RobustLoss::kHuber), 20});
+    }
+  }
+  methods.push_back({"local", "no robust loss k=20 r=0.06m", local(20, 0.06, RobustLoss::kNone), 20});
+  // The global surrogate: the automatic choice, and each candidate alone.
+  const int sample_count = options.quick ? 3000 : options.global_samples;
+  const std::uint64_t seed = options.seed;
+  auto samples = std::make_shared<std::vector<CachedSample>>();
+  auto global = [=](std::vector<SplineGrid> candidates, double tolerance) {
+    return [=] {
+      Stack s;
+      if (samples->empty()) {
+        DirectField direct(*e160);
+        CachedField cache(direct, fingerprint160);
+        *samples = SampleField(cache, RandomWalkablePoses(e160->GetScene(), e160->GetRaycaster(), sample_count, seed),
+                               "global surrogate samples", progress);
+      }
+      GlobalSurrogateOptions go;
+      go.candidates = candidates;
+      go.tolerance = tolerance;
+      go.seed = seed;
+      s.source = s.Own(std::make_shared<GlobalSurrogate>(
+          GlobalSurrogate::Fit(*samples, bounds, go, fingerprint160)));
+      return s;
+    };
+  };
+  const GlobalSurrogateOptions defaults;
+  methods.push_back({"global", Format("auto tol=%.3g", defaults.tolerance), global(defaults.candidates, defaults.tolerance), 200});
+  for (const SplineGrid& g : options.quick ? std::vector<SplineGrid>{defaults.candidates.front()} : defaults.candidates) {
+    methods.push_back({"global", Format("knots %.3gm/%.3gdeg", g.spacing_m, g.spacing_deg), global({g}, 0.0), 200});
+  }
+  return methods;
+}
+
+}  // namespace
+
+void CompareGradients(const PoseGradient& g, const PoseGradient& reference, double* relative_error, double* angle_deg) {
+  const PoseGradient d{g.d_dx - reference.d_dx, g.d_dy - reference.d_dy, g.d_dtheta - reference.d_dtheta};
+  const double norm_ref = ScaledNorm(reference), norm_g = ScaledNorm(g);
+  *relative_error = norm_ref > 0.0 ? ScaledNorm(d) / norm_ref : norm_g;
+  if (norm_ref == 0.0 || norm_g == 0.0) {
+    *angle_deg = (norm_ref == 0.0 && norm_g == 0.0) ? 0.0 : 90.0;
+    return;
+  }
+  const double s = kDegreesPerMetre * kDegreesPerMetre;
+  const double cosine = (g.d_dx * reference.d_dx + g.d_dy * reference.d_dy + s * g.d_dtheta * reference.d_dtheta) /
+                        (norm_g * norm_ref);
+  *angle_deg = std::acos(std::clamp(cosine, -1.0, 1.0)) * 180.0 / M_PI;
+}
+
+std::vector<StudyRow> RunGradientStudy(const FieldEvaluator& field, const ReferenceSet& reference,
+                                       const StudyOptions& options, std::vector<StudyMeasurement>* detail) {
+  std::vector<std::shared_ptr<FieldEvaluator>> evaluators;
+  const std::vector<Method> methods = MakeMethods(field, options, &evaluators);
+  std::vector<StudyRow> rows;
+  ProgressReporter progress(options.progress, "gradient methods", methods.size());
+  for (const Method& method : methods) {
+    const auto build_start = Clock::now();
+    Stack stack;
+    try {
+      stack = method.make();
+    } catch (const InputError& e) {
+      // A setting the data cannot support (e.g. more spline control points
+      // than samples): reported, not fatal.
+      std::fprintf(stderr, "guidefield: skipped %s (%s): %s\n", method.name.c_str(), method.parameters.c_str(), e.what());
+      progress.Advance();
+      continue;
+    }
+    const double build_us = MicrosecondsSince(build_start);
+    std::vector<double> cold, warm, open_errors, open_angles, open_value_errors, hard_errors, evaluations;
+    std::size_t low = 0;
+    for (std::size_t n = 0; n < reference.poses.size(); ++n) {
+      const ReferencePose& r = reference.poses[n];
+      StudyMeasurement m;
+      m.method = method.name;
+      m.parameters = method.parameters;
+      m.pose_index = n;
+      m.kind = r.kind;
+      auto t = Clock::now();
+      const FieldGradient first = stack.source->Gradient(r.pose);
+      m.cold_us = MicrosecondsSince(t) + (n == 0 ? build_us : 0.0);
+      t = Clock::now();
+      FieldGradient again;
+      for (int k = 0; k < method.warm_repeats; ++k) again = stack.source->Gradient(r.pose);
+      m.warm_us = MicrosecondsSince(t) / method.warm_repeats;
+      m.evaluations = static_cast<double>(first.cost.evaluations);
+      m.value_error = std::fabs(first.phi - r.phi);
+      CompareGradients(first.gradient, r.gradient, &m.gradient_rel_error, &m.gradient_angle_deg);
+      m.finite = std::isfinite(first.phi) && std::isfinite(first.gradient.d_dx) &&
+                 std::isfinite(first.gradient.d_dy) && std::isfinite(first.gradient.d_dtheta);
+      m.confidence = ConfidenceName(first.confidence);
+      if (first.confidence != Confidence::kExact && first.confidence != Confidence::kHigh) ++low;
+      cold.push_back(m.cold_us - (n == 0 ? build_us : 0.0));
+      warm.push_back(m.warm_us);
+      evaluations.push_back(m.evaluations);
+      if (IsHard(r.kind)) {
+        hard_errors.push_back(m.gradient_rel_error);
+      } else {
+        open_errors.push_back(m.gradient_rel_error);
+        open_angles.push_back(m.gradient_angle_deg);
+        open_value_errors.push_back(m.value_error);
+      }
+      if (detail) detail->push_back(m);
+    }
+    StudyRow row;
+    row.method = method.name;
+    row.parameters = method.parameters;
+    row.cold_us = Median(cold);
+    row.warm_us = Median(warm);
+    double sum = 0.0;
+    for (double e : evaluations) sum += e;
+    row.evaluations = evaluations.empty() ? 0.0 : sum / evaluations.size();
+    row.value_error = Median(open_value_errors);
+    row.gradient_rel_error = Median(open_errors);
+    row.gradient_rel_error_p90 = Percentile(open_errors, 0.9);
+    row.gradient_angle_deg = Median(open_angles);
+    row.hard_gradient_rel_error = Median(hard_errors);
+    row.low_confidence_share = reference.poses.empty() ? 0.0 : static_cast<double>(low) / reference.poses.size();
+    row.build_s = build_us * 1e-6;
+    rows.push_back(row);
+    progress.Advance();
+  }
+  progress.Finish();
+  MarkPareto(&rows);
+  return rows;
+}
+
+void MarkPareto(std::vector<StudyRow>* rows) {
+  for (StudyRow& a : *rows) {
+    a.pareto = true;
+    for (const StudyRow& b : *rows) {
+      const bool no_worse = b.warm_us <= a.warm_us && b.gradient_rel_error <= a.gradient_rel_error;
+      const bool better = b.warm_us < a.warm_us || b.gradient_rel_error < a.gradient_rel_error;
+      if (&a != &b && no_worse && better) {
+        a.pareto = false;
+        break;
+      }
+    }
+  }
+}
+
+void WriteStudy(const std::string& directory, const std::vector<StudyRow>& rows,
+                const std::vector<StudyMeasurement>& detail) {
+  auto write = [&](const std::string& name, const std::string& text) { WriteFileAtomically(directory + "/" + name, text); };
+  std::ostringstream csv;
+  csv.precision(6);
+  csv << "method,parameters,build_s,cold_us,warm_us,evaluations,value_error,gradient_rel_error,"
+         "gradient_rel_error_p90,gradient_angle_deg,hard_gradient_rel_error,low_confidence_share,pareto\n";
+  for (const StudyRow& r : rows) {
+    csv << r.method << ",\"" << r.parameters << "\"," << r.build_s << ',' << r.cold_us << ',' << r.warm_us << ','
+        << r.evaluations << ',' << r.value_error << ',' << r.gradient_rel_error << ',' << r.gradient_rel_error_p90
+        << ',' << r.gradient_angle_deg << ',' << r.hard_gradient_rel_error << ',' << r.low_confidence_share << ','
+        << (r.pareto ? 1 : 0) << '\n';
+  }
+  write("gradients.csv", csv.str());
+  std::ostringstream detail_csv;
+  detail_csv.precision(6);
+  detail_csv << "method,parameters,pose,kind,cold_us,warm_us,evaluations,value_error,gradient_rel_error,"
+                "gradient_angle_deg,finite,confidence\n";
+  for (const StudyMeasurement& m : detail) {
+    detail_csv << m.method << ",\"" << m.parameters << "\"," << m.pose_index << ',' << PoseKindName(m.kind) << ','
+               << m.cold_us << ',' << m.warm_us << ',' << m.evaluations << ',' << m.value_error << ','
+               << m.gradient_rel_error << ',' << m.gradient_angle_deg << ',' << (m.finite ? 1 : 0) << ','
+               << m.confidence << '\n';
+  }
+  write("gradients_detail.csv", detail_csv.str());
+  // One series per method; the Pareto front as a line through its rows.
+  std::ostringstream gp;
+  gp << "# Re-plot with: gnuplot gradients.gp (reads gradients.csv)\n"
+        "set datafile separator ','\n"
+        "set logscale xy\n"
+        "set xlabel 'warm time per gradient (us, log)'\n"
+        "set ylabel 'median relative gradient error, open poses (log)'\n"
+        "set key outside right top\n"
+        "set grid\n"
+        "methods = 'direct-fd forward-fd ridders cached-fd grid local global'\n"
+        "plot_chart(term, out) = 0\n";
+  const char* body =
+      "plot for [m in methods] 'gradients.csv' using ($5 > 0 ? $5 : 1/0):(strcol(1) eq m && $8 > 0 ? $8 : 1/0) "
+      "with points pointsize 1.5 title m, \\\n"
+      "     '< (head -n 1 gradients.csv; tail -n +2 gradients.csv | awk -F, \"\\$NF==1\" | sort -t, -k5 -g)' "
+      "using 5:8 with linespoints lw 2 lc rgb 'black' pt 6 ps 2.2 title 'Pareto front'\n";
+  gp << "set terminal svg size 1000,650 dynamic font 'Helvetica,13'\nset output 'gradients.svg'\n"
+     << "set title 'Gradients of Phi: speed against accuracy'\n" << body
+     << "set terminal pngcairo size 1000,650 font 'Helvetica,12'\nset output 'gradients.png'\nreplot\n";
+  RunGnuplot(directory, "gradients", gp.str());
+}
+
+}  // namespace gf

@@ -1,0 +1,57 @@
+// guidefield — every guidance method on the same walks (issue 5, §3): no
+// guidance, greedy Eq. 4–5, look-ahead (Ceres, sampling) and, where given,
+// the offline optimum, on Scene 1, Scene 2 and a seeded batch of walks.
+#pragma once
+
+#include <functional>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "guidefield/core/progress.h"
+#include "guidefield/field/field.h"
+#include "guidefield/planners/planner.h"
+#include "guidefield/planners/simulation.h"
+
+namespace gf {
+
+// A method: a name and a way to make a fresh planner for a scenario (the
+// offline method plans the whole scenario when it is made).
+struct GuidanceMethod {
+  std::string name;
+  std::function<std::unique_ptr<Planner>(const Scenario& scenario)> make;
+};
+
+struct ComparisonOptions {
+  int walks = 20;            // the batch's random walks
+  std::uint64_t seed = 1;
+  double dt_s = 1.0 / 90.0;
+  ProgressCallback progress;  // how far the work got (core/progress.h); empty: silent
+};
+
+// Per scenario ("scene1", "scene2", "batch"), per method: how its walk
+// compares with the unguided walk (for the batch, means over the walks;
+// step times pooled).
+using ComparisonTable = std::map<std::string, std::map<std::string, WalkComparison>>;
+
+struct ComparisonResult {
+  ComparisonTable table;
+  // The walks of Scene 1 and Scene 2, per method ("none" = unguided).
+  std::map<std::string, std::map<std::string, Trajectory>> walks;
+  // Per batch walk, per method: its mean Φ.
+  std::map<std::string, std::vector<double>> batch_mean_phi;
+};
+
+ComparisonResult RunComparison(const std::vector<GuidanceMethod>& methods, const FieldSource& values,
+                               const MotionModel& motion, const FieldEvaluator& evaluator,
+                               const ComparisonOptions& options);
+
+// summary.json with, for each scenario and method, the keys mean_phi,
+// max_phi, reversal_fraction, mean_deviation_m, final_deviation_m,
+// mean_correction, chatter_per_s, step_ms_median, step_ms_p99; phi_t_<scene>.csv
+// and charts; paths_<scene>.png over Φ; batch_mean_phi.csv and its chart.
+void WriteComparison(const std::string& directory, const ComparisonResult& result, const FieldEvaluator& evaluator,
+                     const ProgressCallback& progress);
+
+}  // namespace gf

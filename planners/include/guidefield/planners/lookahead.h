@@ -1,0 +1,208 @@
+// guidefield — receding-horizon look-ahead guidance (issue 5, part 1).
+//
+// Greedy guidance (guidance.h) follows only the current gradient; the paper
+// (Sect. 4.3) traces its loss of advantage at t = 3 s in Scene 1 to this.
+// This planner looks ahead instead. At every Step it predicts the user's
+// input over a horizon H, sampled at N = round(H / dt_plan) knots, and
+// chooses corrections u_0 … u_{N−1} (3-vectors: m/s, m/s, °/s) minimising
+//
+//   J(u) = Σ_{k=1..N} [ Φ(s_k)·dt + λ_dev·|s_k − s_k^input|²
+//                       + λ_reversal·max(0, Φ(s_k) − Φ(s_k^input))² ]
+//        + Σ_{k=0..N−1} [ λ_u·|u_k|² + λ_smooth·|u_k − u_{k−1}|² ]
+//
+// with dt = dt_plan, s_0 the current pose, s_{k+1} = s_k + (v_k + u_k)·dt
+// (θ wrapped), v_k the predicted input at t + k·dt, and u_{−1} the
+// correction applied at the previous Step (zero after Reset), so that the
+// smoothness term also holds across re-plans.
+//
+// s_k^input is where the visitor's own input alone leads: by default
+// (anchor_to_own_path) the own path kept since the walk began
+// (PlannerState::own_path: the unguided walk through the same walls, rolled
+// ahead under its own predicted input), so that the deviation the visitor
+// has already been led is still paid for and the planner steers back toward
+// their own path where guidance gains little. Without an own path (or with
+// the anchor off) s_k^input is the rollout of the input alone from s_0, so
+// s_k − s_k^input = dt·Σ_{j<k} u_j.
+//
+// Units. |·|² over (x, y, θ) counts θ in metres through degrees_per_metre:
+// |(a, b, c)|² = a² + b² + (c / degrees_per_metre)², so with the default
+// 300 °/m, 1 m of deviation weighs as much as 300° and 1 m/s of correction as
+// much as 300 °/s (heading is cheaper than in the cache's metric, 100 °/m,
+// because the deviation a visitor feels is mostly where they stand; see
+// docs/planning.md). The Φ term is per second (Φ·dt); the other terms are
+// per knot.
+//
+// Only u_0 is applied; the next Step re-plans, warm-started from the last
+// plan shifted by the time elapsed between the two Steps (in knots, linearly
+// interpolated; the last knot is held). The correction is bounded per
+// component to ±max_correction_mps / ±max_correction_dps inside the solvers,
+// and the applied u_0 is then capped exactly like greedy guidance's cap (the
+// translation scaled down as a vector to max_correction_mps, the rotation
+// clamped to max_correction_dps), so the user is guided, not driven.
+//
+// Two solvers:
+//   kCeres     Levenberg–Marquardt (ceres::Problem) on one hand-written cost
+//              function with analytic Jacobians through the rollout from
+//              FieldSource::Gradient; the bounds by SetParameterLower/
+//              UpperBound. Φ enters as the residual √(2·dt·max(Φ, 0) + ε²),
+//              so Φ is taken to be ≥ 0 (a distortion): a negative Φ counts as
+//              0 with zero slope. Needs a source with a useful gradient.
+//   kSampling  Cross-entropy over the corrections using only
+//              FieldSource::Value, so it copes with Φ's jumps. Gaussian
+//              samples (Box–Muller on gf::SeededRandom, deterministic for
+//              the seed) around the current mean, clipped to the bounds; the
+//              elite samples give the next mean and spread. Elitist: it
+//              returns the best sequence evaluated (the warm start included),
+//              so its J never exceeds the warm start's.
+//
+// Step's output: output = input + correction (the capped u_0); phi is Φ at
+// the pose (FieldSource::Value); cost sums every field call of the solve;
+// confidence is the least trusted answer among them (so a rollout that
+// leaves a surrogate's data says kOutsideData); capped is set when u_0 met a
+// bound or the cap; gradient is left zero (the decision is the plan, not one
+// gradient). Step throws InputError for a non-finite pose, time or input.
+//
+// Walls and bounds are the motion model's business, as for greedy guidance:
+// the rollout ignores them (the own path, kept by the caller, does not).
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "guidefield/planners/planner.h"
+#include "guidefield/sources/sampling.h"
+
+namespace gf {
+
+namespace detail {
+struct LookaheadTally;  // what a solve's field calls cost (lookahead.cpp)
+}  // namespace detail
+
+enum class LookaheadSolver { kCeres, kSampling };
+const char* LookaheadSolverName(LookaheadSolver solver);  // "ceres", "sampling"
+
+// The defaults were chosen by the sweep in docs/planning.md on the reference
+// scene (Φ ≈ 0.03–0.2, |∇Φ| ≈ 0.3 per metre): they are a starting point for
+// another scene, not a law.
+struct LookaheadOptions {
+  LookaheadSolver solver = LookaheadSolver::kCeres;
+  double horizon_s = 1.0;  // H
+  double dt_plan_s = 0.1;  // knot spacing; N = round(H / dt_plan) knots
+  double lambda_dev = 0.033;    // per m² of deviation from the visitor's own path
+  double lambda_u = 0.005;      // per (m/s)² of correction
+  double lambda_smooth = 0.05;  // per (m/s)² of change of correction between knots
+  // Per knot, per unit Φ²: how much J charges for a predicted view worse than
+  // the own path's at the same knot, λ_reversal·max(0, Φ(s_k) − Φ(s_k^input))².
+  // Guidance exists to lower Φ; this term keeps it from trading a worse view
+  // now for a better one later. 0 turns it off (no own-path evaluations).
+  double lambda_reversal = 10.0;
+  double degrees_per_metre = 300.0;  // how |·|² counts heading (see Units above)
+  double max_correction_mps = 0.5;   // bound on the translation of the correction
+  double max_correction_dps = 30.0;  // bound on its rotation
+  // Measure the deviation from the visitor's own path since the walk began
+  // (PlannerState::own_path, when the caller keeps it) rather than from
+  // where the input alone would lead from the current pose: the planner then
+  // steers back toward the visitor's own path where guidance gains little.
+  bool anchor_to_own_path = true;
+  // Deviation costs more where there is little to gain: when > 0, each Step
+  // scales λ_dev by Φ_ref / Φ(own pose), clamped to [1/4, 4], with Φ(own pose)
+  // the source's Φ where the visitor's own input alone would be now (the
+  // current pose without an own path). So a visitor whose own view is poor
+  // (Φ above Φ_ref) may be led further than one whose view is already good,
+  // as greedy guidance's gain g(Φ) = α·|Φ| (Eq. 5) grows with Φ. 0: fixed λ_dev.
+  double deviation_phi_reference = 0.0;
+  // Ceres: at most this many Levenberg–Marquardt iterations per Step.
+  int max_iterations = 10;
+  // Ceres: compare the analytic Jacobians with numeric ones at every
+  // evaluation (slow; for tests). A mismatch fails the solve, which
+  // LookaheadDiagnostics::solver_failed reports.
+  bool check_gradients = false;
+  // Sampling (cross-entropy): samples × iterations per Step, the elite
+  // fraction kept, the initial spread as a fraction of the bounds, and the
+  // seed of the planner's generator (re-seeded by Reset).
+  int samples = 64;
+  int sampling_iterations = 3;
+  double elite_fraction = 0.125;
+  double sigma_fraction = 0.5;
+  std::uint64_t seed = 1;
+  // Throws InputError naming `context` for a horizon or dt_plan that is not
+  // finite and > 0, dt_plan > horizon, more than 1000 knots, a weight (or
+  // deviation_phi_reference) that is not finite and ≥ 0, a bound or
+  // degrees_per_metre that is not finite and > 0, or solver
+  // settings out of range (iterations and samples ≥ 1, elite fraction in
+  // (0, 1], sigma fraction finite and > 0).
+  void Validate(const std::string& context) const;
+  int Knots() const;  // N; valid after Validate
+};
+
+// A difference of two poses: metres, metres, degrees.
+struct PoseOffset {
+  double dx_m = 0.0;
+  double dy_m = 0.0;
+  double dtheta_deg = 0.0;
+};
+
+// One look-ahead problem: where the rollout starts, the predicted input at
+// each knot, and u_{−1} for the smoothness term.
+struct LookaheadProblem {
+  Pose start;
+  std::vector<Velocity> input;  // N knots
+  Velocity previous_correction;
+  // s_0 − s_0^input, how far the visitor already is from their own path
+  // (metres, metres, degrees wrapped to [−180, 180)); zero anchors the
+  // deviation term at the start pose.
+  PoseOffset start_deviation;
+  // The own path's predicted input at each knot (N knots), or empty for the
+  // same as `input`. s_k − s_k^input = start_deviation
+  //   + dt·Σ_{j<k} (input_j − own_input_j + u_j).
+  std::vector<Velocity> own_input;
+  // λ_dev of this problem = LookaheadOptions::lambda_dev × this (> 0).
+  double deviation_weight_scale = 1.0;
+};
+
+// J of `corrections` (N knots) for `problem`, with Φ from FieldSource::Value.
+// Throws InputError if the sizes differ.
+double LookaheadCost(const FieldSource& field, const LookaheadOptions& options, const LookaheadProblem& problem,
+                     const std::vector<Velocity>& corrections);
+
+// What the last solve did.
+struct LookaheadDiagnostics {
+  LookaheadProblem problem;       // the problem solved
+  std::vector<Velocity> plan;     // the corrections chosen (before the final cap)
+  std::vector<double> cost_history;  // J at the warm start, then after each accepted iteration
+  int iterations = 0;
+  bool solver_failed = false;  // Ceres reported a failure (the warm start is then kept)
+  std::string solver_message;  // Ceres' one-line report; empty for sampling
+  double solve_ms = 0.0;
+};
+
+class LookaheadPlanner final : public Planner {
+ public:
+  // The predicted input at `ahead_s` seconds after `now`, given the input now.
+  using InputPredictor = std::function<Velocity(const PlannerState& now, const Velocity& input_now, double ahead_s)>;
+  // `field` must outlive the planner. No predictor: the input is held constant.
+  LookaheadPlanner(const FieldSource& field, const LookaheadOptions& options = {}, InputPredictor predictor = nullptr);
+  std::string Name() const override;  // "planned-ceres" or "planned-sampling"
+  PlannerOutput Step(const PlannerState& state, const Velocity& input) override;
+  void Reset() override;
+  const LookaheadOptions& Options() const { return options_; }
+  const LookaheadDiagnostics& Diagnostics() const { return diagnostics_; }
+
+ private:
+  std::vector<Velocity> WarmStart(double t_s) const;
+  void SolveCeres(const LookaheadProblem& problem, std::vector<Velocity>& plan, detail::LookaheadTally& tally);
+  void SolveSampling(const LookaheadProblem& problem, std::vector<Velocity>& plan, detail::LookaheadTally& tally);
+
+  const FieldSource& field_;
+  LookaheadOptions options_;
+  InputPredictor predictor_;
+  SeededRandom random_;
+  std::vector<Velocity> plan_;  // last plan; empty after Reset
+  double plan_t_s_ = 0.0;
+  Velocity applied_;  // the correction applied at the last Step
+  LookaheadDiagnostics diagnostics_;
+};
+
+}  // namespace gf

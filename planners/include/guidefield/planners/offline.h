@@ -1,0 +1,160 @@
+// guidefield — offline trajectory optimisation (issue 5, part 2).
+//
+// Given a whole scenario, the best any planner could do knowing the user's
+// future input: a bound for the online planners (greedy, look-ahead). The
+// scenario's input is sampled at N = max(1, round(DurationS() / dt_knot))
+// knots t_k = k·dt_knot along the input-only rollout (v_k = Input(t_k,
+// s_k^input), so a scripted input, which ignores the pose, is sampled
+// exactly, and a waypoint follower is sampled along its own unguided path),
+// and the whole sequence of corrections u_0 … u_{N−1} is optimised with
+// Ceres under the look-ahead planner's cost J (lookahead.h: the same terms,
+// weights, units and bounds per component; the same code, planners/src/
+// lookahead_cost.h), with u_{−1} = 0, plus an end condition:
+//
+//   minimise  J(u) + P(u),
+//   P(u) = w_end·[ max(0, |e_xy| − z_m)² + (max(0, |e_θ| − z_deg) / degrees_per_metre)² ]
+//   z = (1 − end_margin)·tolerance
+//
+// where e = s_N − s_N^input = dt·Σ u_k is where the optimised rollout ends
+// relative to where the input alone ends (e_θ unwrapped). The penalty is a
+// dead zone: inside z (the tolerance less a small margin, so that the
+// finite weight's residual overshoot, about ∂J/∂e / 2w_end, still lands
+// inside the tolerance) it is exactly zero, so the optimiser then minimises
+// J itself. Hence the guarantee: if the warm start (e.g. greedy's
+// corrections resampled to the knots, ResampleCorrections) ends within z,
+// the plan's J is never above the warm start's J (Ceres' trust
+// region only accepts steps that lower J + P, and the warm start is kept if
+// it is still better). After the solve the achieved end error (|e_xy| in
+// metres and the wrapped heading difference in degrees) is reported, and
+// OptimizeOffline throws InputError ("infeasible") if it is still outside
+// the tolerance.
+//
+// Walls and bounds are the motion model's business, as for the look-ahead
+// planner: the rollout ignores them, so whether the end (or any pose) lies
+// inside a wall is not checked here. Played back through a MotionModel
+// (OfflinePlanner in gf::Simulate) a blocked step makes the walk depart
+// from the plan's rollout.
+//
+// Cost of a solve: the cost function is the look-ahead's, one dense
+// parameter block of 3N corrections and 10N residuals (dense QR), so time
+// and memory grow as N³ and N²; N is limited to kMaxOfflineKnots.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "guidefield/planners/lookahead.h"
+#include "guidefield/planners/planner.h"
+#include "guidefield/planners/scenario.h"
+
+namespace gf {
+
+inline constexpr int kMaxOfflineKnots = 600;
+
+struct OfflineOptions {
+  double dt_knot_s = 0.1;  // knot spacing
+  // J's weights and the bounds on each component of the correction, with
+  // the look-ahead planner's meaning and defaults (LookaheadOptions).
+  double lambda_dev = LookaheadOptions{}.lambda_dev;
+  double lambda_u = LookaheadOptions{}.lambda_u;
+  double lambda_smooth = LookaheadOptions{}.lambda_smooth;
+  double lambda_reversal = LookaheadOptions{}.lambda_reversal;
+  double max_correction_mps = LookaheadOptions{}.max_correction_mps;
+  double max_correction_dps = LookaheadOptions{}.max_correction_dps;
+  double degrees_per_metre = LookaheadOptions{}.degrees_per_metre;
+  // The end condition: within end_tolerance_m (position) and
+  // end_tolerance_deg (heading) of where the input alone ends, enforced by
+  // the dead-zone penalty P above with weight end_weight per m² (heading in
+  // metres through degrees_per_metre).
+  double end_tolerance_m = 0.1;
+  double end_tolerance_deg = 5.0;
+  double end_weight = 1e4;
+  double end_margin = 0.05;  // the dead zone ends at (1 − end_margin)·tolerance
+  int max_iterations = 100;  // Levenberg–Marquardt iterations
+  // Compare the analytic Jacobians with numeric ones (slow; for tests).
+  bool check_gradients = false;
+  // Throws InputError naming `context` for a knot spacing that is not finite
+  // and > 0, a weight that is not finite and ≥ 0, an end weight that is not
+  // finite and > 0, a tolerance that is not finite and ≥ 0, a bound that is
+  // not finite and > 0 (degrees_per_metre too), an end margin outside
+  // [0, 1), or max_iterations < 1.
+  void Validate(const std::string& context) const;
+  // The same weights and bounds as LookaheadOptions (horizon = dt = dt_knot),
+  // for LookaheadCost.
+  LookaheadOptions CostOptions() const;
+  // These options with J's weights, degrees_per_metre and the correction
+  // bounds taken from `lookahead` (the inverse of CostOptions), so that the
+  // offline optimum minimises the same J as a look-ahead planner.
+  OfflineOptions WithCostOf(const LookaheadOptions& lookahead) const;
+};
+
+struct OfflinePlan {
+  std::string scenario;
+  OfflineOptions options;
+  double dt_s = 0.0;                // knot spacing
+  std::vector<double> knot_times;   // N: t_k = k·dt; u_k holds over [t_k, t_k + dt)
+  LookaheadProblem problem;         // start, the input at the knots, u_{−1} = 0
+  std::vector<Velocity> corrections;  // N: the optimised u_k
+  std::vector<Pose> poses;          // N + 1: the rollout s_0 … s_N under input + corrections
+  std::vector<Pose> input_poses;    // N + 1: the rollout of the input alone
+  double cost_before = 0.0;         // J at zero correction
+  double cost_warm_start = 0.0;     // J at the warm start (= cost_before without one)
+  double cost_after = 0.0;          // J at the plan
+  double end_penalty = 0.0;         // P at the plan
+  // J + P at the warm start, then after each Ceres iteration (never increasing).
+  std::vector<double> cost_history;
+  double end_error_m = 0.0;    // |position of s_N − that of s_N^input|
+  double end_error_deg = 0.0;  // |heading difference|, wrapped to [0, 180]
+  int iterations = 0;
+  std::string solver_message;  // Ceres' one-line report
+};
+
+// The offline problem of `scenario`: the start pose and the input sampled at
+// the knots along the input-only rollout. Throws InputError for invalid
+// options, a duration that is not finite and > 0, more than
+// kMaxOfflineKnots knots, or a non-finite start or input.
+LookaheadProblem MakeOfflineProblem(const Scenario& scenario, const OfflineOptions& options);
+
+// J of `corrections` for `problem` (LookaheadCost with options.CostOptions()).
+double OfflineCost(const FieldSource& field, const OfflineOptions& options, const LookaheadProblem& problem,
+                   const std::vector<Velocity>& corrections);
+
+// A piecewise-constant correction signal (corrections[i] holding over
+// [times[i], times[i+1]), the last one until the end) averaged over each
+// knot interval [k·dt, (k+1)·dt), k < knots — e.g. what a planner applied in
+// gf::Simulate (output − input of each row), resampled to the knots. Time
+// before times[0] counts as zero correction. Throws InputError for sizes
+// that differ, times not increasing, dt not finite and > 0, or knots < 1.
+std::vector<Velocity> ResampleCorrections(const std::vector<double>& times, const std::vector<Velocity>& corrections,
+                                          double dt_s, int knots);
+
+// Optimises the corrections of `scenario` over `field` (any gradient
+// source), warm-started from `warm_start` (N knots, clipped to the bounds)
+// or, if it is empty, from zero. Throws InputError for what
+// MakeOfflineProblem rejects, a warm start of the wrong size or with a
+// non-finite value, or an end error still outside the tolerance after the
+// solve ("infeasible"); RuntimeFailure if Ceres fails.
+OfflinePlan OptimizeOffline(const FieldSource& field, const Scenario& scenario, const OfflineOptions& options = {},
+                            const std::vector<Velocity>& warm_start = {});
+
+// Plays an OfflinePlan back as a Planner: at Step(state at t, input) the
+// output is the input plus the plan's correction at t, piecewise constant
+// (u_k for t ∈ [t_k, t_k + dt); zero before 0 and from N·dt on). The plan
+// is open loop: the pose is used only for Φ. phi, cost and confidence come
+// from FieldSource::Value at the pose; capped is set when the correction
+// lies on a bound. So it plugs into gf::Simulate like the other planners.
+class OfflinePlanner final : public Planner {
+ public:
+  // `field` must outlive the planner.
+  OfflinePlanner(const FieldSource& field, OfflinePlan plan);
+  std::string Name() const override { return "offline"; }
+  PlannerOutput Step(const PlannerState& state, const Velocity& input) override;
+  const OfflinePlan& Plan() const { return plan_; }
+  Velocity CorrectionAt(double t_s) const;
+
+ private:
+  const FieldSource& field_;
+  OfflinePlan plan_;
+};
+
+}  // namespace gf

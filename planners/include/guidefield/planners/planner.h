@@ -1,0 +1,68 @@
+// guidefield — the one interface every guidance planner implements (in the
+// manner of OMPL's planners): given the visitor's state and own input, the
+// velocity to apply. Greedy Eq. 4–5 guidance (guidance.h) is one; the
+// look-ahead planner and the offline optimiser (issue 5) build on it.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <utility>
+
+#include "guidefield/field/field_source.h"
+#include "guidefield/planners/motion.h"
+
+namespace gf {
+
+// Where the visitor's own input alone would have taken them: the same input
+// device mapped to motion without any guidance, from the same start, through
+// the same walls. An application knows its own input mapping, so it can keep
+// this "own path" beside the guided one; the simulator does (Simulate).
+struct OwnPath {
+  Pose pose;       // where the own input alone would be now
+  Velocity input;  // the own input there (differs from the guided input when
+                   // the input turns with the heading, as a joystick's does)
+};
+
+struct PlannerState {
+  PlannerState() = default;
+  PlannerState(const Pose& pose_now, double t_now_s, std::optional<OwnPath> own = std::nullopt)
+      : pose(pose_now), t_s(t_now_s), own_path(std::move(own)) {}
+  Pose pose;
+  double t_s = 0.0;
+  // Absent when the caller does not keep it; planners that anchor to the
+  // visitor's own path (lookahead.h) then anchor to the current pose.
+  std::optional<OwnPath> own_path;
+};
+
+struct PlannerOutput {
+  Velocity output;      // v_output: what the visitor is moved with
+  Velocity correction;  // v_output − v_input: the guidance's share
+  double phi = 0.0;     // Φ at the state's pose, as the source sees it
+  PoseGradient gradient;
+  Confidence confidence = Confidence::kHigh;
+  FieldCost cost;
+  bool capped = false;  // the correction was limited by the cap
+};
+
+class Planner {
+ public:
+  virtual ~Planner() = default;
+  virtual std::string Name() const = 0;
+  // One control step. Implementations may keep state between steps (warm
+  // starts); Reset forgets it.
+  virtual PlannerOutput Step(const PlannerState& state, const Velocity& input) = 0;
+  virtual void Reset() {}
+};
+
+// No guidance: the output is the input (the paper's "without guidance").
+class NoGuidance final : public Planner {
+ public:
+  explicit NoGuidance(const FieldSource& field) : field_(field) {}
+  std::string Name() const override { return "none"; }
+  PlannerOutput Step(const PlannerState& state, const Velocity& input) override;
+
+ private:
+  const FieldSource& field_;
+};
+
+}  // namespace gf

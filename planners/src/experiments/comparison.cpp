@@ -1,0 +1,189 @@
+#include "guidefield/experiments/comparison.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+#include <tbb/parallel_for.h>
+
+#include "guidefield/core/error.h"
+#include "internal/files.h"
+#include "internal/progress_reporter.h"
+#include "guidefield/viz/report.h"
+#include "guidefield/sources/sampling.h"
+#include "guidefield/planners/scenario.h"
+#include "guidefield/field/slice.h"
+
+namespace gf {
+namespace {
+
+const char* const kNone = "none";
+
+// The comparison of the unguided walk with itself: deviation 0, no reversal.
+WalkComparison Baseline(const Trajectory& unguided) { return CompareWalks(unguided, unguided); }
+
+WalkComparison MeanOf(const std::vector<WalkComparison>& runs, const std::vector<double>& pooled_step_ms) {
+  WalkComparison m;
+  const double n = static_cast<double>(runs.size());
+  for (const WalkComparison& c : runs) {
+    m.mean_phi += c.mean_phi / n;
+    m.max_phi += c.max_phi / n;
+    m.mean_phi_unguided += c.mean_phi_unguided / n;
+    m.reversal_fraction += c.reversal_fraction / n;
+    m.mean_deviation_m += c.mean_deviation_m / n;
+    m.final_deviation_m += c.final_deviation_m / n;
+    m.final_heading_difference_deg += c.final_heading_difference_deg / n;
+    m.mean_correction += c.mean_correction / n;
+    m.max_step_correction_m = std::max(m.max_step_correction_m, c.max_step_correction_m);
+    m.max_step_correction_deg = std::max(m.max_step_correction_deg, c.max_step_correction_deg);
+    m.chatter_per_s += c.chatter_per_s / n;
+    m.blocked_fraction += c.blocked_fraction / n;
+    m.capped_fraction += c.capped_fraction / n;
+  }
+  std::vector<double> steps = pooled_step_ms;
+  std::sort(steps.begin(), steps.end());
+  if (!steps.empty()) {
+    m.step_ms_median = steps[steps.size() / 2];
+    m.step_ms_p99 = steps[std::min(steps.size() - 1, static_cast<std::size_t>(std::ceil(0.99 * steps.size())) - 1)];
+  }
+  return m;
+}
+
+}  // namespace
+
+ComparisonResult RunComparison(const std::vector<GuidanceMethod>& methods, const FieldSource& values,
+                               const MotionModel& motion, const FieldEvaluator& evaluator,
+                               const ComparisonOptions& options) {
+  if (options.walks < 1) throw InputError("compare: --walks must be at least 1");
+  ComparisonResult result;
+  SimulationOptions unguided_options;
+  unguided_options.dt_s = options.dt_s;
+  unguided_options.texture = TextureSelection::kNearest;
+  SimulationOptions guided_options = unguided_options;
+  guided_options.texture = TextureSelection::kBest;
+  // The paper's two scenes, one method at a time (timings undisturbed).
+  for (const auto& [name, scenario] :
+       {std::pair<std::string, std::shared_ptr<Scenario>>{"scene1", MakeScene1()},
+        std::pair<std::string, std::shared_ptr<Scenario>>{"scene2", MakeScene2()}}) {
+    NoGuidance none(values);
+    const Trajectory unguided = Simulate(*scenario, none, motion, evaluator, unguided_options);
+    result.walks[name][kNone] = unguided;
+    result.table[name][kNone] = Baseline(unguided);
+    for (const GuidanceMethod& method : methods) {
+      const auto planner = method.make(*scenario);
+      const Trajectory guided = Simulate(*scenario, *planner, motion, evaluator, guided_options);
+      result.walks[name][method.name] = guided;
+      result.table[name][method.name] = CompareWalks(guided, unguided);
+    }
+  }
+  // The batch: walk n from RandomWalkablePoses(seed)[n] with inputs seeded seed + n.
+  const std::vector<Pose> starts = RandomWalkablePoses(evaluator.GetScene(), evaluator.GetRaycaster(),
+                                                       static_cast<std::size_t>(options.walks), options.seed);
+  const std::size_t n_methods = methods.size() + 1;
+  std::vector<std::vector<WalkComparison>> per_walk(starts.size(), std::vector<WalkComparison>(n_methods));
+  std::vector<std::vector<std::vector<double>>> step_ms(starts.size(), std::vector<std::vector<double>>(n_methods));
+  ProgressReporter progress(options.progress, "comparison walks", starts.size());
+  tbb::parallel_for(std::size_t(0), starts.size(), [&](std::size_t w) {
+    const auto scenario = MakeRandomWalk(starts[w], options.seed + w);
+    NoGuidance none(values);
+    const Trajectory unguided = Simulate(*scenario, none, motion, evaluator, unguided_options);
+    per_walk[w][0] = Baseline(unguided);
+    for (const TrajectoryRow& r : unguided.rows) step_ms[w][0].push_back(r.step_us * 1e-3);
+    for (std::size_t m = 0; m < methods.size(); ++m) {
+      const auto planner = methods[m].make(*scenario);
+      const Trajectory guided = Simulate(*scenario, *planner, motion, evaluator, guided_options);
+      per_walk[w][m + 1] = CompareWalks(guided, unguided);
+      for (const TrajectoryRow& r : guided.rows) step_ms[w][m + 1].push_back(r.step_us * 1e-3);
+    }
+    progress.Advance();
+  });
+  progress.Finish();
+  for (std::size_t m = 0; m < n_methods; ++m) {
+    const std::string name = m == 0 ? kNone : methods[m - 1].name;
+    std::vector<WalkComparison> runs;
+    std::vector<double> pooled;
+    for (std::size_t w = 0; w < starts.size(); ++w) {
+      runs.push_back(per_walk[w][m]);
+      pooled.insert(pooled.end(), step_ms[w][m].begin(), step_ms[w][m].end());
+      result.batch_mean_phi[name].push_back(per_walk[w][m].mean_phi);
+    }
+    result.table["batch"][name] = MeanOf(runs, pooled);
+  }
+  return result;
+}
+
+void WriteComparison(const std::string& directory, const ComparisonResult& result, const FieldEvaluator& evaluator,
+                     const ProgressCallback& progress) {
+  MakeDirectories(directory);
+  nlohmann::ordered_json summary;
+  for (const std::string scenario : {"scene1", "scene2", "batch"}) {
+    for (const auto& [method, c] : result.table.at(scenario)) {
+      summary[scenario][method] = {{"mean_phi", c.mean_phi},
+                                   {"max_phi", c.max_phi},
+                                   {"reversal_fraction", c.reversal_fraction},
+                                   {"mean_deviation_m", c.mean_deviation_m},
+                                   {"final_deviation_m", c.final_deviation_m},
+                                   {"mean_correction", c.mean_correction},
+                                   {"chatter_per_s", c.chatter_per_s},
+                                   {"step_ms_median", c.step_ms_median},
+                                   {"step_ms_p99", c.step_ms_p99}};
+    }
+  }
+  WriteFileAtomically(directory + "/summary.json", summary.dump(2) + "\n");
+  const Rgb palette[] = {{255, 255, 255}, {230, 40, 40}, {255, 160, 0}, {60, 200, 255}, {255, 80, 220}, {120, 255, 120}};
+  for (const auto& [scene, walks] : result.walks) {
+    std::vector<std::string> names;
+    for (const auto& [name, t] : walks) names.push_back(name);
+    std::ostringstream csv;
+    csv.precision(9);
+    csv << "t";
+    for (const std::string& name : names) csv << ',' << name;
+    csv << '\n';
+    const std::size_t rows = walks.at(kNone).rows.size();
+    for (std::size_t k = 0; k < rows; ++k) {
+      csv << walks.at(kNone).rows[k].t_s;
+      for (const std::string& name : names) csv << ',' << walks.at(name).rows[std::min(k, walks.at(name).rows.size() - 1)].phi;
+      csv << '\n';
+    }
+    WriteFileAtomically(directory + "/phi_t_" + scene + ".csv", csv.str());
+    std::vector<ChartSeries> series;
+    for (std::size_t i = 0; i < names.size(); ++i) series.push_back({static_cast<int>(i) + 2, names[i]});
+    WriteLineChart(directory, "phi_t_" + scene, "phi_t_" + scene + ".csv", "Phi of the view over time: " + scene,
+                   "t (s)", "Phi of the rendered view", series);
+    SliceOptions slice_options;
+    slice_options.theta_deg = walks.at(kNone).rows.front().pose.theta_deg;
+    slice_options.progress = progress;
+    const FieldSlice slice = ComputeSlice(evaluator, slice_options);
+    std::vector<PathOverlay> paths;
+    const char* const colour_names[] = {"white", "red", "orange", "blue", "pink", "green"};
+    std::string legend = scene + ":";
+    for (std::size_t i = 0; i < names.size(); ++i) {
+      legend += " " + names[i] + " " + colour_names[i % 6] + (i + 1 < names.size() ? "," : "");
+      PathOverlay overlay;
+      for (const TrajectoryRow& r : walks.at(names[i]).rows) overlay.poses.push_back(r.pose);
+      overlay.colour = palette[i % 6];
+      paths.push_back(overlay);
+    }
+    WriteSliceWithPathsPng(directory + "/paths_" + scene + ".png", slice, evaluator.GetScene(), legend, paths);
+  }
+  std::ostringstream csv;
+  csv.precision(9);
+  csv << "walk";
+  for (const auto& [name, v] : result.batch_mean_phi) csv << ',' << name;
+  csv << '\n';
+  const std::size_t walks = result.batch_mean_phi.begin()->second.size();
+  for (std::size_t w = 0; w < walks; ++w) {
+    csv << w;
+    for (const auto& [name, v] : result.batch_mean_phi) csv << ',' << v[w];
+    csv << '\n';
+  }
+  WriteFileAtomically(directory + "/batch_mean_phi.csv", csv.str());
+  std::vector<ChartSeries> series;
+  int column = 2;
+  for (const auto& [name, v] : result.batch_mean_phi) series.push_back({column++, name});
+  WriteLineChart(directory, "batch_mean_phi", "batch_mean_phi.csv", "Mean Phi of each random walk, per method", "walk",
+                 "mean Phi over the walk", series);
+}
+
+}  // namespace gf

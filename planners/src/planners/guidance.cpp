@@ -1,0 +1,79 @@
+#include "guidefield/planners/guidance.h"
+
+#include <cmath>
+
+#include "guidefield/core/error.h"
+#include "internal/json_util.h"
+
+namespace gf {
+
+PlannerOutput NoGuidance::Step(const PlannerState& state, const Velocity& input) {
+  PlannerOutput out;
+  out.output = input;
+  const FieldValue v = field_.Value(state.pose);
+  out.phi = v.phi;
+  out.confidence = v.confidence;
+  out.cost = v.cost;
+  return out;
+}
+
+void GuidanceOptions::Validate(const std::string& context) const {
+  const double values[] = {alpha, gain_x, gain_y, gain_theta, max_correction_mps, max_correction_dps};
+  for (double v : values) {
+    if (!std::isfinite(v)) throw InputError(context + ": guidance constants must be finite numbers");
+  }
+  if (alpha < 0.0 || gain_x < 0.0 || gain_y < 0.0 || gain_theta < 0.0) {
+    throw InputError(context + ": alpha and the gains must be >= 0");
+  }
+}
+
+GuidanceOptions GuidanceOptions::LoadJson(const std::string& path) {
+  const auto root = json_util::ParseFile(path);
+  json_util::RequireOnlyKeys(root, {"alpha", "gain_x", "gain_y", "gain_theta", "max_correction_mps", "max_correction_dps"},
+                             path);
+  GuidanceOptions o;
+  o.alpha = json_util::FiniteNumberOr(root, "alpha", o.alpha, path);
+  o.gain_x = json_util::FiniteNumberOr(root, "gain_x", o.gain_x, path);
+  o.gain_y = json_util::FiniteNumberOr(root, "gain_y", o.gain_y, path);
+  o.gain_theta = json_util::FiniteNumberOr(root, "gain_theta", o.gain_theta, path);
+  o.max_correction_mps = json_util::FiniteNumberOr(root, "max_correction_mps", o.max_correction_mps, path);
+  o.max_correction_dps = json_util::FiniteNumberOr(root, "max_correction_dps", o.max_correction_dps, path);
+  o.Validate(path);
+  return o;
+}
+
+GreedyGuidance::GreedyGuidance(const FieldSource& field, const GuidanceOptions& options)
+    : field_(field), options_(options) {
+  options_.Validate("guidance");
+}
+
+PlannerOutput GreedyGuidance::Step(const PlannerState& state, const Velocity& input) {
+  const FieldGradient g = field_.Gradient(state.pose);
+  PlannerOutput out;
+  out.phi = g.phi;
+  out.gradient = g.gradient;
+  out.confidence = g.confidence;
+  out.cost = g.cost;
+  const double strength = options_.alpha * std::fabs(g.phi);  // g(Φ) = α|Φ|
+  // g(Φ)·G·v_guide with v_guide = −∇Φ (Eq. 4–5).
+  Velocity correction{-strength * options_.gain_x * g.gradient.d_dx, -strength * options_.gain_y * g.gradient.d_dy,
+                      -strength * options_.gain_theta * g.gradient.d_dtheta};
+  if (options_.max_correction_mps > 0.0) {
+    const double speed = std::hypot(correction.vx_mps, correction.vy_mps);
+    if (speed > options_.max_correction_mps) {
+      correction.vx_mps *= options_.max_correction_mps / speed;
+      correction.vy_mps *= options_.max_correction_mps / speed;
+      out.capped = true;
+    }
+  }
+  if (options_.max_correction_dps > 0.0 && std::fabs(correction.omega_dps) > options_.max_correction_dps) {
+    correction.omega_dps = std::copysign(options_.max_correction_dps, correction.omega_dps);
+    out.capped = true;
+  }
+  out.correction = correction;
+  out.output = {input.vx_mps + correction.vx_mps, input.vy_mps + correction.vy_mps,
+                input.omega_dps + correction.omega_dps};
+  return out;
+}
+
+}  // namespace gf

@@ -1,0 +1,329 @@
+#include "guidefield/planners/lookahead.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <numeric>
+
+#include "internal/check.h"
+#include "guidefield/core/error.h"
+#include "lookahead_cost.h"
+
+namespace gf {
+
+namespace {
+
+using detail::Bound;
+using detail::CostOf;
+using detail::Flatten;
+using detail::kResidualEpsilon;
+using detail::LookaheadCostFunction;
+using detail::Tally;
+using detail::Unflatten;
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr int kMaxKnots = 1000;
+constexpr double kMaxDeviationScale = 4.0;  // LookaheadOptions::deviation_phi_reference's clamp
+
+// A standard normal deviate by Box–Muller from two uniforms (the second
+// deviate of each pair is kept for the next call).
+class Gaussian {
+ public:
+  explicit Gaussian(SeededRandom& random) : random_(random) {}
+  double Next() {
+    if (has_spare_) {
+      has_spare_ = false;
+      return spare_;
+    }
+    const double u1 = 1.0 - random_.Uniform();  // (0, 1]
+    const double u2 = random_.Uniform();
+    const double radius = std::sqrt(-2.0 * std::log(u1));
+    spare_ = radius * std::sin(2.0 * kPi * u2);
+    has_spare_ = true;
+    return radius * std::cos(2.0 * kPi * u2);
+  }
+
+ private:
+  SeededRandom& random_;
+  double spare_ = 0.0;
+  bool has_spare_ = false;
+};
+
+double MillisecondsSince(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+}
+
+}  // namespace
+
+const char* LookaheadSolverName(LookaheadSolver solver) {
+  switch (solver) {
+    case LookaheadSolver::kCeres:
+      return "ceres";
+    case LookaheadSolver::kSampling:
+      return "sampling";
+  }
+  return "unknown";
+}
+
+void LookaheadOptions::Validate(const std::string& context) const {
+  if (!std::isfinite(horizon_s) || horizon_s <= 0.0) throw InputError(context + ": the horizon must be a number > 0 s");
+  if (!std::isfinite(dt_plan_s) || dt_plan_s <= 0.0) throw InputError(context + ": dt_plan must be a number > 0 s");
+  if (dt_plan_s > horizon_s * (1.0 + 1e-9)) throw InputError(context + ": dt_plan must not exceed the horizon");
+  if (horizon_s / dt_plan_s > kMaxKnots + 0.5) {
+    throw InputError(context + ": the horizon holds more than " + std::to_string(kMaxKnots) + " knots");
+  }
+  const double weights[] = {lambda_dev, lambda_u, lambda_smooth, lambda_reversal, deviation_phi_reference};
+  for (double w : weights) {
+    if (!std::isfinite(w) || w < 0.0) throw InputError(context + ": the weights must be finite numbers >= 0");
+  }
+  const double bounds[] = {max_correction_mps, max_correction_dps};
+  for (double b : bounds) {
+    if (!std::isfinite(b) || b <= 0.0) throw InputError(context + ": the correction bounds must be finite numbers > 0");
+  }
+  if (!std::isfinite(degrees_per_metre) || degrees_per_metre <= 0.0) {
+    throw InputError(context + ": degrees_per_metre must be a finite number > 0");
+  }
+  if (max_iterations < 1 || samples < 1 || sampling_iterations < 1) {
+    throw InputError(context + ": iterations and samples must be >= 1");
+  }
+  if (!std::isfinite(elite_fraction) || elite_fraction <= 0.0 || elite_fraction > 1.0) {
+    throw InputError(context + ": the elite fraction must be in (0, 1]");
+  }
+  if (!std::isfinite(sigma_fraction) || sigma_fraction <= 0.0) {
+    throw InputError(context + ": the sigma fraction must be a finite number > 0");
+  }
+}
+
+int LookaheadOptions::Knots() const { return std::max(1, static_cast<int>(std::lround(horizon_s / dt_plan_s))); }
+
+double LookaheadCost(const FieldSource& field, const LookaheadOptions& options, const LookaheadProblem& problem,
+                     const std::vector<Velocity>& corrections) {
+  if (corrections.size() != problem.input.size()) {
+    throw InputError("lookahead: " + std::to_string(corrections.size()) + " corrections for " +
+                     std::to_string(problem.input.size()) + " knots");
+  }
+  if (!problem.own_input.empty() && problem.own_input.size() != problem.input.size()) {
+    throw InputError("lookahead: " + std::to_string(problem.own_input.size()) + " own-path inputs for " +
+                     std::to_string(problem.input.size()) + " knots");
+  }
+  const std::vector<double> x = Flatten(corrections);
+  std::vector<Pose> states;
+  Tally tally;
+  const std::vector<double> own_phi = detail::OwnPathPhi(field, options, problem, tally);
+  return CostOf(field, options, problem, x.data(), own_phi, states, tally);
+}
+
+LookaheadPlanner::LookaheadPlanner(const FieldSource& field, const LookaheadOptions& options, InputPredictor predictor)
+    : field_(field), options_(options), predictor_(std::move(predictor)), random_(options.seed) {
+  options_.Validate("lookahead");
+}
+
+std::string LookaheadPlanner::Name() const { return std::string("planned-") + LookaheadSolverName(options_.solver); }
+
+void LookaheadPlanner::Reset() {
+  random_ = SeededRandom(options_.seed);
+  plan_.clear();
+  plan_t_s_ = 0.0;
+  applied_ = {};
+  diagnostics_ = {};
+}
+
+std::vector<Velocity> LookaheadPlanner::WarmStart(double t_s) const {
+  const int n = options_.Knots();
+  std::vector<Velocity> warm(static_cast<std::size_t>(n));
+  if (plan_.size() != warm.size()) return warm;  // nothing to start from: zero
+  const double shift = std::max(0.0, (t_s - plan_t_s_) / options_.dt_plan_s);
+  for (int k = 0; k < n; ++k) {
+    const double at = std::min(static_cast<double>(n - 1), k + shift);
+    const int lo = static_cast<int>(std::floor(at));
+    const int hi = std::min(n - 1, lo + 1);
+    const double f = at - lo;
+    const Velocity& a = plan_[static_cast<std::size_t>(lo)];
+    const Velocity& b = plan_[static_cast<std::size_t>(hi)];
+    warm[static_cast<std::size_t>(k)] = {a.vx_mps + f * (b.vx_mps - a.vx_mps), a.vy_mps + f * (b.vy_mps - a.vy_mps),
+                                         a.omega_dps + f * (b.omega_dps - a.omega_dps)};
+  }
+  return warm;
+}
+
+void LookaheadPlanner::SolveCeres(const LookaheadProblem& problem, std::vector<Velocity>& plan, Tally& tally) {
+  const int n = static_cast<int>(plan.size());
+  std::vector<double> x = Flatten(plan);
+  LookaheadCostFunction function(field_, options_, problem);
+  ceres::Problem::Options problem_options;
+  problem_options.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  ceres::Problem ceres_problem(problem_options);
+  ceres_problem.AddResidualBlock(&function, nullptr, x.data());
+  detail::BoundCorrections(ceres_problem, x.data(), n, options_);
+  const ceres::Solver::Options solver_options =
+      detail::CorrectionSolverOptions(options_.max_iterations, options_.check_gradients);
+  ceres::Solver::Summary summary;
+  ceres::Solve(solver_options, &ceres_problem, &summary);
+  tally.Add(function.Spent().cost, function.Spent().confidence);
+  const double offset = 0.5 * n * kResidualEpsilon * kResidualEpsilon;
+  for (std::size_t i = 0; i < summary.iterations.size(); ++i) {
+    // A rejected step's cost is the trial point's, not the iterate's.
+    const ceres::IterationSummary& it = summary.iterations[i];
+    if (i == 0 || it.step_is_successful) diagnostics_.cost_history.push_back(it.cost - offset);
+  }
+  diagnostics_.iterations = std::max(0, static_cast<int>(summary.iterations.size()) - 1);
+  diagnostics_.solver_message = summary.BriefReport();
+  if (summary.termination_type == ceres::FAILURE) {
+    diagnostics_.solver_failed = true;
+    return;  // keep the warm start
+  }
+  plan = Unflatten(x.data(), n);
+}
+
+void LookaheadPlanner::SolveSampling(const LookaheadProblem& problem, std::vector<Velocity>& plan, Tally& tally) {
+  const int n = static_cast<int>(plan.size());
+  const int dims = 3 * n;
+  std::vector<double> mean = Flatten(plan);
+  std::vector<double> sigma(static_cast<std::size_t>(dims));
+  for (int i = 0; i < dims; ++i) sigma[static_cast<std::size_t>(i)] = options_.sigma_fraction * Bound(options_, i % 3);
+  std::vector<Pose> states;
+  const std::vector<double> own_phi = detail::OwnPathPhi(field_, options_, problem, tally);
+  std::vector<double> best = mean;
+  double best_cost = CostOf(field_, options_, problem, best.data(), own_phi, states, tally);
+  diagnostics_.cost_history.push_back(best_cost);
+
+  const auto samples = static_cast<std::size_t>(options_.samples);
+  const std::size_t elite =
+      std::clamp<std::size_t>(static_cast<std::size_t>(std::lround(options_.elite_fraction * options_.samples)), 1,
+                              samples);
+  std::vector<std::vector<double>> drawn(samples, std::vector<double>(static_cast<std::size_t>(dims)));
+  std::vector<double> drawn_cost(samples);
+  std::vector<std::size_t> order(samples);
+  Gaussian gaussian(random_);
+  for (int iteration = 0; iteration < options_.sampling_iterations; ++iteration) {
+    for (std::size_t s = 0; s < samples; ++s) {
+      std::vector<double>& u = drawn[s];
+      for (int i = 0; i < dims; ++i) {
+        const auto ii = static_cast<std::size_t>(i);
+        const double b = Bound(options_, i % 3);
+        u[ii] = std::clamp(mean[ii] + sigma[ii] * gaussian.Next(), -b, b);
+      }
+      drawn_cost[s] = CostOf(field_, options_, problem, u.data(), own_phi, states, tally);
+      if (drawn_cost[s] < best_cost) {
+        best_cost = drawn_cost[s];
+        best = u;
+      }
+    }
+    std::iota(order.begin(), order.end(), std::size_t{0});
+    std::stable_sort(order.begin(), order.end(),
+                     [&](std::size_t a, std::size_t b) { return drawn_cost[a] < drawn_cost[b]; });
+    for (int i = 0; i < dims; ++i) {
+      const auto ii = static_cast<std::size_t>(i);
+      double m = 0.0;
+      for (std::size_t e = 0; e < elite; ++e) m += drawn[order[e]][ii];
+      m /= static_cast<double>(elite);
+      double var = 0.0;
+      for (std::size_t e = 0; e < elite; ++e) var += (drawn[order[e]][ii] - m) * (drawn[order[e]][ii] - m);
+      var /= static_cast<double>(elite);
+      mean[ii] = m;
+      // A floor keeps the search alive when the elite collapse.
+      sigma[ii] = std::max(std::sqrt(var), 0.02 * options_.sigma_fraction * Bound(options_, i % 3));
+    }
+    // The elite mean is often better than any one sample: try it too.
+    const double mean_cost = CostOf(field_, options_, problem, mean.data(), own_phi, states, tally);
+    if (mean_cost < best_cost) {
+      best_cost = mean_cost;
+      best = mean;
+    }
+    diagnostics_.cost_history.push_back(best_cost);
+  }
+  diagnostics_.iterations = options_.sampling_iterations;
+  plan = Unflatten(best.data(), n);
+}
+
+PlannerOutput LookaheadPlanner::Step(const PlannerState& state, const Velocity& input) {
+  const auto start = std::chrono::steady_clock::now();
+  const double given[] = {state.pose.x_m, state.pose.y_m, state.pose.theta_deg, state.t_s,
+                          input.vx_mps,   input.vy_mps,   input.omega_dps};
+  for (double v : given) {
+    if (!std::isfinite(v)) throw InputError("lookahead: the pose, time and input must be finite");
+  }
+  const int n = options_.Knots();
+  LookaheadProblem problem;
+  problem.start = state.pose;
+  problem.previous_correction = applied_;
+  problem.input.resize(static_cast<std::size_t>(n));
+  for (int k = 0; k < n; ++k) {
+    problem.input[static_cast<std::size_t>(k)] =
+        predictor_ ? predictor_(state, input, k * options_.dt_plan_s) : input;
+  }
+  if (options_.anchor_to_own_path && state.own_path) {
+    const OwnPath& own = *state.own_path;
+    const double own_given[] = {own.pose.x_m, own.pose.y_m, own.pose.theta_deg,
+                                own.input.vx_mps, own.input.vy_mps, own.input.omega_dps};
+    for (double v : own_given) {
+      if (!std::isfinite(v)) throw InputError("lookahead: the own path's pose and input must be finite");
+    }
+    problem.start_deviation = {state.pose.x_m - own.pose.x_m, state.pose.y_m - own.pose.y_m,
+                               AngleDifferenceDegrees(state.pose.theta_deg, own.pose.theta_deg)};
+    problem.own_input.resize(static_cast<std::size_t>(n));
+    for (int k = 0; k < n; ++k) {
+      problem.own_input[static_cast<std::size_t>(k)] =
+          predictor_ ? predictor_(state, own.input, k * options_.dt_plan_s) : own.input;
+    }
+  }
+  std::vector<Velocity> plan = WarmStart(state.t_s);
+  for (Velocity& u : plan) {  // the shifted plan already lies in the box; keep it so
+    u.vx_mps = std::clamp(u.vx_mps, -options_.max_correction_mps, options_.max_correction_mps);
+    u.vy_mps = std::clamp(u.vy_mps, -options_.max_correction_mps, options_.max_correction_mps);
+    u.omega_dps = std::clamp(u.omega_dps, -options_.max_correction_dps, options_.max_correction_dps);
+  }
+
+  diagnostics_ = {};
+  PlannerOutput out;
+  const FieldValue here = field_.Value(state.pose);
+  out.phi = here.phi;
+  Tally tally;
+  tally.Add(here.cost, here.confidence);
+  if (options_.deviation_phi_reference > 0.0) {
+    double own_phi = here.phi;
+    if (state.own_path) {
+      const FieldValue own = field_.Value(state.own_path->pose);
+      tally.Add(own.cost, own.confidence);
+      own_phi = own.phi;
+    }
+    const double ratio = own_phi > 0.0 ? options_.deviation_phi_reference / own_phi : kMaxDeviationScale;
+    problem.deviation_weight_scale = std::clamp(ratio, 1.0 / kMaxDeviationScale, kMaxDeviationScale);
+  }
+  if (options_.solver == LookaheadSolver::kCeres) {
+    SolveCeres(problem, plan, tally);
+  } else {
+    SolveSampling(problem, plan, tally);
+  }
+  out.cost = tally.cost;
+  out.confidence = tally.confidence;
+  GF_CHECK_EQ(plan.size(), static_cast<std::size_t>(n));
+
+  // The first correction, capped as greedy guidance caps its own.
+  Velocity correction = plan.front();
+  const double speed = std::hypot(correction.vx_mps, correction.vy_mps);
+  if (speed > options_.max_correction_mps) {
+    correction.vx_mps *= options_.max_correction_mps / speed;
+    correction.vy_mps *= options_.max_correction_mps / speed;
+  }
+  correction.omega_dps = std::clamp(correction.omega_dps, -options_.max_correction_dps, options_.max_correction_dps);
+  const double tight = 1.0 - 1e-9;
+  out.capped = speed >= options_.max_correction_mps * tight ||
+               std::fabs(plan.front().vx_mps) >= options_.max_correction_mps * tight ||
+               std::fabs(plan.front().vy_mps) >= options_.max_correction_mps * tight ||
+               std::fabs(plan.front().omega_dps) >= options_.max_correction_dps * tight;
+  out.correction = correction;
+  out.output = {input.vx_mps + correction.vx_mps, input.vy_mps + correction.vy_mps,
+                input.omega_dps + correction.omega_dps};
+
+  applied_ = correction;
+  plan_ = plan;
+  plan_t_s_ = state.t_s;
+  diagnostics_.problem = std::move(problem);
+  diagnostics_.plan = std::move(plan);
+  diagnostics_.solve_ms = MillisecondsSince(start);
+  return out;
+}
+
+}  // namespace gf

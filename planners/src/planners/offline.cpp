@@ -1,0 +1,338 @@
+#include "guidefield/planners/offline.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <utility>
+
+#include "guidefield/core/error.h"
+#include "lookahead_cost.h"
+
+namespace gf {
+
+namespace {
+
+using detail::kResidualEpsilon;
+
+// e = s_N − s_N^input = dt·Σ u_k (heading unwrapped).
+void EndError(const double* x, int knots, double dt, double e[3]) {
+  e[0] = e[1] = e[2] = 0.0;
+  for (int k = 0; k < knots; ++k) {
+    for (int c = 0; c < 3; ++c) e[c] += x[3 * k + c] * dt;
+  }
+}
+
+// Where the penalty's dead zone ends: inside the tolerance by end_margin.
+double DeadZoneM(const OfflineOptions& o) { return (1.0 - o.end_margin) * o.end_tolerance_m; }
+double DeadZoneDeg(const OfflineOptions& o) { return (1.0 - o.end_margin) * o.end_tolerance_deg; }
+
+// The dead-zone end penalty P as two residuals (½Σr² = P): position and
+// heading, each √(2·w_end)·w_c·(excess over the tolerance).
+class EndCostFunction final : public ceres::CostFunction {
+ public:
+  EndCostFunction(const OfflineOptions& options, int knots) : options_(options), knots_(knots) {
+    set_num_residuals(2);
+    mutable_parameter_block_sizes()->push_back(3 * knots_);
+  }
+
+  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
+    const double* x = parameters[0];
+    const int cols = 3 * knots_;
+    const double dt = options_.dt_knot_s;
+    const double a = std::sqrt(2.0 * options_.end_weight);
+    double e[3];
+    EndError(x, knots_, dt, e);
+    const double distance = std::hypot(e[0], e[1]);
+    const double excess_m = std::max(0.0, distance - DeadZoneM(options_));
+    const double excess_deg = std::max(0.0, std::fabs(e[2]) - DeadZoneDeg(options_));
+    const double sign = e[2] < 0.0 ? -1.0 : 1.0;
+    residuals[0] = a * excess_m;
+    residuals[1] = a * sign * excess_deg / options_.degrees_per_metre;
+    double* jac = jacobians != nullptr ? jacobians[0] : nullptr;
+    if (jac == nullptr) return true;
+    std::fill(jac, jac + 2 * cols, 0.0);
+    for (int k = 0; k < knots_; ++k) {
+      if (excess_m > 0.0 && distance > 0.0) {
+        jac[3 * k] = a * dt * e[0] / distance;
+        jac[3 * k + 1] = a * dt * e[1] / distance;
+      }
+      if (excess_deg > 0.0) jac[cols + 3 * k + 2] = a * dt / options_.degrees_per_metre;
+    }
+    return true;
+  }
+
+ private:
+  const OfflineOptions& options_;
+  int knots_;
+};
+
+double EndPenalty(const OfflineOptions& o, const double* x, int knots) {
+  double e[3];
+  EndError(x, knots, o.dt_knot_s, e);
+  const double excess_m = std::max(0.0, std::hypot(e[0], e[1]) - DeadZoneM(o));
+  const double excess_m_theta = std::max(0.0, std::fabs(e[2]) - DeadZoneDeg(o)) / o.degrees_per_metre;
+  return o.end_weight * (excess_m * excess_m + excess_m_theta * excess_m_theta);
+}
+
+std::vector<Pose> RolloutWithStart(const LookaheadProblem& problem, double dt, const std::vector<double>& x) {
+  std::vector<Pose> states;
+  detail::Rollout(problem, dt, x.data(), states);
+  Pose start = problem.start;
+  start.theta_deg = WrapDegrees(start.theta_deg);
+  states.insert(states.begin(), start);
+  return states;
+}
+
+bool Finite(const Velocity& v) {
+  return std::isfinite(v.vx_mps) && std::isfinite(v.vy_mps) && std::isfinite(v.omega_dps);
+}
+
+bool Finite(const Pose& p) { return std::isfinite(p.x_m) && std::isfinite(p.y_m) && std::isfinite(p.theta_deg); }
+
+}  // namespace
+
+void OfflineOptions::Validate(const std::string& context) const {
+  if (!std::isfinite(dt_knot_s) || dt_knot_s <= 0.0) {
+    throw InputError(context + ": the knot spacing must be a number > 0 s");
+  }
+  const double weights[] = {lambda_dev, lambda_u, lambda_smooth, lambda_reversal};
+  for (double w : weights) {
+    if (!std::isfinite(w) || w < 0.0) throw InputError(context + ": the weights must be finite numbers >= 0");
+  }
+  if (!std::isfinite(end_weight) || end_weight <= 0.0) {
+    throw InputError(context + ": the end weight must be a finite number > 0");
+  }
+  const double tolerances[] = {end_tolerance_m, end_tolerance_deg};
+  for (double t : tolerances) {
+    if (!std::isfinite(t) || t < 0.0) throw InputError(context + ": the end tolerances must be finite numbers >= 0");
+  }
+  const double bounds[] = {max_correction_mps, max_correction_dps};
+  for (double b : bounds) {
+    if (!std::isfinite(b) || b <= 0.0) throw InputError(context + ": the correction bounds must be finite numbers > 0");
+  }
+  if (!std::isfinite(degrees_per_metre) || degrees_per_metre <= 0.0) {
+    throw InputError(context + ": degrees_per_metre must be a finite number > 0");
+  }
+  if (!std::isfinite(end_margin) || end_margin < 0.0 || end_margin >= 1.0) {
+    throw InputError(context + ": the end margin must be in [0, 1)");
+  }
+  if (max_iterations < 1) throw InputError(context + ": max_iterations must be >= 1");
+}
+
+LookaheadOptions OfflineOptions::CostOptions() const {
+  LookaheadOptions o;
+  o.solver = LookaheadSolver::kCeres;
+  o.horizon_s = dt_knot_s;
+  o.dt_plan_s = dt_knot_s;
+  o.lambda_dev = lambda_dev;
+  o.lambda_u = lambda_u;
+  o.lambda_smooth = lambda_smooth;
+  o.lambda_reversal = lambda_reversal;
+  o.degrees_per_metre = degrees_per_metre;
+  o.max_correction_mps = max_correction_mps;
+  o.max_correction_dps = max_correction_dps;
+  o.max_iterations = max_iterations;
+  o.check_gradients = check_gradients;
+  return o;
+}
+
+OfflineOptions OfflineOptions::WithCostOf(const LookaheadOptions& lookahead) const {
+  OfflineOptions o = *this;
+  o.lambda_dev = lookahead.lambda_dev;
+  o.lambda_u = lookahead.lambda_u;
+  o.lambda_smooth = lookahead.lambda_smooth;
+  o.lambda_reversal = lookahead.lambda_reversal;
+  o.degrees_per_metre = lookahead.degrees_per_metre;
+  o.max_correction_mps = lookahead.max_correction_mps;
+  o.max_correction_dps = lookahead.max_correction_dps;
+  return o;
+}
+
+LookaheadProblem MakeOfflineProblem(const Scenario& scenario, const OfflineOptions& options) {
+  options.Validate("offline");
+  const std::string context = "offline: scenario " + scenario.Name();
+  const double duration = scenario.DurationS();
+  if (!std::isfinite(duration) || duration <= 0.0) throw InputError(context + ": the duration must be a number > 0 s");
+  const double dt = options.dt_knot_s;
+  if (duration / dt > kMaxOfflineKnots + 0.5) {
+    throw InputError(context + ": more than " + std::to_string(kMaxOfflineKnots) +
+                     " knots; use a coarser knot spacing");
+  }
+  const int knots = std::max(1, static_cast<int>(std::lround(duration / dt)));
+  LookaheadProblem problem;
+  problem.start = scenario.Start();
+  if (!Finite(problem.start)) throw InputError(context + ": the start pose must be finite");
+  problem.previous_correction = {};
+  problem.input.resize(static_cast<std::size_t>(knots));
+  Pose s = problem.start;
+  s.theta_deg = WrapDegrees(s.theta_deg);
+  for (int k = 0; k < knots; ++k) {
+    const Velocity v = scenario.Input(k * dt, s);
+    if (!Finite(v)) throw InputError(context + ": the input at t = " + std::to_string(k * dt) + " s is not finite");
+    problem.input[static_cast<std::size_t>(k)] = v;
+    s.x_m += v.vx_mps * dt;
+    s.y_m += v.vy_mps * dt;
+    s.theta_deg = WrapDegrees(s.theta_deg + v.omega_dps * dt);
+  }
+  return problem;
+}
+
+double OfflineCost(const FieldSource& field, const OfflineOptions& options, const LookaheadProblem& problem,
+                   const std::vector<Velocity>& corrections) {
+  return LookaheadCost(field, options.CostOptions(), problem, corrections);
+}
+
+std::vector<Velocity> ResampleCorrections(const std::vector<double>& times, const std::vector<Velocity>& corrections,
+                                          double dt_s, int knots) {
+  if (times.size() != corrections.size()) throw InputError("offline: resample: times and corrections differ in size");
+  if (!std::isfinite(dt_s) || dt_s <= 0.0) throw InputError("offline: resample: dt must be a number > 0 s");
+  if (knots < 1) throw InputError("offline: resample: knots must be >= 1");
+  for (std::size_t i = 0; i < times.size(); ++i) {
+    if (!std::isfinite(times[i]) || (i > 0 && times[i] <= times[i - 1])) {
+      throw InputError("offline: resample: times must be finite and increasing");
+    }
+  }
+  std::vector<Velocity> out(static_cast<std::size_t>(knots));
+  for (int k = 0; k < knots; ++k) {
+    const double a = k * dt_s;
+    const double b = (k + 1) * dt_s;
+    Velocity sum;
+    for (std::size_t i = 0; i < times.size(); ++i) {
+      const double lo = std::max(a, times[i]);
+      const double hi = std::min(b, i + 1 < times.size() ? times[i + 1] : b);
+      if (hi <= lo) continue;
+      const double w = (hi - lo) / dt_s;
+      sum.vx_mps += w * corrections[i].vx_mps;
+      sum.vy_mps += w * corrections[i].vy_mps;
+      sum.omega_dps += w * corrections[i].omega_dps;
+    }
+    out[static_cast<std::size_t>(k)] = sum;
+  }
+  return out;
+}
+
+OfflinePlan OptimizeOffline(const FieldSource& field, const Scenario& scenario, const OfflineOptions& options,
+                            const std::vector<Velocity>& warm_start) {
+  OfflinePlan plan;
+  plan.problem = MakeOfflineProblem(scenario, options);  // validates the options
+  plan.scenario = scenario.Name();
+  plan.options = options;
+  plan.dt_s = options.dt_knot_s;
+  const LookaheadOptions cost_options = options.CostOptions();
+  const LookaheadProblem& problem = plan.problem;
+  const int n = static_cast<int>(problem.input.size());
+  const double dt = options.dt_knot_s;
+  for (int k = 0; k < n; ++k) plan.knot_times.push_back(k * dt);
+
+  std::vector<Velocity> warm(static_cast<std::size_t>(n));
+  if (!warm_start.empty()) {
+    if (warm_start.size() != warm.size()) {
+      throw InputError("offline: the warm start has " + std::to_string(warm_start.size()) + " corrections for " +
+                       std::to_string(n) + " knots");
+    }
+    for (std::size_t k = 0; k < warm.size(); ++k) {
+      const Velocity& u = warm_start[k];
+      if (!Finite(u)) throw InputError("offline: the warm start must be finite");
+      warm[k] = {std::clamp(u.vx_mps, -options.max_correction_mps, options.max_correction_mps),
+                 std::clamp(u.vy_mps, -options.max_correction_mps, options.max_correction_mps),
+                 std::clamp(u.omega_dps, -options.max_correction_dps, options.max_correction_dps)};
+    }
+  }
+  plan.cost_before = LookaheadCost(field, cost_options, problem, std::vector<Velocity>(warm.size()));
+  plan.cost_warm_start = LookaheadCost(field, cost_options, problem, warm);
+  const std::vector<double> x_warm = detail::Flatten(warm);
+  const double objective_warm = plan.cost_warm_start + EndPenalty(options, x_warm.data(), n);
+
+  std::vector<double> x = x_warm;
+  detail::LookaheadCostFunction cost_function(field, cost_options, problem);
+  EndCostFunction end_function(options, n);
+  ceres::Problem::Options problem_options;
+  problem_options.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  ceres::Problem ceres_problem(problem_options);
+  ceres_problem.AddResidualBlock(&cost_function, nullptr, x.data());
+  ceres_problem.AddResidualBlock(&end_function, nullptr, x.data());
+  detail::BoundCorrections(ceres_problem, x.data(), n, cost_options);
+  const ceres::Solver::Options solver_options =
+      detail::CorrectionSolverOptions(options.max_iterations, options.check_gradients);
+  ceres::Solver::Summary summary;
+  ceres::Solve(solver_options, &ceres_problem, &summary);
+  plan.solver_message = summary.BriefReport();
+  if (summary.termination_type == ceres::FAILURE) {
+    throw RuntimeFailure("offline: scenario " + plan.scenario + ": Ceres failed: " + summary.message);
+  }
+  // Ceres' cost is ½Σr² = J + P + N·ε²/2 (the Φ residuals' ε).
+  const double offset = 0.5 * n * kResidualEpsilon * kResidualEpsilon;
+  for (std::size_t i = 0; i < summary.iterations.size(); ++i) {
+    // A rejected step's cost is the trial point's, not the iterate's.
+    const ceres::IterationSummary& it = summary.iterations[i];
+    if (i == 0 || it.step_is_successful) plan.cost_history.push_back(it.cost - offset);
+  }
+  plan.iterations = std::max(0, static_cast<int>(summary.iterations.size()) - 1);
+
+  std::vector<Velocity> corrections = detail::Unflatten(x.data(), n);
+  double cost_after = LookaheadCost(field, cost_options, problem, corrections);
+  double penalty = EndPenalty(options, x.data(), n);
+  if (cost_after + penalty > objective_warm) {  // never return worse than the warm start
+    corrections = warm;
+    x = x_warm;
+    cost_after = plan.cost_warm_start;
+    penalty = EndPenalty(options, x.data(), n);
+  }
+  plan.corrections = std::move(corrections);
+  plan.cost_after = cost_after;
+  plan.end_penalty = penalty;
+  plan.poses = RolloutWithStart(problem, dt, x);
+  plan.input_poses = RolloutWithStart(problem, dt, std::vector<double>(x.size(), 0.0));
+  const Pose& end = plan.poses.back();
+  const Pose& target = plan.input_poses.back();
+  plan.end_error_m = std::hypot(end.x_m - target.x_m, end.y_m - target.y_m);
+  plan.end_error_deg = std::fabs(AngleDifferenceDegrees(end.theta_deg, target.theta_deg));
+  const double slack = 1e-9;
+  if (plan.end_error_m > options.end_tolerance_m + slack || plan.end_error_deg > options.end_tolerance_deg + slack) {
+    std::ostringstream message;
+    message << "offline: scenario " << plan.scenario << ": infeasible: the optimised trajectory ends "
+            << plan.end_error_m << " m and " << plan.end_error_deg << " deg from where the input ends (tolerance "
+            << options.end_tolerance_m << " m, " << options.end_tolerance_deg
+            << " deg); raise end_weight or the tolerance, or widen the correction bounds";
+    throw InputError(message.str());
+  }
+  return plan;
+}
+
+OfflinePlanner::OfflinePlanner(const FieldSource& field, OfflinePlan plan) : field_(field), plan_(std::move(plan)) {
+  plan_.options.Validate("offline planner");
+  if (!std::isfinite(plan_.dt_s) || plan_.dt_s <= 0.0) {
+    throw InputError("offline planner: the plan's knot spacing must be a number > 0 s");
+  }
+}
+
+Velocity OfflinePlanner::CorrectionAt(double t_s) const {
+  if (!std::isfinite(t_s) || t_s < 0.0 || plan_.corrections.empty()) return {};
+  // The small slack keeps t = k·dt, accumulated in floating point, on knot k.
+  const double at = t_s / plan_.dt_s + 1e-9;
+  if (at >= static_cast<double>(plan_.corrections.size())) return {};
+  return plan_.corrections[static_cast<std::size_t>(std::floor(at))];
+}
+
+PlannerOutput OfflinePlanner::Step(const PlannerState& state, const Velocity& input) {
+  const double given[] = {state.pose.x_m, state.pose.y_m, state.pose.theta_deg, state.t_s,
+                          input.vx_mps,   input.vy_mps,   input.omega_dps};
+  for (double v : given) {
+    if (!std::isfinite(v)) throw InputError("offline planner: the pose, time and input must be finite");
+  }
+  PlannerOutput out;
+  const FieldValue here = field_.Value(state.pose);
+  out.phi = here.phi;
+  out.cost = here.cost;
+  out.confidence = here.confidence;
+  const Velocity u = CorrectionAt(state.t_s);
+  out.correction = u;
+  out.output = {input.vx_mps + u.vx_mps, input.vy_mps + u.vy_mps, input.omega_dps + u.omega_dps};
+  const double tight = 1.0 - 1e-9;
+  out.capped = std::fabs(u.vx_mps) >= plan_.options.max_correction_mps * tight ||
+               std::fabs(u.vy_mps) >= plan_.options.max_correction_mps * tight ||
+               std::fabs(u.omega_dps) >= plan_.options.max_correction_dps * tight;
+  return out;
+}
+
+}  // namespace gf
