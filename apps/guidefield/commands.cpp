@@ -24,6 +24,7 @@
 #include "guidefield/experiments/experiment.h"
 #include "guidefield/planners/lookahead.h"
 #include "guidefield/planners/offline.h"
+#include "guidefield/planners/owning_planner.h"
 #include "guidefield/store/fingerprint.h"
 #include "guidefield/planners/scenario.h"
 #include "guidefield/study/gradient_study.h"
@@ -122,22 +123,29 @@ void RequireWritable(const std::string& path, const std::string& argument) {
   std::filesystem::remove(probe, ec);
 }
 
-std::string SliceCsv(const FieldSlice& slice) {
-  std::ostringstream csv;
-  csv.precision(9);
-  csv << "x_m,y_m,phi,best_theta_deg,outside_fraction,obstacle\n";
-  for (int j = 0; j < slice.rows; ++j) {
-    for (int i = 0; i < slice.columns; ++i) {
-      const std::size_t n = static_cast<std::size_t>(j) * slice.columns + i;
-      csv << slice.x0_m + i * slice.step_m << ',' << slice.y0_m + j * slice.step_m << ',';
-      if (slice.obstacle[n]) {
-        csv << ",,,1\n";
-      } else {
-        csv << slice.phi[n] << ',' << slice.best_theta_deg[n] << ',' << slice.outside_fraction[n] << ",0\n";
-      }
-    }
+// The gradient method named by a --gradient value.
+GradientMethod GradientArg(const std::string& value) {
+  try {
+    return ParseGradientMethod(value);
+  } catch (const InputError& e) {
+    throw InputError(std::string("--gradient: ") + e.what());
   }
-  return csv.str();
+}
+
+// The store of kept models for a scene file: --cache DIR, or the default
+// folder beside the scene; progress bars while models are built.
+FieldStore OpenStore(const FieldEvaluator& field, const std::string& scene_path, const std::string& cache_dir) {
+  return FieldStore(field, FieldStore::DirectoryFor(scene_path, cache_dir), TerminalProgress());
+}
+
+// Makes a planner per walk, each over its own private gradient source (a
+// fresh cache for cache-based methods), so that walks run in parallel are
+// deterministic for any thread count.
+std::function<std::unique_ptr<Planner>()> PrivatePlanners(FieldStore& store, GradientMethod method,
+                                                          PlannerBuilder build) {
+  return [&store, method, build = std::move(build)]() -> std::unique_ptr<Planner> {
+    return std::make_unique<OwningPlanner>(store.MakePrivateGradientSource(method), build);
+  };
 }
 
 // Loads a scene file and says on stderr what was dropped on the way in.
@@ -151,6 +159,12 @@ Scene LoadScene(const std::string& path) {
 }
 
 }  // namespace
+
+std::vector<std::string> GradientMethodChoices() {
+  std::vector<std::string> names;
+  for (GradientMethod method : AllGradientMethods()) names.push_back(GradientMethodName(method));
+  return names;
+}
 
 int RunScene(const SceneArgs& args) {
   if (args.kind != "bathhouse") throw InputError("scene: unknown scene '" + args.kind + "' (known: bathhouse)");
@@ -171,9 +185,8 @@ int RunEval(const EvalArgs& args) {
   const FieldSample sample = field.Evaluate(pose);
   nlohmann::json out = SampleJson(scene, field, pose, sample);
   if (!args.gradient.empty()) {
-    FieldStore store(field, args.cache_dir.empty() ? FieldStore::DefaultDirectory(args.scene_path) : args.cache_dir,
-                     TerminalProgress());
-    const auto source = store.MakeGradientSource(args.gradient);
+    FieldStore store = OpenStore(field, args.scene_path, args.cache_dir);
+    const auto source = store.MakeGradientSource(GradientArg(args.gradient));
     const auto start = Clock::now();
     const FieldGradient g = source->Gradient(pose);
     const double seconds = SecondsSince(start);
@@ -332,8 +345,8 @@ int RunSlice(const SliceArgs& args) {
 
 namespace {
 std::unique_ptr<Scenario> MakeScenario(const std::string& name, const std::string& start) {
-  if (name == "scene1") return MakeScene1();
-  if (name == "scene2") return MakeScene2();
+  if (name == "scene1") return MakeScene1Scenario();
+  if (name == "scene2") return MakeScene2Scenario();
   if (std::filesystem::path(name).extension() != ".csv") {
     throw InputError("--scenario: '" + name + "' is not scene1, scene2 or a .csv file");
   }
@@ -365,10 +378,9 @@ int RunSimulate(const SimulateArgs& args) {
   const Scene scene = LoadScene(args.scene_path);
   FieldOptions options = OneThreadPerPose(scene);
   const FieldEvaluator field(scene, options);
-  FieldStore store(field, args.cache_dir.empty() ? FieldStore::DefaultDirectory(args.scene_path) : args.cache_dir,
-                   TerminalProgress());
+  FieldStore store = OpenStore(field, args.scene_path, args.cache_dir);
   // A private cache: the walk must not depend on what earlier runs cached.
-  const auto source = store.MakePrivateGradientSource(args.gradient);
+  const auto source = store.MakePrivateGradientSource(GradientArg(args.gradient));
   const MotionModel motion(scene, field.GetRaycaster());
   GreedyGuidance greedy(*source, guidance_options);
   const ExperimentResult result = RunExperiment(*scenario, greedy, store.Direct(), motion, field, sim.dt_s);
@@ -399,25 +411,13 @@ int RunBatch(const BatchArgs& args) {
   const Scene scene = LoadScene(args.scene_path);
   FieldOptions options = OneThreadPerPose(scene);
   const FieldEvaluator field(scene, options);
-  FieldStore store(field, args.cache_dir.empty() ? FieldStore::DefaultDirectory(args.scene_path) : args.cache_dir,
-                   TerminalProgress());
-  store.MakeGradientSource(args.gradient);  // builds or loads a shared model (grid, global) once, up front
+  FieldStore store = OpenStore(field, args.scene_path, args.cache_dir);
+  const GradientMethod method = GradientArg(args.gradient);
+  store.MakeGradientSource(method);  // builds or loads a shared model (grid, global) once, up front
   const MotionModel motion(scene, field.GetRaycaster());
-  // Each walk gets its own planner, and its own cache for cache-based
-  // methods, so the batch is deterministic for a seed on any thread count.
-  struct OwningGreedy final : Planner {
-    std::unique_ptr<FieldSource> source;
-    GreedyGuidance greedy;
-    OwningGreedy(std::unique_ptr<FieldSource> s, const GuidanceOptions& o) : source(std::move(s)), greedy(*source, o) {}
-    std::string Name() const override { return greedy.Name(); }
-    PlannerOutput Step(const PlannerState& state, const Velocity& input) override { return greedy.Step(state, input); }
-  };
-  std::mutex store_mutex;
   const std::vector<BatchWalk> walks = gf::RunBatch(
-      [&]() -> std::unique_ptr<Planner> {
-        std::lock_guard<std::mutex> lock(store_mutex);
-        return std::make_unique<OwningGreedy>(store.MakePrivateGradientSource(args.gradient), guidance_options);
-      },
+      PrivatePlanners(store, method,
+                      [&](const FieldSource& source) { return std::make_unique<GreedyGuidance>(source, guidance_options); }),
       store.Direct(), motion, field, batch);
   WriteBatch(args.out_dir, walks);
   std::vector<double> reductions, deviations;
@@ -448,50 +448,29 @@ int RunCompare(const CompareArgs& args) {
   const Scene scene = LoadScene(args.scene_path);
   const FieldOptions options = OneThreadPerPose(scene);
   const FieldEvaluator field(scene, options);
-  FieldStore store(field, args.cache_dir.empty() ? FieldStore::DefaultDirectory(args.scene_path) : args.cache_dir,
-                   TerminalProgress());
-  store.MakeGradientSource(args.gradient);  // build or load a shared model once
+  FieldStore store = OpenStore(field, args.scene_path, args.cache_dir);
+  const GradientMethod method = GradientArg(args.gradient);
+  store.MakeGradientSource(method);  // build or load a shared model once
   const MotionModel motion(scene, field.GetRaycaster());
-  std::mutex store_mutex;
-  // Each planner owns its source (a private cache for cache-based methods).
-  struct Owning final : Planner {
-    std::unique_ptr<FieldSource> source;
-    std::unique_ptr<Planner> planner;
-    std::string Name() const override { return planner->Name(); }
-    PlannerOutput Step(const PlannerState& s, const Velocity& v) override { return planner->Step(s, v); }
-    void Reset() override { planner->Reset(); }
-  };
-  auto make = [&](std::function<std::unique_ptr<Planner>(const FieldSource&)> build) {
-    return [&, build](const Scenario&) -> std::unique_ptr<Planner> {
-      auto owning = std::make_unique<Owning>();
-      {
-        std::lock_guard<std::mutex> lock(store_mutex);
-        owning->source = store.MakePrivateGradientSource(args.gradient);
-      }
-      owning->planner = build(*owning->source);
-      return owning;
-    };
+  auto per_walk = [&](PlannerBuilder build) {
+    return [make = PrivatePlanners(store, method, std::move(build))](const Scenario&) { return make(); };
   };
   std::vector<GuidanceMethod> methods;
-  methods.push_back({"greedy", make([&](const FieldSource& s) { return std::make_unique<GreedyGuidance>(s, greedy_options); })});
+  methods.push_back({"greedy", per_walk([&](const FieldSource& s) { return std::make_unique<GreedyGuidance>(s, greedy_options); })});
   for (LookaheadSolver solver : {LookaheadSolver::kCeres, LookaheadSolver::kSampling}) {
     LookaheadOptions lookahead = args.planning;
     lookahead.solver = solver;
     methods.push_back({solver == LookaheadSolver::kCeres ? "planned-ceres" : "planned-sampling",
-                       make([lookahead](const FieldSource& s) { return std::make_unique<LookaheadPlanner>(s, lookahead); })});
+                       per_walk([lookahead](const FieldSource& s) { return std::make_unique<LookaheadPlanner>(s, lookahead); })});
   }
   const OfflineOptions offline = OfflineOptions{}.WithCostOf(args.planning);
   offline.Validate("offline options");
   // The offline optimum knows the whole input: it plans when it is made.
-  methods.push_back({"offline", [&, offline](const Scenario& scenario) -> std::unique_ptr<Planner> {
-                       auto owning = std::make_unique<Owning>();
-                       {
-                         std::lock_guard<std::mutex> lock(store_mutex);
-                         owning->source = store.MakePrivateGradientSource(args.gradient);
-                       }
-                       owning->planner = std::make_unique<OfflinePlanner>(
-                           *owning->source, OptimizeOffline(*owning->source, scenario, offline));
-                       return owning;
+  methods.push_back({"offline", [&store, method, offline](const Scenario& scenario) -> std::unique_ptr<Planner> {
+                       return std::make_unique<OwningPlanner>(
+                           store.MakePrivateGradientSource(method), [&](const FieldSource& s) {
+                             return std::make_unique<OfflinePlanner>(s, OptimizeOffline(s, scenario, offline));
+                           });
                      }});
   ComparisonOptions comparison;
   comparison.progress = TerminalProgress();
@@ -502,8 +481,8 @@ int RunCompare(const CompareArgs& args) {
   std::printf("%-8s %-17s %9s %8s %9s %10s %9s %9s\n", "scenario", "method", "mean_phi", "reversal", "mean_dev",
               "correction", "step_med", "step_p99");
   for (const auto& [scenario, methods_table] : result.table) {
-    for (const auto& [method, c] : methods_table) {
-      std::printf("%-8s %-17s %9.4f %8.2f %9.3f %10.3f %9.3f %9.3f\n", scenario.c_str(), method.c_str(), c.mean_phi,
+    for (const auto& [method_name, c] : methods_table) {
+      std::printf("%-8s %-17s %9.4f %8.2f %9.3f %10.3f %9.3f %9.3f\n", scenario.c_str(), method_name.c_str(), c.mean_phi,
                   c.reversal_fraction, c.mean_deviation_m, c.mean_correction, c.step_ms_median, c.step_ms_p99);
     }
   }
@@ -517,28 +496,21 @@ int RunOptimize(const OptimizeArgs& args) {
   const Scene scene = LoadScene(args.scene_path);
   const FieldOptions options = OneThreadPerPose(scene);
   const FieldEvaluator field(scene, options);
-  FieldStore store(field, args.cache_dir.empty() ? FieldStore::DefaultDirectory(args.scene_path) : args.cache_dir,
-                   TerminalProgress());
-  const auto source = store.MakePrivateGradientSource(args.gradient);
+  FieldStore store = OpenStore(field, args.scene_path, args.cache_dir);
+  const auto source = store.MakePrivateGradientSource(GradientArg(args.gradient));
   OfflineOptions offline;
   offline.end_tolerance_m = args.end_tolerance_m;
   offline.Validate("--end-tolerance");
   const auto start = Clock::now();
-  OfflinePlan plan_made = OptimizeOffline(*source, *scenario, offline);
-  const double optimise_s = SecondsSince(start);
-  // The goal is where the input alone ends; one inside geometry or out of
-  // bounds cannot be reached by a walking visitor.
-  const Pose goal = plan_made.input_poses.back();
-  if (!IsWalkable(scene, field.GetRaycaster(), goal.x_m, goal.y_m)) {
-    char message[200];
-    std::snprintf(message, sizeof message,
-                  "--scenario: infeasible: the input's own walk ends at (%.2f, %.2f), inside geometry or outside the "
-                  "walkable bounds",
-                  goal.x_m, goal.y_m);
-    throw InputError(message);
-  }
-  OfflinePlanner planner(*source, std::move(plan_made));
   const MotionModel motion(scene, field.GetRaycaster());
+  OfflinePlan plan_made;
+  try {
+    plan_made = OptimizeOffline(*source, *scenario, motion, offline);
+  } catch (const InputError& e) {
+    throw InputError(std::string("--scenario: ") + e.what());
+  }
+  const double optimise_s = SecondsSince(start);
+  OfflinePlanner planner(*source, std::move(plan_made));
   const ExperimentResult result = RunExperiment(*scenario, planner, store.Direct(), motion, field, 1.0 / 90.0);
   WriteExperiment(args.out_dir, result, field, true, TerminalProgress());
   const OfflinePlan& plan = planner.Plan();
@@ -579,7 +551,7 @@ int RunDemo(const DemoArgs& args) {
     const char* name;
     Pose pose;
   };
-  const NamedPose starts[] = {{"scene1_start", {3.7, 4.2, 225.0}}, {"scene2_start", {2.9, 0.5, 90.0}}};
+  const NamedPose starts[] = {{"scene1_start", kScene1Start}, {"scene2_start", kScene2Start}};
   nlohmann::json summary;
   summary["scene"] = {{"path", scene_path},
                       {"faces", scene.GetMesh().FaceCount()},
@@ -636,11 +608,11 @@ int RunDemo(const DemoArgs& args) {
     double paper_without, paper_with;
   };
   std::vector<DemoRun> runs;
-  runs.push_back({"scene1", MakeScene1(), 4.8e3, 0.015, 0.012});
-  runs.push_back({"scene1_alpha20", MakeScene1(), 20.0, 0.015, 0.012});
-  runs.push_back({"scene2", MakeScene2(), 4.8e3, 0.021, 0.0078});
-  runs.push_back({"scene2_alpha20", MakeScene2(), 20.0, 0.021, 0.0078});
-  FieldStore store(field, scene_dir + "/guidefield-cache", {});
+  runs.push_back({"scene1", MakeScene1Scenario(), 4.8e3, 0.015, 0.012});
+  runs.push_back({"scene1_alpha20", MakeScene1Scenario(), 20.0, 0.015, 0.012});
+  runs.push_back({"scene2", MakeScene2Scenario(), 4.8e3, 0.021, 0.0078});
+  runs.push_back({"scene2_alpha20", MakeScene2Scenario(), 20.0, 0.021, 0.0078});
+  FieldStore store(field, FieldStore::DefaultDirectory(scene_path));
   const MotionModel motion(scene, field.GetRaycaster());
   std::ostringstream table;
   table.precision(4);
@@ -651,7 +623,7 @@ int RunDemo(const DemoArgs& args) {
   for (const DemoRun& run : runs) {
     GuidanceOptions guidance;
     guidance.alpha = run.alpha;
-    const auto source = store.MakePrivateGradientSource("local");
+    const auto source = store.MakePrivateGradientSource(GradientMethod::kLocal);
     GreedyGuidance greedy(*source, guidance);
     const ExperimentResult result = RunExperiment(*run.scenario, greedy, store.Direct(), motion, field, 1.0 / 90.0);
     WriteExperiment(args.out_dir + "/" + run.name, result, field, true, {});

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "guidefield/planners/lookahead.h"
 
@@ -17,6 +18,9 @@ struct FieldOverrides {
   int height = 0;
   int threads = 0;     // 0 = all cores
 };
+
+// The names --gradient accepts (store/gradient_method.h), for CLI11's check.
+std::vector<std::string> GradientMethodChoices();
 
 struct SceneArgs {
   std::string kind = "bathhouse";

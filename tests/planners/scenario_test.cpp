@@ -26,7 +26,7 @@ std::string InputErrorOf(F f) {
 }
 
 TEST(Scenes, Scene1WalksStraightAt225Degrees) {
-  const auto scene = MakeScene1();
+  const auto scene = MakeScene1Scenario();
   EXPECT_EQ(scene->Name(), "scene1");
   EXPECT_DOUBLE_EQ(scene->Start().x_m, 3.7);
   EXPECT_DOUBLE_EQ(scene->Start().y_m, 4.2);
@@ -44,7 +44,7 @@ TEST(Scenes, Scene1WalksStraightAt225Degrees) {
 }
 
 TEST(Scenes, Scene2RotatesClockwiseAt40DegreesPerSecond) {
-  const auto scene = MakeScene2();
+  const auto scene = MakeScene2Scenario();
   EXPECT_EQ(scene->Name(), "scene2");
   EXPECT_DOUBLE_EQ(scene->Start().x_m, 2.9);
   EXPECT_DOUBLE_EQ(scene->Start().y_m, 0.5);

@@ -208,6 +208,15 @@ FieldSample FieldEvaluator::Evaluate(const Pose& pose) const {
   return sample;
 }
 
+ViewScore FieldEvaluator::JudgeView(const Pose& pose, TextureSelection selection) const {
+  const FieldSample sample = Evaluate(pose);
+  ViewScore score;
+  score.texture = selection == TextureSelection::kBest ? sample.texture : sample.nearest_texture;
+  score.phi = sample.per_texture[static_cast<std::size_t>(score.texture)];
+  score.phi_min = sample.phi;
+  return score;
+}
+
 std::vector<double> FieldEvaluator::PixelQuality(const Pose& pose, int camera,
                                                  std::vector<std::uint8_t>* outside) const {
   GF_CHECK(camera >= 0 && static_cast<std::size_t>(camera) < table_->CameraCount());

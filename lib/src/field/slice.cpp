@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <limits>
+#include <sstream>
 
 #include <tbb/parallel_for.h>
 
@@ -59,6 +60,24 @@ FieldSlice ComputeSlice(const FieldEvaluator& field, const SliceOptions& options
   });
   progress.Finish();
   return slice;
+}
+
+std::string SliceCsv(const FieldSlice& slice) {
+  std::ostringstream csv;
+  csv.precision(9);
+  csv << "x_m,y_m,phi,best_theta_deg,outside_fraction,obstacle\n";
+  for (int j = 0; j < slice.rows; ++j) {
+    for (int i = 0; i < slice.columns; ++i) {
+      const std::size_t n = static_cast<std::size_t>(j) * slice.columns + i;
+      csv << slice.x0_m + i * slice.step_m << ',' << slice.y0_m + j * slice.step_m << ',';
+      if (slice.obstacle[n]) {
+        csv << ",,,1\n";
+      } else {
+        csv << slice.phi[n] << ',' << slice.best_theta_deg[n] << ',' << slice.outside_fraction[n] << ",0\n";
+      }
+    }
+  }
+  return csv.str();
 }
 
 }  // namespace gf

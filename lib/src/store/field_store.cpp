@@ -3,6 +3,7 @@
 #include <filesystem>
 
 #include "guidefield/core/error.h"
+#include "internal/check.h"
 #include "guidefield/store/fingerprint.h"
 #include "guidefield/sources/finite_difference.h"
 #include "guidefield/sources/local_surrogate.h"
@@ -26,7 +27,11 @@ FieldStore::~FieldStore() = default;
 
 std::string FieldStore::DefaultDirectory(const std::string& scene_path) {
   const fs::path parent = fs::path(scene_path).parent_path();
-  return ((parent.empty() ? fs::path(".") : parent) / "guidefield-cache").string();
+  return ((parent.empty() ? fs::path(".") : parent) / kDefaultFolderName).string();
+}
+
+std::string FieldStore::DirectoryFor(const std::string& scene_path, const std::string& directory) {
+  return directory.empty() ? DefaultDirectory(scene_path) : directory;
 }
 
 std::string FieldStore::CachePath() const { return directory_ + "/cache-" + FingerprintHex(fingerprint_) + ".bin"; }
@@ -34,6 +39,7 @@ std::string FieldStore::GridPath() const { return directory_ + "/grid-" + Finger
 std::string FieldStore::GlobalPath() const { return directory_ + "/global-" + FingerprintHex(fingerprint_) + ".bin"; }
 
 const CachedField& FieldStore::Cache() {
+  std::lock_guard<std::recursive_mutex> lock(mutex_);
   if (!cache_) {
     cache_ = std::make_unique<CachedField>(direct_, fingerprint_);
     if (fs::exists(CachePath())) cache_->Load(CachePath());
@@ -43,6 +49,7 @@ const CachedField& FieldStore::Cache() {
 }
 
 const SampledGrid& FieldStore::Grid() {
+  std::lock_guard<std::recursive_mutex> lock(mutex_);
   if (!grid_) {
     GridOptions options;
     options.progress = progress_;
@@ -57,6 +64,7 @@ const SampledGrid& FieldStore::Grid() {
 }
 
 const GlobalSurrogate& FieldStore::Global(int samples) {
+  std::lock_guard<std::recursive_mutex> lock(mutex_);
   if (!global_) {
     if (fs::exists(GlobalPath())) {
       global_ = std::make_unique<GlobalSurrogate>(GlobalSurrogate::Load(GlobalPath(), fingerprint_));
@@ -90,10 +98,10 @@ class OwningSource final : public FieldSource {
 
 namespace {
 // A source built over `cache`, owning the cache too if `owned_cache` is set.
-std::unique_ptr<FieldSource> OverCache(const std::string& method, const CachedField& cache,
+std::unique_ptr<FieldSource> OverCache(GradientMethod method, const CachedField& cache,
                                        std::shared_ptr<CachedField> owned_cache) {
-  if (method == "cached-fd") return std::make_unique<OwningSource>(std::vector<std::shared_ptr<void>>{owned_cache}, cache);
-  if (method == "ridders") {
+  if (method == GradientMethod::kCachedFd) return std::make_unique<OwningSource>(std::vector<std::shared_ptr<void>>{owned_cache}, cache);
+  if (method == GradientMethod::kRidders) {
     FdOptions options;
     options.scheme = FdScheme::kRidders;
     options.step_m = 0.05;
@@ -101,29 +109,39 @@ std::unique_ptr<FieldSource> OverCache(const std::string& method, const CachedFi
     auto ridders = std::make_shared<FiniteDifference>(cache, options);
     return std::make_unique<OwningSource>(std::vector<std::shared_ptr<void>>{owned_cache, ridders}, *ridders);
   }
+  GF_CHECK(method == GradientMethod::kLocal);
   auto local = std::make_shared<LocalSurrogate>(cache, LocalSurrogateOptions{});
   return std::make_unique<OwningSource>(std::vector<std::shared_ptr<void>>{owned_cache, local}, *local);
 }
-bool UsesCache(const std::string& method) { return method == "cached-fd" || method == "ridders" || method == "local"; }
 }  // namespace
 
-std::unique_ptr<FieldSource> FieldStore::MakePrivateGradientSource(const std::string& method) {
+std::unique_ptr<FieldSource> FieldStore::MakePrivateGradientSource(GradientMethod method) {
+  std::lock_guard<std::recursive_mutex> lock(mutex_);
   if (!UsesCache(method)) return MakeGradientSource(method);
   auto cache = std::make_shared<CachedField>(direct_, fingerprint_);
   return OverCache(method, *cache, cache);
 }
 
-std::unique_ptr<FieldSource> FieldStore::MakeGradientSource(const std::string& method) {
-  if (method == "direct-fd") return std::make_unique<OwningSource>(std::vector<std::shared_ptr<void>>{}, direct_);
-  if (UsesCache(method)) return OverCache(method, Cache(), nullptr);
-  if (method == "global") return std::make_unique<OwningSource>(std::vector<std::shared_ptr<void>>{}, Global());
-  if (method == "grid") return std::make_unique<OwningSource>(std::vector<std::shared_ptr<void>>{}, Grid());
-  std::string names;
-  for (const std::string& name : GradientMethodNames()) names += (names.empty() ? "" : ", ") + name;
-  throw InputError("--gradient: unknown method '" + method + "' (known: " + names + ")");
+std::unique_ptr<FieldSource> FieldStore::MakeGradientSource(GradientMethod method) {
+  std::lock_guard<std::recursive_mutex> lock(mutex_);
+  switch (method) {
+    case GradientMethod::kDirectFd:
+      return std::make_unique<OwningSource>(std::vector<std::shared_ptr<void>>{}, direct_);
+    case GradientMethod::kCachedFd:
+    case GradientMethod::kRidders:
+    case GradientMethod::kLocal:
+      return OverCache(method, Cache(), nullptr);
+    case GradientMethod::kGlobal:
+      return std::make_unique<OwningSource>(std::vector<std::shared_ptr<void>>{}, Global());
+    case GradientMethod::kGrid:
+      return std::make_unique<OwningSource>(std::vector<std::shared_ptr<void>>{}, Grid());
+  }
+  GF_CHECK(false);
+  return nullptr;
 }
 
 void FieldStore::Save() {
+  std::lock_guard<std::recursive_mutex> lock(mutex_);
   if (cache_ && cache_->Size() != saved_cache_size_) {
     cache_->Save(CachePath());
     saved_cache_size_ = cache_->Size();

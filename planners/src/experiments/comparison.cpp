@@ -53,9 +53,9 @@ WalkComparison MeanOf(const std::vector<WalkComparison>& runs, const std::vector
 }  // namespace
 
 ComparisonResult RunComparison(const std::vector<GuidanceMethod>& methods, const FieldSource& values,
-                               const MotionModel& motion, const FieldEvaluator& evaluator,
+                               const MotionModel& motion, const ViewJudge& judge,
                                const ComparisonOptions& options) {
-  if (options.walks < 1) throw InputError("compare: --walks must be at least 1");
+  if (options.walks < 1) throw InputError("comparison: walks must be at least 1 (got " + std::to_string(options.walks) + ")");
   ComparisonResult result;
   SimulationOptions unguided_options;
   unguided_options.dt_s = options.dt_s;
@@ -64,21 +64,21 @@ ComparisonResult RunComparison(const std::vector<GuidanceMethod>& methods, const
   guided_options.texture = TextureSelection::kBest;
   // The paper's two scenes, one method at a time (timings undisturbed).
   for (const auto& [name, scenario] :
-       {std::pair<std::string, std::shared_ptr<Scenario>>{"scene1", MakeScene1()},
-        std::pair<std::string, std::shared_ptr<Scenario>>{"scene2", MakeScene2()}}) {
+       {std::pair<std::string, std::shared_ptr<Scenario>>{"scene1", MakeScene1Scenario()},
+        std::pair<std::string, std::shared_ptr<Scenario>>{"scene2", MakeScene2Scenario()}}) {
     NoGuidance none(values);
-    const Trajectory unguided = Simulate(*scenario, none, motion, evaluator, unguided_options);
+    const Trajectory unguided = Simulate(*scenario, none, motion, judge, unguided_options);
     result.walks[name][kNone] = unguided;
     result.table[name][kNone] = Baseline(unguided);
     for (const GuidanceMethod& method : methods) {
       const auto planner = method.make(*scenario);
-      const Trajectory guided = Simulate(*scenario, *planner, motion, evaluator, guided_options);
+      const Trajectory guided = Simulate(*scenario, *planner, motion, judge, guided_options);
       result.walks[name][method.name] = guided;
       result.table[name][method.name] = CompareWalks(guided, unguided);
     }
   }
   // The batch: walk n from RandomWalkablePoses(seed)[n] with inputs seeded seed + n.
-  const std::vector<Pose> starts = RandomWalkablePoses(evaluator.GetScene(), evaluator.GetRaycaster(),
+  const std::vector<Pose> starts = RandomWalkablePoses(motion.GetScene(), motion.GetRaycaster(),
                                                        static_cast<std::size_t>(options.walks), options.seed);
   const std::size_t n_methods = methods.size() + 1;
   std::vector<std::vector<WalkComparison>> per_walk(starts.size(), std::vector<WalkComparison>(n_methods));
@@ -87,12 +87,12 @@ ComparisonResult RunComparison(const std::vector<GuidanceMethod>& methods, const
   tbb::parallel_for(std::size_t(0), starts.size(), [&](std::size_t w) {
     const auto scenario = MakeRandomWalk(starts[w], options.seed + w);
     NoGuidance none(values);
-    const Trajectory unguided = Simulate(*scenario, none, motion, evaluator, unguided_options);
+    const Trajectory unguided = Simulate(*scenario, none, motion, judge, unguided_options);
     per_walk[w][0] = Baseline(unguided);
     for (const TrajectoryRow& r : unguided.rows) step_ms[w][0].push_back(r.step_us * 1e-3);
     for (std::size_t m = 0; m < methods.size(); ++m) {
       const auto planner = methods[m].make(*scenario);
-      const Trajectory guided = Simulate(*scenario, *planner, motion, evaluator, guided_options);
+      const Trajectory guided = Simulate(*scenario, *planner, motion, judge, guided_options);
       per_walk[w][m + 1] = CompareWalks(guided, unguided);
       for (const TrajectoryRow& r : guided.rows) step_ms[w][m + 1].push_back(r.step_us * 1e-3);
     }

@@ -17,16 +17,16 @@
 namespace gf {
 
 ExperimentResult RunExperiment(const Scenario& scenario, Planner& planner, const FieldSource& field_for_unguided,
-                               const MotionModel& motion, const FieldEvaluator& evaluator, double dt_s) {
+                               const MotionModel& motion, const ViewJudge& judge, double dt_s) {
   ExperimentResult result;
   SimulationOptions guided;
   guided.dt_s = dt_s;
   guided.texture = TextureSelection::kBest;
-  result.guided = Simulate(scenario, planner, motion, evaluator, guided);
+  result.guided = Simulate(scenario, planner, motion, judge, guided);
   NoGuidance none(field_for_unguided);
   SimulationOptions unguided = guided;
   unguided.texture = TextureSelection::kNearest;
-  result.unguided = Simulate(scenario, none, motion, evaluator, unguided);
+  result.unguided = Simulate(scenario, none, motion, judge, unguided);
   result.comparison = CompareWalks(result.guided, result.unguided);
   return result;
 }
@@ -118,17 +118,17 @@ void BatchOptions::Validate(const std::string& context) const {
 }
 
 std::vector<BatchWalk> RunBatch(const std::function<std::unique_ptr<Planner>()>& make_planner,
-                                const FieldSource& values, const MotionModel& motion, const FieldEvaluator& evaluator,
+                                const FieldSource& values, const MotionModel& motion, const ViewJudge& judge,
                                 const BatchOptions& options) {
   options.Validate("batch");
-  const std::vector<Pose> starts = RandomWalkablePoses(evaluator.GetScene(), evaluator.GetRaycaster(),
+  const std::vector<Pose> starts = RandomWalkablePoses(motion.GetScene(), motion.GetRaycaster(),
                                                        static_cast<std::size_t>(options.walks), options.seed);
   std::vector<BatchWalk> walks(starts.size());
   ProgressReporter progress(options.progress, "random walks", starts.size());
   tbb::parallel_for(std::size_t(0), starts.size(), [&](std::size_t n) {
     const auto scenario = MakeRandomWalk(starts[n], options.seed + n, options.duration_s);
     const auto planner = make_planner();
-    const ExperimentResult result = RunExperiment(*scenario, *planner, values, motion, evaluator, options.dt_s);
+    const ExperimentResult result = RunExperiment(*scenario, *planner, values, motion, judge, options.dt_s);
     walks[n].start = starts[n];
     walks[n].comparison = result.comparison;
     walks[n].mean_phi_reduction = result.comparison.mean_phi_unguided - result.comparison.mean_phi;

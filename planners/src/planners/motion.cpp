@@ -12,6 +12,7 @@
 #include <glm/vec3.hpp>
 
 #include "guidefield/core/error.h"
+#include "guidefield/raycast/walkable.h"
 
 namespace gf {
 
@@ -165,6 +166,8 @@ double MeasuredClearance(const Raycaster& raycaster, Vec2 c, double z) {
 }
 
 }  // namespace
+
+bool MotionModel::IsWalkable(double x_m, double y_m) const { return gf::IsWalkable(scene_, raycaster_, x_m, y_m); }
 
 MotionResult MotionModel::Step(const Pose& from, const Velocity& velocity, double dt_s) const {
   if (!std::isfinite(from.x_m) || !std::isfinite(from.y_m) || !std::isfinite(from.theta_deg)) {

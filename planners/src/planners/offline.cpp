@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <sstream>
 #include <utility>
 
@@ -297,6 +298,24 @@ OfflinePlan OptimizeOffline(const FieldSource& field, const Scenario& scenario, 
     throw InputError(message.str());
   }
   return plan;
+}
+
+OfflinePlan OptimizeOffline(const FieldSource& field, const Scenario& scenario, const MotionModel& motion,
+                            const OfflineOptions& options, const std::vector<Velocity>& warm_start) {
+  // The goal is where the input alone ends (the same rollout as the plan's
+  // input_poses); one inside geometry or out of bounds cannot be reached by a
+  // walking visitor.
+  const LookaheadProblem problem = MakeOfflineProblem(scenario, options);
+  const Pose goal = RolloutWithStart(problem, options.dt_knot_s, std::vector<double>(3 * problem.input.size(), 0.0)).back();
+  if (!motion.IsWalkable(goal.x_m, goal.y_m)) {
+    char message[256];
+    std::snprintf(message, sizeof message,
+                  "scenario %s: infeasible: the input's own walk ends at (%.2f, %.2f), inside geometry or outside the "
+                  "walkable bounds",
+                  scenario.Name().c_str(), goal.x_m, goal.y_m);
+    throw InputError(message);
+  }
+  return OptimizeOffline(field, scenario, options, warm_start);
 }
 
 OfflinePlanner::OfflinePlanner(const FieldSource& field, OfflinePlan plan) : field_(field), plan_(std::move(plan)) {

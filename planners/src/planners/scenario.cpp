@@ -270,18 +270,18 @@ class RandomWalkScenario final : public Scenario {
 
 }  // namespace
 
-std::unique_ptr<Scenario> MakeScene1() {
-  const double speed = 0.83, heading = 225.0;
+std::unique_ptr<Scenario> MakeScene1Scenario() {
+  const double speed = 0.83, heading = kScene1Start.theta_deg;
   Velocity input;
   input.vx_mps = speed * std::cos(Radians(heading));
   input.vy_mps = speed * std::sin(Radians(heading));
-  return std::make_unique<ConstantScenario>("scene1", Pose{3.7, 4.2, heading}, 4.0, input);
+  return std::make_unique<ConstantScenario>("scene1", kScene1Start, 4.0, input);
 }
 
-std::unique_ptr<Scenario> MakeScene2() {
+std::unique_ptr<Scenario> MakeScene2Scenario() {
   Velocity input;
   input.omega_dps = -40.0;
-  return std::make_unique<ConstantScenario>("scene2", Pose{2.9, 0.5, 90.0}, 4.0, input);
+  return std::make_unique<ConstantScenario>("scene2", kScene2Start, 4.0, input);
 }
 
 std::unique_ptr<Scenario> LoadScriptedScenario(const std::string& path, const Pose& start, double hold_last_s) {

@@ -18,8 +18,8 @@ void SimulationOptions::Validate(const std::string& context) const {
   }
 }
 
-Trajectory Simulate(const Scenario& scenario, Planner& planner, const MotionModel& motion,
-                    const FieldEvaluator& evaluator, const SimulationOptions& options) {
+Trajectory Simulate(const Scenario& scenario, Planner& planner, const MotionModel& motion, const ViewJudge& judge,
+                    const SimulationOptions& options) {
   options.Validate("simulate");
   Trajectory trajectory;
   trajectory.scenario = scenario.Name();
@@ -30,8 +30,6 @@ Trajectory Simulate(const Scenario& scenario, Planner& planner, const MotionMode
   Pose pose = scenario.Start();
   pose.theta_deg = WrapDegrees(pose.theta_deg);
   Pose own_pose = pose;  // the unguided walk, kept beside the guided one (planner.h)
-  FieldEvaluator::Workspace workspace;
-  FieldSample sample;
   for (int k = 0; k <= steps; ++k) {
     TrajectoryRow row;
     row.t_s = k * options.dt_s;
@@ -44,10 +42,10 @@ Trajectory Simulate(const Scenario& scenario, Planner& planner, const MotionMode
     row.output = out.output;
     row.capped = out.capped;
     row.confidence = out.confidence;
-    evaluator.Evaluate(pose, workspace, &sample);
-    row.texture = options.texture == TextureSelection::kBest ? sample.texture : sample.nearest_texture;
-    row.phi = sample.per_texture[row.texture];
-    row.phi_min = sample.phi;
+    const ViewScore view = judge.JudgeView(pose, options.texture);
+    row.texture = view.texture;
+    row.phi = view.phi;
+    row.phi_min = view.phi_min;
     if (k < steps) {
       const MotionResult moved = motion.Step(pose, row.output, options.dt_s);
       row.blocked = moved.blocked;

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "guidefield/core/pose.h"
+#include "guidefield/field/view_judge.h"
 #include "guidefield/field/quality.h"
 #include "guidefield/raycast/raycaster.h"
 #include "guidefield/scene/scene.h"
@@ -49,7 +50,7 @@ struct FieldOptions {
   void Validate(const std::string& context) const;
 };
 
-class FieldEvaluator {
+class FieldEvaluator final : public ViewJudge {
  public:
   // Per-caller scratch, so that Evaluate allocates nothing after the first
   // call. One workspace must not be used by two threads at once.
@@ -79,6 +80,9 @@ class FieldEvaluator {
   // workspace, or through the overload that keeps one per thread).
   void Evaluate(const Pose& pose, Workspace& workspace, FieldSample* sample) const;
   FieldSample Evaluate(const Pose& pose) const;
+  // ViewJudge: Φ_c of the argmin (kBest) or the nearest camera's (kNearest)
+  // texture at `pose`, from Evaluate.
+  ViewScore JudgeView(const Pose& pose, TextureSelection selection) const override;
 
   // Per-pixel φ of the view at `pose` with texture `camera` (row-major, row 0
   // at the top); pixels that hit nothing get C_invisible and are flagged in

@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "guidefield/core/progress.h"
@@ -38,5 +39,10 @@ struct FieldSlice {
 // Evaluates every walkable grid point of the scene's bounds on TBB threads;
 // the result does not depend on the thread count.
 FieldSlice ComputeSlice(const FieldEvaluator& field, const SliceOptions& options);
+
+// The slice as CSV: a header x_m,y_m,phi,best_theta_deg,outside_fraction,obstacle
+// and one row per grid point (j outer, i inner), 9 significant digits;
+// obstacle points have the three value columns empty and obstacle = 1.
+std::string SliceCsv(const FieldSlice& slice);
 
 }  // namespace gf

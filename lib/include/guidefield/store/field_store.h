@@ -16,23 +16,25 @@
 #include "guidefield/field/field.h"
 #include "guidefield/sources/global_surrogate.h"
 #include "guidefield/sources/grid.h"
+#include "guidefield/store/gradient_method.h"
 
 namespace gf {
 
-// The gradient methods of `guidefield eval --gradient`.
-inline const std::vector<std::string>& GradientMethodNames() {
-  static const std::vector<std::string> names = {"direct-fd", "cached-fd", "ridders", "local", "global", "grid"};
-  return names;
-}
-
+// Thread-safe: every member may be called from many threads at once (the
+// models are built once, under a lock; the sources it hands out are as
+// thread-safe as their classes say).
 class FieldStore {
  public:
   // `field` must outlive the store. Creates `directory` if needed.
   FieldStore(const FieldEvaluator& field, std::string directory, ProgressCallback progress = {});
   ~FieldStore();
 
+  // The folder's name beside a scene file when none is given.
+  static constexpr const char* kDefaultFolderName = "guidefield-cache";
   // Default folder for a scene file: <its folder>/guidefield-cache.
   static std::string DefaultDirectory(const std::string& scene_path);
+  // `directory` if not empty, else DefaultDirectory(scene_path).
+  static std::string DirectoryFor(const std::string& scene_path, const std::string& directory);
 
   const DirectField& Direct() const { return direct_; }
   // Loaded from disk on first use if a file exists.
@@ -42,14 +44,14 @@ class FieldStore {
   // Loaded, or fitted to `samples` fresh walkable samples and saved.
   const GlobalSurrogate& Global(int samples = 12000);
 
-  // A field source for one of GradientMethodNames(); InputError otherwise.
-  // The source may refer to the store's models: keep the store alive.
-  std::unique_ptr<FieldSource> MakeGradientSource(const std::string& method);
+  // A field source for `method` (gradient_method.h). The source may refer to
+  // the store's models: keep the store alive.
+  std::unique_ptr<FieldSource> MakeGradientSource(GradientMethod method);
   // The same, but methods that cache (cached-fd, ridders, local) get a fresh
   // private cache instead of the store's shared one, so that parallel users
   // (batch walks) get answers that do not depend on which thread filled the
   // cache first. Grid and global share the store's (read-only) models.
-  std::unique_ptr<FieldSource> MakePrivateGradientSource(const std::string& method);
+  std::unique_ptr<FieldSource> MakePrivateGradientSource(GradientMethod method);
 
   // Writes the cache if it grew.
   void Save();
@@ -69,6 +71,9 @@ class FieldStore {
   std::size_t saved_cache_size_ = 0;
   std::unique_ptr<SampledGrid> grid_;
   std::unique_ptr<GlobalSurrogate> global_;
+  // Guards the lazily built models, so that the store may be asked for
+  // sources from many threads (one private source per parallel walk).
+  mutable std::recursive_mutex mutex_;
 };
 
 }  // namespace gf

@@ -44,7 +44,7 @@ struct ComparisonResult {
 };
 
 ComparisonResult RunComparison(const std::vector<GuidanceMethod>& methods, const FieldSource& values,
-                               const MotionModel& motion, const FieldEvaluator& evaluator,
+                               const MotionModel& motion, const ViewJudge& judge,
                                const ComparisonOptions& options);
 
 // summary.json with, for each scenario and method, the keys mean_phi,

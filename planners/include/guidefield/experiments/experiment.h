@@ -24,7 +24,7 @@ struct ExperimentResult {
 // Walks `scenario` twice: under `planner` with the best texture, and with no
 // guidance and the nearest camera's texture.
 ExperimentResult RunExperiment(const Scenario& scenario, Planner& planner, const FieldSource& field_for_unguided,
-                               const MotionModel& motion, const FieldEvaluator& evaluator, double dt_s);
+                               const MotionModel& motion, const ViewJudge& judge, double dt_s);
 
 // Writes into `directory`: trajectory.csv (the guided walk, or the unguided
 // one if `guided_is_primary` is false), trajectory_guided.csv,
@@ -55,7 +55,7 @@ struct BatchWalk {
 // MakeRandomWalk(start, seed + n). `make_planner` makes one planner per walk
 // (walks run in parallel); the unguided walks use `values`.
 std::vector<BatchWalk> RunBatch(const std::function<std::unique_ptr<Planner>()>& make_planner,
-                                const FieldSource& values, const MotionModel& motion, const FieldEvaluator& evaluator,
+                                const FieldSource& values, const MotionModel& motion, const ViewJudge& judge,
                                 const BatchOptions& options);
 
 // batch.csv (one row per walk) and batch.gp with batch.svg/png: the

@@ -46,6 +46,12 @@ class MotionModel {
   MotionModel(const Scene& scene, const Raycaster& raycaster, const MotionOptions& options = {});
   MotionResult Step(const Pose& from, const Velocity& velocity, double dt_s) const;
   const MotionOptions& Options() const { return options_; }
+  // The scene and ray caster the visitor moves through (walls, bounds).
+  const Scene& GetScene() const { return scene_; }
+  const Raycaster& GetRaycaster() const { return raycaster_; }
+  // Whether a visitor may stand at (x, y): inside the bounds and not inside
+  // geometry (raycast/walkable.h).
+  bool IsWalkable(double x_m, double y_m) const;
 
  private:
   const Scene& scene_;

@@ -1,4 +1,4 @@
-// guidefield — offline trajectory optimisation (issue 5, part 2).
+// guidefield — offline trajectory optimisation.
 //
 // Given a whole scenario, the best any planner could do knowing the user's
 // future input: a bound for the online planners (greedy, look-ahead). The
@@ -30,8 +30,9 @@
 // the tolerance.
 //
 // Walls and bounds are the motion model's business, as for the look-ahead
-// planner: the rollout ignores them, so whether the end (or any pose) lies
-// inside a wall is not checked here. Played back through a MotionModel
+// planner: the rollout ignores them. Only the goal is checked, and only by
+// the overload that is given the MotionModel: an input whose own walk ends
+// inside geometry or out of bounds asks for a goal no visitor can reach. Played back through a MotionModel
 // (OfflinePlanner in gf::Simulate) a blocked step makes the walk depart
 // from the plan's rollout.
 //
@@ -136,6 +137,13 @@ std::vector<Velocity> ResampleCorrections(const std::vector<double>& times, cons
 // solve ("infeasible"); RuntimeFailure if Ceres fails.
 OfflinePlan OptimizeOffline(const FieldSource& field, const Scenario& scenario, const OfflineOptions& options = {},
                             const std::vector<Velocity>& warm_start = {});
+
+// The same for a visitor walking through `motion`'s scene: first throws
+// InputError "scenario NAME: infeasible: the input's own walk ends at (x, y),
+// inside geometry or outside the walkable bounds" if the input alone ends
+// where no one can stand (motion.IsWalkable), before any solve.
+OfflinePlan OptimizeOffline(const FieldSource& field, const Scenario& scenario, const MotionModel& motion,
+                            const OfflineOptions& options = {}, const std::vector<Velocity>& warm_start = {});
 
 // Plays an OfflinePlan back as a Planner: at Step(state at t, input) the
 // output is the input plus the plan's correction at t, piecewise constant

@@ -23,12 +23,16 @@ class Scenario {
   virtual Velocity Input(double t_s, const Pose& pose) const = 0;
 };
 
-// The paper's Scene 1: start (3.7, 4.2) at 225°, straight ahead at 0.83 m/s
-// with no rotation, for 4 s.
-std::unique_ptr<Scenario> MakeScene1();
-// The paper's Scene 2: start (2.9, 0.5) at 90°, rotating clockwise at
-// 40 °/s (omega = −40) with no translation, for 4 s.
-std::unique_ptr<Scenario> MakeScene2();
+// The paper's two start poses (Sect. 4.2), in the bathhouse's frame.
+inline constexpr Pose kScene1Start{3.7, 4.2, 225.0};
+inline constexpr Pose kScene2Start{2.9, 0.5, 90.0};
+
+// The paper's Scene 1: from kScene1Start, straight ahead at 0.83 m/s with no
+// rotation, for 4 s.
+std::unique_ptr<Scenario> MakeScene1Scenario();
+// The paper's Scene 2: from kScene2Start, rotating clockwise at 40 °/s
+// (omega = −40) with no translation, for 4 s.
+std::unique_ptr<Scenario> MakeScene2Scenario();
 
 // Scripted input from a CSV file with a header naming at least the columns
 // t,vx,vy,omega (seconds; metres per second in the world frame; degrees per

@@ -5,18 +5,12 @@
 #include <string>
 #include <vector>
 
-#include "guidefield/field/field.h"
+#include "guidefield/field/view_judge.h"
 #include "guidefield/planners/motion.h"
 #include "guidefield/planners/planner.h"
 #include "guidefield/planners/scenario.h"
 
 namespace gf {
-
-// Which texture the view is rendered with (Sect. 4.1, "Texture Mapping").
-enum class TextureSelection {
-  kBest,     // smallest Φ_c at the current pose: the with-guidance condition
-  kNearest,  // the camera nearest the eye: the without-guidance condition
-};
 
 struct SimulationOptions {
   double dt_s = 1.0 / 90.0;  // fixed step, seconds (explicit Euler)
@@ -46,10 +40,10 @@ struct Trajectory {
 };
 
 // Runs `scenario` for its duration: rows at t = 0, dt, ..., duration.
-// `evaluator` reports Φ and the texture of each pose (it is not the
-// planner's source, which may be a surrogate).
-Trajectory Simulate(const Scenario& scenario, Planner& planner, const MotionModel& motion,
-                    const FieldEvaluator& evaluator, const SimulationOptions& options);
+// `judge` reports Φ and the texture of each pose's view (it is not the
+// planner's source, which may be a surrogate; usually a FieldEvaluator).
+Trajectory Simulate(const Scenario& scenario, Planner& planner, const MotionModel& motion, const ViewJudge& judge,
+                    const SimulationOptions& options);
 
 // How a guided walk compares with the unguided walk of the same scenario.
 struct WalkComparison {

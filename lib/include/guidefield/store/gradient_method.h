@@ -1,0 +1,36 @@
+// guidefield — the gradient methods a FieldStore can build, by name.
+//
+// The one registry of gradient methods: the store builds them
+// (field_store.h), the study measures them (study/gradient_study.h), the
+// command-line tool and JSON files name them by GradientMethodName.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace gf {
+
+enum class GradientMethod {
+  kDirectFd,  // "direct-fd": central differences of ray-cast Φ (6 evaluations)
+  kCachedFd,  // "cached-fd": the same through the FLANN cache of evaluated poses
+  kRidders,   // "ridders": Ridders' extrapolated differences through the cache
+  kLocal,     // "local": surrogate L, a quadratic fitted to cached neighbours
+  kGlobal,    // "global": surrogate G, a cubic B-spline fitted to the whole field
+  kGrid,      // "grid": the paper's sampled grid (40 × 40 × 36), interpolated
+};
+
+// Every method, in the order above.
+const std::vector<GradientMethod>& AllGradientMethods();
+
+// The method's name: "direct-fd", "cached-fd", "ridders", "local", "global", "grid".
+const char* GradientMethodName(GradientMethod method);
+
+// The method called `name`; throws InputError "gradient method 'NAME' is
+// unknown (known: direct-fd, ...)" otherwise.
+GradientMethod ParseGradientMethod(const std::string& name);
+
+// True for the methods that answer through the cache (cached-fd, ridders,
+// local): they can be given a private cache (FieldStore::MakePrivateGradientSource).
+bool UsesCache(GradientMethod method);
+
+}  // namespace gf

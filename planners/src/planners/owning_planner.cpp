@@ -1,0 +1,14 @@
+#include "guidefield/planners/owning_planner.h"
+
+#include "internal/check.h"
+
+namespace gf {
+
+OwningPlanner::OwningPlanner(std::unique_ptr<FieldSource> source, const PlannerBuilder& build)
+    : source_(std::move(source)) {
+  GF_CHECK(source_ != nullptr);
+  planner_ = build(*source_);
+  GF_CHECK(planner_ != nullptr);
+}
+
+}  // namespace gf
