@@ -271,7 +271,9 @@ int RunGradients(const GradientsArgs& args) {
   study.progress = TerminalProgress();
   study.quick = args.quick;
   std::vector<StudyMeasurement> detail;
-  const std::vector<StudyRow> rows = RunGradientStudy(field, reference, study, &detail);
+  std::vector<std::string> skipped;
+  const std::vector<StudyRow> rows = RunGradientStudy(field, reference, study, &detail, &skipped);
+  for (const std::string& what : skipped) std::fprintf(stderr, "guidefield: skipped %s\n", what.c_str());
   WriteStudy(args.out_dir, rows, detail);
   std::printf("%-11s %-44s %10s %10s %8s %9s %9s %6s\n", "method", "parameters", "cold_us", "warm_us", "evals",
               "grad_err", "hard_err", "pareto");

@@ -81,6 +81,17 @@ TEST(FieldByHand, OccluderMakesTheFaceInvisibleAndTheMinimumPicksTheOtherTexture
   // Camera 0 is nearer the eye (0.89 m against 1 m): the unguided choice.
   EXPECT_EQ(s.nearest_texture, 0);
   EXPECT_EQ(s.phi_nearest, 0.25);
+  // As a ViewJudge (what simulations see): the guided view is texture 1,
+  // the unguided view the nearest camera's, C_invisible everywhere.
+  const ViewJudge& judge = field;
+  const ViewScore best = judge.JudgeView({0.0, 0.0, 0.0}, TextureSelection::kBest);
+  EXPECT_EQ(best.texture, 1);
+  EXPECT_NEAR(best.phi, std::atan(0.5) * std::atan(0.5), 2e-6);
+  EXPECT_EQ(best.phi_min, best.phi);
+  const ViewScore nearest = judge.JudgeView({0.0, 0.0, 0.0}, TextureSelection::kNearest);
+  EXPECT_EQ(nearest.texture, 0);
+  EXPECT_EQ(nearest.phi, 0.25);
+  EXPECT_EQ(nearest.phi_min, best.phi);
 }
 
 TEST(FieldByHand, ThetaIsPeriodic) {

@@ -223,5 +223,23 @@ TEST(SliceOptions, Defaults) {
   EXPECT_EQ(options.walkable.max_step_m, 0.3);
 }
 
+TEST(SliceCsv, WritesEveryPointWithObstaclesLeftEmpty) {
+  // Two columns, one row, built by hand: (0.5, 1) free, (0.75, 1) an obstacle.
+  FieldSlice slice;
+  slice.x0_m = 0.5;
+  slice.y0_m = 1.0;
+  slice.step_m = 0.25;
+  slice.columns = 2;
+  slice.rows = 1;
+  slice.phi = {0.125, std::numeric_limits<double>::quiet_NaN()};
+  slice.best_theta_deg = {90.0, 0.0};
+  slice.outside_fraction = {0.5, 0.0};
+  slice.obstacle = {0, 1};
+  EXPECT_EQ(SliceCsv(slice),
+            "x_m,y_m,phi,best_theta_deg,outside_fraction,obstacle\n"
+            "0.5,1,0.125,90,0.5,0\n"
+            "0.75,1,,,,1\n");
+}
+
 }  // namespace
 }  // namespace gf

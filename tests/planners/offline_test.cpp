@@ -11,6 +11,9 @@
 #include "guidefield/core/error.h"
 #include "test_fields.h"
 #include "guidefield/planners/guidance.h"
+#include "guidefield/planners/motion.h"
+#include "guidefield/raycast/raycaster.h"
+#include "scene_fixtures.h"
 
 namespace gf {
 namespace {
@@ -319,6 +322,33 @@ TEST(OfflinePlanner, ResamplesAPiecewiseConstantSignal) {
   EXPECT_NEAR(k[2].vx_mps, 3.0, 1e-12);  // the last value holds
   EXPECT_THROW(ResampleCorrections(times, u, 0.0, 3), InputError);
   EXPECT_THROW(ResampleCorrections({0.0, 0.0}, {{}, {}}, 0.1, 3), InputError);
+}
+
+TEST(OfflineOptimizer, RefusesAGoalNoVisitorCanReachBeforeSolving) {
+  // test::MakeBoxRoom: room [0, 4]², walkable bounds [0.2, 3.8]², a pillar
+  // over [2.6, 3.0]². From (1, 1) along +x at 0.5 m/s the input alone ends at
+  // x = 1 + 0.5·t: t = 2 s ends at (2, 1), open floor; t = 8 s at (5, 1),
+  // beyond the wall; t = 1 s from (2.3, 2.8) ends at (2.8, 2.8), in the pillar.
+  const Scene scene = test::MakeBoxRoom(4, {test::Omni(1, 1, 1.5)}, test::SmallViewSettings(8, 6, 70));
+  const Raycaster raycaster(scene.GetMesh());
+  const MotionModel motion(scene, raycaster);
+  const AnalyticField field = Constant();
+  OfflineOptions options;
+  options.max_iterations = 5;
+  const ConstantInput open({1.0, 1.0, 0.0}, {0.5, 0.0, 0.0}, 2.0);
+  const OfflinePlan plan = OptimizeOffline(field, open, motion, options);
+  EXPECT_NEAR(plan.input_poses.back().x_m, 2.0, 1e-9);
+  for (const ConstantInput& blocked : {ConstantInput({1.0, 1.0, 0.0}, {0.5, 0.0, 0.0}, 8.0),
+                                       ConstantInput({2.3, 2.8, 0.0}, {0.5, 0.0, 0.0}, 1.0)}) {
+    try {
+      OptimizeOffline(field, blocked, motion, options);
+      ADD_FAILURE() << "expected InputError";
+    } catch (const InputError& e) {
+      const std::string message = e.what();
+      EXPECT_NE(message.find("scenario constant-input: infeasible"), std::string::npos) << message;
+      EXPECT_EQ(message.find("--"), std::string::npos) << "a library message names no flag: " << message;
+    }
+  }
 }
 
 }  // namespace

@@ -23,6 +23,7 @@
 #include "guidefield/sources/local_surrogate.h"
 #include "internal/progress_reporter.h"
 #include "guidefield/sources/sampling.h"
+#include "guidefield/store/gradient_method.h"
 
 namespace gf {
 namespace {
@@ -109,21 +110,23 @@ std::vector<Method> MakeMethods(const FieldEvaluator& field, const StudyOptions&
       options.quick ? std::vector<std::shared_ptr<FieldEvaluator>>{e80} : std::vector<std::shared_ptr<FieldEvaluator>>{e80, e160, e320};
   for (const auto& e : resolutions) {
     for (double h : steps) {
-      methods.push_back({"direct-fd", Format("central %dx%d h=%.3gm/%.3gdeg", e->Options().view.width,
+      methods.push_back({GradientMethodName(GradientMethod::kDirectFd), Format("central %dx%d h=%.3gm/%.3gdeg", e->Options().view.width,
                                              e->Options().view.height, h, h * kDegreesPerMetre),
                          fd(e, FdScheme::kCentral, h, h * kDegreesPerMetre, 2), 2});
     }
   }
   for (double h : steps) {
+    // A study-only variant of direct-fd: forward differences, to chart what
+    // the central scheme buys.
     methods.push_back({"forward-fd", Format("160x120 h=%.3gm/%.3gdeg", h, h * kDegreesPerMetre),
                        fd(e160, FdScheme::kForward, h, h * kDegreesPerMetre, 2), 2});
   }
   for (double h : options.quick ? std::vector<double>{0.05} : std::vector<double>{0.05, 0.1}) {
-    methods.push_back({"ridders", Format("160x120 h0=%.3gm/%.3gdeg levels=5", h, h * kDegreesPerMetre),
+    methods.push_back({GradientMethodName(GradientMethod::kRidders), Format("160x120 h0=%.3gm/%.3gdeg levels=5", h, h * kDegreesPerMetre),
                        fd(e160, FdScheme::kRidders, h, h * kDegreesPerMetre, 5), 1});
   }
   for (double tolerance : options.quick ? std::vector<double>{0.005} : std::vector<double>{0.001, 0.005, 0.02}) {
-    methods.push_back({"cached-fd", Format("160x120 h=0.02m/2deg tol=%.3gm", tolerance),
+    methods.push_back({GradientMethodName(GradientMethod::kCachedFd), Format("160x120 h=0.02m/2deg tol=%.3gm", tolerance),
                        [e160, tolerance, fingerprint160] {
                          Stack s;
                          auto* direct = s.Own(std::make_shared<DirectField>(*e160));
@@ -137,7 +140,7 @@ std::vector<Method> MakeMethods(const FieldEvaluator& field, const StudyOptions&
   const Bounds bounds = scene.Settings().bounds;
   const ProgressCallback progress = options.progress;
   if (!options.quick) {
-    methods.push_back({"grid", "paper 40x40x36 at 0.15m/10deg, 160x120",
+    methods.push_back({GradientMethodName(GradientMethod::kGrid), "paper 40x40x36 at 0.15m/10deg, 160x120",
                        [e160, bounds, fingerprint160, progress] {
                          Stack s;
                          auto* direct = s.Own(std::make_shared<DirectField>(*e160));
@@ -165,11 +168,11 @@ std::vector<Method> MakeMethods(const FieldEvaluator& field, const StudyOptions&
   };
   for (std::size_t k : ks) {
     for (double r : radii) {
-      methods.push_back({"local", Format("huber k=%zu r=%.3gm", k, r),
+      methods.push_back({GradientMethodName(GradientMethod::kLocal), Format("huber k=%zu r=%.3gm", k, r),
                          local(k, r, RobustLoss::kHuber), 20});
     }
   }
-  methods.push_back({"local", "no robust loss k=20 r=0.06m", local(20, 0.06, RobustLoss::kNone), 20});
+  methods.push_back({GradientMethodName(GradientMethod::kLocal), "no robust loss k=20 r=0.06m", local(20, 0.06, RobustLoss::kNone), 20});
   // The global surrogate: the automatic choice, and each candidate alone.
   const int sample_count = options.quick ? 3000 : options.global_samples;
   const std::uint64_t seed = options.seed;
@@ -193,9 +196,9 @@ std::vector<Method> MakeMethods(const FieldEvaluator& field, const StudyOptions&
     };
   };
   const GlobalSurrogateOptions defaults;
-  methods.push_back({"global", Format("auto tol=%.3g", defaults.tolerance), global(defaults.candidates, defaults.tolerance), 200});
+  methods.push_back({GradientMethodName(GradientMethod::kGlobal), Format("auto tol=%.3g", defaults.tolerance), global(defaults.candidates, defaults.tolerance), 200});
   for (const SplineGrid& g : options.quick ? std::vector<SplineGrid>{defaults.candidates.front()} : defaults.candidates) {
-    methods.push_back({"global", Format("knots %.3gm/%.3gdeg", g.spacing_m, g.spacing_deg), global({g}, 0.0), 200});
+    methods.push_back({GradientMethodName(GradientMethod::kGlobal), Format("knots %.3gm/%.3gdeg", g.spacing_m, g.spacing_deg), global({g}, 0.0), 200});
   }
   return methods;
 }
@@ -217,7 +220,8 @@ void CompareGradients(const PoseGradient& g, const PoseGradient& reference, doub
 }
 
 std::vector<StudyRow> RunGradientStudy(const FieldEvaluator& field, const ReferenceSet& reference,
-                                       const StudyOptions& options, std::vector<StudyMeasurement>* detail) {
+                                       const StudyOptions& options, std::vector<StudyMeasurement>* detail,
+                                       std::vector<std::string>* skipped) {
   std::vector<std::shared_ptr<FieldEvaluator>> evaluators;
   const std::vector<Method> methods = MakeMethods(field, options, &evaluators);
   std::vector<StudyRow> rows;
@@ -230,7 +234,7 @@ std::vector<StudyRow> RunGradientStudy(const FieldEvaluator& field, const Refere
     } catch (const InputError& e) {
       // A setting the data cannot support (e.g. more spline control points
       // than samples): reported, not fatal.
-      std::fprintf(stderr, "guidefield: skipped %s (%s): %s\n", method.name.c_str(), method.parameters.c_str(), e.what());
+      if (skipped) skipped->push_back(method.name + " (" + method.parameters + "): " + e.what());
       progress.Advance();
       continue;
     }

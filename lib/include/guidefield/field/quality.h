@@ -7,9 +7,11 @@
 // A face the camera does not see gets C_invisible.
 //
 // FaceQuality is the plain double-precision definition (the reference). The
-// QualityTable holds what does not depend on the viewpoint — v̂_c, the factor
-// acos(−n·v̂_c) and visibility for every (face, camera) — so that a view's
-// evaluation costs one dot product and one acos per (face, camera).
+// QualityTable holds what does not depend on the viewpoint — one weight per
+// (face, camera): the factor acos(−n·v̂_c) and visibility — and the kernel
+// recomputes v̂_c from the face and camera centres, so that a view's
+// evaluation costs one normalisation, one dot product and one acos per
+// (face, camera).
 #pragma once
 
 #include <cstddef>

@@ -59,8 +59,14 @@ struct StudyRow {
 void CompareGradients(const PoseGradient& g, const PoseGradient& reference, double* relative_error,
                       double* angle_deg);
 
+// Measures every method of the one registry (store/gradient_method.h) over
+// its parameter range, plus "forward-fd" (direct-fd with forward
+// differences). `detail` (if not null) receives every measurement; a setting
+// the data cannot support (e.g. more spline control points than samples) is
+// left out and described in `skipped` (if not null), not fatal.
 std::vector<StudyRow> RunGradientStudy(const FieldEvaluator& field, const ReferenceSet& reference,
-                                       const StudyOptions& options, std::vector<StudyMeasurement>* detail);
+                                       const StudyOptions& options, std::vector<StudyMeasurement>* detail,
+                                       std::vector<std::string>* skipped = nullptr);
 
 // Marks the rows on the Pareto front of (warm time, open-pose gradient error).
 void MarkPareto(std::vector<StudyRow>* rows);

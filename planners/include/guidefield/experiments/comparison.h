@@ -1,4 +1,4 @@
-// guidefield — every guidance method on the same walks (issue 5, §3): no
+// guidefield — every guidance method on the same walks: no
 // guidance, greedy Eq. 4–5, look-ahead (Ceres, sampling) and, where given,
 // the offline optimum, on Scene 1, Scene 2 and a seeded batch of walks.
 #pragma once

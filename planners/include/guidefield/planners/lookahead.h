@@ -1,4 +1,4 @@
-// guidefield — receding-horizon look-ahead guidance (issue 5, part 1).
+// guidefield — receding-horizon look-ahead guidance.
 //
 // Greedy guidance (guidance.h) follows only the current gradient; the paper
 // (Sect. 4.3) traces its loss of advantage at t = 3 s in Scene 1 to this.

@@ -1,7 +1,7 @@
 // guidefield — the one interface every guidance planner implements (in the
 // manner of OMPL's planners): given the visitor's state and own input, the
 // velocity to apply. Greedy Eq. 4–5 guidance (guidance.h) is one; the
-// look-ahead planner and the offline optimiser (issue 5) build on it.
+// look-ahead planner (lookahead.h) and the offline optimiser (offline.h) too.
 #pragma once
 
 #include <optional>
