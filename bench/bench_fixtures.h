@@ -5,9 +5,9 @@
 #include <cstdint>
 #include <memory>
 
+#include "guidefield/field/field.h"
 #include "guidefield/sources/cache.h"
 #include "guidefield/sources/direct_field.h"
-#include "guidefield/field/field.h"
 #include "guidefield/sources/global_surrogate.h"
 #include "guidefield/sources/sampling.h"
 

@@ -15,8 +15,8 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
-#include "guidefield/scenes/bathhouse.h"
 #include "guidefield/field/field.h"
+#include "guidefield/scenes/bathhouse.h"
 #include "guidefield/sources/sampling.h"
 
 namespace {

@@ -13,16 +13,16 @@
 #include <vector>
 
 #include "bench_fixtures.h"
+#include "guidefield/field/field.h"
 #include "guidefield/scenes/bathhouse.h"
 #include "guidefield/sources/cache.h"
 #include "guidefield/sources/direct_field.h"
-#include "guidefield/field/field.h"
-#include "guidefield/store/fingerprint.h"
 #include "guidefield/sources/finite_difference.h"
 #include "guidefield/sources/global_surrogate.h"
 #include "guidefield/sources/grid.h"
 #include "guidefield/sources/local_surrogate.h"
 #include "guidefield/sources/sampling.h"
+#include "guidefield/store/fingerprint.h"
 
 namespace {
 

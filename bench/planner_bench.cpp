@@ -16,11 +16,11 @@
 #include <vector>
 
 #include "bench_fixtures.h"
-#include "guidefield/scenes/bathhouse.h"
-#include "guidefield/store/fingerprint.h"
 #include "guidefield/planners/guidance.h"
 #include "guidefield/planners/lookahead.h"
+#include "guidefield/scenes/bathhouse.h"
 #include "guidefield/sources/sampling.h"
+#include "guidefield/store/fingerprint.h"
 
 namespace {
 

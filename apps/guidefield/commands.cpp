@@ -14,24 +14,24 @@
 #include <tbb/global_control.h>
 
 #include "cli_util.h"
-#include "progress_bar.h"
-#include "guidefield/scenes/bathhouse.h"
-#include "guidefield/viz/chart.h"
 #include "guidefield/core/error.h"
-#include "guidefield/field/field.h"
-#include "guidefield/store/field_store.h"
 #include "guidefield/experiments/comparison.h"
 #include "guidefield/experiments/experiment.h"
+#include "guidefield/field/field.h"
+#include "guidefield/field/slice.h"
 #include "guidefield/planners/lookahead.h"
 #include "guidefield/planners/offline.h"
 #include "guidefield/planners/owning_planner.h"
-#include "guidefield/store/fingerprint.h"
 #include "guidefield/planners/scenario.h"
+#include "guidefield/raycast/walkable.h"
+#include "guidefield/scenes/bathhouse.h"
+#include "guidefield/store/field_store.h"
+#include "guidefield/store/fingerprint.h"
 #include "guidefield/study/gradient_study.h"
 #include "guidefield/study/reference.h"
+#include "guidefield/viz/chart.h"
 #include "guidefield/viz/report.h"
-#include "guidefield/field/slice.h"
-#include "guidefield/raycast/walkable.h"
+#include "progress_bar.h"
 
 namespace gf::cli {
 namespace {

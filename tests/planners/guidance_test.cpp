@@ -4,8 +4,8 @@
 
 #include <gtest/gtest.h>
 
-#include "guidefield/sources/direct_field.h"
 #include "guidefield/core/error.h"
+#include "guidefield/sources/direct_field.h"
 #include "test_util.h"
 
 namespace gf {

@@ -6,8 +6,8 @@
 
 #include <gtest/gtest.h>
 
-#include "guidefield/sources/direct_field.h"
 #include "guidefield/core/error.h"
+#include "guidefield/sources/direct_field.h"
 #include "test_fields.h"
 
 namespace gf {

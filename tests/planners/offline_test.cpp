@@ -7,13 +7,13 @@
 
 #include <gtest/gtest.h>
 
-#include "guidefield/sources/direct_field.h"
 #include "guidefield/core/error.h"
-#include "test_fields.h"
 #include "guidefield/planners/guidance.h"
 #include "guidefield/planners/motion.h"
 #include "guidefield/raycast/raycaster.h"
+#include "guidefield/sources/direct_field.h"
 #include "scene_fixtures.h"
+#include "test_fields.h"
 
 namespace gf {
 namespace {

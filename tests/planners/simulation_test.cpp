@@ -6,15 +6,15 @@
 
 #include <gtest/gtest.h>
 
+#include "guidefield/planners/guidance.h"
 #include "guidefield/sources/cache.h"
 #include "guidefield/sources/direct_field.h"
-#include "guidefield/store/fingerprint.h"
 #include "guidefield/sources/finite_difference.h"
 #include "guidefield/sources/global_surrogate.h"
 #include "guidefield/sources/grid.h"
-#include "guidefield/planners/guidance.h"
 #include "guidefield/sources/local_surrogate.h"
 #include "guidefield/sources/sampling.h"
+#include "guidefield/store/fingerprint.h"
 #include "scene_fixtures.h"
 #include "test_util.h"
 

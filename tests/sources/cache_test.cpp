@@ -15,8 +15,8 @@
 
 #include <gtest/gtest.h>
 
-#include "guidefield/sources/direct_field.h"
 #include "guidefield/core/error.h"
+#include "guidefield/sources/direct_field.h"
 #include "guidefield/store/fingerprint.h"
 #include "test_util.h"
 

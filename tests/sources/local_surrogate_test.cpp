@@ -7,9 +7,9 @@
 #include <thread>
 #include <vector>
 
+#include "guidefield/core/error.h"
 #include "guidefield/sources/cache.h"
 #include "guidefield/sources/direct_field.h"
-#include "guidefield/core/error.h"
 
 namespace gf {
 namespace {

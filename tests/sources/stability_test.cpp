@@ -9,13 +9,13 @@
 #include "guidefield/scenes/bathhouse.h"
 #include "guidefield/sources/cache.h"
 #include "guidefield/sources/direct_field.h"
-#include "guidefield/store/fingerprint.h"
 #include "guidefield/sources/finite_difference.h"
 #include "guidefield/sources/global_surrogate.h"
 #include "guidefield/sources/grid.h"
 #include "guidefield/sources/local_surrogate.h"
-#include "guidefield/study/reference.h"
 #include "guidefield/sources/sampling.h"
+#include "guidefield/store/fingerprint.h"
+#include "guidefield/study/reference.h"
 
 namespace gf {
 namespace {

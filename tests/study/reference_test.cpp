@@ -6,11 +6,11 @@
 
 #include <gtest/gtest.h>
 
+#include "guidefield/core/error.h"
 #include "guidefield/scenes/bathhouse.h"
 #include "guidefield/sources/direct_field.h"
-#include "guidefield/core/error.h"
-#include "guidefield/store/fingerprint.h"
 #include "guidefield/sources/finite_difference.h"
+#include "guidefield/store/fingerprint.h"
 #include "guidefield/study/gradient_study.h"
 #include "test_util.h"
 

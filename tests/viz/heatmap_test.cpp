@@ -9,8 +9,8 @@
 
 #include <gtest/gtest.h>
 
-#include "guidefield/viz/colormap.h"
 #include "guidefield/core/error.h"
+#include "guidefield/viz/colormap.h"
 #include "guidefield/viz/image.h"
 #include "test_util.h"
 

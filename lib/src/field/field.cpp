@@ -9,8 +9,8 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
-#include "internal/check.h"
 #include "guidefield/core/error.h"
+#include "internal/check.h"
 
 namespace gf {
 

@@ -18,9 +18,9 @@
 #include <glm/geometric.hpp>
 
 #include "fast_acos.h"
-#include "quality_kernel.h"
-#include "internal/check.h"
 #include "guidefield/field/quality.h"
+#include "internal/check.h"
+#include "quality_kernel.h"
 
 namespace gf {
 namespace {

@@ -6,8 +6,8 @@
 #include <iterator>
 
 #include "guidefield/core/error.h"
-#include "internal/files.h"
 #include "guidefield/store/fingerprint.h"
+#include "internal/files.h"
 
 namespace gf::binary {
 

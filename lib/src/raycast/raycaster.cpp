@@ -8,8 +8,8 @@
 #include <pmmintrin.h>
 #include <xmmintrin.h>
 
-#include "internal/check.h"
 #include "guidefield/core/error.h"
+#include "internal/check.h"
 
 namespace gf {
 namespace {

@@ -38,8 +38,8 @@
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 
-#include "internal/check.h"
 #include "guidefield/core/error.h"
+#include "internal/check.h"
 
 namespace gf {
 namespace {

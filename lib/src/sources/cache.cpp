@@ -32,10 +32,10 @@
 #include <flann/util/result_set.h>
 #pragma GCC diagnostic pop
 
-#include "internal/check.h"
 #include "guidefield/core/error.h"
-#include "guidefield/store/fingerprint.h"
 #include "guidefield/sources/finite_difference.h"
+#include "guidefield/store/fingerprint.h"
+#include "internal/check.h"
 
 // Design.
 //

@@ -20,8 +20,8 @@
 #include <ceres/ceres.h>
 #pragma GCC diagnostic pop
 
-#include "internal/check.h"
 #include "guidefield/core/error.h"
+#include "internal/check.h"
 
 namespace gf {
 namespace {

@@ -5,9 +5,9 @@
 
 #include <tbb/parallel_for.h>
 
+#include "guidefield/core/error.h"
 #include "internal/binary_io.h"
 #include "internal/check.h"
-#include "guidefield/core/error.h"
 #include "internal/progress_reporter.h"
 
 namespace gf {

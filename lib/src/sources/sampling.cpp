@@ -2,8 +2,8 @@
 
 #include <tbb/parallel_for.h>
 
-#include "internal/progress_reporter.h"
 #include "guidefield/raycast/walkable.h"
+#include "internal/progress_reporter.h"
 
 namespace gf {
 std::vector<Pose> RandomWalkablePoses(const Scene& scene, const Raycaster& raycaster, std::size_t count,

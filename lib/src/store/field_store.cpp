@@ -3,11 +3,11 @@
 #include <filesystem>
 
 #include "guidefield/core/error.h"
-#include "internal/check.h"
-#include "guidefield/store/fingerprint.h"
 #include "guidefield/sources/finite_difference.h"
 #include "guidefield/sources/local_surrogate.h"
 #include "guidefield/sources/sampling.h"
+#include "guidefield/store/fingerprint.h"
+#include "internal/check.h"
 
 namespace gf {
 namespace fs = std::filesystem;

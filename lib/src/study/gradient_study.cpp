@@ -11,19 +11,19 @@
 
 #include <tbb/parallel_for.h>
 
-#include "guidefield/sources/cache.h"
-#include "guidefield/viz/chart.h"
-#include "guidefield/sources/direct_field.h"
 #include "guidefield/core/error.h"
-#include "internal/files.h"
-#include "guidefield/store/fingerprint.h"
+#include "guidefield/sources/cache.h"
+#include "guidefield/sources/direct_field.h"
 #include "guidefield/sources/finite_difference.h"
 #include "guidefield/sources/global_surrogate.h"
 #include "guidefield/sources/grid.h"
 #include "guidefield/sources/local_surrogate.h"
-#include "internal/progress_reporter.h"
 #include "guidefield/sources/sampling.h"
+#include "guidefield/store/fingerprint.h"
 #include "guidefield/store/gradient_method.h"
+#include "guidefield/viz/chart.h"
+#include "internal/files.h"
+#include "internal/progress_reporter.h"
 
 namespace gf {
 namespace {

@@ -8,15 +8,15 @@
 #include <nlohmann/json.hpp>
 #include <tbb/parallel_for.h>
 
-#include "guidefield/sources/direct_field.h"
 #include "guidefield/core/error.h"
-#include "internal/files.h"
-#include "guidefield/store/fingerprint.h"
-#include "guidefield/sources/finite_difference.h"
-#include "internal/progress_reporter.h"
-#include "guidefield/sources/sampling.h"
 #include "guidefield/raycast/walkable.h"
+#include "guidefield/sources/direct_field.h"
+#include "guidefield/sources/finite_difference.h"
+#include "guidefield/sources/sampling.h"
+#include "guidefield/store/fingerprint.h"
+#include "internal/files.h"
 #include "internal/json_util.h"
+#include "internal/progress_reporter.h"
 
 namespace gf {
 namespace {

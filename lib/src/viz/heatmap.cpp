@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "guidefield/viz/colormap.h"
 #include "guidefield/core/error.h"
+#include "guidefield/viz/colormap.h"
 #include "guidefield/viz/image.h"
 
 namespace gf {

@@ -11,8 +11,8 @@
 #include <system_error>
 #include <vector>
 
-#include "internal/check.h"
 #include "guidefield/core/error.h"
+#include "internal/check.h"
 
 // The stb headers are C written for many compilers; keep their warnings out of
 // ours. stb_easy_font.h is all static functions, some of which we never call.

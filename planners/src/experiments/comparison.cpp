@@ -8,12 +8,12 @@
 #include <tbb/parallel_for.h>
 
 #include "guidefield/core/error.h"
+#include "guidefield/field/slice.h"
+#include "guidefield/planners/scenario.h"
+#include "guidefield/sources/sampling.h"
+#include "guidefield/viz/report.h"
 #include "internal/files.h"
 #include "internal/progress_reporter.h"
-#include "guidefield/viz/report.h"
-#include "guidefield/sources/sampling.h"
-#include "guidefield/planners/scenario.h"
-#include "guidefield/field/slice.h"
 
 namespace gf {
 namespace {

@@ -6,13 +6,13 @@
 #include <nlohmann/json.hpp>
 #include <tbb/parallel_for.h>
 
-#include "guidefield/viz/chart.h"
 #include "guidefield/core/error.h"
+#include "guidefield/field/slice.h"
+#include "guidefield/sources/sampling.h"
+#include "guidefield/viz/chart.h"
+#include "guidefield/viz/report.h"
 #include "internal/files.h"
 #include "internal/progress_reporter.h"
-#include "guidefield/sources/sampling.h"
-#include "guidefield/viz/report.h"
-#include "guidefield/field/slice.h"
 
 namespace gf {
 

@@ -6,8 +6,8 @@
 #include <limits>
 #include <numeric>
 
-#include "internal/check.h"
 #include "guidefield/core/error.h"
+#include "internal/check.h"
 #include "lookahead_cost.h"
 
 namespace gf {

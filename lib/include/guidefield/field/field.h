@@ -18,11 +18,11 @@
 #include <vector>
 
 #include "guidefield/core/pose.h"
-#include "guidefield/field/view_judge.h"
 #include "guidefield/field/quality.h"
+#include "guidefield/field/view_judge.h"
 #include "guidefield/raycast/raycaster.h"
-#include "guidefield/scene/scene.h"
 #include "guidefield/raycast/visibility.h"
+#include "guidefield/scene/scene.h"
 
 namespace gf {
 

@@ -20,8 +20,8 @@
 
 #include <glm/vec3.hpp>
 
-#include "guidefield/scene/scene.h"
 #include "guidefield/raycast/visibility.h"
+#include "guidefield/scene/scene.h"
 
 namespace gf {
 

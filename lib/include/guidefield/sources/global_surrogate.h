@@ -9,9 +9,9 @@
 #include <string>
 #include <vector>
 
-#include "guidefield/sources/cache.h"
 #include "guidefield/field/field_source.h"
 #include "guidefield/scene/scene.h"
+#include "guidefield/sources/cache.h"
 
 namespace gf {
 

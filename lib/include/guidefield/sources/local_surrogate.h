@@ -7,8 +7,8 @@
 #include <cstddef>
 #include <string>
 
-#include "guidefield/sources/cache.h"
 #include "guidefield/field/field_source.h"
+#include "guidefield/sources/cache.h"
 
 namespace gf {
 

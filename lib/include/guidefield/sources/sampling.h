@@ -8,10 +8,10 @@
 
 #include "guidefield/core/progress.h"
 #include "guidefield/core/random.h"
-#include "guidefield/sources/cache.h"
 #include "guidefield/field/field_source.h"
 #include "guidefield/raycast/raycaster.h"
 #include "guidefield/scene/scene.h"
+#include "guidefield/sources/cache.h"
 
 namespace gf {
 

@@ -11,9 +11,9 @@
 #include <vector>
 
 #include "guidefield/core/progress.h"
+#include "guidefield/field/field.h"
 #include "guidefield/sources/cache.h"
 #include "guidefield/sources/direct_field.h"
-#include "guidefield/field/field.h"
 #include "guidefield/sources/global_surrogate.h"
 #include "guidefield/sources/grid.h"
 #include "guidefield/store/gradient_method.h"

@@ -6,8 +6,8 @@
 #include <vector>
 
 #include "guidefield/field/field.h"
-#include "guidefield/viz/image.h"
 #include "guidefield/field/slice.h"
+#include "guidefield/viz/image.h"
 
 namespace gf {
 

@@ -71,8 +71,8 @@
 #include <string>
 #include <vector>
 
+#include "guidefield/core/random.h"
 #include "guidefield/planners/planner.h"
-#include "guidefield/sources/sampling.h"
 
 namespace gf {
 

@@ -45,6 +45,7 @@
 #include <vector>
 
 #include "guidefield/planners/lookahead.h"
+#include "guidefield/planners/motion.h"
 #include "guidefield/planners/planner.h"
 #include "guidefield/planners/scenario.h"
 

@@ -8,8 +8,8 @@
 #include <string>
 #include <utility>
 
+#include "guidefield/core/velocity.h"
 #include "guidefield/field/field_source.h"
-#include "guidefield/planners/motion.h"
 
 namespace gf {
 
