@@ -158,6 +158,14 @@ Scene LoadScene(const std::string& path) {
   return scene;
 }
 
+// A scene file and its field, evaluated on one thread per pose (commands
+// that evaluate many poses parallelise over poses instead).
+struct SceneField {
+  explicit SceneField(const std::string& path) : scene(LoadScene(path)), field(scene, OneThreadPerPose(scene)) {}
+  const Scene scene;
+  const FieldEvaluator field;  // refers to `scene`, declared before it
+};
+
 }  // namespace
 
 std::vector<std::string> GradientMethodChoices() {
@@ -223,13 +231,11 @@ int RunEval(const EvalArgs& args) {
 
 int RunReference(const ReferenceArgs& args) {
   const auto threads = LimitThreads(args.threads);
-  const Scene scene = LoadScene(args.scene_path);
-  FieldOptions options = OneThreadPerPose(scene);
-  const FieldEvaluator field(scene, options);
+  const SceneField loaded(args.scene_path);
   ReferenceOptions reference_options;
   reference_options.progress = TerminalProgress();
   reference_options.seed = args.seed;
-  ReferenceSet reference = ComputeReference(field, reference_options);
+  ReferenceSet reference = ComputeReference(loaded.field, reference_options);
   reference.command = "guidefield reference --scene " + args.scene_path + " --seed " + std::to_string(args.seed) +
                       " --out " + args.out_path;
   MakeParentDirectory(args.out_path);
@@ -241,14 +247,14 @@ int RunReference(const ReferenceArgs& args) {
 
 int RunGradients(const GradientsArgs& args) {
   const auto threads = LimitThreads(args.threads);
-  const Scene scene = LoadScene(args.scene_path);
-  FieldOptions options = OneThreadPerPose(scene);
-  const FieldEvaluator field(scene, options);
+  const SceneField loaded(args.scene_path);
+  const Scene& scene = loaded.scene;
+  const FieldEvaluator& field = loaded.field;
   MakeDirectory(args.out_dir);
   ReferenceSet reference;
   ReferenceOptions reference_options;
   reference_options.progress = TerminalProgress();
-  FieldOptions fine = options;
+  FieldOptions fine = field.Options();
   fine.view.width = reference_options.width;
   fine.view.height = reference_options.height;
   const std::uint64_t expected = FieldFingerprint(scene, fine);
@@ -377,9 +383,9 @@ int RunSimulate(const SimulateArgs& args) {
   sim.dt_s = args.dt_s;
   sim.Validate("--dt");
   const auto threads = LimitThreads(args.threads);
-  const Scene scene = LoadScene(args.scene_path);
-  FieldOptions options = OneThreadPerPose(scene);
-  const FieldEvaluator field(scene, options);
+  const SceneField loaded(args.scene_path);
+  const Scene& scene = loaded.scene;
+  const FieldEvaluator& field = loaded.field;
   FieldStore store = OpenStore(field, args.scene_path, args.cache_dir);
   // A private cache: the walk must not depend on what earlier runs cached.
   const auto source = store.MakePrivateGradientSource(GradientArg(args.gradient));
@@ -410,9 +416,9 @@ int RunBatch(const BatchArgs& args) {
   batch.dt_s = args.dt_s;
   batch.Validate("--walks/--dt");
   const auto threads = LimitThreads(args.threads);
-  const Scene scene = LoadScene(args.scene_path);
-  FieldOptions options = OneThreadPerPose(scene);
-  const FieldEvaluator field(scene, options);
+  const SceneField loaded(args.scene_path);
+  const Scene& scene = loaded.scene;
+  const FieldEvaluator& field = loaded.field;
   FieldStore store = OpenStore(field, args.scene_path, args.cache_dir);
   const GradientMethod method = GradientArg(args.gradient);
   store.MakeGradientSource(method);  // builds or loads a shared model (grid, global) once, up front
@@ -447,9 +453,9 @@ int RunCompare(const CompareArgs& args) {
   greedy_options.alpha = args.alpha;
   greedy_options.Validate("--alpha");
   const auto threads = LimitThreads(args.threads);
-  const Scene scene = LoadScene(args.scene_path);
-  const FieldOptions options = OneThreadPerPose(scene);
-  const FieldEvaluator field(scene, options);
+  const SceneField loaded(args.scene_path);
+  const Scene& scene = loaded.scene;
+  const FieldEvaluator& field = loaded.field;
   FieldStore store = OpenStore(field, args.scene_path, args.cache_dir);
   const GradientMethod method = GradientArg(args.gradient);
   store.MakeGradientSource(method);  // build or load a shared model once
@@ -495,9 +501,9 @@ int RunCompare(const CompareArgs& args) {
 int RunOptimize(const OptimizeArgs& args) {
   const std::unique_ptr<Scenario> scenario = MakeScenario(args.scenario, args.start);
   const auto threads = LimitThreads(args.threads);
-  const Scene scene = LoadScene(args.scene_path);
-  const FieldOptions options = OneThreadPerPose(scene);
-  const FieldEvaluator field(scene, options);
+  const SceneField loaded(args.scene_path);
+  const Scene& scene = loaded.scene;
+  const FieldEvaluator& field = loaded.field;
   FieldStore store = OpenStore(field, args.scene_path, args.cache_dir);
   const auto source = store.MakePrivateGradientSource(GradientArg(args.gradient));
   OfflineOptions offline;

@@ -1,4 +1,5 @@
 #include "guidefield/sources/global_surrogate.h"
+#include "internal/ceres.h"
 
 #include <algorithm>
 #include <chrono>
@@ -12,13 +13,6 @@
 #include <random>
 #include <sstream>
 #include <thread>
-
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wshadow"
-#pragma GCC diagnostic ignored "-Wpedantic"
-#pragma GCC diagnostic ignored "-Wunused-parameter"
-#include <ceres/ceres.h>
-#pragma GCC diagnostic pop
 
 #include "guidefield/core/error.h"
 #include "internal/check.h"

@@ -21,23 +21,13 @@
 // down-weighted samples exceeds kOutlierShareLimit); a jump that only a few
 // samples see is rejected and the answer stays kHigh.
 #include "guidefield/sources/local_surrogate.h"
+#include "internal/ceres.h"
 
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <memory>
 #include <vector>
-
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wshadow"
-#pragma GCC diagnostic ignored "-Wpedantic"
-#pragma GCC diagnostic ignored "-Wunused-parameter"
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-#include <Eigen/Core>
-#include <Eigen/Cholesky>
-#include <Eigen/Eigenvalues>
-#include <ceres/ceres.h>
-#pragma GCC diagnostic pop
 
 #include "guidefield/core/error.h"
 

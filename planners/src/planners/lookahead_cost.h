@@ -9,15 +9,8 @@
 #include <cmath>
 #include <vector>
 
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wshadow"
-#pragma GCC diagnostic ignored "-Wpedantic"
-#pragma GCC diagnostic ignored "-Wunused-parameter"
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-#include <ceres/ceres.h>
-#pragma GCC diagnostic pop
-
 #include "guidefield/planners/lookahead.h"
+#include "internal/ceres.h"
 
 namespace gf {
 namespace detail {
