@@ -38,3 +38,7 @@ if(GF_PLANNER_TESTS)
   gtest_discover_tests(guidefield_planner_tests DISCOVERY_TIMEOUT 60
     PROPERTIES ENVIRONMENT "GF_TEST_TMP=${CMAKE_CURRENT_BINARY_DIR}/tmp")
 endif()
+
+# The layering rules of docs/architecture.md, checked on the sources.
+add_test(NAME Layout.RulesOfTheArchitectureHold
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/layout/check_layout.cmake)

@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "guidefield/core/error.h"
-#include "guidefield/sources/sampling.h"
+#include "guidefield/core/random.h"
 
 namespace gf {
 
