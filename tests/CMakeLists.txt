@@ -1,6 +1,6 @@
 include(GoogleTest)
 # One test executable per source tree; tests/<layer>/ mirrors lib/src/<layer>/.
-set(GF_LIB_TEST_LAYERS core scene raycast field sources store viz study scenes)
+set(GF_LIB_TEST_LAYERS core internal scene raycast field sources store viz study scenes)
 set(GF_LIB_TESTS)
 foreach(layer ${GF_LIB_TEST_LAYERS})
   file(GLOB layer_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/*_test.cpp)

@@ -18,6 +18,7 @@
 #include "guidefield/sources/direct_field.h"
 #include "guidefield/core/error.h"
 #include "guidefield/store/fingerprint.h"
+#include "internal/hash.h"
 #include "test_util.h"
 
 namespace gf {
@@ -453,14 +454,8 @@ TEST(CacheConcurrency, ConcurrentInsertsAndSearchesStayExact) {
 
 // ---- files ----------------------------------------------------------------------
 
-std::uint64_t Fnv1a(const std::string& bytes) {
-  std::uint64_t hash = 14695981039346656037ull;
-  for (unsigned char c : bytes) {
-    hash ^= c;
-    hash *= 1099511628211ull;
-  }
-  return hash;
-}
+// The container's checksum (internal/hash.h, tested against FNV's published vectors).
+std::uint64_t Fnv1a(const std::string& bytes) { return Fnv1a64(bytes.data(), bytes.size()); }
 
 std::uint64_t ReadU64(const std::string& bytes, std::size_t at) {
   std::uint64_t v = 0;

@@ -14,6 +14,7 @@
 #include <gtest/gtest.h>
 
 #include "guidefield/core/error.h"
+#include "internal/hash.h"
 #include "test_util.h"
 
 namespace gf {
@@ -431,11 +432,7 @@ TEST_F(GlobalSurrogateFile, NonFiniteControlValueIsRejected) {
   std::uint64_t bits;
   std::memcpy(&bits, &nan, sizeof bits);
   for (int b = 0; b < 8; ++b) bytes[120 + b] = static_cast<char>((bits >> (8 * b)) & 0xff);
-  std::uint64_t hash = 14695981039346656037ull;
-  for (std::size_t k = 0; k + 8 < bytes.size(); ++k) {
-    hash ^= static_cast<unsigned char>(bytes[k]);
-    hash *= 1099511628211ull;
-  }
+  const std::uint64_t hash = Fnv1a64(bytes.data(), bytes.size() - 8);
   for (int b = 0; b < 8; ++b) bytes[bytes.size() - 8 + b] = static_cast<char>((hash >> (8 * b)) & 0xff);
   const std::string path = test::WriteFile(dir_, "nan.gfspline", bytes);
   const std::string message = ExpectInputError([&] { GlobalSurrogate::Load(path, kPrint); });

@@ -1,71 +1,75 @@
-// Internal: the versioned, checksummed binary files guidefield keeps on disk
-// (caches, grids, surrogates). Layout: 8-byte magic, u32 version, u64
-// fingerprint, the payload, and a u64 FNV-1a checksum of all bytes before it.
-// Little-endian, as the machines guidefield runs on.
+// Internal: the one container for the binary files guidefield keeps on disk
+// (the cache, the sampled grid, the global surrogate). Layout:
+//   8-byte magic, u32 version, u64 fingerprint, the payload,
+//   u64 FNV-1a (internal/hash.h) of every byte before it.
+// Little-endian, as the machines guidefield runs on (binary_io.cpp refuses
+// to build elsewhere). Each kind of file has its own magic and version; a
+// change to a payload must bump its version, so that an old file is refused
+// ("version 1, expected 2"), never misread.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <cstring>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 namespace gf::binary {
 
-inline constexpr std::uint64_t kFnvOffset = 0xcbf29ce484222325ull;
-inline constexpr std::uint64_t kFnvPrime = 0x100000001b3ull;
-
-inline std::uint64_t Fnv1a(const void* data, std::size_t size, std::uint64_t hash = kFnvOffset) {
-  const auto* bytes = static_cast<const unsigned char*>(data);
-  for (std::size_t i = 0; i < size; ++i) {
-    hash ^= bytes[i];
-    hash *= kFnvPrime;
-  }
-  return hash;
-}
-
-// Accumulates a file in memory; Commit writes it atomically (temporary file
-// and rename) or throws RuntimeFailure naming the path.
+// Accumulates a file in memory; Commit writes it with WriteFileAtomically
+// (so a failure leaves the old file as it was) or throws RuntimeFailure
+// naming the path.
 class Writer {
  public:
   Writer(const char magic[8], std::uint32_t version, std::uint64_t fingerprint);
   template <typename T>
   void Put(const T& value) {
+    static_assert(std::is_arithmetic_v<T>, "numbers only: no padding bytes in the file");
     const std::size_t at = buffer_.size();
     buffer_.resize(at + sizeof(T));
     std::memcpy(buffer_.data() + at, &value, sizeof(T));
   }
   void PutDoubles(const std::vector<double>& values);
-  void Commit(const std::string& path);
+  void Commit(const std::string& path) const;
 
  private:
   std::vector<unsigned char> buffer_;
 };
 
-// Reads and checks a whole file; every problem is an InputError starting
-// with the path: not this kind of file, another version, another
-// fingerprint ("made for another scene or settings"), truncated, checksum
-// mismatch.
+// Reads and checks a whole file, in this order, each problem an InputError
+// that starts with the path and names `kind` ("cache", "grid"): cannot be
+// opened; not this kind of file (magic); truncated before its header ends;
+// another version; checksum mismatch (corrupt or truncated); made for
+// another fingerprint ("made for another scene or settings"). Only then are
+// the payload's values handed out.
 class Reader {
  public:
   Reader(const std::string& path, const char magic[8], std::uint32_t version, std::uint64_t fingerprint,
-         const char* kind);
+         const std::string& kind);
   template <typename T>
   T Get() {
-    T value;
+    static_assert(std::is_arithmetic_v<T>, "numbers only");
     Need(sizeof(T));
+    T value;
     std::memcpy(&value, data_.data() + position_, sizeof(T));
     position_ += sizeof(T);
     return value;
   }
-  // Reads `count` doubles, each of which must be finite.
+  // Reads `count` doubles, each of which must be finite. A count beyond the
+  // bytes left is refused before anything is allocated.
   std::vector<double> GetFiniteDoubles(std::size_t count);
+  // Payload bytes not read yet.
+  std::size_t Remaining() const { return payload_end_ - position_; }
   // Throws unless every payload byte was read.
-  void ExpectEnd();
+  void ExpectEnd() const;
   const std::string& Path() const { return path_; }
 
  private:
-  void Need(std::size_t bytes);
+  void Need(std::size_t bytes) const;
+  [[noreturn]] void EndsEarly() const;
   std::string path_;
+  std::string kind_;
   std::vector<unsigned char> data_;
   std::size_t position_ = 0;
   std::size_t payload_end_ = 0;

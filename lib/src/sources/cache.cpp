@@ -1,20 +1,12 @@
 #include "guidefield/sources/cache.h"
 
-#include <fcntl.h>
-#include <unistd.h>
-
 #include <algorithm>
 #include <array>
-#include <cerrno>
 #include <cmath>
 #include <condition_variable>
-#include <cstdio>
-#include <cstring>
-#include <fstream>
 #include <limits>
 #include <mutex>
 #include <shared_mutex>
-#include <system_error>
 #include <thread>
 #include <utility>
 
@@ -32,8 +24,9 @@
 #include <flann/util/result_set.h>
 #pragma GCC diagnostic pop
 
-#include "internal/check.h"
 #include "guidefield/core/error.h"
+#include "internal/binary_io.h"
+#include "internal/check.h"
 #include "guidefield/store/fingerprint.h"
 #include "guidefield/sources/finite_difference.h"
 
@@ -150,77 +143,10 @@ class KBest final : public flann::ResultSet<double> {
   std::vector<Entry> heap_;  // max-heap: the worst entry at the front
 };
 
-// ---- little-endian encoding --------------------------------------------------
+// ---- files ----------------------------------------------------------------------
 
 constexpr char kMagic[8] = {'G', 'F', 'C', 'A', 'C', 'H', 'E', '\0'};
 constexpr std::uint32_t kVersion = 1;
-constexpr std::size_t kHeaderBytes = 8 + 4 + 8 + 8 + 8;  // magic, version, fingerprint, tolerance, count
-constexpr std::size_t kRecordBytes = 4 * 8;
-constexpr std::size_t kChecksumBytes = 8;
-
-std::uint64_t Fnv1a(const char* data, std::size_t size) {
-  std::uint64_t hash = 0xcbf29ce484222325ull;
-  for (std::size_t i = 0; i < size; ++i) {
-    hash ^= static_cast<unsigned char>(data[i]);
-    hash *= 0x100000001b3ull;
-  }
-  return hash;
-}
-
-void PutU64(std::string& out, std::uint64_t value) {
-  for (int i = 0; i < 8; ++i) out.push_back(static_cast<char>((value >> (8 * i)) & 0xffu));
-}
-void PutU32(std::string& out, std::uint32_t value) {
-  for (int i = 0; i < 4; ++i) out.push_back(static_cast<char>((value >> (8 * i)) & 0xffu));
-}
-void PutF64(std::string& out, double value) {
-  std::uint64_t bits;
-  std::memcpy(&bits, &value, sizeof bits);
-  PutU64(out, bits);
-}
-std::uint64_t GetU64(const std::string& in, std::size_t at) {
-  std::uint64_t value = 0;
-  for (int i = 7; i >= 0; --i) value = (value << 8) | static_cast<unsigned char>(in[at + i]);
-  return value;
-}
-std::uint32_t GetU32(const std::string& in, std::size_t at) {
-  std::uint32_t value = 0;
-  for (int i = 3; i >= 0; --i) value = (value << 8) | static_cast<unsigned char>(in[at + i]);
-  return value;
-}
-double GetF64(const std::string& in, std::size_t at) {
-  const std::uint64_t bits = GetU64(in, at);
-  double value;
-  std::memcpy(&value, &bits, sizeof value);
-  return value;
-}
-
-std::string ErrnoText(int error) { return std::error_code(error, std::generic_category()).message(); }
-
-// Writes `bytes` to `path` + ".tmp", flushes it to disk and renames it over
-// `path`; on any failure removes the temporary file and throws.
-void WriteFileAtomically(const std::string& path, const std::string& bytes) {
-  const std::string tmp = path + ".tmp";
-  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) throw RuntimeFailure(path + ": cannot create " + tmp + ": " + ErrnoText(errno));
-  auto fail = [&](const std::string& what, int error, bool close_fd) {
-    if (close_fd) ::close(fd);
-    ::unlink(tmp.c_str());
-    throw RuntimeFailure(path + ": " + what + " " + tmp + ": " + ErrnoText(error));
-  };
-  std::size_t written = 0;
-  while (written < bytes.size()) {
-    const ssize_t n = ::write(fd, bytes.data() + written, bytes.size() - written);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      fail("cannot write", errno, true);
-    }
-    written += static_cast<std::size_t>(n);
-  }
-  if (::fsync(fd) != 0) fail("cannot flush", errno, true);
-  if (::close(fd) != 0) fail("cannot close", errno, false);
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) fail("cannot rename", errno, false);
-}
 
 }  // namespace
 
@@ -451,99 +377,54 @@ std::size_t CachedField::Size() const {
 
 // ---- files --------------------------------------------------------------------
 //
-// Little-endian: magic "GFCACHE\0", u32 version = 1, u64 fingerprint,
-// f64 tolerance_m, u64 count, count × (f64 x, f64 y, f64 theta_deg, f64 phi),
-// u64 FNV-1a 64 of every byte before it.
+// A binary container (internal/binary_io.h) with magic "GFCACHE\0" and
+// version 1 around: f64 tolerance_m, u64 count, count × (f64 x, f64 y,
+// f64 theta_deg, f64 phi).
 
 void CachedField::Save(const std::string& path) const {
-  std::string bytes;
+  binary::Writer writer(kMagic, kVersion, fingerprint_);
   {
     std::shared_lock<std::shared_mutex> lock(index_->mutex);
     const auto& samples = index_->samples;
-    bytes.reserve(kHeaderBytes + samples.size() * kRecordBytes + kChecksumBytes);
-    bytes.append(kMagic, sizeof kMagic);
-    PutU32(bytes, kVersion);
-    PutU64(bytes, fingerprint_);
-    PutF64(bytes, options_.tolerance_m);
-    PutU64(bytes, samples.size());
+    writer.Put(options_.tolerance_m);
+    writer.Put<std::uint64_t>(samples.size());
     for (const CachedSample& s : samples) {
-      PutF64(bytes, s.pose.x_m);
-      PutF64(bytes, s.pose.y_m);
-      PutF64(bytes, s.pose.theta_deg);
-      PutF64(bytes, s.phi);
+      writer.Put(s.pose.x_m);
+      writer.Put(s.pose.y_m);
+      writer.Put(s.pose.theta_deg);
+      writer.Put(s.phi);
     }
   }
-  PutU64(bytes, Fnv1a(bytes.data(), bytes.size()));
-  WriteFileAtomically(path, bytes);
+  writer.Commit(path);
 }
 
 void CachedField::Load(const std::string& path) {
-  std::string bytes;
-  {
-    std::ifstream in(path, std::ios::binary | std::ios::ate);
-    if (!in) throw InputError(path + ": cannot open the cache file: " + ErrnoText(errno));
-    const std::streamoff length = in.tellg();
-    if (length < 0) throw InputError(path + ": cannot read the cache file");
-    bytes.resize(static_cast<std::size_t>(length));
-    in.seekg(0);
-    if (!in.read(bytes.data(), length)) throw InputError(path + ": cannot read the cache file");
-  }
-  const std::size_t size = bytes.size();
-  const std::string size_text = std::to_string(size) + " bytes";
-
-  // What the file is, before anything else.
-  if (size < sizeof kMagic) {
-    const bool prefix = size > 0 && std::memcmp(bytes.data(), kMagic, size) == 0;
-    throw InputError(path + (prefix ? ": truncated (" + size_text + ")" : ": not a guidefield cache"));
-  }
-  if (std::memcmp(bytes.data(), kMagic, sizeof kMagic) != 0) throw InputError(path + ": not a guidefield cache");
-  if (size < sizeof kMagic + 4) throw InputError(path + ": truncated (" + size_text + ")");
-  const std::uint32_t version = GetU32(bytes, 8);
-  if (version != kVersion) {
-    throw InputError(path + ": version " + std::to_string(version) + ", expected " + std::to_string(kVersion));
-  }
-  if (size < kHeaderBytes + kChecksumBytes) throw InputError(path + ": truncated (" + size_text + ")");
-
-  // Its length, from the count in the header.
-  const std::uint64_t count = GetU64(bytes, 28);
-  const std::size_t room = (size - kHeaderBytes - kChecksumBytes) / kRecordBytes;
-  if (count > room) {
-    throw InputError(path + ": truncated (" + size_text + ", too short for the " + std::to_string(count) +
-                     " samples it announces)");
-  }
-  const std::size_t expected = kHeaderBytes + static_cast<std::size_t>(count) * kRecordBytes + kChecksumBytes;
-  if (size != expected) {
-    throw InputError(path + ": " + std::to_string(size - expected) +
-                     " unexpected bytes after the checksum (corrupt)");
-  }
-
-  // Its integrity, then whether it belongs here.
-  if (Fnv1a(bytes.data(), size - kChecksumBytes) != GetU64(bytes, size - kChecksumBytes)) {
-    throw InputError(path + ": checksum mismatch (corrupt)");
-  }
-  const std::uint64_t file_fingerprint = GetU64(bytes, 12);
-  if (file_fingerprint != fingerprint_) {
-    throw InputError(path + ": made for another scene or settings (fingerprint " +
-                     FingerprintHex(file_fingerprint) + ", expected " + FingerprintHex(fingerprint_) + ")");
-  }
+  binary::Reader reader(path, kMagic, kVersion, fingerprint_, "cache");
   // The file's tolerance is a record of how it was made; it does not limit
   // the samples' use (each is an exact value at its pose).
-  const double file_tolerance = GetF64(bytes, 20);
+  const double file_tolerance = reader.Get<double>();
   if (!std::isfinite(file_tolerance) || file_tolerance < 0.0) {
     throw InputError(path + ": non-finite or negative tolerance_m (corrupt)");
+  }
+  constexpr std::size_t kRecordBytes = 4 * sizeof(double);
+  const auto count = reader.Get<std::uint64_t>();
+  // Checked before anything is allocated.
+  if (count > reader.Remaining() / kRecordBytes) {
+    throw InputError(path + ": corrupt cache (" + std::to_string(count) + " samples announced, room for " +
+                     std::to_string(reader.Remaining() / kRecordBytes) + ")");
   }
 
   std::vector<CachedSample> loaded;
   loaded.reserve(static_cast<std::size_t>(count));
   for (std::size_t i = 0; i < count; ++i) {
-    const std::size_t at = kHeaderBytes + i * kRecordBytes;
-    const double x = GetF64(bytes, at), y = GetF64(bytes, at + 8), theta = GetF64(bytes, at + 16),
-                 phi = GetF64(bytes, at + 24);
+    const double x = reader.Get<double>(), y = reader.Get<double>(), theta = reader.Get<double>(),
+                 phi = reader.Get<double>();
     if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(theta) || !std::isfinite(phi)) {
       throw InputError(path + ": sample " + std::to_string(i) + " holds a non-finite value (corrupt)");
     }
     loaded.push_back(CachedSample{Pose{x, y, WrapDegrees(theta)}, phi});
   }
+  reader.ExpectEnd();
 
   // All or nothing: the file was checked completely before this.
   std::unique_lock<std::shared_mutex> lock(index_->mutex);

@@ -3,10 +3,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstdio>
-#include <cstring>
-#include <fstream>
-#include <iterator>
 #include <limits>
 #include <memory>
 #include <random>
@@ -20,8 +16,9 @@
 #include <ceres/ceres.h>
 #pragma GCC diagnostic pop
 
-#include "internal/check.h"
 #include "guidefield/core/error.h"
+#include "internal/binary_io.h"
+#include "internal/check.h"
 
 namespace gf {
 namespace {
@@ -419,58 +416,12 @@ void CheckBounds(const Bounds& b, const std::string& context) {
 }
 
 // ---------------------------------------------------------------------------
-// File format (little-endian):
-//   "GFSPLINE", u32 version, u64 fingerprint, f64 xmin ymin xmax ymax,
-//   f64 spacing_m spacing_deg, u32 nx ny ntheta, f64 control[ntheta][ny][nx],
-//   u64 FNV-1a of all previous bytes.
+// File format: a binary container (internal/binary_io.h) with magic
+// "GFSPLINE" and version 1 around: f64 xmin ymin xmax ymax, f64 spacing_m
+// spacing_deg, u32 nx ny ntheta, f64 control[ntheta][ny][nx].
 
 constexpr char kMagic[8] = {'G', 'F', 'S', 'P', 'L', 'I', 'N', 'E'};
 constexpr std::uint32_t kVersion = 1;
-constexpr std::size_t kHeaderBytes = 8 + 4 + 8 + 4 * 8 + 2 * 8 + 3 * 4;
-
-std::uint64_t Fnv1a(const char* data, std::size_t size) {
-  std::uint64_t hash = 14695981039346656037ull;
-  for (std::size_t k = 0; k < size; ++k) {
-    hash ^= static_cast<unsigned char>(data[k]);
-    hash *= 1099511628211ull;
-  }
-  return hash;
-}
-
-void PutU64(std::string* out, std::uint64_t value) {
-  for (int b = 0; b < 8; ++b) out->push_back(static_cast<char>((value >> (8 * b)) & 0xffu));
-}
-void PutU32(std::string* out, std::uint32_t value) {
-  for (int b = 0; b < 4; ++b) out->push_back(static_cast<char>((value >> (8 * b)) & 0xffu));
-}
-void PutF64(std::string* out, double value) {
-  std::uint64_t bits;
-  std::memcpy(&bits, &value, sizeof bits);
-  PutU64(out, bits);
-}
-
-struct Reader {
-  const std::string& data;
-  std::size_t pos = 0;
-  std::uint64_t U64() {
-    std::uint64_t value = 0;
-    for (int b = 0; b < 8; ++b) value |= static_cast<std::uint64_t>(static_cast<unsigned char>(data[pos + b])) << (8 * b);
-    pos += 8;
-    return value;
-  }
-  std::uint32_t U32() {
-    std::uint32_t value = 0;
-    for (int b = 0; b < 4; ++b) value |= static_cast<std::uint32_t>(static_cast<unsigned char>(data[pos + b])) << (8 * b);
-    pos += 4;
-    return value;
-  }
-  double F64() {
-    const std::uint64_t bits = U64();
-    double value;
-    std::memcpy(&value, &bits, sizeof value);
-    return value;
-  }
-};
 
 }  // namespace
 
@@ -662,88 +613,31 @@ FieldValue GlobalSurrogate::Value(const Pose& pose) const {
 }
 
 void GlobalSurrogate::Save(const std::string& path) const {
-  std::string bytes;
-  bytes.reserve(kHeaderBytes + 8 * control_.size() + 8);
-  bytes.append(kMagic, sizeof kMagic);
-  PutU32(&bytes, kVersion);
-  PutU64(&bytes, fingerprint_);
-  PutF64(&bytes, bounds_.xmin);
-  PutF64(&bytes, bounds_.ymin);
-  PutF64(&bytes, bounds_.xmax);
-  PutF64(&bytes, bounds_.ymax);
-  PutF64(&bytes, grid_.spacing_m);
-  PutF64(&bytes, grid_.spacing_deg);
-  PutU32(&bytes, static_cast<std::uint32_t>(nx_));
-  PutU32(&bytes, static_cast<std::uint32_t>(ny_));
-  PutU32(&bytes, static_cast<std::uint32_t>(ntheta_));
-  for (double c : control_) PutF64(&bytes, c);
-  PutU64(&bytes, Fnv1a(bytes.data(), bytes.size()));
-
-  const std::string temporary = path + ".tmp";
-  {
-    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
-    if (!out) throw RuntimeFailure(path + ": cannot write the spline file (" + temporary + ")");
-    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-    out.flush();
-    if (!out) {
-      out.close();
-      std::remove(temporary.c_str());
-      throw RuntimeFailure(path + ": writing the spline file failed (" + temporary + ")");
-    }
-  }
-  if (std::rename(temporary.c_str(), path.c_str()) != 0) {
-    std::remove(temporary.c_str());
-    throw RuntimeFailure(path + ": cannot rename " + temporary + " to it");
-  }
+  binary::Writer writer(kMagic, kVersion, fingerprint_);
+  writer.Put(bounds_.xmin);
+  writer.Put(bounds_.ymin);
+  writer.Put(bounds_.xmax);
+  writer.Put(bounds_.ymax);
+  writer.Put(grid_.spacing_m);
+  writer.Put(grid_.spacing_deg);
+  writer.Put(static_cast<std::uint32_t>(nx_));
+  writer.Put(static_cast<std::uint32_t>(ny_));
+  writer.Put(static_cast<std::uint32_t>(ntheta_));
+  writer.PutDoubles(control_);
+  writer.Commit(path);
 }
 
 GlobalSurrogate GlobalSurrogate::Load(const std::string& path, std::uint64_t fingerprint) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path + ": cannot open the spline file");
-  const std::string data((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (in.bad()) throw InputError(path + ": cannot read the spline file");
-
-  if (data.size() < sizeof kMagic || std::memcmp(data.data(), kMagic, sizeof kMagic) != 0) {
-    throw InputError(path + ": not a guidefield spline file");
-  }
-  if (data.size() < kHeaderBytes + 8) throw InputError(path + ": truncated spline file");
-  Reader reader{data, sizeof kMagic};
-  const std::uint32_t version = reader.U32();
-  if (version != kVersion) {
-    throw InputError(path + ": spline file version " + std::to_string(version) + ", expected " +
-                     std::to_string(kVersion));
-  }
-  const std::uint64_t file_fingerprint = reader.U64();
+  binary::Reader reader(path, kMagic, kVersion, fingerprint, "spline file");
   Bounds bounds;
-  bounds.xmin = reader.F64();
-  bounds.ymin = reader.F64();
-  bounds.xmax = reader.F64();
-  bounds.ymax = reader.F64();
+  bounds.xmin = reader.Get<double>();
+  bounds.ymin = reader.Get<double>();
+  bounds.xmax = reader.Get<double>();
+  bounds.ymax = reader.Get<double>();
   SplineGrid grid;
-  grid.spacing_m = reader.F64();
-  grid.spacing_deg = reader.F64();
-  const std::uint32_t nx = reader.U32(), ny = reader.U32(), nt = reader.U32();
-  GF_CHECK_EQ(reader.pos, kHeaderBytes);
-  // Sizes are checked against the file before anything is allocated.
-  const std::uint64_t available = (data.size() - kHeaderBytes - 8) / 8;
-  const std::uint64_t count = static_cast<std::uint64_t>(nx) * ny;  // < 2^64: no overflow
-  if (nx == 0 || ny == 0 || nt == 0 || count > available || nt > available / count) {
-    throw InputError(path + ": truncated spline file (or corrupt grid size)");
-  }
-  const std::uint64_t expected = kHeaderBytes + 8 * count * nt + 8;
-  if (data.size() != expected) {
-    throw InputError(path + ": corrupt spline file: " + std::to_string(data.size()) + " bytes, expected " +
-                     std::to_string(expected));
-  }
-  reader.pos = expected - 8;
-  const std::uint64_t stored_checksum = reader.U64();
-  if (stored_checksum != Fnv1a(data.data(), expected - 8)) {
-    throw InputError(path + ": checksum mismatch: the spline file is corrupt");
-  }
-  if (file_fingerprint != fingerprint) {
-    throw InputError(path + ": the spline file was made for another scene or settings (fingerprint " +
-                     std::to_string(file_fingerprint) + ", expected " + std::to_string(fingerprint) + ")");
-  }
+  grid.spacing_m = reader.Get<double>();
+  grid.spacing_deg = reader.Get<double>();
+  const auto nx = reader.Get<std::uint32_t>(), ny = reader.Get<std::uint32_t>(), nt = reader.Get<std::uint32_t>();
   if (!std::isfinite(bounds.xmin) || !std::isfinite(bounds.ymin) || !std::isfinite(bounds.xmax) ||
       !std::isfinite(bounds.ymax) || !std::isfinite(grid.spacing_m) || !std::isfinite(grid.spacing_deg)) {
     throw InputError(path + ": non-finite bounds or spacing in the spline file");
@@ -765,12 +659,8 @@ GlobalSurrogate GlobalSurrogate::Load(const std::string& path, std::uint64_t fin
   surrogate.nx_ = layout.nx;
   surrogate.ny_ = layout.ny;
   surrogate.ntheta_ = layout.nt;
-  surrogate.control_.resize(layout.Count());
-  reader.pos = kHeaderBytes;
-  for (double& c : surrogate.control_) {
-    c = reader.F64();
-    if (!std::isfinite(c)) throw InputError(path + ": non-finite control value in the spline file");
-  }
+  surrogate.control_ = reader.GetFiniteDoubles(layout.Count());
+  reader.ExpectEnd();
   return surrogate;
 }
 

@@ -5,11 +5,13 @@
 #include <cstring>
 #include <type_traits>
 
+#include "internal/hash.h"
+
 namespace gf {
 namespace {
 
-// 64-bit FNV-1a, fed the raw (native, little-endian) bytes of each value.
-class Fnv1a {
+// Fed the raw (native, little-endian) bytes of each value, in order.
+class FingerprintHash {
  public:
   template <typename T>
   void Add(T value) {
@@ -17,21 +19,18 @@ class Fnv1a {
     if constexpr (std::is_floating_point_v<T>) value += T(0);  // −0 and +0 give the same Φ: one hash
     unsigned char bytes[sizeof(T)];
     std::memcpy(bytes, &value, sizeof(T));
-    for (unsigned char b : bytes) {
-      hash_ ^= b;
-      hash_ *= 0x100000001b3ull;
-    }
+    hash_ = Fnv1a64(bytes, sizeof bytes, hash_);
   }
   std::uint64_t Value() const { return hash_; }
 
  private:
-  std::uint64_t hash_ = 0xcbf29ce484222325ull;
+  std::uint64_t hash_ = kFnv1aOffsetBasis;
 };
 
 }  // namespace
 
 std::uint64_t FieldFingerprint(const Scene& scene, const FieldOptions& options) {
-  Fnv1a h;
+  FingerprintHash h;
   // Each list is preceded by its length, so that bytes cannot shift from one
   // list to the next and collide.
   const Mesh& mesh = scene.GetMesh();
