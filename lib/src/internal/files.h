@@ -1,13 +1,19 @@
-// guidefield — writing output files so that a failure never leaves a
-// half-written one: write to a temporary name beside it, then rename.
+// Internal: the one way guidefield writes a file, so that a failure (a full
+// disk, a missing folder, a crash) never leaves a half-written one.
 #pragma once
 
 #include <string>
+#include <string_view>
 
 namespace gf {
 
-// Writes `text` to `path` atomically; throws RuntimeFailure naming the path.
-void WriteFileAtomically(const std::string& path, const std::string& text);
+// Writes `bytes` (text or binary) to `path`: first to a new temporary file
+// beside it (same folder, so the rename cannot cross file systems), flushed
+// to disk with fsync, then renamed over `path`. Readers see the old file or
+// the new one, never a part. On failure throws RuntimeFailure
+// "<path>: cannot write (<step>: <reason>)", removes the temporary file and
+// leaves an old file at `path` untouched.
+void WriteFileAtomically(const std::string& path, std::string_view bytes);
 
 // Creates `directory` and its parents; throws RuntimeFailure if it cannot.
 void MakeDirectories(const std::string& directory);

@@ -22,6 +22,7 @@
 #include <nlohmann/json.hpp>
 
 #include "guidefield/core/error.h"
+#include "internal/files.h"
 
 namespace gf {
 
@@ -637,34 +638,7 @@ void WriteCamerasJson(const std::string& path, const std::vector<Camera>& camera
     throw InputError(path + ": cannot write a camera name as JSON: " + OneLine(e.what()));
   }
 
-  namespace fs = std::filesystem;
-  const std::string tmp_path = path + ".tmp";
-  {
-    std::ofstream out(tmp_path, std::ios::binary | std::ios::trunc);
-    if (!out) throw RuntimeFailure(path + ": cannot create temporary file " + tmp_path);
-    out << text;
-    out.flush();
-    if (!out) {
-      out.close();
-      std::error_code ignored;
-      fs::remove(tmp_path, ignored);
-      throw RuntimeFailure(path + ": error while writing temporary file " + tmp_path);
-    }
-    out.close();
-    if (out.fail()) {
-      std::error_code ignored;
-      fs::remove(tmp_path, ignored);
-      throw RuntimeFailure(path + ": error while closing temporary file " + tmp_path);
-    }
-  }
-  std::error_code ec;
-  fs::rename(tmp_path, path, ec);
-  if (ec) {
-    std::error_code ignored;
-    fs::remove(tmp_path, ignored);
-    throw RuntimeFailure(path + ": cannot rename " + tmp_path + " into place: " +
-                         OneLine(ec.message()));
-  }
+  WriteFileAtomically(path, text);
 }
 
 std::vector<Camera> LoadColmapText(const std::string& directory) {

@@ -5,15 +5,16 @@
 #include "guidefield/scene/mesh.h"
 
 #include <cmath>
-#include <cstdio>
+#include <cstdint>
 #include <filesystem>
-#include <fstream>
+#include <sstream>
 
 #include <OpenMesh/Core/IO/MeshIO.hh>
 #include <OpenMesh/Core/Mesh/TriMesh_ArrayKernelT.hh>
 #include <glm/geometric.hpp>
 
 #include "guidefield/core/error.h"
+#include "internal/files.h"
 #include "mesh_validate.h"
 
 namespace gf {
@@ -113,35 +114,26 @@ Mesh Mesh::Load(const std::string& path) {
 }
 
 void Mesh::WritePly(const std::string& path) const {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary);
-    if (!out) throw RuntimeFailure(path + ": cannot write mesh");
-    out << "ply\nformat binary_little_endian 1.0\ncomment guidefield\n"
-        << "element vertex " << vertices_.size() << "\nproperty float x\nproperty float y\nproperty float z\n"
-        << "element face " << triangles_.size() << "\nproperty list uchar int vertex_indices\nend_header\n";
-    static_assert(sizeof(float) == 4, "PLY float is 4 bytes");
-    for (const glm::vec3& v : vertices_) {
-      out.write(reinterpret_cast<const char*>(&v.x), 4);
-      out.write(reinterpret_cast<const char*>(&v.y), 4);
-      out.write(reinterpret_cast<const char*>(&v.z), 4);
-    }
-    for (const glm::uvec3& t : triangles_) {
-      const unsigned char n = 3;
-      out.write(reinterpret_cast<const char*>(&n), 1);
-      for (int c = 0; c < 3; ++c) {
-        const std::int32_t index = static_cast<std::int32_t>(t[c]);
-        out.write(reinterpret_cast<const char*>(&index), 4);
-      }
-    }
-    if (!out) throw RuntimeFailure(path + ": cannot write mesh");
+  std::ostringstream out;
+  out << "ply\nformat binary_little_endian 1.0\ncomment guidefield\n"
+      << "element vertex " << vertices_.size() << "\nproperty float x\nproperty float y\nproperty float z\n"
+      << "element face " << triangles_.size() << "\nproperty list uchar int vertex_indices\nend_header\n";
+  static_assert(sizeof(float) == 4, "PLY float is 4 bytes");
+  static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__, "the bytes are written as they lie in memory");
+  for (const glm::vec3& v : vertices_) {
+    out.write(reinterpret_cast<const char*>(&v.x), 4);
+    out.write(reinterpret_cast<const char*>(&v.y), 4);
+    out.write(reinterpret_cast<const char*>(&v.z), 4);
   }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::filesystem::remove(tmp, ec);
-    throw RuntimeFailure(path + ": cannot write mesh");
+  for (const glm::uvec3& t : triangles_) {
+    const unsigned char n = 3;
+    out.write(reinterpret_cast<const char*>(&n), 1);
+    for (int c = 0; c < 3; ++c) {
+      const std::int32_t index = static_cast<std::int32_t>(t[c]);
+      out.write(reinterpret_cast<const char*>(&index), 4);
+    }
   }
+  WriteFileAtomically(path, out.str());
 }
 
 }  // namespace gf

@@ -1,9 +1,10 @@
 #include "guidefield/viz/chart.h"
 
+#include <cstdio>
 #include <cstdlib>
-#include <fstream>
 
 #include "guidefield/core/error.h"
+#include "internal/files.h"
 
 namespace gf {
 namespace {
@@ -19,11 +20,7 @@ bool GnuplotAvailable() { return std::system("command -v gnuplot > /dev/null 2>&
 
 bool RunGnuplot(const std::string& directory, const std::string& name, const std::string& script) {
   const std::string script_path = directory + "/" + name + ".gp";
-  {
-    std::ofstream out(script_path);
-    out << script;
-    if (!out) throw RuntimeFailure(script_path + ": cannot write");
-  }
+  WriteFileAtomically(script_path, script);
   if (!GnuplotAvailable()) return false;
   const std::string command = "cd " + ShellQuote(directory) + " && gnuplot " + ShellQuote(name + ".gp") +
                               " > " + ShellQuote(name + ".gnuplot.log") + " 2>&1";

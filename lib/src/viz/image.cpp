@@ -6,13 +6,12 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
-#include <filesystem>
 #include <string>
-#include <system_error>
 #include <vector>
 
-#include "internal/check.h"
 #include "guidefield/core/error.h"
+#include "internal/check.h"
+#include "internal/files.h"
 
 // The stb headers are C written for many compilers; keep their warnings out of
 // ours. stb_easy_font.h is all static functions, some of which we never call.
@@ -219,16 +218,16 @@ int RgbImage::TextHeight(int scale) {
 }
 
 void RgbImage::WritePng(const std::string& path) const {
-  namespace fs = std::filesystem;
   if (path.empty()) throw RuntimeFailure("(empty path): cannot write PNG");
-  const std::string temp = path + ".tmp";
-  std::error_code error;
-  if (stbi_write_png(temp.c_str(), width_, height_, 3, pixels_.data(), width_ * 3) != 0) {
-    fs::rename(temp, path, error);
-    if (!error) return;
+  // Encoded in memory, then written as any other file (internal/files.h).
+  std::string png;
+  const auto append = [](void* context, void* data, int size) {
+    static_cast<std::string*>(context)->append(static_cast<const char*>(data), static_cast<std::size_t>(size));
+  };
+  if (stbi_write_png_to_func(append, &png, width_, height_, 3, pixels_.data(), width_ * 3) == 0) {
+    throw RuntimeFailure(path + ": cannot encode PNG");
   }
-  fs::remove(temp, error);  // a failed write may have left a partial file
-  throw RuntimeFailure(path + ": cannot write PNG");
+  WriteFileAtomically(path, png);
 }
 
 }  // namespace gf

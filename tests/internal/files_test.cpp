@@ -1,0 +1,127 @@
+// The one file writer (internal/files.h), tested once here.
+#include "internal/files.h"
+
+#include <sys/resource.h>
+#include <sys/stat.h>
+
+#include <csignal>
+#include <filesystem>
+#include <set>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "guidefield/core/error.h"
+#include "test_util.h"
+
+namespace gf {
+namespace {
+namespace fs = std::filesystem;
+
+// The names in `directory`: a temporary file left behind would show here.
+std::set<std::string> Names(const std::string& directory) {
+  std::set<std::string> names;
+  for (const auto& entry : fs::directory_iterator(directory)) names.insert(entry.path().filename().string());
+  return names;
+}
+
+// Runs `write`, expects a RuntimeFailure, and returns its message.
+template <typename F>
+std::string FailureOf(F&& write) {
+  try {
+    write();
+  } catch (const RuntimeFailure& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << "expected a RuntimeFailure";
+  return "";
+}
+
+TEST(WriteFileAtomically, WritesTheBytesAndNothingElse) {
+  const std::string dir = test::ScratchDir();
+  const std::string bytes = std::string("text\n\0\xff binary", 15);
+  WriteFileAtomically(dir + "/out.bin", bytes);
+  EXPECT_EQ(test::ReadFile(dir + "/out.bin"), bytes);
+  EXPECT_EQ(Names(dir), std::set<std::string>{"out.bin"});
+  WriteFileAtomically(dir + "/empty.txt", "");
+  EXPECT_EQ(fs::file_size(dir + "/empty.txt"), 0u);
+}
+
+TEST(WriteFileAtomically, ReplacesAnExistingFile) {
+  const std::string dir = test::ScratchDir();
+  const std::string path = test::WriteFile(dir, "out.txt", "the old contents, longer than the new\n");
+  WriteFileAtomically(path, "new\n");
+  EXPECT_EQ(test::ReadFile(path), "new\n");
+  EXPECT_EQ(Names(dir), std::set<std::string>{"out.txt"});
+}
+
+TEST(WriteFileAtomically, NewFileHasTheUsualPermissions) {
+  // 0666 less the umask, as a file any other program creates (not the
+  // 0600 of a mkstemp temporary file).
+  const std::string dir = test::ScratchDir();
+  const mode_t mask = ::umask(022);
+  WriteFileAtomically(dir + "/out.txt", "x");
+  ::umask(mask);
+  struct stat status {};
+  ASSERT_EQ(::stat((dir + "/out.txt").c_str(), &status), 0);
+  EXPECT_EQ(status.st_mode & 0777, 0644u);
+}
+
+TEST(WriteFileAtomically, ParentIsAFileThrowsNamingThePath) {
+  // Tests run as root, so a read-only folder would not stop them; a path
+  // through a regular file cannot be created by anyone.
+  const std::string dir = test::ScratchDir();
+  test::WriteFile(dir, "plain", "a file, not a folder");
+  const std::string path = dir + "/plain/out.txt";
+  const std::string message = FailureOf([&] { WriteFileAtomically(path, "x"); });
+  EXPECT_EQ(message.rfind(path + ": cannot write (", 0), 0u) << message;
+  EXPECT_EQ(message.find('\n'), std::string::npos) << message;
+  EXPECT_EQ(Names(dir), std::set<std::string>{"plain"});
+  EXPECT_EQ(test::ReadFile(dir + "/plain"), "a file, not a folder");
+}
+
+TEST(WriteFileAtomically, FailedRenameRemovesTheTemporaryFile) {
+  // The temporary file is written; renaming it over a non-empty folder fails.
+  const std::string dir = test::ScratchDir();
+  fs::create_directories(dir + "/taken/inside");
+  const std::string message = FailureOf([&] { WriteFileAtomically(dir + "/taken", "x"); });
+  EXPECT_EQ(message.rfind(dir + "/taken: cannot write (renaming into place: ", 0), 0u) << message;
+  EXPECT_TRUE(fs::is_directory(dir + "/taken/inside"));
+  EXPECT_EQ(Names(dir), std::set<std::string>{"taken"});
+}
+
+TEST(WriteFileAtomically, FailedWriteKeepsTheOldFile) {
+  // A file size limit makes write() fail part way (EFBIG), as a full disk
+  // would; root is bound by it too.
+  const std::string dir = test::ScratchDir();
+  const std::string path = test::WriteFile(dir, "out.txt", "old\n");
+  struct rlimit saved {};
+  ASSERT_EQ(::getrlimit(RLIMIT_FSIZE, &saved), 0);
+  struct rlimit limited = saved;
+  limited.rlim_cur = 1024;
+  const auto previous_handler = std::signal(SIGXFSZ, SIG_IGN);  // else the process is killed
+  ASSERT_EQ(::setrlimit(RLIMIT_FSIZE, &limited), 0);
+  const std::string message = FailureOf([&] { WriteFileAtomically(path, std::string(64 * 1024, 'n')); });
+  ::setrlimit(RLIMIT_FSIZE, &saved);
+  std::signal(SIGXFSZ, previous_handler);
+  EXPECT_EQ(message.rfind(path + ": cannot write (writing: ", 0), 0u) << message;
+  EXPECT_EQ(test::ReadFile(path), "old\n");
+  EXPECT_EQ(Names(dir), std::set<std::string>{"out.txt"});
+}
+
+TEST(WriteFileAtomically, EmptyPathThrows) {
+  EXPECT_THROW(WriteFileAtomically("", "x"), RuntimeFailure);
+}
+
+TEST(MakeDirectories, CreatesParentsAndRefusesAFileInTheWay) {
+  const std::string dir = test::ScratchDir();
+  MakeDirectories(dir + "/a/b/c");
+  EXPECT_TRUE(fs::is_directory(dir + "/a/b/c"));
+  MakeDirectories(dir + "/a/b/c");  // already there: fine
+  test::WriteFile(dir, "plain", "");
+  const std::string message = FailureOf([&] { MakeDirectories(dir + "/plain/sub"); });
+  EXPECT_EQ(message.rfind(dir + "/plain/sub: cannot create folder", 0), 0u) << message;
+}
+
+}  // namespace
+}  // namespace gf
