@@ -23,6 +23,7 @@
 
 #include "guidefield/core/error.h"
 #include "internal/files.h"
+#include "internal/json_util.h"
 
 namespace gf {
 
@@ -40,19 +41,15 @@ bool Camera::ProjectsInside(const glm::dvec3& world_point) const {
 
 namespace {
 
-using nlohmann::json;
+using json_util::json;
+using json_util::OneLine;
+
+// Cameras are named in messages as ParseCamera names them.
+constexpr json_util::ListNaming kCameraList{"cameras", "camera"};
 
 constexpr double kOrthonormalTolerance = 1e-6;
 constexpr const char* kOmnidirectionalName = "omnidirectional";
 constexpr const char* kPinholeName = "pinhole";
-
-// Messages must stay on one line, whatever a file or a dependency puts in them.
-std::string OneLine(std::string text) {
-  for (char& c : text) {
-    if (c == '\n' || c == '\r') c = ' ';
-  }
-  return text;
-}
 
 // Reads a whole file, or throws InputError "<path>: missing file" and the like.
 std::string ReadWholeFile(const std::string& path) {
@@ -132,61 +129,13 @@ std::string CameraWhere(const std::string& path, std::size_t index, const std::s
 // ---------------------------------------------------------------------------
 // JSON reading.
 
-const char* TypeName(const json& value) { return value.type_name(); }
-
-void RequireOnlyKeys(const json& object, std::initializer_list<const char*> allowed,
-                     const std::string& where) {
-  for (const auto& item : object.items()) {
-    bool known = false;
-    for (const char* key : allowed) known = known || item.key() == key;
-    if (!known) {
-      std::string list;
-      for (const char* key : allowed) list += std::string(list.empty() ? "" : ", ") + key;
-      throw InputError(where + ": unknown key \"" + OneLine(item.key()) + "\" (allowed: " + list +
-                       ")");
-    }
-  }
-}
-
-// `label` is how the value is named in messages, e.g. "position[1]".
-double FiniteNumber(const json& value, const std::string& label, const std::string& where) {
-  if (!value.is_number()) {
-    throw InputError(where + ": " + label + " is not a number (got " + TypeName(value) +
-                     ")");
-  }
-  const double number = value.get<double>();
-  if (!std::isfinite(number)) throw InputError(where + ": " + label + " is not a finite number");
-  return number;
-}
-
-int PositiveInteger(const json& value, const std::string& label, const std::string& where) {
-  if (!value.is_number_integer()) {
-    throw InputError(where + ": " + label + " must be a positive integer (got " +
-                     (value.is_number() ? std::string("a non-integer number") : TypeName(value)) +
-                     ")");
-  }
-  if (value.is_number_unsigned()) {
-    const auto number = value.get<std::uint64_t>();
-    if (number == 0 || number > static_cast<std::uint64_t>(std::numeric_limits<int>::max())) {
-      throw InputError(where + ": " + label + " must be a positive integer that fits in an int");
-    }
-    return static_cast<int>(number);
-  }
-  const auto number = value.get<std::int64_t>();
-  if (number <= 0 || number > std::numeric_limits<int>::max()) {
-    throw InputError(where + ": " + label + " must be a positive integer, got " +
-                     std::to_string(number));
-  }
-  return static_cast<int>(number);
-}
-
 glm::dvec3 ParseVec3(const json& value, const std::string& label, const std::string& where) {
   if (!value.is_array() || value.size() != 3) {
     throw InputError(where + ": " + label + " must be an array of 3 numbers");
   }
   glm::dvec3 result(0.0);
   for (int i = 0; i < 3; ++i) {
-    result[i] = FiniteNumber(value[static_cast<std::size_t>(i)],
+    result[i] = json_util::FiniteValue(value[static_cast<std::size_t>(i)],
                              label + "[" + std::to_string(i) + "]", where);
   }
   return result;
@@ -205,7 +154,7 @@ glm::dmat3 ParseRotation(const json& value, const std::string& where) {
                        "] must be an array of 3 numbers");
     }
     for (std::size_t col = 0; col < 3; ++col) {
-      r[static_cast<glm::length_t>(col)][static_cast<glm::length_t>(row)] = FiniteNumber(
+      r[static_cast<glm::length_t>(col)][static_cast<glm::length_t>(row)] = json_util::FiniteValue(
           row_value[col], "rotation[" + std::to_string(row) + "][" + std::to_string(col) + "]",
           where);
     }
@@ -218,17 +167,18 @@ PinholeIntrinsics ParseIntrinsics(const json& value, const std::string& where) {
   if (!value.is_object()) {
     throw InputError(where + ": intrinsics must be an object {fx, fy, cx, cy, width, height}");
   }
-  RequireOnlyKeys(value, {"fx", "fy", "cx", "cy", "width", "height"}, where + ": intrinsics");
+  json_util::RequireOnlyKeys(value, {"fx", "fy", "cx", "cy", "width", "height"}, where + ": intrinsics");
   for (const char* key : {"fx", "fy", "cx", "cy", "width", "height"}) {
     if (!value.contains(key)) throw InputError(where + ": intrinsics." + key + " is missing");
   }
   PinholeIntrinsics k;
-  k.fx = FiniteNumber(value.at("fx"), "intrinsics.fx", where);
-  k.fy = FiniteNumber(value.at("fy"), "intrinsics.fy", where);
-  k.cx = FiniteNumber(value.at("cx"), "intrinsics.cx", where);
-  k.cy = FiniteNumber(value.at("cy"), "intrinsics.cy", where);
-  k.width = PositiveInteger(value.at("width"), "intrinsics.width", where);
-  k.height = PositiveInteger(value.at("height"), "intrinsics.height", where);
+  k.fx = json_util::FiniteValue(value.at("fx"), "intrinsics.fx", where);
+  k.fy = json_util::FiniteValue(value.at("fy"), "intrinsics.fy", where);
+  k.cx = json_util::FiniteValue(value.at("cx"), "intrinsics.cx", where);
+  k.cy = json_util::FiniteValue(value.at("cy"), "intrinsics.cy", where);
+  constexpr int kMaxSize = std::numeric_limits<int>::max();
+  k.width = json_util::IntegerValue(value.at("width"), "intrinsics.width", 1, kMaxSize, where);
+  k.height = json_util::IntegerValue(value.at("height"), "intrinsics.height", 1, kMaxSize, where);
   ValidateIntrinsics(k, where);
   return k;
 }
@@ -236,17 +186,12 @@ PinholeIntrinsics ParseIntrinsics(const json& value, const std::string& where) {
 Camera ParseCamera(const json& value, std::size_t index, const std::string& path) {
   const std::string bare_where = path + ": camera " + std::to_string(index);
   if (!value.is_object()) {
-    throw InputError(bare_where + ": expected a JSON object (got " + TypeName(value) + ")");
+    throw InputError(bare_where + ": expected a JSON object (got " + value.type_name() + ")");
   }
   Camera camera;
-  camera.name = "camera_" + std::to_string(index);
-  if (value.contains("name")) {
-    const json& name = value.at("name");
-    if (!name.is_string()) throw InputError(bare_where + ": name must be a string");
-    camera.name = name.get<std::string>();
-  }
+  camera.name = json_util::StringOr(value, "name", "camera_" + std::to_string(index), bare_where);
   const std::string where = CameraWhere(path, index, OneLine(camera.name));
-  RequireOnlyKeys(value, {"name", "position", "model", "rotation", "intrinsics"}, where);
+  json_util::RequireOnlyKeys(value, {"name", "position", "model", "rotation", "intrinsics"}, where);
 
   if (!value.contains("position")) throw InputError(where + ": position is missing");
   camera.position = ParseVec3(value.at("position"), "position", where);
@@ -283,108 +228,6 @@ Camera ParseCamera(const json& value, std::size_t index, const std::string& path
   }
   return camera;
 }
-
-// nlohmann rejects a number that overflows a double (1e999) while parsing,
-// with a message that does not say where. This second pass re-parses with a
-// SAX handler that tracks the path to the current value and, on that error,
-// reports e.g. "camera 3 (img_003): position[1]".
-class NumberOverflowLocator : public nlohmann::json_sax<json> {
- public:
-  bool null() override { return Value(); }
-  bool boolean(bool) override { return Value(); }
-  bool number_integer(number_integer_t) override { return Value(); }
-  bool number_unsigned(number_unsigned_t) override { return Value(); }
-  bool number_float(number_float_t, const string_t&) override { return Value(); }
-  bool string(string_t& value) override {
-    // Remember a camera's name for the message.
-    if (!stack_.empty() && !stack_.back().is_array && stack_.back().key == "name") {
-      stack_.back().name = value;
-      stack_.back().has_name = true;
-    }
-    return Value();
-  }
-  bool binary(binary_t&) override { return Value(); }
-  bool start_object(std::size_t) override { return Open(false); }
-  bool key(string_t& value) override {
-    stack_.back().key = value;
-    return true;
-  }
-  bool end_object() override { return Close(); }
-  bool start_array(std::size_t) override { return Open(true); }
-  bool end_array() override { return Close(); }
-  bool parse_error(std::size_t, const std::string& last_token, const json::exception& e) override {
-    located_ = true;
-    overflow_ = e.id == 406;
-    token_ = last_token;
-    return false;
-  }
-
-  // Message for the error found, or "" if none was (or it was not an overflow).
-  std::string Describe() const {
-    if (!located_ || !overflow_) return "";
-    std::size_t first = 0;
-    std::string where;
-    // {"cameras": [ {...} ]}: name the camera as ParseCamera does.
-    if (stack_.size() >= 2 && !stack_[0].is_array && stack_[0].key == "cameras" &&
-        stack_[1].is_array) {
-      const std::size_t index = Child(1);
-      where = "camera " + std::to_string(index);
-      // The name is known only if it came before the bad number.
-      if (stack_.size() >= 3 && !stack_[2].is_array && stack_[2].has_name) {
-        where += " (" + OneLine(stack_[2].name) + ")";
-      }
-      where += ": ";
-      first = 2;
-    }
-    std::string label;
-    for (std::size_t i = first; i < stack_.size(); ++i) {
-      if (stack_[i].is_array) {
-        label += "[" + std::to_string(Child(i)) + "]";
-      } else {
-        label += (label.empty() ? "" : ".") + OneLine(stack_[i].key);
-      }
-    }
-    if (label.empty()) label = "the value";
-    return where + label + " is not a finite number (" + OneLine(token_) +
-           " is out of the range of a double)";
-  }
-
- private:
-  struct Frame {
-    bool is_array = false;
-    std::size_t count = 0;  // arrays: elements seen, including the current one
-    std::string key;        // objects: the current key
-    std::string name;       // objects: the value of "name", if seen
-    bool has_name = false;
-  };
-
-  // Index of the current element of array frame i. Opening a container counts
-  // it in its parent, so an enclosing frame's current element is count − 1;
-  // the innermost frame's failing value was never delivered, so it is count.
-  std::size_t Child(std::size_t i) const {
-    const std::size_t count = stack_[i].count;
-    return (i + 1 == stack_.size()) ? count : count - 1;
-  }
-  bool Value() {
-    if (!stack_.empty() && stack_.back().is_array) ++stack_.back().count;
-    return true;
-  }
-  bool Open(bool is_array) {
-    Value();
-    stack_.push_back(Frame{});
-    stack_.back().is_array = is_array;
-    return true;
-  }
-  bool Close() {
-    stack_.pop_back();
-    return true;
-  }
-
-  std::vector<Frame> stack_;
-  bool located_ = false;
-  bool overflow_ = false;
-  std::string token_;
-};
 
 // ---------------------------------------------------------------------------
 // COLMAP text reading.
@@ -552,33 +395,16 @@ glm::dmat3 QuaternionToMatrix(double w, double x, double y, double z) {
 
 std::vector<Camera> LoadCamerasJson(const std::string& path) {
   const std::string text = ReadWholeFile(path);
-  json root;
-  try {
-    root = json::parse(text);
-  } catch (const json::exception& e) {
-    if (e.id == 406) {  // number overflow (out_of_range): say where
-      NumberOverflowLocator locator;
-      json::sax_parse(text, &locator);
-      const std::string located = locator.Describe();
-      if (!located.empty()) throw InputError(path + ": " + located);
-    }
-    std::string message = e.what();
-    // Drop nlohmann's "[json.exception.parse_error.101] " prefix; keep the rest.
-    const std::size_t bracket = message.find("] ");
-    if (message.rfind("[json.exception.", 0) == 0 && bracket != std::string::npos) {
-      message = message.substr(bracket + 2);
-    }
-    throw InputError(path + ": malformed JSON: " + OneLine(message));
-  }
+  const json root = json_util::Parse(text, path, &kCameraList);
   if (!root.is_object()) {
     throw InputError(path + ": expected a JSON object {\"cameras\": [...]} at top level (got " +
-                     TypeName(root) + ")");
+                     root.type_name() + ")");
   }
-  RequireOnlyKeys(root, {"cameras"}, path);
+  json_util::RequireOnlyKeys(root, {"cameras"}, path);
   if (!root.contains("cameras")) throw InputError(path + ": cameras is missing");
   const json& list = root.at("cameras");
   if (!list.is_array()) {
-    throw InputError(path + ": cameras must be an array (got " + TypeName(list) + ")");
+    throw InputError(path + ": cameras must be an array (got " + list.type_name() + ")");
   }
   if (list.empty()) throw InputError(path + ": cameras is empty (need at least one camera)");
   std::vector<Camera> cameras;

@@ -2,7 +2,6 @@
 
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 
 #include "guidefield/core/error.h"
 #include "internal/files.h"
@@ -82,12 +81,7 @@ Scene Scene::Load(const std::string& path) {
     const json& b = root.at("bounds");
     if (!b.is_array() || b.size() != 4) throw InputError(path + ": bounds must be [xmin, ymin, xmax, ymax]");
     double v[4];
-    for (int i = 0; i < 4; ++i) {
-      if (!b[i].is_number() || !std::isfinite(b[i].get<double>())) {
-        throw InputError(path + ": bounds[" + std::to_string(i) + "] is not a finite number");
-      }
-      v[i] = b[i].get<double>();
-    }
+    for (int i = 0; i < 4; ++i) v[i] = json_util::FiniteValue(b[i], "bounds[" + std::to_string(i) + "]", path);
     settings.bounds = {v[0], v[1], v[2], v[3]};
     have_bounds = true;
   }

@@ -2,7 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
+#include <cstdlib>
 
 #include <glm/geometric.hpp>
 #include <nlohmann/json.hpp>
@@ -265,12 +265,12 @@ ReferenceSet LoadReferenceJson(const std::string& path) {
     }
     if (!known) throw InputError(where + ": unknown kind '" + kind + "'");
     r.phi = json_util::FiniteNumber(p, "phi", where);
+    if (!p.contains("gradient")) throw InputError(where + ": gradient is missing");
     const auto& g = p.at("gradient");
     if (!g.is_array() || g.size() != 3) throw InputError(where + ": gradient must be [dx, dy, dtheta]");
-    for (int i = 0; i < 3; ++i) {
-      if (!g[i].is_number() || !std::isfinite(g[i].get<double>())) throw InputError(where + ": gradient is not finite");
-    }
-    r.gradient = {g[0].get<double>(), g[1].get<double>(), g[2].get<double>()};
+    double gradient[3];
+    for (int i = 0; i < 3; ++i) gradient[i] = json_util::FiniteValue(g[i], "gradient[" + std::to_string(i) + "]", where);
+    r.gradient = {gradient[0], gradient[1], gradient[2]};
     r.error_estimate = json_util::FiniteNumberOr(p, "error_estimate", 0.0, where);
     r.outside_fraction = json_util::FiniteNumberOr(p, "outside_fraction", 0.0, where);
     r.texture = json_util::IntegerOr(p, "texture", -1, where);
