@@ -269,7 +269,9 @@ ReferenceSet LoadReferenceJson(const std::string& path) {
     const auto& g = p.at("gradient");
     if (!g.is_array() || g.size() != 3) throw InputError(where + ": gradient must be [dx, dy, dtheta]");
     double gradient[3];
-    for (int i = 0; i < 3; ++i) gradient[i] = json_util::FiniteValue(g[i], "gradient[" + std::to_string(i) + "]", where);
+    for (int i = 0; i < 3; ++i) {
+      gradient[i] = json_util::FiniteValue(g[i], "gradient[" + std::to_string(i) + "]", where);
+    }
     r.gradient = {gradient[0], gradient[1], gradient[2]};
     r.error_estimate = json_util::FiniteNumberOr(p, "error_estimate", 0.0, where);
     r.outside_fraction = json_util::FiniteNumberOr(p, "outside_fraction", 0.0, where);
