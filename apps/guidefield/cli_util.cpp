@@ -1,38 +1,44 @@
 #include "cli_util.h"
 
-#include <cerrno>
-#include <cmath>
-#include <cstdlib>
-#include <filesystem>
-#include <fstream>
-#include <sstream>
-#include <vector>
+#include <algorithm>
+#include <cstdint>
+#include <limits>
+#include <string_view>
 
 #include "guidefield/core/error.h"
 #include "internal/files.h"
+#include "internal/number.h"
 
 namespace gf::cli {
 
 Pose ParsePose(const std::string& text, const std::string& argument) {
-  std::vector<double> values;
-  std::stringstream stream(text);
-  std::string item;
-  while (std::getline(stream, item, ',')) {
-    const char* begin = item.c_str();
-    char* end = nullptr;
-    errno = 0;
-    const double value = std::strtod(begin, &end);
-    while (end && *end == ' ') ++end;
-    const bool hexadecimal = item.find_first_of("xX") != std::string::npos;  // strtod reads 0x10 as 16
-    if (item.empty() || hexadecimal || end == begin || *end != '\0' || errno == ERANGE || !std::isfinite(value)) {
-      throw InputError(argument + ": '" + text + "' is not X,Y,THETA (three finite numbers: metres, metres, degrees)");
-    }
-    values.push_back(value);
+  double values[3];
+  std::size_t count = 0;
+  bool valid = true;
+  std::size_t begin = 0;
+  for (;;) {
+    const std::size_t comma = text.find(',', begin);
+    const std::size_t length = comma == std::string::npos ? std::string::npos : comma - begin;
+    const std::string_view item = TrimBlanks(std::string_view(text).substr(begin, length));
+    valid = valid && count < 3 && ParseDouble(item, &values[count]) == NumberStatus::kOk;
+    ++count;
+    if (comma == std::string::npos) break;
+    begin = comma + 1;
   }
-  if (values.size() != 3 || (!text.empty() && text.back() == ',')) {
+  if (!valid || count != 3) {
     throw InputError(argument + ": '" + text + "' is not X,Y,THETA (three finite numbers: metres, metres, degrees)");
   }
   return {values[0], values[1], values[2]};
+}
+
+std::optional<int> ParseIndex(const std::string& text, std::size_t count) {
+  if (count == 0) return std::nullopt;
+  const std::size_t last = std::min<std::size_t>(count - 1, std::numeric_limits<int>::max());
+  std::int64_t index = 0;
+  if (ParseInteger(TrimBlanks(text), 0, static_cast<std::int64_t>(last), &index) != NumberStatus::kOk) {
+    return std::nullopt;
+  }
+  return static_cast<int>(index);
 }
 
 void MakeDirectory(const std::string& directory) { MakeDirectories(directory); }

@@ -89,13 +89,12 @@ nlohmann::json SampleJson(const Scene& scene, const FieldEvaluator& field, const
 int ChooseTexture(const std::string& texture, const FieldSample& sample, std::size_t cameras) {
   if (texture == "best") return sample.texture;
   if (texture == "nearest") return sample.nearest_texture;
-  char* end = nullptr;
-  const long index = std::strtol(texture.c_str(), &end, 10);
-  if (texture.empty() || *end != '\0' || index < 0 || static_cast<std::size_t>(index) >= cameras) {
+  const std::optional<int> index = ParseIndex(texture, cameras);
+  if (!index) {
     throw InputError("--texture: '" + texture + "' is not 'best', 'nearest' or a camera index in [0, " +
                      std::to_string(cameras - 1) + "]");
   }
-  return static_cast<int>(index);
+  return *index;
 }
 
 void RequireExtension(const std::string& path, const std::string& ext, const std::string& argument) {

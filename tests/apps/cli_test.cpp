@@ -268,7 +268,8 @@ TEST_F(Cli, EvalPlainTextAgreesWithJson) {
 
 TEST_F(Cli, BadPosesFailWithOneLine) {
   const std::string dir = test::ScratchDir();
-  for (const char* pose : {"1,2", "1,2,3,4", "a,b,c", "nan,0,0", "1e999,0,0", "1,,2", "1,2,3,", "", "1;2;3"}) {
+  for (const char* pose :
+       {"1,2", "1,2,3,4", "a,b,c", "nan,0,0", "1e999,0,0", "1,,2", "1,2,3,", "", "1;2;3", "0x1,0,0", "1,inf,0"}) {
     SCOPED_TRACE(pose);
     const Result r = RunCli(dir, "eval --scene " + Quote(scene_path_) + " --json --pose=" + Quote(pose));
     EXPECT_CLEAN_FAILURE(r);
@@ -335,7 +336,7 @@ TEST_F(Cli, ViewRefusesOtherFormatsAndBadTextures) {
   EXPECT_CLEAN_FAILURE(jpg);
   EXPECT_CONTAINS(jpg.err, "v.jpg");
   EXPECT_FALSE(fs::exists(dir + "/v.jpg"));
-  for (const char* texture : {"44", "2x"}) {
+  for (const char* texture : {"44", "2x", "0x1"}) {
     SCOPED_TRACE(texture);
     const Result t = RunCli(dir, base + "--texture=" + Quote(texture) + " --out " + Quote(dir + "/t.png"));
     EXPECT_CLEAN_FAILURE(t);

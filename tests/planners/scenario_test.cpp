@@ -107,6 +107,25 @@ TEST(ScriptedScenario, EqualTimesLaterRowWins) {
   EXPECT_DOUBLE_EQ(scenario->DurationS(), 1.0);
 }
 
+TEST(ScriptedScenario, NumbersFollowTheTextGrammar) {
+  // docs/scenes.md, "Numbers in text files and arguments": a leading '+' and
+  // blanks around a field are fine; hexadecimal is not a number (strtod read
+  // 0x10 as 16).
+  const std::string dir = test::ScratchDir();
+  const std::string plus = test::WriteFile(dir, "plus.csv", "t,vx,vy,omega\n0, +0.5 ,-.25,+1e1\n");
+  const auto scenario = LoadScriptedScenario(plus, {});
+  const Velocity v = scenario->Input(0.0, {});
+  EXPECT_EQ(v.vx_mps, 0.5);
+  EXPECT_EQ(v.vy_mps, -0.25);
+  EXPECT_EQ(v.omega_dps, 10.0);
+  const std::string hex = test::WriteFile(dir, "hex.csv", "t,vx,vy,omega\n0,0x10,0,0\n");
+  EXPECT_EQ(InputErrorOf([&] { LoadScriptedScenario(hex, {}); }),
+            hex + ":2: column \"vx\": \"0x10\" is not a number");
+  const std::string inf = test::WriteFile(dir, "infinity.csv", "t,vx,vy,omega\n0,0,Infinity,0\n");
+  EXPECT_EQ(InputErrorOf([&] { LoadScriptedScenario(inf, {}); }),
+            inf + ":2: column \"vy\": \"Infinity\" is not finite");
+}
+
 TEST(ScriptedScenario, ErrorsNameFileAndLine) {
   const std::string dir = test::ScratchDir();
   struct Case {

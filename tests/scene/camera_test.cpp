@@ -563,6 +563,27 @@ TEST(Colmap, UnsupportedModelNamesTheLine) {
   EXPECT_CONTAINS(message, "FULL_OPENCV");
 }
 
+TEST(Colmap, NumbersFollowTheTextGrammar) {
+  // docs/scenes.md, "Numbers in text files and arguments": a leading '+' is
+  // a sign (from_chars alone refused it); hexadecimal and inf are errors.
+  const std::string dir = test::ScratchDir();
+  test::WriteFile(dir, "cameras.txt", "+1 PINHOLE +10 10 +5.0 5 5 5\n");
+  test::WriteFile(dir, "images.txt", "1 +1 0 0 0 +0.5 0 0 +1 a.png\n\n");
+  const std::vector<Camera> cameras = LoadColmapText(dir);
+  ASSERT_EQ(cameras.size(), 1u);
+  EXPECT_EQ(cameras[0].intrinsics.width, 10);
+  EXPECT_EQ(cameras[0].intrinsics.fx, 5.0);
+  // R = I, t = (0.5, 0, 0): C = −Rᵀt = (−0.5, 0, 0).
+  EXPECT_EQ(cameras[0].position, glm::dvec3(-0.5, 0.0, 0.0));
+  const std::string image = "1 1 0 0 0 0 0 0 1 a.png\n\n";
+  EXPECT_CONTAINS(ColmapError(dir, "1 PINHOLE 10 10 0x10 5 5 5\n", image, "cameras.txt"),
+                  "cameras.txt:1: parameter 1 of PINHOLE is not a finite number: '0x10'");
+  EXPECT_CONTAINS(ColmapError(dir, "1 PINHOLE 10 10 5 5 5 5\n", "1 1 0 0 0 inf 0 0 1 a.png\n\n", "images.txt"),
+                  "images.txt:1: TX is not a finite number: 'inf'");
+  EXPECT_CONTAINS(ColmapError(dir, "0x1 PINHOLE 10 10 5 5 5 5\n", image, "cameras.txt"),
+                  "cameras.txt:1: CAMERA_ID must be a non-negative integer, got '0x1'");
+}
+
 TEST(Colmap, OtherErrorsNameTheLine) {
   const std::string dir = test::ScratchDir();
   const std::string image = "1 1 0 0 0 0 0 0 1 a.png\n\n";

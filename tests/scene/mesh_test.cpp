@@ -556,6 +556,21 @@ TEST(MeshValidate, ValidObjStillLoads) {
   EXPECT_NEAR(mesh.FaceAreas()[0] + mesh.FaceAreas()[1], 6.0, 1e-12);
 }
 
+TEST(MeshValidate, NumbersFollowTheTextGrammar) {
+  // docs/scenes.md, "Numbers in text files and arguments": decimal, a sign
+  // '+' or '-' allowed; hexadecimal, inf and nan are not numbers.
+  const std::string dir = test::ScratchDir();
+  ExpectTheHandTriangle(
+      Mesh::Load(test::WriteFile(dir, "signs.obj", "v +0 -0. 0e0\nv +2.0 .0 0\nv 0 +1E0 -0\nf 1 2 3\n")));
+  const std::string good = "v 0 0 0\nv 2 0 0\nv 0 1 0\nf 1 2 3\n";
+  ExpectLoadFails(dir, "hex.obj", Replaced(good, "v 2 0 0", "v 0x10 0 0"), 2,
+                  "vertex coordinate '0x10' is not a number");
+  ExpectLoadFails(dir, "inf.obj", Replaced(good, "v 2 0 0", "v 2 Infinity 0"), 2,
+                  "vertex coordinate 'Infinity' is not a finite number");
+  ExpectLoadFails(dir, "hex_count.off", "OFF\n0x3 1 0\n0 0 0\n2 0 0\n0 1 0\n3 0 1 2\n", 2,
+                  "vertex count '0x3' is not a non-negative integer");
+}
+
 TEST(MeshValidate, OffProblemsNameTheLine) {
   const std::string dir = test::ScratchDir();
   const std::string good = "OFF\n3 1 0\n0 0 0\n2 0 0\n0 1 0\n3 0 1 2\n";

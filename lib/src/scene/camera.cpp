@@ -2,7 +2,6 @@
 #include "guidefield/scene/camera.h"
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -24,6 +23,7 @@
 #include "guidefield/core/error.h"
 #include "internal/files.h"
 #include "internal/json_util.h"
+#include "internal/number.h"
 
 namespace gf {
 
@@ -266,19 +266,15 @@ bool IsBlankOrComment(const std::string& line) {
   return first == std::string::npos || line[first] == '#';
 }
 
-// Exact parses (the whole field must be consumed); nullopt-style via bool.
-bool ParseDouble(const std::string& text, double* out) {
-  const char* begin = text.data();
-  const char* end = begin + text.size();
-  const auto result = std::from_chars(begin, end, *out);
-  return result.ec == std::errc() && result.ptr == end && std::isfinite(*out);
-}
+// Fields follow the one number grammar of text inputs (internal/number.h).
+bool FiniteField(const std::string& text, double* out) { return ParseDouble(text, out) == NumberStatus::kOk; }
 
-bool ParseUnsigned(const std::string& text, std::uint64_t* out) {
-  const char* begin = text.data();
-  const char* end = begin + text.size();
-  const auto result = std::from_chars(begin, end, *out);
-  return result.ec == std::errc() && result.ptr == end;
+// An IMAGE_ID or CAMERA_ID: a non-negative integer.
+bool IdField(const std::string& text, std::uint64_t* out) {
+  std::int64_t value = 0;
+  if (ParseInteger(text, 0, std::numeric_limits<std::int64_t>::max(), &value) != NumberStatus::kOk) return false;
+  *out = static_cast<std::uint64_t>(value);
+  return true;
 }
 
 std::string Quoted(const std::string& text) { return "'" + text + "'"; }
@@ -315,7 +311,7 @@ std::map<std::uint64_t, ColmapIntrinsics> ReadColmapCameras(const std::string& p
                        std::to_string(fields.size()));
     }
     std::uint64_t id = 0;
-    if (!ParseUnsigned(fields[0], &id)) {
+    if (!IdField(fields[0], &id)) {
       throw InputError(where + ": CAMERA_ID must be a non-negative integer, got " +
                        Quoted(fields[0]));
     }
@@ -330,9 +326,9 @@ std::map<std::uint64_t, ColmapIntrinsics> ReadColmapCameras(const std::string& p
     int size[2] = {0, 0};
     const char* size_names[2] = {"WIDTH", "HEIGHT"};
     for (int i = 0; i < 2; ++i) {
-      std::uint64_t value = 0;
-      if (!ParseUnsigned(fields[static_cast<std::size_t>(2 + i)], &value) || value == 0 ||
-          value > static_cast<std::uint64_t>(std::numeric_limits<int>::max())) {
+      std::int64_t value = 0;
+      if (ParseInteger(fields[static_cast<std::size_t>(2 + i)], 1, std::numeric_limits<int>::max(), &value) !=
+          NumberStatus::kOk) {
         throw InputError(where + ": " + size_names[i] + " must be a positive integer, got " +
                          Quoted(fields[static_cast<std::size_t>(2 + i)]));
       }
@@ -346,7 +342,7 @@ std::map<std::uint64_t, ColmapIntrinsics> ReadColmapCameras(const std::string& p
     }
     std::vector<double> params(param_count);
     for (std::size_t i = 0; i < param_count; ++i) {
-      if (!ParseDouble(fields[4 + i], &params[i])) {
+      if (!FiniteField(fields[4 + i], &params[i])) {
         throw InputError(where + ": parameter " + std::to_string(i + 1) + " of " + model->name +
                          " is not a finite number: " + Quoted(fields[4 + i]));
       }
@@ -492,20 +488,20 @@ std::vector<Camera> LoadColmapText(const std::string& directory) {
                        std::to_string(fields.size()));
     }
     std::uint64_t image_id = 0;
-    if (!ParseUnsigned(fields[0], &image_id)) {
+    if (!IdField(fields[0], &image_id)) {
       throw InputError(where + ": IMAGE_ID must be a non-negative integer, got " + Quoted(fields[0]));
     }
     static const char* const kNumberNames[7] = {"QW", "QX", "QY", "QZ", "TX", "TY", "TZ"};
     double numbers[7];
     for (int k = 0; k < 7; ++k) {
       const std::string& field = fields[static_cast<std::size_t>(1 + k)];
-      if (!ParseDouble(field, &numbers[k])) {
+      if (!FiniteField(field, &numbers[k])) {
         throw InputError(where + ": " + kNumberNames[k] + " is not a finite number: " +
                          Quoted(field));
       }
     }
     std::uint64_t camera_id = 0;
-    if (!ParseUnsigned(fields[8], &camera_id)) {
+    if (!IdField(fields[8], &camera_id)) {
       throw InputError(where + ": CAMERA_ID must be a non-negative integer, got " +
                        Quoted(fields[8]));
     }

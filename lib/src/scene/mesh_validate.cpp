@@ -3,11 +3,9 @@
 #include <algorithm>
 #include <cctype>
 #include <cfloat>
-#include <charconv>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
-#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -18,6 +16,7 @@
 #include <vector>
 
 #include "guidefield/core/error.h"
+#include "internal/number.h"
 
 namespace gf::detail {
 namespace {
@@ -220,45 +219,17 @@ bool IsBlank(std::string_view line) {
 std::string_view StripComment(std::string_view line) { return line.substr(0, line.find('#')); }
 
 // ---------------------------------------------------------------- numbers
-
-enum class Parsed { kOk, kNotANumber, kOverflow };
-
-// The whole word as a number, as strtod reads it (without hex). 'nan', 'inf'
-// and '1e999' (±HUGE_VAL) parse; the caller checks std::isfinite.
-Parsed ParseDouble(std::string_view word, double& value) {
-  const char* first = word.data();
-  const char* const last = first + word.size();
-  if (first != last && *first == '+') ++first;  // from_chars takes no '+'
-  if (first == last || *first == '+' || (*first == '-' && word[0] == '+')) return Parsed::kNotANumber;
-  const auto [end, ec] = std::from_chars(first, last, value);
-  if (end != last) return Parsed::kNotANumber;
-  if (ec == std::errc::result_out_of_range) {
-    // Overflow or underflow: strtod says which (±HUGE_VAL, or a tiny value).
-    const std::string copy(word);
-    value = std::strtod(copy.c_str(), nullptr);
-    return Parsed::kOk;
-  }
-  return ec == std::errc() ? Parsed::kOk : Parsed::kNotANumber;
-}
-
-// The whole word as a decimal integer.
-Parsed ParseInteger(std::string_view word, std::int64_t& value) {
-  const char* first = word.data();
-  const char* const last = first + word.size();
-  if (first != last && *first == '+') ++first;
-  if (first == last || *first == '+' || (*first == '-' && word[0] == '+')) return Parsed::kNotANumber;
-  const auto [end, ec] = std::from_chars(first, last, value);
-  if (end != last) return Parsed::kNotANumber;
-  if (ec == std::errc::result_out_of_range) return Parsed::kOverflow;
-  return ec == std::errc() ? Parsed::kOk : Parsed::kNotANumber;
-}
+//
+// The one grammar of text inputs (internal/number.h): decimal only, which
+// OpenMesh's stream reading takes too, to the same value.
 
 // A finite number, or fails at the current line: "WHAT 'word' is not ...".
 // A vertex coordinate must also fit in the float the mesh keeps.
 double FiniteNumber(const Source& src, std::string_view word, const std::string& what, bool coordinate) {
   double value = 0.0;
-  if (ParseDouble(word, value) != Parsed::kOk) src.FailHere(what + " " + Quote(word) + " is not a number");
-  if (!std::isfinite(value)) src.FailHere(what + " " + Quote(word) + " is not a finite number");
+  const NumberStatus status = ParseDouble(word, &value);
+  if (status == NumberStatus::kNotFinite) src.FailHere(what + " " + Quote(word) + " is not a finite number");
+  if (status != NumberStatus::kOk) src.FailHere(what + " " + Quote(word) + " is not a number");
   if (coordinate && std::fabs(value) > FLT_MAX) {
     src.FailHere(what + " " + Quote(word) + " does not fit in a 32-bit float");
   }
@@ -267,18 +238,18 @@ double FiniteNumber(const Source& src, std::string_view word, const std::string&
 
 std::int64_t Integer(const Source& src, std::string_view word, const std::string& what) {
   std::int64_t value = 0;
-  if (ParseInteger(word, value) != Parsed::kOk) src.FailHere(what + " " + Quote(word) + " is not an integer");
+  if (ParseInteger(word, &value) != NumberStatus::kOk) src.FailHere(what + " " + Quote(word) + " is not an integer");
   return value;
 }
 
 // A header count: a non-negative integer OpenMesh can index.
 std::int64_t HeaderCount(const Source& src, std::string_view word, const std::string& what) {
   std::int64_t value = 0;
-  const Parsed parsed = ParseInteger(word, value);
-  if (parsed == Parsed::kNotANumber || word[0] == '-' || (parsed == Parsed::kOk && value < 0)) {
+  const NumberStatus parsed = ParseInteger(word, 0, kMaxCount, &value);
+  if (parsed == NumberStatus::kMalformed || word[0] == '-') {
     src.FailHere(what + " " + Quote(word) + " is not a non-negative integer");
   }
-  if (parsed == Parsed::kOverflow || value > kMaxCount) {
+  if (parsed != NumberStatus::kOk) {
     src.FailHere(what + " " + Quote(word) + " is too large (at most " + std::to_string(kMaxCount) + ")");
   }
   return value;
@@ -693,7 +664,7 @@ void ValidateObj(Source& src) {
       for (; words.Next(word); ++n) {
         const std::string_view reference = word.substr(0, word.find('/'));
         std::int64_t index = 0;
-        if (ParseInteger(reference, index) != Parsed::kOk) {
+        if (ParseInteger(reference, &index) != NumberStatus::kOk) {
           src.FailHere("face vertex " + Quote(word) + " does not start with an integer index");
         }
         if (index == 0) src.FailHere("face index 0 is not valid (OBJ indices start at 1)");

@@ -3,17 +3,18 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <limits>
 #include <sstream>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
 #include "guidefield/core/error.h"
 #include "guidefield/sources/sampling.h"
+#include "internal/number.h"
 
 namespace gf {
 
@@ -84,20 +85,14 @@ class ScriptedScenario final : public Scenario {
   std::vector<Velocity> inputs_;  // inputs_[i] holds from times_[i]
 };
 
-std::string Trim(const std::string& text) {
-  const char* space = " \t\r\n\v\f";
-  const std::size_t first = text.find_first_not_of(space);
-  if (first == std::string::npos) return {};
-  const std::size_t last = text.find_last_not_of(space);
-  return text.substr(first, last - first + 1);
-}
-
+// The fields of a CSV line, each without the white space around it.
 std::vector<std::string> SplitFields(const std::string& line) {
   std::vector<std::string> fields;
   std::size_t begin = 0;
   while (true) {
     const std::size_t comma = line.find(',', begin);
-    fields.push_back(Trim(line.substr(begin, comma == std::string::npos ? std::string::npos : comma - begin)));
+    const std::size_t length = comma == std::string::npos ? std::string::npos : comma - begin;
+    fields.emplace_back(TrimBlanks(std::string_view(line).substr(begin, length)));
     if (comma == std::string::npos) break;
     begin = comma + 1;
   }
@@ -309,7 +304,7 @@ std::unique_ptr<Scenario> LoadScriptedScenario(const std::string& path, const Po
   while (std::getline(in, line)) {
     ++line_number;
     if (line_number == 1 && line.compare(0, 3, "\xEF\xBB\xBF") == 0) line.erase(0, 3);  // UTF-8 BOM
-    const std::string trimmed = Trim(line);
+    const std::string_view trimmed = TrimBlanks(line);
     if (trimmed.empty() || trimmed[0] == '#') continue;
     const std::vector<std::string> fields = SplitFields(line);
 
@@ -340,15 +335,14 @@ std::unique_ptr<Scenario> LoadScriptedScenario(const std::string& path, const Po
     for (std::size_t c = 0; c < kRequired.size(); ++c) {
       const std::string& field = fields[column[c]];
       if (field.empty()) fail(line_number, std::string("column \"") + kRequired[c] + "\": empty value");
-      char* end = nullptr;
-      const double value = std::strtod(field.c_str(), &end);
-      if (end != field.c_str() + field.size()) {
-        fail(line_number, std::string("column \"") + kRequired[c] + "\": \"" + field + "\" is not a number");
-      }
-      if (!std::isfinite(value)) {  // nan, inf, or out of range
+      // The one number grammar of text inputs (internal/number.h).
+      const NumberStatus status = ParseDouble(field, &values[c]);
+      if (status == NumberStatus::kNotFinite) {  // nan, inf, or out of range
         fail(line_number, std::string("column \"") + kRequired[c] + "\": \"" + field + "\" is not finite");
       }
-      values[c] = value;
+      if (status != NumberStatus::kOk) {
+        fail(line_number, std::string("column \"") + kRequired[c] + "\": \"" + field + "\" is not a number");
+      }
     }
     Velocity input{values[1], values[2], values[3]};
     const double t = values[0];
