@@ -90,6 +90,13 @@ TEST(ReferenceJson, RefusesMalformedFiles) {
   };
   EXPECT_NE(message("{").find("malformed JSON"), std::string::npos);
   EXPECT_NE(message(R"({"fingerprint": "12", "poses": []})").find("16 hexadecimal"), std::string::npos);
+  for (const char* hex : {"-000000000000001", " 000000000000001", "0x00000000000001", "+000000000000001"}) {
+    EXPECT_NE(message(std::string(R"({"fingerprint": ")") + hex + R"(", "poses": []})").find("16 hexadecimal"),
+              std::string::npos)
+        << hex;
+  }
+  EXPECT_NE(message(R"({"fingerprint": "0000000000000001", "poses": [{"x_m": 1, "y_m": 1, "theta_deg": 0,
+      "kind": "open", "phi": 0.1}]})").find("poses[0]: gradient is missing"), std::string::npos);
   EXPECT_NE(message(R"({"fingerprint": "0000000000000001", "poses": [{"x_m": 1, "y_m": 1, "theta_deg": 0,
       "kind": "sideways", "phi": 0.1, "gradient": [0, 0, 0]}]})").find("unknown kind"), std::string::npos);
   EXPECT_NE(message(R"({"fingerprint": "0000000000000001", "extra": 1, "poses": []})").find("unknown key"),

@@ -1,8 +1,9 @@
 #include "guidefield/study/reference.h"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
-#include <cstdlib>
+#include <system_error>
 
 #include <glm/geometric.hpp>
 #include <nlohmann/json.hpp>
@@ -239,9 +240,11 @@ ReferenceSet LoadReferenceJson(const std::string& path) {
   ReferenceSet set;
   set.command = json_util::StringOr(root, "command", "", path);
   const std::string hex = json_util::StringOr(root, "fingerprint", "", path);
-  char* end = nullptr;
-  set.fingerprint = std::strtoull(hex.c_str(), &end, 16);
-  if (hex.size() != 16 || *end != '\0') throw InputError(path + ": fingerprint must be 16 hexadecimal digits");
+  // Exactly 16 digits: strtoull also took a sign, blanks and "0x".
+  const auto [end, error] = std::from_chars(hex.data(), hex.data() + hex.size(), set.fingerprint, 16);
+  if (hex.size() != 16 || error != std::errc() || end != hex.data() + hex.size()) {
+    throw InputError(path + ": fingerprint must be 16 hexadecimal digits");
+  }
   set.width = json_util::IntegerOr(root, "width", 0, path);
   set.height = json_util::IntegerOr(root, "height", 0, path);
   if (!root.contains("poses") || !root["poses"].is_array()) throw InputError(path + ": missing 'poses' array");
