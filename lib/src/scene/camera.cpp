@@ -135,8 +135,8 @@ glm::dvec3 ParseVec3(const json& value, const std::string& label, const std::str
   }
   glm::dvec3 result(0.0);
   for (int i = 0; i < 3; ++i) {
-    result[i] = json_util::FiniteValue(value[static_cast<std::size_t>(i)],
-                             label + "[" + std::to_string(i) + "]", where);
+    result[i] =
+        json_util::FiniteValue(value[static_cast<std::size_t>(i)], label + "[" + std::to_string(i) + "]", where);
   }
   return result;
 }
