@@ -4,6 +4,8 @@
 #include <exception>
 #include <optional>
 #include <string>
+#include <typeinfo>
+#include <utility>
 
 #include <glm/vec3.hpp>
 #include <gtest/gtest.h>
@@ -22,23 +24,29 @@ std::string WriteFile(const std::string& directory, const std::string& name, con
 // Reads a whole file (for checking what a command wrote).
 std::string ReadFile(const std::string& path);
 
-// Runs `f`, expects a gf::InputError, and returns its message (checked to be
-// one line starting with `prefix`).
-template <typename F>
-std::string InputErrorMessage(const std::string& prefix, F&& f) {
+// Runs `f`, expects an exception of type E (a gf::Error), and returns its
+// message (checked to be one line starting with `prefix`).
+template <typename E, typename F>
+std::string ErrorMessage(const std::string& prefix, F&& f) {
   try {
     f();
-  } catch (const InputError& e) {
+  } catch (const E& e) {
     const std::string message = e.what();
     EXPECT_EQ(message.rfind(prefix, 0), 0u) << "message does not start with " << prefix << ": " << message;
     EXPECT_EQ(message.find('\n'), std::string::npos) << "message is not one line: " << message;
     return message;
   } catch (const std::exception& e) {
-    ADD_FAILURE() << "expected gf::InputError, got another exception: " << e.what();
+    ADD_FAILURE() << "expected " << typeid(E).name() << ", got another exception: " << e.what();
     return "";
   }
-  ADD_FAILURE() << "expected gf::InputError, nothing was thrown";
+  ADD_FAILURE() << "expected " << typeid(E).name() << ", nothing was thrown";
   return "";
+}
+
+// The same for a gf::InputError.
+template <typename F>
+std::string InputErrorMessage(const std::string& prefix, F&& f) {
+  return ErrorMessage<InputError>(prefix, std::forward<F>(f));
 }
 
 // Möller–Trumbore in double, independent of Embree: the distance along

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <set>
 #include <string>
+#include <utility>
 
 #include <gtest/gtest.h>
 
@@ -25,16 +26,10 @@ std::set<std::string> Names(const std::string& directory) {
   return names;
 }
 
-// Runs `write`, expects a RuntimeFailure, and returns its message.
+// The message of `write`, which must throw a RuntimeFailure naming `path`.
 template <typename F>
-std::string FailureOf(F&& write) {
-  try {
-    write();
-  } catch (const RuntimeFailure& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "expected a RuntimeFailure";
-  return "";
+std::string FailureOf(const std::string& path, F&& write) {
+  return test::ErrorMessage<RuntimeFailure>(path + ": ", std::forward<F>(write));
 }
 
 TEST(WriteFileAtomically, WritesTheBytesAndNothingElse) {
@@ -73,9 +68,8 @@ TEST(WriteFileAtomically, ParentIsAFileThrowsNamingThePath) {
   const std::string dir = test::ScratchDir();
   test::WriteFile(dir, "plain", "a file, not a folder");
   const std::string path = dir + "/plain/out.txt";
-  const std::string message = FailureOf([&] { WriteFileAtomically(path, "x"); });
+  const std::string message = FailureOf(path, [&] { WriteFileAtomically(path, "x"); });
   EXPECT_EQ(message.rfind(path + ": cannot write (", 0), 0u) << message;
-  EXPECT_EQ(message.find('\n'), std::string::npos) << message;
   EXPECT_EQ(Names(dir), std::set<std::string>{"plain"});
   EXPECT_EQ(test::ReadFile(dir + "/plain"), "a file, not a folder");
 }
@@ -84,7 +78,7 @@ TEST(WriteFileAtomically, FailedRenameRemovesTheTemporaryFile) {
   // The temporary file is written; renaming it over a non-empty folder fails.
   const std::string dir = test::ScratchDir();
   fs::create_directories(dir + "/taken/inside");
-  const std::string message = FailureOf([&] { WriteFileAtomically(dir + "/taken", "x"); });
+  const std::string message = FailureOf(dir + "/taken", [&] { WriteFileAtomically(dir + "/taken", "x"); });
   EXPECT_EQ(message.rfind(dir + "/taken: cannot write (renaming into place: ", 0), 0u) << message;
   EXPECT_TRUE(fs::is_directory(dir + "/taken/inside"));
   EXPECT_EQ(Names(dir), std::set<std::string>{"taken"});
@@ -101,7 +95,7 @@ TEST(WriteFileAtomically, FailedWriteKeepsTheOldFile) {
   limited.rlim_cur = 1024;
   const auto previous_handler = std::signal(SIGXFSZ, SIG_IGN);  // else the process is killed
   ASSERT_EQ(::setrlimit(RLIMIT_FSIZE, &limited), 0);
-  const std::string message = FailureOf([&] { WriteFileAtomically(path, std::string(64 * 1024, 'n')); });
+  const std::string message = FailureOf(path, [&] { WriteFileAtomically(path, std::string(64 * 1024, 'n')); });
   ::setrlimit(RLIMIT_FSIZE, &saved);
   std::signal(SIGXFSZ, previous_handler);
   EXPECT_EQ(message.rfind(path + ": cannot write (writing: ", 0), 0u) << message;
@@ -119,7 +113,7 @@ TEST(MakeDirectories, CreatesParentsAndRefusesAFileInTheWay) {
   EXPECT_TRUE(fs::is_directory(dir + "/a/b/c"));
   MakeDirectories(dir + "/a/b/c");  // already there: fine
   test::WriteFile(dir, "plain", "");
-  const std::string message = FailureOf([&] { MakeDirectories(dir + "/plain/sub"); });
+  const std::string message = FailureOf(dir + "/plain/sub", [&] { MakeDirectories(dir + "/plain/sub"); });
   EXPECT_EQ(message.rfind(dir + "/plain/sub: cannot create folder", 0), 0u) << message;
 }
 
