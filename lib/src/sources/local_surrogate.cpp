@@ -21,7 +21,6 @@
 // down-weighted samples exceeds kOutlierShareLimit); a jump that only a few
 // samples see is rejected and the answer stays kHigh.
 #include "guidefield/sources/local_surrogate.h"
-#include "internal/ceres.h"
 
 #include <algorithm>
 #include <array>
@@ -30,6 +29,7 @@
 #include <vector>
 
 #include "guidefield/core/error.h"
+#include "internal/ceres.h"
 
 namespace gf {
 namespace {

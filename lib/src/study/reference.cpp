@@ -1,8 +1,9 @@
 #include "guidefield/study/reference.h"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
-#include <fstream>
+#include <system_error>
 
 #include <glm/geometric.hpp>
 #include <nlohmann/json.hpp>
@@ -239,9 +240,11 @@ ReferenceSet LoadReferenceJson(const std::string& path) {
   ReferenceSet set;
   set.command = json_util::StringOr(root, "command", "", path);
   const std::string hex = json_util::StringOr(root, "fingerprint", "", path);
-  char* end = nullptr;
-  set.fingerprint = std::strtoull(hex.c_str(), &end, 16);
-  if (hex.size() != 16 || *end != '\0') throw InputError(path + ": fingerprint must be 16 hexadecimal digits");
+  // Exactly 16 digits: strtoull also took a sign, blanks and "0x".
+  const auto [end, error] = std::from_chars(hex.data(), hex.data() + hex.size(), set.fingerprint, 16);
+  if (hex.size() != 16 || error != std::errc() || end != hex.data() + hex.size()) {
+    throw InputError(path + ": fingerprint must be 16 hexadecimal digits");
+  }
   set.width = json_util::IntegerOr(root, "width", 0, path);
   set.height = json_util::IntegerOr(root, "height", 0, path);
   if (!root.contains("poses") || !root["poses"].is_array()) throw InputError(path + ": missing 'poses' array");
@@ -265,12 +268,14 @@ ReferenceSet LoadReferenceJson(const std::string& path) {
     }
     if (!known) throw InputError(where + ": unknown kind '" + kind + "'");
     r.phi = json_util::FiniteNumber(p, "phi", where);
+    if (!p.contains("gradient")) throw InputError(where + ": gradient is missing");
     const auto& g = p.at("gradient");
     if (!g.is_array() || g.size() != 3) throw InputError(where + ": gradient must be [dx, dy, dtheta]");
+    double gradient[3];
     for (int i = 0; i < 3; ++i) {
-      if (!g[i].is_number() || !std::isfinite(g[i].get<double>())) throw InputError(where + ": gradient is not finite");
+      gradient[i] = json_util::FiniteValue(g[i], "gradient[" + std::to_string(i) + "]", where);
     }
-    r.gradient = {g[0].get<double>(), g[1].get<double>(), g[2].get<double>()};
+    r.gradient = {gradient[0], gradient[1], gradient[2]};
     r.error_estimate = json_util::FiniteNumberOr(p, "error_estimate", 0.0, where);
     r.outside_fraction = json_util::FiniteNumberOr(p, "outside_fraction", 0.0, where);
     r.texture = json_util::IntegerOr(p, "texture", -1, where);
