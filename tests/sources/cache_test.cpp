@@ -26,7 +26,7 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 // The embedding's radius, from its definition in cache.h.
-const double kR = 180.0 / (kPi * kDegreesPerMetre);
+const double kR = 180.0 / (kPi * kPoseMetricDegreesPerMetre);
 double Radians(double degrees) { return degrees * kPi / 180.0; }
 
 

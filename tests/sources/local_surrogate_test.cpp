@@ -16,11 +16,11 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-// ‖a − b‖ over (x, y, θ) with θ per degree weighted by kDegreesPerMetre
+// ‖a − b‖ over (x, y, θ) with θ per degree weighted by kPoseMetricDegreesPerMetre
 // (the norm field_source.h defines for gradients).
 double GradientDistance(const PoseGradient& a, const PoseGradient& b) {
   const double dx = a.d_dx - b.d_dx, dy = a.d_dy - b.d_dy;
-  const double dt = (a.d_dtheta - b.d_dtheta) * kDegreesPerMetre;
+  const double dt = (a.d_dtheta - b.d_dtheta) * kPoseMetricDegreesPerMetre;
   return std::sqrt(dx * dx + dy * dy + dt * dt);
 }
 double GradientNorm(const PoseGradient& a) { return GradientDistance(a, PoseGradient{}); }

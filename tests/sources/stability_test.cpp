@@ -63,7 +63,7 @@ TEST(GradientStability, EveryMethodIsFiniteAndBoundedAtEveryHardPose) {
       }
       EXPECT_LT(std::fabs(g.gradient.d_dx), kBound) << source->Name();
       EXPECT_LT(std::fabs(g.gradient.d_dy), kBound) << source->Name();
-      EXPECT_LT(std::fabs(g.gradient.d_dtheta) * kDegreesPerMetre, kBound) << source->Name();
+      EXPECT_LT(std::fabs(g.gradient.d_dtheta) * kPoseMetricDegreesPerMetre, kBound) << source->Name();
       const bool outside_box = !b.Contains(r.pose.x_m, r.pose.y_m);
       if (source == &global && outside_box) {
         // Asked outside its data, the surrogate says so instead of extrapolating.

@@ -69,8 +69,8 @@ namespace gf {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-// R = 180 / (π · kDegreesPerMetre): one degree of turning ≈ 1/kDegreesPerMetre m.
-constexpr double kRadiusM = 180.0 / (kPi * kDegreesPerMetre);
+// R = 180 / (π · kPoseMetricDegreesPerMetre): one degree of turning ≈ 1/kPoseMetricDegreesPerMetre m.
+constexpr double kRadiusM = 180.0 / (kPi * kPoseMetricDegreesPerMetre);
 
 using Embedded = std::array<double, 4>;
 using Tree = flann::KDTreeSingleIndex<flann::L2<double>>;

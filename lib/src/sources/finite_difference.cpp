@@ -20,7 +20,7 @@ double& Component(PoseGradient& g, int axis) { return axis == 0 ? g.d_dx : axis 
 
 // Weight that makes a per-degree component commensurable with per-metre
 // ones in a norm (field_source.h): ∂Φ/∂θ per degree × degrees per metre.
-double AxisScale(int axis) { return axis == 2 ? kDegreesPerMetre : 1.0; }
+double AxisScale(int axis) { return axis == 2 ? kPoseMetricDegreesPerMetre : 1.0; }
 
 }  // namespace
 
@@ -109,7 +109,7 @@ FieldGradient FiniteDifference::Gradient(const Pose& pose) const {
   result.error_estimate = std::sqrt(error_norm2);
   const PoseGradient& g = result.gradient;
   const double norm = std::sqrt(g.d_dx * g.d_dx + g.d_dy * g.d_dy +
-                                (g.d_dtheta * kDegreesPerMetre) * (g.d_dtheta * kDegreesPerMetre));
+                                (g.d_dtheta * kPoseMetricDegreesPerMetre) * (g.d_dtheta * kPoseMetricDegreesPerMetre));
   if (result.error_estimate > options_.low_confidence_ratio * norm) result.confidence = Confidence::kLow;
   return result;
 }

@@ -2,7 +2,7 @@
 // ∇Φ for Eq. 4, from the cached samples around the query).
 //
 // Around the query p the samples are expressed in local coordinates
-//   u = (Δx, Δy, Δθ / kDegreesPerMetre)   (metres; Δθ the signed smallest
+//   u = (Δx, Δy, Δθ / kPoseMetricDegreesPerMetre)   (metres; Δθ the signed smallest
 //                                          angle difference, so θ = 0/360 is
 //                                          no seam),
 // divided by their largest |u| (the "scaled design"), and the full quadratic
@@ -99,15 +99,15 @@ Scratch& ThreadScratch() {
   return scratch;
 }
 
-// Local coordinates of `pose` around `centre`, metres (θ through kDegreesPerMetre).
+// Local coordinates of `pose` around `centre`, metres (θ through kPoseMetricDegreesPerMetre).
 void Local(const Pose& centre, const Pose& pose, double u[3]) {
   u[0] = pose.x_m - centre.x_m;
   u[1] = pose.y_m - centre.y_m;
-  u[2] = AngleDifferenceDegrees(pose.theta_deg, centre.theta_deg) / kDegreesPerMetre;
+  u[2] = AngleDifferenceDegrees(pose.theta_deg, centre.theta_deg) / kPoseMetricDegreesPerMetre;
 }
 
 Pose FromLocal(const Pose& centre, double u0, double u1, double u2) {
-  return Pose{centre.x_m + u0, centre.y_m + u1, WrapDegrees(centre.theta_deg + u2 * kDegreesPerMetre)};
+  return Pose{centre.x_m + u0, centre.y_m + u1, WrapDegrees(centre.theta_deg + u2 * kPoseMetricDegreesPerMetre)};
 }
 
 // The loss as Ceres applies it: ρ(r²); its derivative ρ'(r²) is the
@@ -173,7 +173,7 @@ std::array<Pose, kStencilSize> Stencil(const Pose& p, double radius_m) {
 
 // The cache's embedding (cache.h), in double precision.
 std::array<double, 4> Embedded(const Pose& pose) {
-  constexpr double kRadius = 180.0 / (3.14159265358979323846 * kDegreesPerMetre);
+  constexpr double kRadius = 180.0 / (3.14159265358979323846 * kPoseMetricDegreesPerMetre);
   const double t = pose.theta_deg * (3.14159265358979323846 / 180.0);
   return {pose.x_m, pose.y_m, kRadius * std::cos(t), kRadius * std::sin(t)};
 }
@@ -378,7 +378,7 @@ Fit FitAt(const CachedField& cache, const LocalSurrogateOptions& options, const 
   const double gu[3] = {beta[1] / scale, beta[2] / scale, beta[3] / scale};  // per metre of u
   fit.gradient.d_dx = gu[0];
   fit.gradient.d_dy = gu[1];
-  fit.gradient.d_dtheta = gu[2] / kDegreesPerMetre;
+  fit.gradient.d_dtheta = gu[2] / kPoseMetricDegreesPerMetre;
   if (!(std::isfinite(fit.phi) && std::isfinite(gu[0]) && std::isfinite(gu[1]) && std::isfinite(gu[2]))) {
     return CentralFallback(cache, p, fit);
   }

@@ -34,7 +34,7 @@ double MicrosecondsSince(Clock::time_point start) {
 }
 
 double ScaledNorm(const PoseGradient& g) {
-  const double t = g.d_dtheta * kDegreesPerMetre;
+  const double t = g.d_dtheta * kPoseMetricDegreesPerMetre;
   return std::sqrt(g.d_dx * g.d_dx + g.d_dy * g.d_dy + t * t);
 }
 
@@ -111,19 +111,19 @@ std::vector<Method> MakeMethods(const FieldEvaluator& field, const StudyOptions&
   for (const auto& e : resolutions) {
     for (double h : steps) {
       methods.push_back({GradientMethodName(GradientMethod::kDirectFd), Format("central %dx%d h=%.3gm/%.3gdeg", e->Options().view.width,
-                                             e->Options().view.height, h, h * kDegreesPerMetre),
-                         fd(e, FdScheme::kCentral, h, h * kDegreesPerMetre, 2), 2});
+                                             e->Options().view.height, h, h * kPoseMetricDegreesPerMetre),
+                         fd(e, FdScheme::kCentral, h, h * kPoseMetricDegreesPerMetre, 2), 2});
     }
   }
   for (double h : steps) {
     // A study-only variant of direct-fd: forward differences, to chart what
     // the central scheme buys.
-    methods.push_back({"forward-fd", Format("160x120 h=%.3gm/%.3gdeg", h, h * kDegreesPerMetre),
-                       fd(e160, FdScheme::kForward, h, h * kDegreesPerMetre, 2), 2});
+    methods.push_back({"forward-fd", Format("160x120 h=%.3gm/%.3gdeg", h, h * kPoseMetricDegreesPerMetre),
+                       fd(e160, FdScheme::kForward, h, h * kPoseMetricDegreesPerMetre, 2), 2});
   }
   for (double h : options.quick ? std::vector<double>{0.05} : std::vector<double>{0.05, 0.1}) {
-    methods.push_back({GradientMethodName(GradientMethod::kRidders), Format("160x120 h0=%.3gm/%.3gdeg levels=5", h, h * kDegreesPerMetre),
-                       fd(e160, FdScheme::kRidders, h, h * kDegreesPerMetre, 5), 1});
+    methods.push_back({GradientMethodName(GradientMethod::kRidders), Format("160x120 h0=%.3gm/%.3gdeg levels=5", h, h * kPoseMetricDegreesPerMetre),
+                       fd(e160, FdScheme::kRidders, h, h * kPoseMetricDegreesPerMetre, 5), 1});
   }
   for (double tolerance : options.quick ? std::vector<double>{0.005} : std::vector<double>{0.001, 0.005, 0.02}) {
     methods.push_back({GradientMethodName(GradientMethod::kCachedFd), Format("160x120 h=0.02m/2deg tol=%.3gm", tolerance),
@@ -213,7 +213,7 @@ void CompareGradients(const PoseGradient& g, const PoseGradient& reference, doub
     *angle_deg = (norm_ref == 0.0 && norm_g == 0.0) ? 0.0 : 90.0;
     return;
   }
-  const double s = kDegreesPerMetre * kDegreesPerMetre;
+  const double s = kPoseMetricDegreesPerMetre * kPoseMetricDegreesPerMetre;
   const double cosine = (g.d_dx * reference.d_dx + g.d_dy * reference.d_dy + s * g.d_dtheta * reference.d_dtheta) /
                         (norm_g * norm_ref);
   *angle_deg = std::acos(std::clamp(cosine, -1.0, 1.0)) * 180.0 / M_PI;

@@ -90,7 +90,7 @@ WalkComparison CompareWalks(const Trajectory& guided, const Trajectory& unguided
     }
     const double cx = g.output.vx_mps - g.input.vx_mps, cy = g.output.vy_mps - g.input.vy_mps;
     const double ct = g.output.omega_dps - g.input.omega_dps;
-    c.mean_correction += std::sqrt(cx * cx + cy * cy + (ct / kDegreesPerMetre) * (ct / kDegreesPerMetre)) / n;
+    c.mean_correction += std::sqrt(cx * cx + cy * cy + (ct / kPoseMetricDegreesPerMetre) * (ct / kPoseMetricDegreesPerMetre)) / n;
     c.max_step_correction_m = std::max(c.max_step_correction_m, std::hypot(cx, cy) * guided.dt_s);
     c.max_step_correction_deg = std::max(c.max_step_correction_deg, std::fabs(ct) * guided.dt_s);
     const double components[3] = {cx, cy, ct};

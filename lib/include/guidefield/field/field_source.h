@@ -53,16 +53,20 @@ struct FieldGradient {
   FieldCost cost;
   Confidence confidence = Confidence::kHigh;
   // The source's own estimate of the gradient's error (same units, as a
-  // norm over (x, y, θ) with θ scaled by 1 m per kDegreesPerMetre degrees);
+  // norm over (x, y, θ) with θ scaled by 1 m per kPoseMetricDegreesPerMetre degrees);
   // 0 if it has none.
   double error_estimate = 0.0;
 };
 
-// Scale that makes metres and degrees commensurable wherever a distance over
-// (x, y, θ) is needed (cache look-ups, error norms, neighbourhoods): one
-// metre of walking counts as much as turning this many degrees. 100°/m: a
-// 0.15 m grid step (the paper's) weighs as much as 15°, close to its 10°.
-inline constexpr double kDegreesPerMetre = 100.0;
+// The pose metric: the scale that makes metres and degrees commensurable
+// wherever a distance over (x, y, θ) is measured (cache look-ups, gradient
+// error norms, neighbourhoods): one metre of walking counts as much as
+// turning this many degrees. 100°/m: a 0.15 m grid step (the paper's) weighs
+// as much as 15°, close to its 10°. It is not the look-ahead planner's
+// LookaheadOptions::degrees_per_metre (300), which prices turning against
+// walking in that planner's cost, a choice of behaviour rather than of
+// measurement.
+inline constexpr double kPoseMetricDegreesPerMetre = 100.0;
 
 class FieldSource {
  public:

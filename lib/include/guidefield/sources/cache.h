@@ -2,9 +2,9 @@
 //
 // Every pose whose value is computed is kept. A query within the tolerance
 // of a stored pose reuses its value. θ is periodic: poses are embedded in
-// 4-D as (x, y, R cos θ, R sin θ) with R = 180 / (π · kDegreesPerMetre)
+// 4-D as (x, y, R cos θ, R sin θ) with R = 180 / (π · kPoseMetricDegreesPerMetre)
 // metres, so that 359° and 1° are neighbours and, for small differences, one
-// degree of turning counts as 1/kDegreesPerMetre metres of walking.
+// degree of turning counts as 1/kPoseMetricDegreesPerMetre metres of walking.
 #pragma once
 
 #include <cstddef>

@@ -32,7 +32,7 @@ struct StudyMeasurement {
   double cold_us = 0.0, warm_us = 0.0;
   double evaluations = 0.0;  // ray-cast Φ evaluations of the cold query
   double value_error = 0.0;  // |Φ − Φ_ref|
-  double gradient_rel_error = 0.0;  // |g − g_ref| / |g_ref|, θ scaled by kDegreesPerMetre
+  double gradient_rel_error = 0.0;  // |g − g_ref| / |g_ref|, θ scaled by kPoseMetricDegreesPerMetre
   double gradient_angle_deg = 0.0;  // angle between g and g_ref (same scaling)
   bool finite = true;
   std::string confidence;
@@ -54,7 +54,7 @@ struct StudyRow {
 };
 
 // Relative norm error and angle between two gradients, θ scaled by
-// kDegreesPerMetre (field_source.h). A zero reference gives relative error
+// kPoseMetricDegreesPerMetre (field_source.h). A zero reference gives relative error
 // |g| (and angle 0 if g is zero too).
 void CompareGradients(const PoseGradient& g, const PoseGradient& reference, double* relative_error,
                       double* angle_deg);

@@ -53,7 +53,7 @@ struct WalkComparison {
   double mean_deviation_m = 0.0;     // distance from the unguided pose at the same t
   double final_deviation_m = 0.0;
   double final_heading_difference_deg = 0.0;
-  double mean_correction = 0.0;      // mean |v_out − v_in| (m/s, with θ scaled by kDegreesPerMetre)
+  double mean_correction = 0.0;      // mean |v_out − v_in| (m/s, with θ scaled by kPoseMetricDegreesPerMetre)
   double max_step_correction_m = 0.0;    // largest translation added by guidance in one step
   double max_step_correction_deg = 0.0;  // largest rotation added in one step
   double chatter_per_s = 0.0;        // sign flips of the correction's components per second
