@@ -5,15 +5,13 @@ set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
-if(NOT CMAKE_BUILD_TYPE)
-  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
-endif()
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(GNUInstallDirs)
 
-# Tests and benchmarks are for guidefield's own developers: on when guidefield
-# is the top-level project, off when another project adds it as a
+# Tests, benchmarks and examples are for guidefield's own developers: on when
+# guidefield is the top-level project, off when another project adds it as a
 # subdirectory (so that a consumer needs neither GoogleTest nor Benchmark).
+# (PROJECT_IS_TOP_LEVEL needs CMake 3.21.)
 if(CMAKE_SOURCE_DIR STREQUAL CMAKE_CURRENT_SOURCE_DIR)
   set(GF_IS_TOP_LEVEL ON)
 else()
@@ -21,8 +19,20 @@ else()
 endif()
 option(GF_BUILD_TESTS "Build the GoogleTest suite" ${GF_IS_TOP_LEVEL})
 option(GF_BUILD_BENCH "Build the Google Benchmark executables" ${GF_IS_TOP_LEVEL})
-option(GF_BUILD_EXAMPLES "Build the example programs" ON)
+option(GF_BUILD_EXAMPLES "Build the example programs" ${GF_IS_TOP_LEVEL})
 option(GF_WERROR "Treat warnings as errors" OFF)
+# Static libraries unless -DBUILD_SHARED_LIBS=ON. The build type and the
+# installed tool's search path for shared libraries are the top-level
+# project's to choose.
+if(GF_IS_TOP_LEVEL)
+  option(BUILD_SHARED_LIBS "Build shared libraries" OFF)
+  if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+    set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+  endif()
+  if(BUILD_SHARED_LIBS AND NOT DEFINED CMAKE_INSTALL_RPATH)
+    set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+  endif()
+endif()
 
 # Every dependency is a Debian package (scripts/install-deps.sh).
 find_package(embree 3 REQUIRED)

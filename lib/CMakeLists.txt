@@ -14,7 +14,9 @@ add_library(guidefield_internal INTERFACE)
 target_include_directories(guidefield_internal INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 
 function(gf_library target export_name)
-  set_target_properties(${target} PROPERTIES EXPORT_NAME ${export_name} POSITION_INDEPENDENT_CODE ON)
+  # A shared build is libguidefield*.so.0.1: SameMinorVersion compatibility.
+  set_target_properties(${target} PROPERTIES EXPORT_NAME ${export_name} POSITION_INDEPENDENT_CODE ON
+    VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
   add_library(guidefield::${export_name} ALIAS ${target})
   target_include_directories(${target} PUBLIC
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

@@ -38,3 +38,48 @@ if(GF_PLANNER_TESTS)
   gtest_discover_tests(guidefield_planner_tests DISCOVERY_TIMEOUT 60
     PROPERTIES ENVIRONMENT "GF_TEST_TMP=${CMAKE_CURRENT_BINARY_DIR}/tmp")
 endif()
+
+# Every public header compiles on its own: first in its translation unit (and
+# twice, for the include guard), warning-free, with only the public include
+# directories (lib/include, planners/include: what `cmake --install` installs).
+set(GF_HEADER_TUS)
+foreach(root ${PROJECT_SOURCE_DIR}/lib/include ${PROJECT_SOURCE_DIR}/planners/include)
+  file(GLOB_RECURSE headers CONFIGURE_DEPENDS RELATIVE ${root} ${root}/guidefield/*.h)
+  foreach(header ${headers})
+    string(MAKE_C_IDENTIFIER ${header} name)
+    set(tu ${CMAKE_CURRENT_BINARY_DIR}/header_check/${name}.cpp)
+    file(CONFIGURE OUTPUT ${tu} CONTENT "#include \"${header}\"\n#include \"${header}\"\n")
+    list(APPEND GF_HEADER_TUS ${tu})
+  endforeach()
+endforeach()
+add_library(guidefield_header_check OBJECT ${GF_HEADER_TUS})
+target_link_libraries(guidefield_header_check PRIVATE guidefield_experiments guidefield_study guidefield_scenes
+  gf_warnings)
+
+# The installed package, used from outside as a library user would
+# (tests/cmake_export/): install this build into an empty prefix, configure
+# and build a separate project against it with find_package(guidefield), and
+# run the example programs it built on a scene made by the installed tool.
+set(GF_EXPORT_DIR ${CMAKE_CURRENT_BINARY_DIR}/cmake_export)
+set(GF_EXPORT_ARGS -DPREFIX=${GF_EXPORT_DIR}/prefix -DCONSUMER_DIR=${GF_EXPORT_DIR}/consumer
+  -DSCENE_DIR=${GF_EXPORT_DIR}/scene)
+# cmake_export.<step> runs that step of cmake_export/steps.cmake.
+function(gf_export_test step)
+  cmake_parse_arguments(arg "" "" "ARGS;SETUP;REQUIRES" ${ARGN})
+  add_test(NAME cmake_export.${step} COMMAND ${CMAKE_COMMAND} -DSTEP=${step} ${GF_EXPORT_ARGS} ${arg_ARGS}
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake_export/steps.cmake)
+  set_tests_properties(cmake_export.${step} PROPERTIES LABELS cmake_export TIMEOUT 900
+    FIXTURES_SETUP "${arg_SETUP}" FIXTURES_REQUIRED "${arg_REQUIRES}")
+endfunction()
+set(GF_EXPORT_TOOLS -DGENERATOR=${CMAKE_GENERATOR} -DCXX=${CMAKE_CXX_COMPILER} -DBUILD_TYPE=${CMAKE_BUILD_TYPE})
+gf_export_test(install ARGS -DBUILD_DIR=${PROJECT_BINARY_DIR} -DCONFIG=$<CONFIG> SETUP gf_installed)
+gf_export_test(configure SETUP gf_consumer_configured REQUIRES gf_installed ARGS ${GF_EXPORT_TOOLS})
+gf_export_test(build SETUP gf_consumer REQUIRES gf_consumer_configured)
+gf_export_test(scene SETUP gf_scene REQUIRES gf_installed)
+gf_export_test(evaluate REQUIRES "gf_consumer;gf_scene")
+gf_export_test(evaluate_bad_args REQUIRES "gf_consumer;gf_scene")
+# Scene 1 on the bathhouse made in memory (evaluate has covered loading a file).
+gf_export_test(walk ARGS -DSCENE_DIR= REQUIRES gf_consumer)
+# guidefield added to another project with add_subdirectory (configured only).
+gf_export_test(subdirectory ARGS ${GF_EXPORT_TOOLS} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+  -DCONSUMER_DIR=${GF_EXPORT_DIR}/subdirectory)
