@@ -25,7 +25,9 @@ if(GF_APP_TESTS)
   target_compile_definitions(guidefield_app_tests PRIVATE
     GF_CLI_PATH="$<TARGET_FILE:guidefield_cli>")
   add_dependencies(guidefield_app_tests guidefield_cli)
-  gtest_discover_tests(guidefield_app_tests DISCOVERY_TIMEOUT 60)
+  # A scratch folder of this build's own: other builds' runs on the same machine use theirs.
+  gtest_discover_tests(guidefield_app_tests DISCOVERY_TIMEOUT 60
+    PROPERTIES ENVIRONMENT "GF_TEST_TMP=${CMAKE_CURRENT_BINARY_DIR}/tmp")
 endif()
 
 # Planners (tests/planners mirrors planners/src).
