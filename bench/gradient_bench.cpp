@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "bench_fixtures.h"
+#include "guidefield/core/random.h"
 #include "guidefield/field/field.h"
 #include "guidefield/scenes/bathhouse.h"
 #include "guidefield/sources/cache.h"

@@ -14,7 +14,7 @@
 #include "guidefield/field/field.h"           // gf::FieldEvaluator
 #include "guidefield/planners/guidance.h"     // gf::GreedyGuidance (Eq. 4-5)
 #include "guidefield/planners/motion.h"       // gf::MotionModel: no walking through walls
-#include "guidefield/planners/scenario.h"     // gf::MakeScene1
+#include "guidefield/planners/scenario.h"     // gf::MakeScene1Scenario
 #include "guidefield/planners/simulation.h"   // gf::Simulate, gf::CompareWalks
 #include "guidefield/scene/scene.h"           // gf::Scene::Load
 #include "guidefield/scenes/bathhouse.h"      // gf::MakeBathhouse

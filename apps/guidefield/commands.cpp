@@ -15,8 +15,8 @@
 
 #include "cli_util.h"
 #include "guidefield/core/error.h"
-#include "guidefield/experiments/comparison.h"
-#include "guidefield/experiments/experiment.h"
+#include "guidefield/experiments/write_comparison.h"
+#include "guidefield/experiments/write_experiment.h"
 #include "guidefield/field/field.h"
 #include "guidefield/field/slice.h"
 #include "guidefield/planners/lookahead.h"

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "guidefield/core/error.h"
+#include "guidefield/core/random.h"
 #include "guidefield/sources/sampling.h"
 #include "scene_fixtures.h"
 

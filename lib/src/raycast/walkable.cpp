@@ -4,6 +4,8 @@
 
 #include <glm/geometric.hpp>
 
+#include "guidefield/core/random.h"
+
 namespace gf {
 namespace {
 // True if the first face along the ray is seen from behind.
@@ -35,6 +37,19 @@ bool IsWalkable(const Scene& scene, const Raycaster& raycaster, double x_m, doub
     back_faces += MeetsBackFace(scene, raycaster, eye, {std::cos(angle), std::sin(angle), 0.0}) ? 1 : 0;
   }
   return back_faces < 5;
+}
+
+std::vector<Pose> RandomWalkablePoses(const Scene& scene, const Raycaster& raycaster, std::size_t count,
+                                      std::uint64_t seed) {
+  const Bounds& b = scene.Settings().bounds;
+  SeededRandom random(seed);
+  std::vector<Pose> poses;
+  for (std::size_t draws = 0; poses.size() < count && draws < 50 * count; ++draws) {
+    const double x = random.Uniform(b.xmin, b.xmax), y = random.Uniform(b.ymin, b.ymax);
+    const double theta = random.Uniform(0.0, 360.0);
+    if (IsWalkable(scene, raycaster, x, y)) poses.push_back({x, y, theta});
+  }
+  return poses;
 }
 
 }  // namespace gf

@@ -10,6 +10,7 @@
 #include <tbb/parallel_for.h>
 
 #include "guidefield/core/error.h"
+#include "guidefield/core/random.h"
 #include "guidefield/raycast/walkable.h"
 #include "guidefield/sources/direct_field.h"
 #include "guidefield/sources/finite_difference.h"

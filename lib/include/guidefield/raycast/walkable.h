@@ -9,6 +9,11 @@
 // object; one grazing a corner may do so by accident).
 #pragma once
 
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "guidefield/core/pose.h"
 #include "guidefield/raycast/raycaster.h"
 #include "guidefield/scene/scene.h"
 
@@ -20,5 +25,11 @@ struct WalkableOptions {
 
 bool IsWalkable(const Scene& scene, const Raycaster& raycaster, double x_m, double y_m,
                 const WalkableOptions& options = {});
+
+// `count` poses drawn uniformly over the bounds × [0°, 360°), keeping the
+// walkable ones (IsWalkable), in draw order. Fewer if after 50·count draws
+// not enough were walkable.
+std::vector<Pose> RandomWalkablePoses(const Scene& scene, const Raycaster& raycaster, std::size_t count,
+                                      std::uint64_t seed);
 
 }  // namespace gf

@@ -7,19 +7,13 @@
 #include <vector>
 
 #include "guidefield/core/progress.h"
-#include "guidefield/core/random.h"
+#include "guidefield/raycast/walkable.h"  // RandomWalkablePoses, used with SampleField
 #include "guidefield/field/field_source.h"
 #include "guidefield/raycast/raycaster.h"
 #include "guidefield/scene/scene.h"
 #include "guidefield/sources/cache.h"
 
 namespace gf {
-
-// `count` poses drawn uniformly over the bounds × [0°, 360°), keeping the
-// walkable ones (walkable.h), in draw order. Fewer if after 50·count draws
-// not enough were walkable.
-std::vector<Pose> RandomWalkablePoses(const Scene& scene, const Raycaster& raycaster, std::size_t count,
-                                      std::uint64_t seed);
 
 // Φ at every pose through `source` (usually a cache), on TBB threads, with a
 // progress reported under `label`. Sample n belongs to pose n.

@@ -1,18 +1,13 @@
-#include "guidefield/experiments/comparison.h"
+#include "guidefield/planners/comparison.h"
 
 #include <algorithm>
 #include <cmath>
-#include <sstream>
 
-#include <nlohmann/json.hpp>
 #include <tbb/parallel_for.h>
 
 #include "guidefield/core/error.h"
-#include "guidefield/field/slice.h"
+#include "guidefield/raycast/walkable.h"
 #include "guidefield/planners/scenario.h"
-#include "guidefield/sources/sampling.h"
-#include "guidefield/viz/report.h"
-#include "internal/files.h"
 #include "internal/progress_reporter.h"
 
 namespace gf {
@@ -111,79 +106,6 @@ ComparisonResult RunComparison(const std::vector<GuidanceMethod>& methods, const
     result.table["batch"][name] = MeanOf(runs, pooled);
   }
   return result;
-}
-
-void WriteComparison(const std::string& directory, const ComparisonResult& result, const FieldEvaluator& evaluator,
-                     const ProgressCallback& progress) {
-  MakeDirectories(directory);
-  nlohmann::ordered_json summary;
-  for (const std::string scenario : {"scene1", "scene2", "batch"}) {
-    for (const auto& [method, c] : result.table.at(scenario)) {
-      summary[scenario][method] = {{"mean_phi", c.mean_phi},
-                                   {"max_phi", c.max_phi},
-                                   {"reversal_fraction", c.reversal_fraction},
-                                   {"mean_deviation_m", c.mean_deviation_m},
-                                   {"final_deviation_m", c.final_deviation_m},
-                                   {"mean_correction", c.mean_correction},
-                                   {"chatter_per_s", c.chatter_per_s},
-                                   {"step_ms_median", c.step_ms_median},
-                                   {"step_ms_p99", c.step_ms_p99}};
-    }
-  }
-  WriteFileAtomically(directory + "/summary.json", summary.dump(2) + "\n");
-  const Rgb palette[] = {{255, 255, 255}, {230, 40, 40}, {255, 160, 0}, {60, 200, 255}, {255, 80, 220}, {120, 255, 120}};
-  for (const auto& [scene, walks] : result.walks) {
-    std::vector<std::string> names;
-    for (const auto& [name, t] : walks) names.push_back(name);
-    std::ostringstream csv;
-    csv.precision(9);
-    csv << "t";
-    for (const std::string& name : names) csv << ',' << name;
-    csv << '\n';
-    const std::size_t rows = walks.at(kNone).rows.size();
-    for (std::size_t k = 0; k < rows; ++k) {
-      csv << walks.at(kNone).rows[k].t_s;
-      for (const std::string& name : names) csv << ',' << walks.at(name).rows[std::min(k, walks.at(name).rows.size() - 1)].phi;
-      csv << '\n';
-    }
-    WriteFileAtomically(directory + "/phi_t_" + scene + ".csv", csv.str());
-    std::vector<ChartSeries> series;
-    for (std::size_t i = 0; i < names.size(); ++i) series.push_back({static_cast<int>(i) + 2, names[i]});
-    WriteLineChart(directory, "phi_t_" + scene, "phi_t_" + scene + ".csv", "Phi of the view over time: " + scene,
-                   "t (s)", "Phi of the rendered view", series);
-    SliceOptions slice_options;
-    slice_options.theta_deg = walks.at(kNone).rows.front().pose.theta_deg;
-    slice_options.progress = progress;
-    const FieldSlice slice = ComputeSlice(evaluator, slice_options);
-    std::vector<PathOverlay> paths;
-    const char* const colour_names[] = {"white", "red", "orange", "blue", "pink", "green"};
-    std::string legend = scene + ":";
-    for (std::size_t i = 0; i < names.size(); ++i) {
-      legend += " " + names[i] + " " + colour_names[i % 6] + (i + 1 < names.size() ? "," : "");
-      PathOverlay overlay;
-      for (const TrajectoryRow& r : walks.at(names[i]).rows) overlay.poses.push_back(r.pose);
-      overlay.colour = palette[i % 6];
-      paths.push_back(overlay);
-    }
-    WriteSliceWithPathsPng(directory + "/paths_" + scene + ".png", slice, evaluator.GetScene(), legend, paths);
-  }
-  std::ostringstream csv;
-  csv.precision(9);
-  csv << "walk";
-  for (const auto& [name, v] : result.batch_mean_phi) csv << ',' << name;
-  csv << '\n';
-  const std::size_t walks = result.batch_mean_phi.begin()->second.size();
-  for (std::size_t w = 0; w < walks; ++w) {
-    csv << w;
-    for (const auto& [name, v] : result.batch_mean_phi) csv << ',' << v[w];
-    csv << '\n';
-  }
-  WriteFileAtomically(directory + "/batch_mean_phi.csv", csv.str());
-  std::vector<ChartSeries> series;
-  int column = 2;
-  for (const auto& [name, v] : result.batch_mean_phi) series.push_back({column++, name});
-  WriteLineChart(directory, "batch_mean_phi", "batch_mean_phi.csv", "Mean Phi of each random walk, per method", "walk",
-                 "mean Phi over the walk", series);
 }
 
 }  // namespace gf

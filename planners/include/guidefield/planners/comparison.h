@@ -1,6 +1,8 @@
 // guidefield — every guidance method on the same walks: no
 // guidance, greedy Eq. 4–5, look-ahead (Ceres, sampling) and, where given,
 // the offline optimum, on Scene 1, Scene 2 and a seeded batch of walks.
+// Its files and charts are written by guidefield::experiments
+// (experiments/write_comparison.h).
 #pragma once
 
 #include <functional>
@@ -10,7 +12,6 @@
 #include <vector>
 
 #include "guidefield/core/progress.h"
-#include "guidefield/field/field.h"
 #include "guidefield/planners/planner.h"
 #include "guidefield/planners/simulation.h"
 
@@ -47,11 +48,5 @@ ComparisonResult RunComparison(const std::vector<GuidanceMethod>& methods, const
                                const MotionModel& motion, const ViewJudge& judge,
                                const ComparisonOptions& options);
 
-// summary.json with, for each scenario and method, the keys mean_phi,
-// max_phi, reversal_fraction, mean_deviation_m, final_deviation_m,
-// mean_correction, chatter_per_s, step_ms_median, step_ms_p99; phi_t_<scene>.csv
-// and charts; paths_<scene>.png over Φ; batch_mean_phi.csv and its chart.
-void WriteComparison(const std::string& directory, const ComparisonResult& result, const FieldEvaluator& evaluator,
-                     const ProgressCallback& progress);
 
 }  // namespace gf

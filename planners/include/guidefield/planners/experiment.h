@@ -1,5 +1,7 @@
 // guidefield — the paper's experiment (Sect. 4.2): one scenario walked with
-// and without guidance, compared, and drawn as the paper's Fig. 6 and 7.
+// and without guidance and compared; and batches of seeded random walks.
+// Their files and pictures (the paper's Fig. 6 and 7) are written by
+// guidefield::experiments (experiments/write_experiment.h).
 #pragma once
 
 #include <cstdint>
@@ -9,7 +11,6 @@
 #include <vector>
 
 #include "guidefield/core/progress.h"
-#include "guidefield/field/field.h"
 #include "guidefield/planners/guidance.h"
 #include "guidefield/planners/simulation.h"
 
@@ -26,14 +27,6 @@ struct ExperimentResult {
 ExperimentResult RunExperiment(const Scenario& scenario, Planner& planner, const FieldSource& field_for_unguided,
                                const MotionModel& motion, const ViewJudge& judge, double dt_s);
 
-// Writes into `directory`: trajectory.csv (the guided walk, or the unguided
-// one if `guided_is_primary` is false), trajectory_guided.csv,
-// trajectory_unguided.csv, phi_t.csv with phi_t.svg/png (Fig. 6b/7b),
-// paths.png over a Φ slice at the start heading with the cameras (Fig.
-// 6a/7a), views_guided_tN.png and views_unguided_tN.png at t = 0, 1, 2, ...
-// s (Fig. 6c/7c), and comparison.json.
-void WriteExperiment(const std::string& directory, const ExperimentResult& result, const FieldEvaluator& evaluator,
-                     bool guided_is_primary, const ProgressCallback& progress);
 
 // N seeded random walks, each with and without guidance (batch statistics).
 struct BatchOptions {
@@ -58,8 +51,5 @@ std::vector<BatchWalk> RunBatch(const std::function<std::unique_ptr<Planner>()>&
                                 const FieldSource& values, const MotionModel& motion, const ViewJudge& judge,
                                 const BatchOptions& options);
 
-// batch.csv (one row per walk) and batch.gp with batch.svg/png: the
-// distributions of the mean-Φ reduction and of the mean deviation.
-void WriteBatch(const std::string& directory, const std::vector<BatchWalk>& walks);
 
 }  // namespace gf
