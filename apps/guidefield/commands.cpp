@@ -5,7 +5,6 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
-#include <fstream>
 #include <algorithm>
 #include <mutex>
 #include <sstream>
@@ -114,10 +113,12 @@ void RequireWritable(const std::string& path, const std::string& argument) {
   MakeParentDirectory(path);
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec)) throw InputError(argument + ": '" + path + "' is a folder");
+  // A probe written the way the output will be (internal/files.h), then removed.
   const std::string probe = path + ".probe";
-  {
-    std::ofstream out(probe, std::ios::binary);
-    if (!out) throw InputError(argument + ": cannot write '" + path + "'");
+  try {
+    WriteTextFile(probe, "");
+  } catch (const Error&) {
+    throw InputError(argument + ": cannot write '" + path + "'");
   }
   std::filesystem::remove(probe, ec);
 }

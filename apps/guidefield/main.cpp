@@ -2,15 +2,52 @@
 // subcommand and hands them to commands.cpp; every failure is one line on
 // stderr and a non-zero exit.
 #include <exception>
+#include <cstdint>
 #include <iostream>
+#include <limits>
+#include <string>
 
 #include <CLI/CLI.hpp>
 
 #include "commands.h"
 #include "guidefield/core/error.h"
 #include "guidefield/store/field_store.h"
+#include "internal/number.h"
 
 namespace {
+
+// Numbers in arguments follow the one grammar of every text input
+// (docs/scenes.md, internal/number.h) rather than CLI11's, which takes
+// "0x10" and "inf": every numeric option of every subcommand is checked on
+// its text before CLI11 converts it.
+void RequireNumberGrammar(CLI::App* command) {
+  for (CLI::Option* option : command->get_options()) {
+    // The type name starts with the value's kind; validators may add their
+    // own description after it ("INT:INT in [0 - 1024]").
+    const std::string type = option->get_type_name();
+    const auto starts = [&type](const char* kind) { return type.rfind(kind, 0) == 0; };
+    const bool is_unsigned = starts("UINT");
+    const bool is_integer = starts("INT") || is_unsigned;
+    if (!is_integer && !starts("FLOAT")) continue;
+    option->check(CLI::Validator(
+        [is_integer, is_unsigned](std::string& text) -> std::string {
+          std::int64_t integer = 0;
+          double number = 0.0;
+          const std::int64_t lowest = is_unsigned ? 0 : std::numeric_limits<std::int64_t>::min();
+          const gf::NumberStatus status =
+              is_integer ? gf::ParseInteger(text, lowest, std::numeric_limits<std::int64_t>::max(), &integer)
+                         : gf::ParseDouble(text, &number);
+          if (status == gf::NumberStatus::kOk) return {};
+          if (status == gf::NumberStatus::kNotFinite) return "'" + text + "' is not a finite number";
+          if (status == gf::NumberStatus::kOutOfRange) {
+            return "'" + text + "' is out of range" + std::string(is_unsigned ? " (0 or more)" : "");
+          }
+          return "'" + text + "' is not " + (is_integer ? "a decimal integer" : "a decimal number");
+        },
+        "", "number grammar"));
+  }
+  for (CLI::App* sub : command->get_subcommands({})) RequireNumberGrammar(sub);
+}
 
 void AddFieldOverrides(CLI::App* command, gf::cli::FieldOverrides* overrides) {
   command->add_option("--metric", overrides->metric, "proposed (Eq. 2) or ulr (Eq. 1); default: the scene's")
@@ -169,6 +206,7 @@ int main(int argc, char** argv) {
   demo->add_option("--seed", demo_args.seed, "seed of the reference scene");
   demo->add_option("--threads", demo_args.threads, "worker threads (0 = all cores)")->check(CLI::Range(0, 1024));
 
+  RequireNumberGrammar(&app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

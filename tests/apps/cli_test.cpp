@@ -245,6 +245,40 @@ TEST_F(Cli, EvalWidthAndHeight) {
   EXPECT_CLEAN_FAILURE(RunCli(dir, "eval --scene " + Quote(scene_path_) + " --pose 2,4,90 --height 16385"));
 }
 
+// Numbers in arguments follow the grammar of every text input (docs/scenes.md),
+// not the command-line parser's own, which reads hexadecimal and "inf".
+TEST_F(Cli, NumericOptionsFollowTheNumberGrammar) {
+  const std::string dir = test::ScratchDir();
+  const json j = Eval(dir, "--pose 2,4,90 --width +40 --height 30");  // a leading + is decimal
+  EXPECT_EQ(j.at("width"), 40);
+  const std::string eval = "eval --scene " + Quote(scene_path_) + " --pose 2,4,90 ";
+  const struct {
+    std::string arguments, flag, complaint;
+  } bad[] = {{"--width 0x28", "--width", "not a decimal integer"},
+             {"--threads 0x2", "--threads", "not a decimal integer"}};
+  for (const auto& b : bad) {
+    const Result r = RunCli(dir, eval + b.arguments);
+    EXPECT_CLEAN_FAILURE(r);
+    EXPECT_CONTAINS(r.err, b.flag);
+    EXPECT_CONTAINS(r.err, b.complaint);
+  }
+  const std::string simulate = "simulate --scene " + Quote(scene_path_) + " --scenario scene1 --out " +
+                               Quote(dir + "/sim") + " ";
+  for (const std::string dt : {"inf", "nan", "1e999"}) {
+    const Result r = RunCli(dir, simulate + "--dt " + dt);
+    EXPECT_CLEAN_FAILURE(r);
+    EXPECT_CONTAINS(r.err, "--dt: '" + dt + "' is not a finite number");
+  }
+  const Result hex = RunCli(dir, simulate + "--dt 0x1p-7");
+  EXPECT_CLEAN_FAILURE(hex);
+  EXPECT_CONTAINS(hex.err, "not a decimal number");
+  const Result negative_seed = RunCli(dir, "batch --scene " + Quote(scene_path_) + " --seed -1 --out " + Quote(dir + "/b"));
+  EXPECT_CLEAN_FAILURE(negative_seed);
+  EXPECT_CONTAINS(negative_seed.err, "--seed");
+  EXPECT_FALSE(fs::exists(dir + "/sim"));
+  EXPECT_FALSE(fs::exists(dir + "/b"));
+}
+
 TEST_F(Cli, EvalThreadsDoNotChangeTheResult) {
   const std::string dir = test::ScratchDir();
   const json one = Eval(dir, "--pose 1.5,4.5,200 --width 40 --height 30 --threads 1");
@@ -580,11 +614,20 @@ TEST_F(Cli, CompareWritesEveryScenarioAndMethod) {
 
 TEST_F(Cli, CompareRefusesBadPlannerSettingsBeforeWork) {
   const std::string dir = test::ScratchDir();
-  for (const char* flags : {"--horizon 0", "--lambda-reversal -1", "--phi-reference nan", "--plan-cap-mps 0"}) {
-    SCOPED_TRACE(flags);
-    const Result r = RunCli(dir, "compare --scene " + Quote(scene_path_) + " " + flags + " --out " + Quote(dir + "/cmp"));
+  // A non-finite value is refused by the number grammar, naming its flag;
+  // finite values out of range by the planner settings' check.
+  const struct {
+    const char* flags;
+    const char* names;
+  } cases[] = {{"--horizon 0", "--horizon/--lambda-*"},
+               {"--lambda-reversal -1", "--horizon/--lambda-*"},
+               {"--phi-reference nan", "--phi-reference: 'nan' is not a finite number"},
+               {"--plan-cap-mps 0", "--horizon/--lambda-*"}};
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.flags);
+    const Result r = RunCli(dir, "compare --scene " + Quote(scene_path_) + " " + c.flags + " --out " + Quote(dir + "/cmp"));
     EXPECT_CLEAN_FAILURE(r);
-    EXPECT_CONTAINS(r.err, "--horizon/--lambda-*");
+    EXPECT_CONTAINS(r.err, c.names);
     EXPECT_FALSE(fs::exists(dir + "/cmp/summary.json"));
   }
 }
