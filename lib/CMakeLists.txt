@@ -25,7 +25,7 @@ function(gf_library target export_name)
 endfunction()
 
 file(GLOB GF_CORE_SOURCES CONFIGURE_DEPENDS
-  src/core/*.cpp src/scene/*.cpp src/raycast/*.cpp src/field/*.cpp src/sources/*.cpp src/store/*.cpp
+  src/core/*.cpp src/scene/*.cpp src/scene/io/*.cpp src/raycast/*.cpp src/field/*.cpp src/sources/*.cpp src/store/*.cpp
   src/internal/*.cpp)
 add_library(guidefield ${GF_CORE_SOURCES})
 gf_library(guidefield guidefield)

@@ -240,7 +240,7 @@ TEST(MeshLoad, PlyWhoseFaceNamesAMissingVertexIsAnInputError) {
 }
 
 // ---------------------------------------------------------------------------
-// The check before OpenMesh reads a file (lib/src/mesh_validate.cpp): a bad
+// The check before OpenMesh reads a file (lib/src/scene/io/): a bad
 // file is an InputError "PATH:LINE: what" ("PATH: what" where no line
 // applies), at once.
 

@@ -15,7 +15,7 @@
 
 #include "guidefield/core/error.h"
 #include "internal/files.h"
-#include "mesh_validate.h"
+#include "scene/io/mesh_scan.h"
 
 namespace gf {
 namespace {

@@ -1,0 +1,267 @@
+// guidefield — cameras from a COLMAP text model (cameras.txt, images.txt).
+#include "guidefield/scene/camera.h"
+#include "internal/files.h"
+#include "scene/io/camera_common.h"
+
+namespace gf {
+namespace {
+
+// The helpers this file shares with the other camera reader.
+using namespace detail::camera_io;
+
+// ---------------------------------------------------------------------------
+// COLMAP text reading.
+
+struct TextLine {
+  int number = 0;  // 1-based
+  std::string text;
+};
+
+std::vector<TextLine> SplitLines(const std::string& text) {
+  std::vector<TextLine> lines;
+  std::size_t start = 0;
+  int number = 1;
+  while (start < text.size()) {
+    std::size_t end = text.find('\n', start);
+    if (end == std::string::npos) end = text.size();
+    std::string line = text.substr(start, end - start);
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    lines.push_back({number, std::move(line)});
+    ++number;
+    start = end + 1;
+  }
+  return lines;
+}
+
+std::vector<std::string> Fields(const std::string& line) {
+  std::vector<std::string> fields;
+  std::istringstream in(line);
+  std::string field;
+  while (in >> field) fields.push_back(field);
+  return fields;
+}
+
+bool IsBlankOrComment(const std::string& line) {
+  const std::size_t first = line.find_first_not_of(" \t\v\f");
+  return first == std::string::npos || line[first] == '#';
+}
+
+// Fields follow the one number grammar of text inputs (internal/number.h).
+bool FiniteField(const std::string& text, double* out) { return ParseDouble(text, out) == NumberStatus::kOk; }
+
+// An IMAGE_ID or CAMERA_ID: a non-negative integer.
+bool IdField(const std::string& text, std::uint64_t* out) {
+  std::int64_t value = 0;
+  if (ParseInteger(text, 0, std::numeric_limits<std::int64_t>::max(), &value) != NumberStatus::kOk) return false;
+  *out = static_cast<std::uint64_t>(value);
+  return true;
+}
+
+std::string Quoted(const std::string& text) { return "'" + text + "'"; }
+
+struct ColmapIntrinsics {
+  PinholeIntrinsics pinhole;
+  int line = 0;
+};
+
+struct ColmapModel {
+  const char* name;
+  int param_count;
+  const char* param_names;
+  bool single_focal;  // params start "f cx cy" rather than "fx fy cx cy"
+};
+
+constexpr ColmapModel kColmapModels[] = {
+    {"SIMPLE_PINHOLE", 3, "f cx cy", true},
+    {"PINHOLE", 4, "fx fy cx cy", false},
+    {"SIMPLE_RADIAL", 4, "f cx cy k", true},
+    {"RADIAL", 5, "f cx cy k1 k2", true},
+    {"OPENCV", 8, "fx fy cx cy k1 k2 p1 p2", false},
+};
+
+std::map<std::uint64_t, ColmapIntrinsics> ReadColmapCameras(const std::string& path) {
+  const std::string text = ReadWholeFile(path);
+  std::map<std::uint64_t, ColmapIntrinsics> cameras;
+  for (const TextLine& line : SplitLines(text)) {
+    if (IsBlankOrComment(line.text)) continue;
+    const std::string where = path + ":" + std::to_string(line.number);
+    const std::vector<std::string> fields = Fields(line.text);
+    if (fields.size() < 4) {
+      throw InputError(where + ": expected at least 4 fields (CAMERA_ID MODEL WIDTH HEIGHT PARAMS...), got " +
+                       std::to_string(fields.size()));
+    }
+    std::uint64_t id = 0;
+    if (!IdField(fields[0], &id)) {
+      throw InputError(where + ": CAMERA_ID must be a non-negative integer, got " +
+                       Quoted(fields[0]));
+    }
+    const ColmapModel* model = nullptr;
+    for (const ColmapModel& candidate : kColmapModels) {
+      if (fields[1] == candidate.name) model = &candidate;
+    }
+    if (model == nullptr) {
+      throw InputError(where + ": unsupported camera model " + Quoted(fields[1]) +
+                       " (supported: SIMPLE_PINHOLE, PINHOLE, SIMPLE_RADIAL, RADIAL, OPENCV)");
+    }
+    int size[2] = {0, 0};
+    const char* size_names[2] = {"WIDTH", "HEIGHT"};
+    for (int i = 0; i < 2; ++i) {
+      std::int64_t value = 0;
+      if (ParseInteger(fields[static_cast<std::size_t>(2 + i)], 1, std::numeric_limits<int>::max(), &value) !=
+          NumberStatus::kOk) {
+        throw InputError(where + ": " + size_names[i] + " must be a positive integer, got " +
+                         Quoted(fields[static_cast<std::size_t>(2 + i)]));
+      }
+      size[i] = static_cast<int>(value);
+    }
+    const std::size_t param_count = fields.size() - 4;
+    if (param_count != static_cast<std::size_t>(model->param_count)) {
+      throw InputError(where + ": " + model->name + " expects " +
+                       std::to_string(model->param_count) + " parameters (" + model->param_names +
+                       "), got " + std::to_string(param_count));
+    }
+    std::vector<double> params(param_count);
+    for (std::size_t i = 0; i < param_count; ++i) {
+      if (!FiniteField(fields[4 + i], &params[i])) {
+        throw InputError(where + ": parameter " + std::to_string(i + 1) + " of " + model->name +
+                         " is not a finite number: " + Quoted(fields[4 + i]));
+      }
+    }
+    PinholeIntrinsics k;
+    k.width = size[0];
+    k.height = size[1];
+    if (model->single_focal) {
+      k.fx = k.fy = params[0];
+      k.cx = params[1];
+      k.cy = params[2];
+    } else {
+      k.fx = params[0];
+      k.fy = params[1];
+      k.cx = params[2];
+      k.cy = params[3];
+    }
+    if (!(k.fx > 0.0) || !(k.fy > 0.0)) {
+      throw InputError(where + ": focal length must be > 0");
+    }
+    const auto [it, inserted] = cameras.emplace(id, ColmapIntrinsics{k, line.number});
+    if (!inserted) {
+      throw InputError(where + ": duplicate CAMERA_ID " + std::to_string(id) +
+                       " (first defined on line " + std::to_string(it->second.line) + ")");
+    }
+  }
+  return cameras;
+}
+
+// Rotation matrix of a unit quaternion (w, x, y, z), Hamilton convention as in
+// COLMAP / Eigen. Returned column-major (m[col][row]).
+glm::dmat3 QuaternionToMatrix(double w, double x, double y, double z) {
+  const double rows[3][3] = {
+      {1.0 - 2.0 * (y * y + z * z), 2.0 * (x * y - w * z), 2.0 * (x * z + w * y)},
+      {2.0 * (x * y + w * z), 1.0 - 2.0 * (x * x + z * z), 2.0 * (y * z - w * x)},
+      {2.0 * (x * z - w * y), 2.0 * (y * z + w * x), 1.0 - 2.0 * (x * x + y * y)},
+  };
+  glm::dmat3 m(1.0);
+  for (int row = 0; row < 3; ++row) {
+    for (int col = 0; col < 3; ++col) m[col][row] = rows[row][col];
+  }
+  return m;
+}
+
+}  // namespace
+
+std::vector<Camera> LoadColmapText(const std::string& directory) {
+  const std::string cameras_path = (std::filesystem::path(directory) / "cameras.txt").string();
+  const std::string images_path = (std::filesystem::path(directory) / "images.txt").string();
+  const std::map<std::uint64_t, ColmapIntrinsics> intrinsics = ReadColmapCameras(cameras_path);
+  const std::string text = ReadWholeFile(images_path);
+  const std::vector<TextLine> lines = SplitLines(text);
+
+  struct Image {
+    std::uint64_t id;
+    Camera camera;
+  };
+  std::vector<Image> images;
+  std::map<std::uint64_t, int> first_line_of_id;
+  std::size_t i = 0;
+  while (i < lines.size()) {
+    const TextLine& line = lines[i++];
+    if (IsBlankOrComment(line.text)) continue;
+    const std::string where = images_path + ":" + std::to_string(line.number);
+    const std::vector<std::string> fields = Fields(line.text);
+    if (fields.size() != 10) {
+      throw InputError(where +
+                       ": expected 10 fields (IMAGE_ID QW QX QY QZ TX TY TZ CAMERA_ID NAME), got " +
+                       std::to_string(fields.size()));
+    }
+    std::uint64_t image_id = 0;
+    if (!IdField(fields[0], &image_id)) {
+      throw InputError(where + ": IMAGE_ID must be a non-negative integer, got " + Quoted(fields[0]));
+    }
+    static const char* const kNumberNames[7] = {"QW", "QX", "QY", "QZ", "TX", "TY", "TZ"};
+    double numbers[7];
+    for (int k = 0; k < 7; ++k) {
+      const std::string& field = fields[static_cast<std::size_t>(1 + k)];
+      if (!FiniteField(field, &numbers[k])) {
+        throw InputError(where + ": " + kNumberNames[k] + " is not a finite number: " +
+                         Quoted(field));
+      }
+    }
+    std::uint64_t camera_id = 0;
+    if (!IdField(fields[8], &camera_id)) {
+      throw InputError(where + ": CAMERA_ID must be a non-negative integer, got " +
+                       Quoted(fields[8]));
+    }
+    const auto found = intrinsics.find(camera_id);
+    if (found == intrinsics.end()) {
+      throw InputError(where + ": unknown CAMERA_ID " + std::to_string(camera_id) +
+                       " (not in " + cameras_path + ")");
+    }
+    const auto [previous, inserted] = first_line_of_id.emplace(image_id, line.number);
+    if (!inserted) {
+      throw InputError(where + ": duplicate IMAGE_ID " + std::to_string(image_id) +
+                       " (first used on line " + std::to_string(previous->second) + ")");
+    }
+
+    double qw = numbers[0], qx = numbers[1], qy = numbers[2], qz = numbers[3];
+    const double norm = std::sqrt(qw * qw + qx * qx + qy * qy + qz * qz);
+    if (!(norm > 0.0) || !std::isfinite(norm)) {
+      throw InputError(where + ": quaternion (QW QX QY QZ) has zero length");
+    }
+    qw /= norm;
+    qx /= norm;
+    qy /= norm;
+    qz /= norm;
+
+    Camera camera;
+    camera.name = fields[9];
+    camera.model = CameraModel::kPinhole;
+    camera.world_to_camera = QuaternionToMatrix(qw, qx, qy, qz);
+    const glm::dvec3 t(numbers[4], numbers[5], numbers[6]);
+    camera.position = -(glm::transpose(camera.world_to_camera) * t);
+    camera.intrinsics = found->second.pinhole;
+    images.push_back({image_id, std::move(camera)});
+
+    // The POINTS2D line follows unconditionally: it may be empty (an image
+    // with no observations), so it is data, not a blank line to skip. A
+    // missing last points line at the end of the file is tolerated.
+    if (i < lines.size()) {
+      const TextLine& points = lines[i++];
+      const std::size_t count = Fields(points.text).size();
+      if (count % 3 != 0) {
+        throw InputError(images_path + ":" + std::to_string(points.number) +
+                         ": POINTS2D line of IMAGE_ID " + std::to_string(image_id) +
+                         " must hold (X Y POINT3D_ID) triples, got " + std::to_string(count) +
+                         " fields");
+      }
+    }
+  }
+  if (images.empty()) throw InputError(images_path + ": no images");
+  std::sort(images.begin(), images.end(),
+            [](const Image& a, const Image& b) { return a.id < b.id; });
+  std::vector<Camera> result;
+  result.reserve(images.size());
+  for (Image& image : images) result.push_back(std::move(image.camera));
+  return result;
+}
+
+}  // namespace gf
