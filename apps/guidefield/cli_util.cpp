@@ -6,7 +6,6 @@
 #include <string_view>
 
 #include "guidefield/core/error.h"
-#include "internal/files.h"
 #include "internal/number.h"
 
 namespace gf::cli {
@@ -40,9 +39,5 @@ std::optional<int> ParseIndex(const std::string& text, std::size_t count) {
   }
   return static_cast<int>(index);
 }
-
-void MakeDirectory(const std::string& directory) { MakeDirectories(directory); }
-
-void WriteTextFile(const std::string& path, const std::string& text) { WriteFileAtomically(path, text); }
 
 }  // namespace gf::cli

@@ -18,10 +18,4 @@ Pose ParsePose(const std::string& text, const std::string& argument);
 // ignored), or nothing.
 std::optional<int> ParseIndex(const std::string& text, std::size_t count);
 
-// Creates `directory` (and parents); throws gf::RuntimeFailure if it cannot.
-void MakeDirectory(const std::string& directory);
-
-// Writes text atomically (temporary file + rename).
-void WriteTextFile(const std::string& path, const std::string& text);
-
 }  // namespace gf::cli

@@ -1,12 +1,12 @@
 #include "commands.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <iostream>
 #include <memory>
-#include <algorithm>
-#include <mutex>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
@@ -18,7 +18,11 @@
 #include "guidefield/experiments/write_experiment.h"
 #include "guidefield/field/field.h"
 #include "guidefield/field/slice.h"
+#include "guidefield/planners/comparison.h"
+#include "guidefield/planners/experiment.h"
+#include "guidefield/planners/guidance.h"
 #include "guidefield/planners/lookahead.h"
+#include "guidefield/planners/motion.h"
 #include "guidefield/planners/offline.h"
 #include "guidefield/planners/owning_planner.h"
 #include "guidefield/planners/scenario.h"
@@ -30,6 +34,7 @@
 #include "guidefield/study/reference.h"
 #include "guidefield/viz/chart.h"
 #include "guidefield/viz/report.h"
+#include "internal/files.h"
 #include "progress_bar.h"
 
 namespace gf::cli {
@@ -105,7 +110,7 @@ void RequireExtension(const std::string& path, const std::string& ext, const std
 
 void MakeParentDirectory(const std::string& path) {
   const auto parent = std::filesystem::path(path).parent_path();
-  if (!parent.empty()) MakeDirectory(parent.string());
+  if (!parent.empty()) MakeDirectories(parent.string());
 }
 
 // Fails early (before long work) if `path` cannot be written.
@@ -116,7 +121,7 @@ void RequireWritable(const std::string& path, const std::string& argument) {
   // A probe written the way the output will be (internal/files.h), then removed.
   const std::string probe = path + ".probe";
   try {
-    WriteTextFile(probe, "");
+    WriteFileAtomically(probe, "");
   } catch (const Error&) {
     throw InputError(argument + ": cannot write '" + path + "'");
   }
@@ -250,7 +255,7 @@ int RunGradients(const GradientsArgs& args) {
   const SceneField loaded(args.scene_path);
   const Scene& scene = loaded.scene;
   const FieldEvaluator& field = loaded.field;
-  MakeDirectory(args.out_dir);
+  MakeDirectories(args.out_dir);
   ReferenceSet reference;
   ReferenceOptions reference_options;
   reference_options.progress = TerminalProgress();
@@ -340,7 +345,7 @@ int RunSlice(const SliceArgs& args) {
   // Both files or neither.
   WriteSlicePng(args.out_path, slice, scene, title);
   try {
-    WriteTextFile(csv_path, SliceCsv(slice));
+    WriteFileAtomically(csv_path, SliceCsv(slice));
   } catch (...) {
     std::error_code ec;
     std::filesystem::remove(args.out_path, ec);
@@ -511,12 +516,12 @@ int RunOptimize(const OptimizeArgs& args) {
   offline.Validate("--end-tolerance");
   const auto start = Clock::now();
   const MotionModel motion(scene, field.GetRaycaster());
-  OfflinePlan plan_made;
   try {
-    plan_made = OptimizeOffline(*source, *scenario, motion, offline);
+    RequireReachableGoal(*scenario, motion, offline);
   } catch (const InputError& e) {
     throw InputError(std::string("--scenario: ") + e.what());
   }
+  OfflinePlan plan_made = OptimizeOffline(*source, *scenario, offline);
   const double optimise_s = SecondsSince(start);
   OfflinePlanner planner(*source, std::move(plan_made));
   const ExperimentResult result = RunExperiment(*scenario, planner, store.Direct(), motion, field, 1.0 / 90.0);
@@ -534,7 +539,7 @@ int RunOptimize(const OptimizeArgs& args) {
 int RunDemo(const DemoArgs& args) {
   const auto threads = LimitThreads(args.threads);
   const auto start = Clock::now();
-  MakeDirectory(args.out_dir);
+  MakeDirectories(args.out_dir);
   const std::string scene_dir = args.out_dir + "/bathhouse";
   const std::string scene_path = scene_dir + "/scene.json";
   double make_seconds = 0.0;
@@ -590,21 +595,21 @@ int RunDemo(const DemoArgs& args) {
 
   SliceOptions slice_options;
   slice_options.progress = TerminalProgress();
-  slice_options.theta_deg = 225.0;
+  slice_options.theta_deg = kScene1Start.theta_deg;
   t = Clock::now();
   const FieldSlice slice225 = ComputeSlice(field, slice_options);
   const double slice_seconds = SecondsSince(t);
-  WriteTextFile(args.out_dir + "/slice_theta225.csv", SliceCsv(slice225));
+  WriteFileAtomically(args.out_dir + "/slice_theta225.csv", SliceCsv(slice225));
   WriteSlicePng(args.out_dir + "/slice_theta225.png", slice225, scene, "Phi at theta = 225 deg (Scene 1 heading)");
-  slice_options.theta_deg = 90.0;
+  slice_options.theta_deg = kScene2Start.theta_deg;
   const FieldSlice slice90 = ComputeSlice(field, slice_options);
-  WriteTextFile(args.out_dir + "/slice_theta90.csv", SliceCsv(slice90));
+  WriteFileAtomically(args.out_dir + "/slice_theta90.csv", SliceCsv(slice90));
   WriteSlicePng(args.out_dir + "/slice_theta90.png", slice90, scene, "Phi at theta = 90 deg (Scene 2 heading)");
   slice_options.theta_deg.reset();
   t = Clock::now();
   const FieldSlice slice_min = ComputeSlice(field, slice_options);
   const double min_slice_seconds = SecondsSince(t);
-  WriteTextFile(args.out_dir + "/slice_min_theta.csv", SliceCsv(slice_min));
+  WriteFileAtomically(args.out_dir + "/slice_min_theta.csv", SliceCsv(slice_min));
   WriteSlicePng(args.out_dir + "/slice_min_theta.png", slice_min, scene, "min over 36 headings of Phi");
 
   // The paper's experiment (Sect. 4.2): Scene 1 and Scene 2 with and without
@@ -653,7 +658,7 @@ int RunDemo(const DemoArgs& args) {
                                      {"step_ms_median", c.step_ms_median}};
   }
   const double guidance_seconds = SecondsSince(t);
-  WriteTextFile(args.out_dir + "/guidance_table.md", table.str());
+  WriteFileAtomically(args.out_dir + "/guidance_table.md", table.str());
 
   summary["timings_s"] = {{"make_scene", make_seconds},
                           {"guidance_experiments", guidance_seconds},
@@ -663,7 +668,7 @@ int RunDemo(const DemoArgs& args) {
                           {"slice_one_heading", slice_seconds},
                           {"slice_min_36_headings", min_slice_seconds},
                           {"total", SecondsSince(start)}};
-  WriteTextFile(args.out_dir + "/summary.json", summary.dump(2) + "\n");
+  WriteFileAtomically(args.out_dir + "/summary.json", summary.dump(2) + "\n");
   std::ostringstream text;
   text.precision(4);
   text << "guidefield demo — reference bathhouse scene\n"
@@ -681,7 +686,7 @@ int RunDemo(const DemoArgs& args) {
   }
   text << "\nGuidance (Eq. 4-5, gradient by surrogate L), mean Phi over 4 s:\n" << table.str();
   text << "  total " << SecondsSince(start) << " s; pictures and summary.json in " << args.out_dir << "/\n";
-  WriteTextFile(args.out_dir + "/summary.txt", text.str());
+  WriteFileAtomically(args.out_dir + "/summary.txt", text.str());
   std::cout << text.str();
   return 0;
 }

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "guidefield/planners/lookahead.h"
+#include "guidefield/store/gradient_method.h"
 
 namespace gf::cli {
 
@@ -80,7 +81,7 @@ struct SimulateArgs {
   std::string scenario = "scene1";  // scene1, scene2, or a CSV file
   std::string start;                // X,Y,THETA for a CSV scenario
   std::string guidance = "greedy";  // off or greedy
-  std::string gradient = "cached-fd";
+  std::string gradient = GradientMethodName(GradientMethod::kCachedFd);
   double dt_s = 1.0 / 90.0;
   std::string guidance_config;      // JSON with the Eq. 5 constants
   std::optional<double> alpha, cap_mps, cap_dps;
@@ -94,7 +95,7 @@ struct BatchArgs {
   std::string scene_path;
   int walks = 100;
   std::uint64_t seed = 1;
-  std::string gradient = "global";
+  std::string gradient = GradientMethodName(GradientMethod::kGlobal);
   double dt_s = 1.0 / 90.0;
   std::string guidance_config;
   std::optional<double> alpha, cap_mps, cap_dps;
@@ -108,7 +109,7 @@ struct CompareArgs {
   std::string scene_path;
   int walks = 20;
   std::uint64_t seed = 1;
-  std::string gradient = "global";
+  std::string gradient = GradientMethodName(GradientMethod::kGlobal);
   double alpha = 20.0;
   // The planners' horizon, weights and bounds (the solver is set per method);
   // the offline optimum shares the weights and bounds.
@@ -123,7 +124,7 @@ struct OptimizeArgs {
   std::string scene_path;
   std::string scenario = "scene1";
   std::string start;
-  std::string gradient = "global";
+  std::string gradient = GradientMethodName(GradientMethod::kGlobal);
   double end_tolerance_m = 0.1;
   std::string cache_dir;
   std::string out_dir;

@@ -32,11 +32,11 @@ void RequireNumberGrammar(CLI::App* command) {
     option->check(CLI::Validator(
         [is_integer, is_unsigned](std::string& text) -> std::string {
           std::int64_t integer = 0;
+          std::uint64_t natural = 0;
           double number = 0.0;
-          const std::int64_t lowest = is_unsigned ? 0 : std::numeric_limits<std::int64_t>::min();
-          const gf::NumberStatus status =
-              is_integer ? gf::ParseInteger(text, lowest, std::numeric_limits<std::int64_t>::max(), &integer)
-                         : gf::ParseDouble(text, &number);
+          const gf::NumberStatus status = is_unsigned  ? gf::ParseUnsigned(text, &natural)
+                                          : is_integer ? gf::ParseInteger(text, &integer)
+                                                       : gf::ParseDouble(text, &number);
           if (status == gf::NumberStatus::kOk) return {};
           if (status == gf::NumberStatus::kNotFinite) return "'" + text + "' is not a finite number";
           if (status == gf::NumberStatus::kOutOfRange) {
@@ -110,7 +110,8 @@ int main(int argc, char** argv) {
                    "also the gradient [d/dx per m, d/dy per m, d/dtheta per deg] by this method")
       ->check(CLI::IsMember(gf::cli::GradientMethodChoices()));
   eval->add_option("--cache", eval_args.cache_dir,
-                   "folder for the kept cache, grid and surrogate (default: guidefield-cache beside the scene)");
+                   "folder for the kept cache, grid and surrogate (default: " + std::string(gf::FieldStore::kDefaultFolderName) +
+                       " beside the scene)");
 
   gf::cli::ViewArgs view_args;
   CLI::App* view = app.add_subcommand("view", "per-pixel quality of one view as a heatmap (Fig. 3c)");

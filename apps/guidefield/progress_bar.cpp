@@ -137,7 +137,7 @@ ProgressCallback TerminalProgress() {
     }
     if (update.done > entry.done) entry.bar->Advance(update.done - entry.done);
     entry.done = std::max(entry.done, update.done);
-    if (update.done >= update.total) {
+    if (update.last) {  // complete, or cut short at `done` (the bar shows where)
       entry.bar->Finish();
       bars->by_label.erase(update.label);
     }

@@ -275,6 +275,10 @@ TEST_F(Cli, NumericOptionsFollowTheNumberGrammar) {
   const Result negative_seed = RunCli(dir, "batch --scene " + Quote(scene_path_) + " --seed -1 --out " + Quote(dir + "/b"));
   EXPECT_CLEAN_FAILURE(negative_seed);
   EXPECT_CONTAINS(negative_seed.err, "--seed");
+  // An unsigned option takes its whole range, 2^64 - 1 included.
+  const Result largest_seed = RunCli(dir, "scene bathhouse --seed 18446744073709551615 --out " + Quote(dir + "/s"));
+  EXPECT_EQ(largest_seed.code, 0) << largest_seed.err;
+  EXPECT_CONTAINS(largest_seed.out, "seed 18446744073709551615");
   EXPECT_FALSE(fs::exists(dir + "/sim"));
   EXPECT_FALSE(fs::exists(dir + "/b"));
 }

@@ -113,6 +113,24 @@ TEST(ParseInteger, MalformedAndOutOfRange) {
   EXPECT_EQ(value, 0);
 }
 
+TEST(ParseUnsigned, TheWholeUnsignedRangeAndNothingBelowIt) {
+  std::uint64_t value = 99;
+  EXPECT_EQ(ParseUnsigned("18446744073709551615", &value), NumberStatus::kOk);  // 2^64 - 1
+  EXPECT_EQ(value, std::numeric_limits<std::uint64_t>::max());
+  EXPECT_EQ(ParseUnsigned("+42", &value), NumberStatus::kOk);
+  EXPECT_EQ(value, 42u);
+  EXPECT_EQ(ParseUnsigned("007", &value), NumberStatus::kOk);  // decimal, not octal
+  EXPECT_EQ(value, 7u);
+  value = 99;
+  EXPECT_EQ(ParseUnsigned("18446744073709551616", &value), NumberStatus::kOutOfRange);  // 2^64
+  EXPECT_EQ(ParseUnsigned("-1", &value), NumberStatus::kOutOfRange);
+  EXPECT_EQ(ParseUnsigned("-0", &value), NumberStatus::kOutOfRange);
+  for (const char* text : {"", "+", "-", "0x10", "1e3", "1.0", " 1", "1 ", "+-1", "inf"}) {
+    EXPECT_EQ(ParseUnsigned(text, &value), NumberStatus::kMalformed) << "'" << text << "'";
+  }
+  EXPECT_EQ(value, 99u) << "a refused integer must not set the value";
+}
+
 TEST(TrimBlanks, RemovesWhiteSpaceAtBothEndsOnly) {
   EXPECT_EQ(TrimBlanks("  1.5\t"), "1.5");
   EXPECT_EQ(TrimBlanks("\r\n 1 2 \v\f"), "1 2");

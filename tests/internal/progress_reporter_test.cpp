@@ -11,11 +11,12 @@ namespace {
 struct Report {
   std::string label;
   std::size_t done, total;
+  bool last;
 };
 
 TEST(ProgressReporter, ReportsZeroFirstTotalOnceLastAndNeverGoesBack) {
   std::vector<Report> reports;
-  const ProgressCallback callback = [&](const ProgressUpdate& u) { reports.push_back({u.label, u.done, u.total}); };
+  const ProgressCallback callback = [&](const ProgressUpdate& u) { reports.push_back({u.label, u.done, u.total, u.last}); };
   {
     ProgressReporter progress(callback, "work", 400);
     std::vector<std::thread> threads;
@@ -41,21 +42,32 @@ TEST(ProgressReporter, ReportsZeroFirstTotalOnceLastAndNeverGoesBack) {
     if (i > 0) {
       EXPECT_GT(reports[i].done, reports[i - 1].done);
     }
+    EXPECT_EQ(reports[i].last, i + 1 == reports.size());
     at_total += reports[i].done == 400u ? 1 : 0;
   }
   EXPECT_EQ(at_total, 1u);
 }
 
-TEST(ProgressReporter, DestructorFinishesAndAnEmptyCallbackIsSilent) {
+TEST(ProgressReporter, CutShortWorkReportsHowFarItGotAndAnEmptyCallbackIsSilent) {
   std::vector<Report> reports;
-  const ProgressCallback callback = [&](const ProgressUpdate& u) { reports.push_back({u.label, u.done, u.total}); };
+  const ProgressCallback callback = [&](const ProgressUpdate& u) { reports.push_back({u.label, u.done, u.total, u.last}); };
   {
     ProgressReporter progress(callback, "cut short", 10);
     progress.Advance(3);
-  }  // e.g. an exception left the loop
+  }  // e.g. an exception left the loop: the last report says how far it got
   ASSERT_EQ(reports.size(), 3u);
   EXPECT_EQ(reports[1].done, 3u);
-  EXPECT_EQ(reports[2].done, 10u);
+  EXPECT_FALSE(reports[1].last);
+  EXPECT_EQ(reports[2].done, 3u);
+  EXPECT_TRUE(reports[2].last);
+
+  // The callback is the reporter's own copy: a temporary one is fine.
+  std::size_t calls = 0;
+  {
+    ProgressReporter from_temporary([&calls](const ProgressUpdate&) { ++calls; }, "temporary", 2);
+    from_temporary.Advance();
+  }
+  EXPECT_EQ(calls, 3u);  // 0, 1, and the last
 
   const ProgressCallback empty;
   ProgressReporter silent(empty, "silent", 5);

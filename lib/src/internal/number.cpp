@@ -117,6 +117,22 @@ NumberStatus ParseInteger(std::string_view text, std::int64_t* value) {
   return ParseInteger(text, Limits::min(), Limits::max(), value);
 }
 
+NumberStatus ParseUnsigned(std::string_view text, std::uint64_t* value) {
+  const bool has_sign = !text.empty() && (text[0] == '+' || text[0] == '-');
+  const std::size_t begin = has_sign ? 1 : 0;
+  if (begin == text.size() || Digits(text, begin) != text.size()) return NumberStatus::kMalformed;
+  if (text[0] == '-') {  // the grammar's integer, but below 0 ("-0" included: a sign says it meant negative)
+    return NumberStatus::kOutOfRange;
+  }
+  std::uint64_t parsed = 0;
+  const char* last = text.data() + text.size();
+  const auto [end, error] = std::from_chars(text.data() + begin, last, parsed);
+  if (error == std::errc::result_out_of_range) return NumberStatus::kOutOfRange;
+  if (error != std::errc() || end != last) return NumberStatus::kMalformed;
+  *value = parsed;
+  return NumberStatus::kOk;
+}
+
 std::string_view TrimBlanks(std::string_view text) {
   constexpr std::string_view kBlanks = " \t\r\n\v\f";
   const std::size_t first = text.find_first_not_of(kBlanks);

@@ -38,6 +38,10 @@ NumberStatus ParseDouble(std::string_view text, double* value);
 NumberStatus ParseInteger(std::string_view text, std::int64_t min, std::int64_t max, std::int64_t* value);
 NumberStatus ParseInteger(std::string_view text, std::int64_t* value);
 
+// The whole of `text` as a decimal integer in [0, 2⁶⁴ − 1] (an optional '+';
+// a '-' is kOutOfRange). Sets *value only on kOk.
+NumberStatus ParseUnsigned(std::string_view text, std::uint64_t* value);
+
 // `text` without the spaces and tabs (and \r, \n, \v, \f) at either end.
 std::string_view TrimBlanks(std::string_view text);
 

@@ -9,7 +9,13 @@ ProgressReporter::ProgressReporter(const ProgressCallback& callback, std::string
   if (callback_) callback_(ProgressUpdate{label_, 0, total_});
 }
 
-ProgressReporter::~ProgressReporter() { Finish(); }
+ProgressReporter::~ProgressReporter() {
+  if (!callback_) return;
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (finished_) return;
+  finished_ = true;
+  callback_(ProgressUpdate{label_, done_, total_, /*last=*/true});
+}
 
 void ProgressReporter::Advance(std::size_t count) {
   if (!callback_) return;
@@ -25,7 +31,7 @@ void ProgressReporter::Finish() {
   std::lock_guard<std::mutex> lock(mutex_);
   if (finished_) return;
   finished_ = true;
-  callback_(ProgressUpdate{label_, total_, total_});
+  callback_(ProgressUpdate{label_, total_, total_, /*last=*/true});
 }
 
 }  // namespace gf

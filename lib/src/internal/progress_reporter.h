@@ -12,8 +12,10 @@ namespace gf {
 
 // Thread-safe: Advance may be called from many threads; the callback is
 // called under a lock, so reports are serialised and `done` only grows.
-// Reports done = 0 on construction and done = total on Finish (or on
-// destruction if Finish was not called). Does nothing for an empty callback.
+// Reports done = 0 on construction, and the last report (`last` set) with
+// done = total on Finish or, if Finish was not called (the work was cut
+// short), with the count reached, on destruction. Does nothing for an empty
+// callback.
 class ProgressReporter {
  public:
   ProgressReporter(const ProgressCallback& callback, std::string label, std::size_t total);
@@ -24,7 +26,7 @@ class ProgressReporter {
   void Finish();
 
  private:
-  const ProgressCallback& callback_;
+  ProgressCallback callback_;  // a copy: the caller's may be a temporary
   std::string label_;
   std::size_t total_;
   std::size_t done_ = 0;

@@ -2,12 +2,15 @@
 
 #include <filesystem>
 
+#include <tbb/task_arena.h>
+
 #include "guidefield/core/error.h"
 #include "guidefield/sources/finite_difference.h"
 #include "guidefield/sources/local_surrogate.h"
 #include "guidefield/sources/sampling.h"
 #include "guidefield/store/fingerprint.h"
 #include "internal/check.h"
+#include "internal/files.h"
 
 namespace gf {
 namespace fs = std::filesystem;
@@ -18,9 +21,7 @@ FieldStore::FieldStore(const FieldEvaluator& field, std::string directory, Progr
       progress_(std::move(progress)),
       fingerprint_(FieldFingerprint(field.GetScene(), field.Options())),
       direct_(field) {
-  std::error_code ec;
-  fs::create_directories(directory_, ec);
-  if (ec || !fs::is_directory(directory_)) throw RuntimeFailure(directory_ + ": cannot create the cache folder");
+  MakeDirectories(directory_);
 }
 
 FieldStore::~FieldStore() = default;
@@ -56,7 +57,12 @@ const SampledGrid& FieldStore::Grid() {
     if (fs::exists(GridPath())) {
       grid_ = std::make_unique<SampledGrid>(SampledGrid::Load(GridPath(), fingerprint_, options));
     } else {
-      grid_ = std::make_unique<SampledGrid>(direct_, field_.GetScene().Settings().bounds, options, fingerprint_);
+      // Isolated: while this thread holds the lock and helps with the
+      // build's parallel loop, it must not pick up an outer task (another
+      // walk asking this store for a source) and re-enter.
+      tbb::this_task_arena::isolate([&] {
+        grid_ = std::make_unique<SampledGrid>(direct_, field_.GetScene().Settings().bounds, options, fingerprint_);
+      });
       grid_->Save(GridPath());
     }
   }
@@ -71,10 +77,14 @@ const GlobalSurrogate& FieldStore::Global(int samples) {
       return *global_;
     }
     const Scene& scene = field_.GetScene();
-    const std::vector<CachedSample> values =
-        SampleField(Cache(), RandomWalkablePoses(scene, field_.GetRaycaster(), samples, /*seed=*/1),
-                    "global surrogate samples", progress_);
-    global_ = std::make_unique<GlobalSurrogate>(GlobalSurrogate::Fit(values, scene.Settings().bounds, GlobalSurrogateOptions{}, fingerprint_));
+    const CachedField& cache = Cache();
+    tbb::this_task_arena::isolate([&] {  // as in Grid(): no outer task while the lock is held
+      const std::vector<CachedSample> values = SampleField(
+          cache, RandomWalkablePoses(scene, field_.GetRaycaster(), samples, /*seed=*/1), "global surrogate samples",
+          progress_);
+      global_ = std::make_unique<GlobalSurrogate>(
+          GlobalSurrogate::Fit(values, scene.Settings().bounds, GlobalSurrogateOptions{}, fingerprint_));
+    });
     global_->Save(GlobalPath());
   }
   return *global_;

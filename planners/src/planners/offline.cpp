@@ -300,8 +300,7 @@ OfflinePlan OptimizeOffline(const FieldSource& field, const Scenario& scenario, 
   return plan;
 }
 
-OfflinePlan OptimizeOffline(const FieldSource& field, const Scenario& scenario, const MotionModel& motion,
-                            const OfflineOptions& options, const std::vector<Velocity>& warm_start) {
+void RequireReachableGoal(const Scenario& scenario, const MotionModel& motion, const OfflineOptions& options) {
   // The goal is where the input alone ends (the same rollout as the plan's
   // input_poses); one inside geometry or out of bounds cannot be reached by a
   // walking visitor.
@@ -315,6 +314,11 @@ OfflinePlan OptimizeOffline(const FieldSource& field, const Scenario& scenario, 
                   scenario.Name().c_str(), goal.x_m, goal.y_m);
     throw InputError(message);
   }
+}
+
+OfflinePlan OptimizeOffline(const FieldSource& field, const Scenario& scenario, const MotionModel& motion,
+                            const OfflineOptions& options, const std::vector<Velocity>& warm_start) {
+  RequireReachableGoal(scenario, motion, options);
   return OptimizeOffline(field, scenario, options, warm_start);
 }
 

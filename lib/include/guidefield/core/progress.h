@@ -14,12 +14,14 @@
 namespace gf {
 
 // One report: `done` of `total` items of the work named `label` are finished.
-// A piece of work reports done = 0 first and done = total last (exactly once
-// each); reports in between are in increasing order of `done`.
+// A piece of work reports done = 0 first and then `done` in increasing order;
+// its last report has `last` set: done = total when the work completed, less
+// when it was cut short (an exception left it).
 struct ProgressUpdate {
   const std::string& label;
   std::size_t done;
   std::size_t total;
+  bool last = false;
 };
 
 // Called from whichever thread finished an item, but never by two threads at

@@ -3,6 +3,7 @@
 
 #include <functional>
 #include <string>
+#include <utility>
 
 #include "guidefield/field/field.h"
 #include "guidefield/field/field_source.h"

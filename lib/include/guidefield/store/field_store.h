@@ -5,6 +5,7 @@
 // run finds them and costs milliseconds instead of a rebuild or refit.
 #pragma once
 
+#include <cstdint>
 #include <memory>
 #include <mutex>
 #include <string>

@@ -8,6 +8,7 @@
 // separately on open and on hard poses.
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <vector>
 

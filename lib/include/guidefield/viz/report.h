@@ -2,6 +2,7 @@
 // draws by itself.
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <vector>
 

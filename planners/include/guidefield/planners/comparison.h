@@ -5,6 +5,7 @@
 // (experiments/write_comparison.h).
 #pragma once
 
+#include <cstdint>
 #include <functional>
 #include <map>
 #include <memory>

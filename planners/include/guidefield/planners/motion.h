@@ -2,6 +2,8 @@
 // scene without passing through geometry or leaving the walkable bounds.
 #pragma once
 
+#include <string>
+
 #include "guidefield/core/pose.h"
 #include "guidefield/core/velocity.h"
 #include "guidefield/raycast/raycaster.h"

@@ -139,10 +139,15 @@ std::vector<Velocity> ResampleCorrections(const std::vector<double>& times, cons
 OfflinePlan OptimizeOffline(const FieldSource& field, const Scenario& scenario, const OfflineOptions& options = {},
                             const std::vector<Velocity>& warm_start = {});
 
-// The same for a visitor walking through `motion`'s scene: first throws
-// InputError "scenario NAME: infeasible: the input's own walk ends at (x, y),
-// inside geometry or outside the walkable bounds" if the input alone ends
-// where no one can stand (motion.IsWalkable), before any solve.
+// Throws InputError "scenario NAME: infeasible: the input's own walk ends at
+// (x, y), inside geometry or outside the walkable bounds" if the input alone
+// (sampled as MakeOfflineProblem samples it) ends where no visitor can stand
+// in `motion`'s scene (MotionModel::IsWalkable); InputError for what
+// MakeOfflineProblem rejects.
+void RequireReachableGoal(const Scenario& scenario, const MotionModel& motion, const OfflineOptions& options = {});
+
+// OptimizeOffline for a visitor walking through `motion`'s scene:
+// RequireReachableGoal first, before any solve.
 OfflinePlan OptimizeOffline(const FieldSource& field, const Scenario& scenario, const MotionModel& motion,
                             const OfflineOptions& options = {}, const std::vector<Velocity>& warm_start = {});
 

@@ -1,0 +1,99 @@
+#include "guidefield/store/field_store.h"
+
+#include <atomic>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include "scene_fixtures.h"
+#include "test_util.h"
+
+namespace gf {
+namespace {
+
+namespace fs = std::filesystem;
+
+TEST(FieldStoreFolder, BesideTheSceneUnlessOneIsGiven) {
+  EXPECT_EQ(FieldStore::DefaultDirectory("data/room/scene.json"), "data/room/guidefield-cache");
+  EXPECT_EQ(FieldStore::DefaultDirectory("scene.json"), "./guidefield-cache");
+  EXPECT_EQ(FieldStore::DirectoryFor("data/room/scene.json", ""), "data/room/guidefield-cache");
+  EXPECT_EQ(FieldStore::DirectoryFor("data/room/scene.json", "/tmp/elsewhere"), "/tmp/elsewhere");
+  EXPECT_EQ(std::string(FieldStore::kDefaultFolderName), "guidefield-cache");
+}
+
+// test::MakeBoxRoom: the room [0, 4]³, two cameras, an 8 × 6 view (48 rays a
+// pose), so that a model is quick to build.
+class FieldStoreTest : public ::testing::Test {
+ protected:
+  FieldStoreTest()
+      : scene_(test::MakeBoxRoom(4, {test::Omni(1.0, 1.0, 1.5), test::Omni(3.0, 1.2, 1.5)},
+                                 test::SmallViewSettings(8, 6, 70))),
+        field_(scene_, OneThread()) {}
+  FieldOptions OneThread() const {
+    FieldOptions options = FieldOptions::FromScene(scene_);
+    options.threads = 1;
+    return options;
+  }
+  Scene scene_;
+  FieldEvaluator field_;
+};
+
+TEST_F(FieldStoreTest, SharedSourcesShareTheCachePrivateOnesDoNot) {
+  FieldStore store(field_, test::ScratchDir() + "/store");
+  const Pose pose{1.7, 2.1, 30.0};
+  // The shared cache: the second source finds what the first one evaluated.
+  const auto first = store.MakeGradientSource(GradientMethod::kCachedFd);
+  const FieldGradient cold = first->Gradient(pose);
+  EXPECT_GT(cold.cost.evaluations, 0u);
+  const auto second = store.MakeGradientSource(GradientMethod::kCachedFd);
+  const FieldGradient warm = second->Gradient(pose);
+  EXPECT_EQ(warm.cost.evaluations, 0u);
+  EXPECT_GT(warm.cost.cache_hits, 0u);
+  EXPECT_EQ(warm.gradient.d_dx, cold.gradient.d_dx);
+  // A private cache starts empty whatever the store's holds, and gives the same answer.
+  const auto own = store.MakePrivateGradientSource(GradientMethod::kCachedFd);
+  const FieldGradient fresh = own->Gradient(pose);
+  EXPECT_EQ(fresh.cost.evaluations, cold.cost.evaluations);
+  EXPECT_EQ(fresh.cost.cache_hits, 0u);
+  EXPECT_EQ(fresh.gradient.d_dx, cold.gradient.d_dx);
+  EXPECT_EQ(fresh.gradient.d_dy, cold.gradient.d_dy);
+  EXPECT_EQ(fresh.gradient.d_dtheta, cold.gradient.d_dtheta);
+}
+
+TEST_F(FieldStoreTest, ManyWalksAskingAColdStoreAtOnceBuildTheModelOnce) {
+  // Parallel walks each ask for a source over the paper's grid before it
+  // exists (TBB tasks, as RunBatch makes them). The grid must be built once,
+  // by one of them, and every walk must get the same field.
+  std::atomic<int> builds{0};
+  const ProgressCallback count_builds = [&builds](const ProgressUpdate& update) {
+    if (update.label == "sampled grid" && update.done == 0) ++builds;
+  };
+  FieldStore store(field_, test::ScratchDir() + "/store", count_builds);
+  const Pose pose{1.3, 2.6, 100.0};
+  // More workers than this machine's cores, so that several walks really do
+  // ask at once. (That the lock holder never steals another walk while it
+  // builds is ensured by isolating the build, TBB's remedy for a lock held
+  // across a parallel loop; this test does not force that interleaving.)
+  std::vector<double> values(32, -1.0);
+  tbb::task_arena arena(8);
+  arena.execute([&] {
+    tbb::parallel_for(std::size_t{0}, values.size(), [&](std::size_t n) {
+      const auto source = store.MakePrivateGradientSource(GradientMethod::kGrid);
+      values[n] = source->Value(pose).phi;
+    });
+  });
+  EXPECT_EQ(builds.load(), 1);
+  for (double value : values) EXPECT_EQ(value, values[0]);
+  EXPECT_TRUE(fs::exists(store.GridPath()));
+  // A second store over the same folder loads it instead of building it.
+  FieldStore again(field_, fs::path(store.GridPath()).parent_path().string(), count_builds);
+  EXPECT_EQ(again.MakeGradientSource(GradientMethod::kGrid)->Value(pose).phi, values[0]);
+  EXPECT_EQ(builds.load(), 1);
+}
+
+}  // namespace
+}  // namespace gf
