@@ -43,7 +43,11 @@ endif()
 
 # The layering rules of docs/architecture.md, checked on the sources.
 add_test(NAME Layout.RulesOfTheArchitectureHold
-  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/layout/check_layout.cmake)
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/layout/check_layout.cmake)
+# ... and each rule can fail: a tree made to break every one.
+add_test(NAME Layout.EveryRuleCatchesItsViolation
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/layout/violations -DEXPECT_EVERY_RULE_BROKEN=ON
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/layout/check_layout.cmake)
 
 # Every public header compiles on its own: first in its translation unit (and
 # twice, for the include guard), warning-free, with only the public include

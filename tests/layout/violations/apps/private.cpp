@@ -1,0 +1,1 @@
+#include "field/quality_kernel.h"

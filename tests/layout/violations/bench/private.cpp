@@ -1,0 +1,1 @@
+#include "scene/io/mesh_scan.h"

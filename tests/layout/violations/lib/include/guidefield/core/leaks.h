@@ -1,0 +1,2 @@
+#include "internal/files.h"
+#include <guidefield/internal/number.h>

@@ -1,0 +1,1 @@
+inline void Say() { std::puts("hello"); }

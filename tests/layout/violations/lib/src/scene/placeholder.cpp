@@ -1,0 +1,1 @@
+// keeps lib/src/scene from being empty

@@ -1,0 +1,1 @@
+#include "guidefield/sources/cache.h"
