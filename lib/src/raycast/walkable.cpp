@@ -5,6 +5,7 @@
 #include <glm/geometric.hpp>
 
 #include "guidefield/core/random.h"
+#include "guidefield/core/units.h"
 
 namespace gf {
 namespace {
@@ -33,7 +34,7 @@ bool IsWalkable(const Scene& scene, const Raycaster& raycaster, double x_m, doub
   // is not proof: inside a solid, most rays meet back faces.
   constexpr double kOffsetRad = 0.1234;
   for (int k = 0; k < 8; ++k) {
-    const double angle = kOffsetRad + k * M_PI / 4.0;
+    const double angle = kOffsetRad + k * kPi / 4.0;
     back_faces += MeetsBackFace(scene, raycaster, eye, {std::cos(angle), std::sin(angle), 0.0}) ? 1 : 0;
   }
   return back_faces < 5;

@@ -39,12 +39,12 @@
 #include <glm/vec3.hpp>
 
 #include "guidefield/core/error.h"
+#include "guidefield/core/units.h"
 #include "internal/check.h"
 
 namespace gf {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 
 // Room interior: x, y ∈ [0, kRoomSide], z ∈ [0, kRoomHeight], metres.
 constexpr double kRoomSide = 6.0;

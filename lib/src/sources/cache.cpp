@@ -25,6 +25,7 @@
 #pragma GCC diagnostic pop
 
 #include "guidefield/core/error.h"
+#include "guidefield/core/units.h"
 #include "guidefield/sources/finite_difference.h"
 #include "guidefield/store/fingerprint.h"
 #include "internal/binary_io.h"
@@ -68,7 +69,6 @@
 namespace gf {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 // R = 180 / (π · kPoseMetricDegreesPerMetre): one degree of turning ≈ 1/kPoseMetricDegreesPerMetre m.
 constexpr double kRadiusM = 180.0 / (kPi * kPoseMetricDegreesPerMetre);
 

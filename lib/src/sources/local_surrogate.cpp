@@ -29,6 +29,7 @@
 #include <vector>
 
 #include "guidefield/core/error.h"
+#include "guidefield/core/units.h"
 #include "internal/ceres.h"
 
 namespace gf {
@@ -173,8 +174,8 @@ std::array<Pose, kStencilSize> Stencil(const Pose& p, double radius_m) {
 
 // The cache's embedding (cache.h), in double precision.
 std::array<double, 4> Embedded(const Pose& pose) {
-  constexpr double kRadius = 180.0 / (3.14159265358979323846 * kPoseMetricDegreesPerMetre);
-  const double t = pose.theta_deg * (3.14159265358979323846 / 180.0);
+  constexpr double kRadius = 180.0 / (kPi * kPoseMetricDegreesPerMetre);
+  const double t = pose.theta_deg * (kPi / 180.0);
   return {pose.x_m, pose.y_m, kRadius * std::cos(t), kRadius * std::sin(t)};
 }
 

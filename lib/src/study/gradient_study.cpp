@@ -12,6 +12,7 @@
 #include <tbb/parallel_for.h>
 
 #include "guidefield/core/error.h"
+#include "guidefield/core/units.h"
 #include "guidefield/sources/cache.h"
 #include "guidefield/sources/direct_field.h"
 #include "guidefield/sources/finite_difference.h"
@@ -216,7 +217,7 @@ void CompareGradients(const PoseGradient& g, const PoseGradient& reference, doub
   const double s = kPoseMetricDegreesPerMetre * kPoseMetricDegreesPerMetre;
   const double cosine = (g.d_dx * reference.d_dx + g.d_dy * reference.d_dy + s * g.d_dtheta * reference.d_dtheta) /
                         (norm_g * norm_ref);
-  *angle_deg = std::acos(std::clamp(cosine, -1.0, 1.0)) * 180.0 / M_PI;
+  *angle_deg = std::acos(std::clamp(cosine, -1.0, 1.0)) * 180.0 / kPi;
 }
 
 std::vector<StudyRow> RunGradientStudy(const FieldEvaluator& field, const ReferenceSet& reference,

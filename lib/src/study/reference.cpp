@@ -11,6 +11,7 @@
 
 #include "guidefield/core/error.h"
 #include "guidefield/core/random.h"
+#include "guidefield/core/units.h"
 #include "guidefield/raycast/walkable.h"
 #include "guidefield/sources/direct_field.h"
 #include "guidefield/sources/finite_difference.h"
@@ -34,7 +35,7 @@ double HorizontalClearance(const FieldEvaluator& field, const Pose& pose, double
   double nearest = INFINITY;
   for (int k = 0; k < 16; ++k) {
     const double angle = k * 22.5;
-    const double rad = angle * M_PI / 180.0;
+    const double rad = angle * kPi / 180.0;
     const RayHit hit = field.GetRaycaster().Intersect(eye, {std::cos(rad), std::sin(rad), 0.0});
     if (hit.face != kNoHit && hit.distance < nearest) {
       nearest = hit.distance;
@@ -132,7 +133,7 @@ std::vector<std::pair<Pose, PoseKind>> ChooseReferencePoses(const FieldEvaluator
   // whose argmin differs, to 1 mm.
   for (int n = 0, tries = 0; n < options.per_hard_kind && tries < 200; ++tries) {
     const Pose a = RandomWalkablePose(field, random);
-    const double heading = random.Uniform(0.0, 2.0 * M_PI);
+    const double heading = random.Uniform(0.0, 2.0 * kPi);
     Pose b{a.x_m + 0.3 * std::cos(heading), a.y_m + 0.3 * std::sin(heading), a.theta_deg};
     if (!IsWalkable(scene, field.GetRaycaster(), b.x_m, b.y_m)) continue;
     const int texture_a = field.Evaluate(a).texture;

@@ -7,6 +7,7 @@
 #include <numeric>
 
 #include "guidefield/core/error.h"
+#include "guidefield/core/units.h"
 #include "internal/check.h"
 #include "lookahead_cost.h"
 
@@ -22,7 +23,6 @@ using detail::LookaheadCostFunction;
 using detail::Tally;
 using detail::Unflatten;
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr int kMaxKnots = 1000;
 constexpr double kMaxDeviationScale = 4.0;  // LookaheadOptions::deviation_phi_reference's clamp
 

@@ -12,6 +12,7 @@
 #include <glm/vec3.hpp>
 
 #include "guidefield/core/error.h"
+#include "guidefield/core/units.h"
 #include "guidefield/raycast/walkable.h"
 
 namespace gf {
@@ -122,9 +123,8 @@ constexpr int kRadialRays = 16 * kRadialPackets;
 const std::array<glm::dvec3, kRadialRays>& RadialDirections() {
   static const std::array<glm::dvec3, kRadialRays> directions = [] {
     std::array<glm::dvec3, kRadialRays> table;
-    const double pi = 3.14159265358979323846;
     for (int i = 0; i < kRadialRays; ++i) {
-      const double a = 2.0 * pi * i / kRadialRays;
+      const double a = 2.0 * kPi * i / kRadialRays;
       table[static_cast<std::size_t>(i)] = glm::dvec3(std::cos(a), std::sin(a), 0.0);
     }
     return table;

@@ -14,16 +14,15 @@
 
 #include "guidefield/core/error.h"
 #include "guidefield/core/random.h"
+#include "guidefield/core/units.h"
 #include "internal/number.h"
 
 namespace gf {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-double Radians(double degrees) { return degrees * (kPi / 180.0); }
 double Degrees(double radians) { return radians * (180.0 / kPi); }
 
 std::string Describe(double value) {
@@ -188,9 +187,9 @@ class WaypointScenario final : public Scenario {
     Velocity v;
     v.omega_dps = std::clamp(error / kTurnTauS, -turn_rate_dps_, turn_rate_dps_);
     double speed = std::abs(error) <= kFullSpeedDeg ? speed_mps_
-                                                     : speed_mps_ * std::max(0.0, std::cos(Radians(error)));
+                                                     : speed_mps_ * std::max(0.0, std::cos(DegreesToRadians(error)));
     speed = std::min(speed, distance / kArriveTauS);
-    const double heading = Radians(pose.theta_deg);
+    const double heading = DegreesToRadians(pose.theta_deg);
     v.vx_mps = speed * std::cos(heading);
     v.vy_mps = speed * std::sin(heading);
     return v;
@@ -247,7 +246,7 @@ class RandomWalkScenario final : public Scenario {
                               ? segments_.size() - 1
                               : static_cast<std::size_t>(index);
     const double speed = segments_[i].first;
-    const double heading = Radians(pose.theta_deg);
+    const double heading = DegreesToRadians(pose.theta_deg);
     Velocity v;
     v.vx_mps = speed * std::cos(heading);
     v.vy_mps = speed * std::sin(heading);
@@ -268,8 +267,8 @@ class RandomWalkScenario final : public Scenario {
 std::unique_ptr<Scenario> MakeScene1Scenario() {
   const double speed = 0.83, heading = kScene1Start.theta_deg;
   Velocity input;
-  input.vx_mps = speed * std::cos(Radians(heading));
-  input.vy_mps = speed * std::sin(Radians(heading));
+  input.vx_mps = speed * std::cos(DegreesToRadians(heading));
+  input.vy_mps = speed * std::sin(DegreesToRadians(heading));
   return std::make_unique<ConstantScenario>("scene1", kScene1Start, 4.0, input);
 }
 
