@@ -20,6 +20,9 @@ endif()
 option(GF_BUILD_TESTS "Build the GoogleTest suite" ${GF_IS_TOP_LEVEL})
 option(GF_BUILD_BENCH "Build the Google Benchmark executables" ${GF_IS_TOP_LEVEL})
 option(GF_BUILD_EXAMPLES "Build the example programs" ${GF_IS_TOP_LEVEL})
+# The command-line tool (and so CLI11): a project that adds guidefield as a
+# subdirectory to use the libraries needs neither.
+option(GF_BUILD_TOOLS "Build the guidefield command-line tool" ${GF_IS_TOP_LEVEL})
 option(GF_WERROR "Treat warnings as errors" OFF)
 # Static libraries unless -DBUILD_SHARED_LIBS=ON. The build type and the
 # installed tool's search path for shared libraries are the top-level
@@ -42,7 +45,9 @@ find_package(OpenMesh REQUIRED)
 find_package(flann REQUIRED)
 find_package(TBB REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
-find_package(CLI11 REQUIRED)
+if(GF_BUILD_TOOLS)
+  find_package(CLI11 REQUIRED)
+endif()
 find_package(stb REQUIRED)
 
 # Warnings for our own targets only (never fast-math: Embree and the
@@ -55,7 +60,9 @@ endif()
 
 add_subdirectory(lib)
 add_subdirectory(planners)
-add_subdirectory(apps)
+if(GF_BUILD_TOOLS)
+  add_subdirectory(apps)
+endif()
 if(GF_BUILD_EXAMPLES)
   add_subdirectory(examples)
 endif()

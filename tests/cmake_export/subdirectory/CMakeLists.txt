@@ -1,19 +1,19 @@
 # A project that adds guidefield's source tree with add_subdirectory instead
 # of installing it (tests/CMakeLists.txt: cmake_export.subdirectory, which
-# only configures it, with GoogleTest and Google Benchmark made unfindable).
-# guidefield's tests, benchmarks and examples must then be off, and the
+# only configures it, with GoogleTest, Google Benchmark and CLI11 made unfindable).
+# guidefield's tests, benchmarks, examples and tool must then be off, and the
 # guidefield:: names the same as an installed package's.
 cmake_minimum_required(VERSION 3.20)
 project(guidefield_parent LANGUAGES CXX)
 
 add_subdirectory(${GF_SOURCE_DIR} guidefield)
 
-foreach(option GF_BUILD_TESTS GF_BUILD_BENCH GF_BUILD_EXAMPLES)
+foreach(option GF_BUILD_TESTS GF_BUILD_BENCH GF_BUILD_EXAMPLES GF_BUILD_TOOLS)
   if(${option})
     message(FATAL_ERROR "${option} is on in a subdirectory build")
   endif()
 endforeach()
-foreach(target guidefield_lib_tests guidefield_planner_tests guidefield_bench guidefield_example_walk)
+foreach(target guidefield_lib_tests guidefield_planner_tests guidefield_bench guidefield_example_walk guidefield_cli)
   if(TARGET ${target})
     message(FATAL_ERROR "${target} is defined in a subdirectory build")
   endif()
