@@ -13,10 +13,6 @@
 #include "internal/files.h"
 
 namespace gf {
-namespace {
-const char* const kNone = "none";  // the unguided walks' method name
-}  // namespace
-
 void WriteComparison(const std::string& directory, const ComparisonResult& result, const FieldEvaluator& evaluator,
                      const ProgressCallback& progress) {
   MakeDirectories(directory);
@@ -44,9 +40,9 @@ void WriteComparison(const std::string& directory, const ComparisonResult& resul
     csv << "t";
     for (const std::string& name : names) csv << ',' << name;
     csv << '\n';
-    const std::size_t rows = walks.at(kNone).rows.size();
+    const std::size_t rows = walks.at(kUnguidedMethod).rows.size();
     for (std::size_t k = 0; k < rows; ++k) {
-      csv << walks.at(kNone).rows[k].t_s;
+      csv << walks.at(kUnguidedMethod).rows[k].t_s;
       for (const std::string& name : names) csv << ',' << walks.at(name).rows[std::min(k, walks.at(name).rows.size() - 1)].phi;
       csv << '\n';
     }
@@ -56,7 +52,7 @@ void WriteComparison(const std::string& directory, const ComparisonResult& resul
     WriteLineChart(directory, "phi_t_" + scene, "phi_t_" + scene + ".csv", "Phi of the view over time: " + scene,
                    "t (s)", "Phi of the rendered view", series);
     SliceOptions slice_options;
-    slice_options.theta_deg = walks.at(kNone).rows.front().pose.theta_deg;
+    slice_options.theta_deg = walks.at(kUnguidedMethod).rows.front().pose.theta_deg;
     slice_options.progress = progress;
     const FieldSlice slice = ComputeSlice(evaluator, slice_options);
     std::vector<PathOverlay> paths;

@@ -13,8 +13,6 @@
 namespace gf {
 namespace {
 
-const char* const kNone = "none";
-
 // The comparison of the unguided walk with itself: deviation 0, no reversal.
 WalkComparison Baseline(const Trajectory& unguided) { return CompareWalks(unguided, unguided); }
 
@@ -63,8 +61,8 @@ ComparisonResult RunComparison(const std::vector<GuidanceMethod>& methods, const
         std::pair<std::string, std::shared_ptr<Scenario>>{"scene2", MakeScene2Scenario()}}) {
     NoGuidance none(values);
     const Trajectory unguided = Simulate(*scenario, none, motion, judge, unguided_options);
-    result.walks[name][kNone] = unguided;
-    result.table[name][kNone] = Baseline(unguided);
+    result.walks[name][kUnguidedMethod] = unguided;
+    result.table[name][kUnguidedMethod] = Baseline(unguided);
     for (const GuidanceMethod& method : methods) {
       const auto planner = method.make(*scenario);
       const Trajectory guided = Simulate(*scenario, *planner, motion, judge, guided_options);
@@ -95,7 +93,7 @@ ComparisonResult RunComparison(const std::vector<GuidanceMethod>& methods, const
   });
   progress.Finish();
   for (std::size_t m = 0; m < n_methods; ++m) {
-    const std::string name = m == 0 ? kNone : methods[m - 1].name;
+    const std::string name = m == 0 ? kUnguidedMethod : methods[m - 1].name;
     std::vector<WalkComparison> runs;
     std::vector<double> pooled;
     for (std::size_t w = 0; w < starts.size(); ++w) {

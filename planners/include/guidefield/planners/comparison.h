@@ -39,7 +39,7 @@ using ComparisonTable = std::map<std::string, std::map<std::string, WalkComparis
 
 struct ComparisonResult {
   ComparisonTable table;
-  // The walks of Scene 1 and Scene 2, per method ("none" = unguided).
+  // The walks of Scene 1 and Scene 2, per method (kUnguidedMethod = unguided).
   std::map<std::string, std::map<std::string, Trajectory>> walks;
   // Per batch walk, per method: its mean Φ.
   std::map<std::string, std::vector<double>> batch_mean_phi;

@@ -54,11 +54,15 @@ class Planner {
   virtual void Reset() {}
 };
 
+// The name of walks without guidance (NoGuidance's; comparisons file the
+// unguided walks under it).
+inline constexpr const char* kUnguidedMethod = "none";
+
 // No guidance: the output is the input (the paper's "without guidance").
 class NoGuidance final : public Planner {
  public:
   explicit NoGuidance(const FieldSource& field) : field_(field) {}
-  std::string Name() const override { return "none"; }
+  std::string Name() const override { return kUnguidedMethod; }
   PlannerOutput Step(const PlannerState& state, const Velocity& input) override;
 
  private:
