@@ -7,6 +7,8 @@
 #include <cerrno>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <system_error>
 
 #include "guidefield/core/error.h"
@@ -56,6 +58,20 @@ void WriteFileAtomically(const std::string& path, std::string_view bytes) {
   if (::fsync(fd) != 0) fail("flushing to disk", errno, true);
   if (::close(fd) != 0) fail("closing", errno, false);
   if (std::rename(temporary.c_str(), path.c_str()) != 0) fail("renaming into place", errno, false);
+}
+
+std::string ReadTextFile(const std::string& path) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::file_status status = fs::status(path, ec);
+  if (!fs::exists(status)) throw InputError(path + ": missing file");
+  if (!fs::is_regular_file(status)) throw InputError(path + ": not a regular file");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path + ": cannot open file for reading");
+  std::ostringstream buffer;
+  buffer << in.rdbuf();
+  if (in.bad()) throw InputError(path + ": error while reading file");
+  return buffer.str();
 }
 
 void MakeDirectories(const std::string& directory) {

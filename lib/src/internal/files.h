@@ -15,6 +15,11 @@ namespace gf {
 // leaves an old file at `path` untouched.
 void WriteFileAtomically(const std::string& path, std::string_view bytes);
 
+// The whole file at `path` as bytes. InputError "<path>: missing file", "not
+// a regular file", "cannot open file for reading" or "error while reading
+// file" otherwise.
+std::string ReadTextFile(const std::string& path);
+
 // Creates `directory` and its parents; throws RuntimeFailure if it cannot.
 void MakeDirectories(const std::string& directory);
 

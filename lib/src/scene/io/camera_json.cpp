@@ -1,13 +1,102 @@
 // guidefield — camera files in JSON: reading and writing.
 #include "guidefield/scene/camera.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <map>
+#include <sstream>
+#include <string>
+#include <system_error>
+#include <utility>
+#include <vector>
+#include <glm/mat3x3.hpp>
+#include <glm/matrix.hpp>
+#include <glm/vec3.hpp>
+#include <nlohmann/json.hpp>
+
+#include "guidefield/core/error.h"
+#include "internal/json_util.h"
+#include "internal/number.h"
 #include "internal/files.h"
-#include "scene/io/camera_common.h"
 
 namespace gf {
 namespace {
 
-// The helpers this file shares with the other camera reader.
-using namespace detail::camera_io;
+using json_util::json;
+using json_util::OneLine;
+
+// Cameras are named in messages as ParseCamera names them.
+constexpr json_util::ListNaming kCameraList{"cameras", "camera"};
+
+constexpr double kOrthonormalTolerance = 1e-6;
+constexpr const char* kOmnidirectionalName = "omnidirectional";
+constexpr const char* kPinholeName = "pinhole";
+
+
+// ---------------------------------------------------------------------------
+// Validation shared by loading and writing.
+
+// max-abs of RᵀR − I.
+double OrthonormalityError(const glm::dmat3& r) {
+  const glm::dmat3 gram = glm::transpose(r) * r;
+  double worst = 0.0;
+  for (int col = 0; col < 3; ++col) {
+    for (int row = 0; row < 3; ++row) {
+      const double expected = (row == col) ? 1.0 : 0.0;
+      worst = std::max(worst, std::abs(gram[col][row] - expected));
+    }
+  }
+  return worst;
+}
+
+std::string FormatNumber(double value) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, "%.3g", value);
+  return buffer;
+}
+
+// Checks the rotation; `where` is the message prefix naming file and camera.
+void ValidateRotation(const glm::dmat3& r, const std::string& where) {
+  const double error = OrthonormalityError(r);
+  if (!(error <= kOrthonormalTolerance)) {
+    throw InputError(where + ": rotation is not orthonormal (max |R^T R - I| = " +
+                     FormatNumber(error) + ", tolerance 1e-06)");
+  }
+  const double det = glm::determinant(r);
+  if (!(det > 0.0)) {
+    throw InputError(where + ": rotation has determinant " + FormatNumber(det) +
+                     " (a reflection), expected +1");
+  }
+}
+
+void ValidateIntrinsics(const PinholeIntrinsics& k, const std::string& where) {
+  const std::pair<const char*, double> numbers[] = {
+      {"fx", k.fx}, {"fy", k.fy}, {"cx", k.cx}, {"cy", k.cy}};
+  for (const auto& [key, value] : numbers) {
+    if (!std::isfinite(value)) {
+      throw InputError(where + ": intrinsics." + key + " is not a finite number");
+    }
+  }
+  if (!(k.fx > 0.0)) throw InputError(where + ": intrinsics.fx must be > 0, got " + FormatNumber(k.fx));
+  if (!(k.fy > 0.0)) throw InputError(where + ": intrinsics.fy must be > 0, got " + FormatNumber(k.fy));
+  if (k.width <= 0) {
+    throw InputError(where + ": intrinsics.width must be a positive integer, got " +
+                     std::to_string(k.width));
+  }
+  if (k.height <= 0) {
+    throw InputError(where + ": intrinsics.height must be a positive integer, got " +
+                     std::to_string(k.height));
+  }
+}
+
+std::string CameraWhere(const std::string& path, std::size_t index, const std::string& name) {
+  return path + ": camera " + std::to_string(index) + " (" + name + ")";
+}
 
 // ---------------------------------------------------------------------------
 // JSON reading.
@@ -115,7 +204,7 @@ Camera ParseCamera(const json& value, std::size_t index, const std::string& path
 }  // namespace
 
 std::vector<Camera> LoadCamerasJson(const std::string& path) {
-  const std::string text = ReadWholeFile(path);
+  const std::string text = ReadTextFile(path);
   const json root = json_util::Parse(text, path, &kCameraList);
   if (!root.is_object()) {
     throw InputError(path + ": expected a JSON object {\"cameras\": [...]} at top level (got " +

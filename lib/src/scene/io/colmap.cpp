@@ -1,13 +1,29 @@
 // guidefield — cameras from a COLMAP text model (cameras.txt, images.txt).
 #include "guidefield/scene/camera.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <map>
+#include <sstream>
+#include <string>
+#include <system_error>
+#include <utility>
+#include <vector>
+#include <glm/mat3x3.hpp>
+#include <glm/matrix.hpp>
+#include <glm/vec3.hpp>
+
+#include "guidefield/core/error.h"
+#include "internal/number.h"
 #include "internal/files.h"
-#include "scene/io/camera_common.h"
 
 namespace gf {
 namespace {
-
-// The helpers this file shares with the other camera reader.
-using namespace detail::camera_io;
 
 // ---------------------------------------------------------------------------
 // COLMAP text reading.
@@ -80,7 +96,7 @@ constexpr ColmapModel kColmapModels[] = {
 };
 
 std::map<std::uint64_t, ColmapIntrinsics> ReadColmapCameras(const std::string& path) {
-  const std::string text = ReadWholeFile(path);
+  const std::string text = ReadTextFile(path);
   std::map<std::uint64_t, ColmapIntrinsics> cameras;
   for (const TextLine& line : SplitLines(text)) {
     if (IsBlankOrComment(line.text)) continue;
@@ -173,7 +189,7 @@ std::vector<Camera> LoadColmapText(const std::string& directory) {
   const std::string cameras_path = (std::filesystem::path(directory) / "cameras.txt").string();
   const std::string images_path = (std::filesystem::path(directory) / "images.txt").string();
   const std::map<std::uint64_t, ColmapIntrinsics> intrinsics = ReadColmapCameras(cameras_path);
-  const std::string text = ReadWholeFile(images_path);
+  const std::string text = ReadTextFile(images_path);
   const std::vector<TextLine> lines = SplitLines(text);
 
   struct Image {
