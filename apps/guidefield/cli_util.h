@@ -5,9 +5,22 @@
 #include <optional>
 #include <string>
 
+#include "guidefield/core/error.h"
 #include "guidefield/core/pose.h"
 
 namespace gf::cli {
+
+// Runs `call`. The libraries' errors name the value, never a flag; an
+// InputError from `call` is rethrown with the flag the value came from in
+// front ("--gradient: gradient method 'x' is unknown ...").
+template <typename Call>
+auto ForFlag(const std::string& flag, Call&& call) -> decltype(call()) {
+  try {
+    return call();
+  } catch (const InputError& e) {
+    throw InputError(flag + ": " + e.what());
+  }
+}
 
 // Parses "X,Y,THETA" (metres, metres, degrees): exactly three finite numbers
 // in the number grammar of docs/scenes.md, blanks around each ignored.

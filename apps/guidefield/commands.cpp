@@ -130,11 +130,7 @@ void RequireWritable(const std::string& path, const std::string& argument) {
 
 // The gradient method named by a --gradient value.
 GradientMethod GradientArg(const std::string& value) {
-  try {
-    return ParseGradientMethod(value);
-  } catch (const InputError& e) {
-    throw InputError(std::string("--gradient: ") + e.what());
-  }
+  return ForFlag("--gradient", [&] { return ParseGradientMethod(value); });
 }
 
 // The store of kept models for a scene file: --cache DIR, or the default
@@ -516,11 +512,7 @@ int RunOptimize(const OptimizeArgs& args) {
   offline.Validate("--end-tolerance");
   const auto start = Clock::now();
   const MotionModel motion(scene, field.GetRaycaster());
-  try {
-    RequireReachableGoal(*scenario, motion, offline);
-  } catch (const InputError& e) {
-    throw InputError(std::string("--scenario: ") + e.what());
-  }
+  ForFlag("--scenario", [&] { RequireReachableGoal(*scenario, motion, offline); });
   OfflinePlan plan_made = OptimizeOffline(*source, *scenario, offline);
   const double optimise_s = SecondsSince(start);
   OfflinePlanner planner(*source, std::move(plan_made));
