@@ -13,6 +13,8 @@
 add_library(guidefield_internal INTERFACE)
 target_include_directories(guidefield_internal INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 
+# One library of the package: its guidefield:: name, include path, private
+# helpers, warnings, and its place in the installed export set.
 function(gf_library target export_name)
   # A shared build is libguidefield*.so.0.1: SameMinorVersion compatibility.
   set_target_properties(${target} PROPERTIES EXPORT_NAME ${export_name} POSITION_INDEPENDENT_CODE ON
@@ -22,6 +24,10 @@ function(gf_library target export_name)
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   target_link_libraries(${target} PRIVATE $<BUILD_INTERFACE:guidefield_internal> $<BUILD_INTERFACE:gf_warnings>)
+  install(TARGETS ${target} EXPORT guidefieldTargets
+    ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+    LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+    RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endfunction()
 
 file(GLOB GF_CORE_SOURCES CONFIGURE_DEPENDS
@@ -51,8 +57,4 @@ gf_library(guidefield_study study)
 target_link_libraries(guidefield_study PUBLIC guidefield PRIVATE guidefield_viz TBB::tbb
   $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
 
-install(TARGETS guidefield guidefield_scenes guidefield_viz guidefield_study EXPORT guidefieldTargets
-  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
-  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
-  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

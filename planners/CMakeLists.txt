@@ -15,8 +15,4 @@ gf_library(guidefield_experiments experiments)
 target_link_libraries(guidefield_experiments PUBLIC guidefield_planners PRIVATE guidefield_viz TBB::tbb
   $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
 
-install(TARGETS guidefield_planners guidefield_experiments EXPORT guidefieldTargets
-  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
-  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
-  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
