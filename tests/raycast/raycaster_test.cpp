@@ -244,4 +244,19 @@ TEST(RaycasterCastView, MatchesBruteForceInABoxRoom) {
 }
 
 }  // namespace
+TEST(RaycasterCastView, DepthsAreTheForwardDistanceToTheHit) {
+  // The wall is the plane x = 2 and the view looks along +x, so every
+  // pixel's hit has depth f·(X − eye) = 2 m whatever its direction; facing
+  // away, every depth is +inf.
+  const Raycaster rc(BigWall());
+  const ViewFrame frame = MakeViewFrame({0, 0, 0}, 0.0, View(8, 8, 70));
+  std::vector<std::uint32_t> ids(64, 12345u);
+  std::vector<float> depths(64, -1.0f);
+  rc.CastView(frame, ids.data(), depths.data());
+  for (int p = 0; p < 64; ++p) EXPECT_NEAR(depths[p], 2.0f, 1e-5f) << "pixel " << p;
+  const ViewFrame away = MakeViewFrame({0, 0, 180}, 0.0, View(8, 8, 70));
+  rc.CastView(away, ids.data(), depths.data());
+  for (int p = 0; p < 64; ++p) EXPECT_TRUE(std::isinf(depths[p]) && depths[p] > 0) << "pixel " << p;
+}
+
 }  // namespace gf

@@ -99,7 +99,7 @@ Raycaster::Raycaster(const Mesh& mesh) : impl_(std::make_unique<Impl>()) {
 Raycaster::~Raycaster() = default;
 
 void Raycaster::CastTileRows(const ViewFrame& frame, int first_tile_row, int end_tile_row,
-                             std::uint32_t* face_ids) const {
+                             std::uint32_t* face_ids, float* depths) const {
   SetTracingFloatMode();
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
@@ -138,8 +138,10 @@ void Raycaster::CastTileRows(const ViewFrame& frame, int first_tile_row, int end
       for (int lane = 0; lane < 16; ++lane) {
         if (!valid[lane]) continue;
         const int i = i0 + lane % kTileSize, j = j0 + lane / kTileSize;
-        face_ids[static_cast<std::size_t>(j) * width + i] =
-            packet.hit.geomID[lane] == RTC_INVALID_GEOMETRY_ID ? kNoHit : packet.hit.primID[lane];
+        const std::size_t pixel = static_cast<std::size_t>(j) * width + i;
+        const bool hit = packet.hit.geomID[lane] != RTC_INVALID_GEOMETRY_ID;
+        face_ids[pixel] = hit ? packet.hit.primID[lane] : kNoHit;
+        if (depths) depths[pixel] = hit ? packet.ray.tfar[lane] : std::numeric_limits<float>::infinity();
       }
     }
   }

@@ -36,13 +36,16 @@ class Raycaster {
   // Casts the primary ray of every pixel in tile rows [first_tile_row,
   // end_tile_row) of `frame` (a tile is 4 × 4 pixels, one rtcIntersect16
   // packet with the coherent flag) and writes the first face hit, or kNoHit,
-  // to face_ids[j * width + i]. Sets flush-to-zero / denormals-are-zero on
-  // the calling thread, as Embree asks.
+  // to face_ids[j * width + i]. If `depths` is given, also writes the hit's
+  // ray parameter along the pixel's unnormalised direction
+  // (frame.PixelDirection, whose forward component is 1), which is the hit's
+  // depth f·(X − eye) in metres; +inf for a miss. Sets flush-to-zero /
+  // denormals-are-zero on the calling thread, as Embree asks.
   void CastTileRows(const ViewFrame& frame, int first_tile_row, int end_tile_row,
-                    std::uint32_t* face_ids) const;
+                    std::uint32_t* face_ids, float* depths = nullptr) const;
   // All tile rows of the frame, on the calling thread.
-  void CastView(const ViewFrame& frame, std::uint32_t* face_ids) const {
-    CastTileRows(frame, 0, TileRows(frame.height), face_ids);
+  void CastView(const ViewFrame& frame, std::uint32_t* face_ids, float* depths = nullptr) const {
+    CastTileRows(frame, 0, TileRows(frame.height), face_ids, depths);
   }
   static constexpr int kTileSize = 4;
   static int TileRows(int height) { return (height + kTileSize - 1) / kTileSize; }
