@@ -12,14 +12,14 @@ namespace gf {
 namespace {
 
 // Φ = 0.02 + 0.01·x − 0.03·y + 0.0004·θ: ∇Φ = (0.01 /m, −0.03 /m, 0.0004 /deg).
-AnalyticField Plane() {
-  return AnalyticField(
+FormulaField Plane() {
+  return FormulaField(
       "plane", [](const Pose& p) { return 0.02 + 0.01 * p.x_m - 0.03 * p.y_m + 0.0004 * p.theta_deg; },
       [](const Pose&) { return PoseGradient{0.01, -0.03, 0.0004}; });
 }
 
 TEST(GreedyGuidance, Eq5ByHandWithThePapersConstants) {
-  const AnalyticField field = Plane();
+  const FormulaField field = Plane();
   GreedyGuidance guidance(field);  // α = 4.8e3, G = diag(1, 1, 25)
   const Pose pose{1.0, 0.5, 10.0};
   // Φ = 0.02 + 0.01 − 0.015 + 0.004 = 0.019; g(Φ) = 4.8e3 · 0.019 = 91.2.
@@ -34,7 +34,7 @@ TEST(GreedyGuidance, Eq5ByHandWithThePapersConstants) {
 }
 
 TEST(GreedyGuidance, ConstantsAreConfigurable) {
-  const AnalyticField field = Plane();
+  const FormulaField field = Plane();
   GuidanceOptions options;
   options.alpha = 100.0;
   options.gain_x = 2.0;
@@ -49,7 +49,7 @@ TEST(GreedyGuidance, ConstantsAreConfigurable) {
 }
 
 TEST(GreedyGuidance, ZeroGradientLeavesTheInputUnchanged) {
-  const AnalyticField flat("flat", [](const Pose&) { return 0.05; }, [](const Pose&) { return PoseGradient{}; });
+  const FormulaField flat("flat", [](const Pose&) { return 0.05; }, [](const Pose&) { return PoseGradient{}; });
   GreedyGuidance guidance(flat);
   const Velocity input{0.3, -0.7, 12.0};
   const PlannerOutput out = guidance.Step({{2.0, 2.0, 45.0}, 1.0}, input);
@@ -59,7 +59,7 @@ TEST(GreedyGuidance, ZeroGradientLeavesTheInputUnchanged) {
 }
 
 TEST(GreedyGuidance, CapLimitsTheCorrectionAndSaysSo) {
-  const AnalyticField field = Plane();
+  const FormulaField field = Plane();
   GuidanceOptions options;
   options.max_correction_mps = 0.1;
   options.max_correction_dps = 0.5;

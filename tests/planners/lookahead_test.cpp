@@ -13,13 +13,13 @@
 namespace gf {
 namespace {
 
-AnalyticField Constant() { return test::ConstantField(); }
-AnalyticField Bowl() { return test::BowlField(); }
+FormulaField Constant() { return test::ConstantField(); }
+FormulaField Bowl() { return test::BowlField(); }
 
 // Φ with a heading term too, so that every component of the correction matters:
 // Φ = 0.1·(x − 1)² + 0.05·(y + 0.5)² + 1e-5·(θ − 90)² near θ = 90.
-AnalyticField Tilted() {
-  return AnalyticField(
+FormulaField Tilted() {
+  return FormulaField(
       "tilted",
       [](const Pose& p) {
         const double dth = AngleDifferenceDegrees(p.theta_deg, 90.0);
@@ -48,7 +48,7 @@ TEST(LookaheadOptions, RejectsABadHorizonAndBadWeights) {
   EXPECT_EQ(o.Knots(), 10);
   o.horizon_s = 0.0;
   EXPECT_THROW(o.Validate("test"), InputError);
-  const AnalyticField field = Constant();
+  const FormulaField field = Constant();
   EXPECT_THROW(LookaheadPlanner(field, o), InputError);
   o = {};
   o.horizon_s = -1.0;
@@ -81,7 +81,7 @@ TEST(LookaheadCost, MatchesTheFormulaByHand) {
   o.lambda_smooth = 5.0;
   o.lambda_reversal = 0.0;
   o.degrees_per_metre = 100.0;
-  const AnalyticField bowl = Bowl();
+  const FormulaField bowl = Bowl();
   LookaheadProblem problem;
   problem.start = {0.0, 0.0, 0.0};
   problem.input = {{1.0, 0.0, 10.0}};
@@ -108,7 +108,7 @@ TEST(LookaheadCost, OwnPathDeviationAndReversalByHand) {
   o.lambda_smooth = 0.0;
   o.lambda_reversal = 7.0;
   o.degrees_per_metre = 300.0;
-  const AnalyticField bowl = Bowl();  // Φ = (x − 2)² + (y − 1)²
+  const FormulaField bowl = Bowl();  // Φ = (x − 2)² + (y − 1)²
   LookaheadProblem problem;
   problem.start = {1.3, 0.0, 6.0};
   problem.start_deviation = {0.3, 0.0, 6.0};
@@ -147,7 +147,7 @@ TEST(LookaheadCost, OwnPathDeviationAndReversalByHand) {
 TEST(LookaheadPlanner, SteersBackTowardTheOwnPathOnAConstantField) {
   // Nothing to gain from Φ: the only reason to correct is the 0.4 m the
   // visitor has already been led east of their own path.
-  const AnalyticField field = Constant();
+  const FormulaField field = Constant();
   const OwnPath own{{1.0, 2.0, 30.0}, {0.5, 0.0, 0.0}};
   for (LookaheadSolver solver : {LookaheadSolver::kCeres, LookaheadSolver::kSampling}) {
     SCOPED_TRACE(LookaheadSolverName(solver));
@@ -168,7 +168,7 @@ TEST(LookaheadPlanner, SteersBackTowardTheOwnPathOnAConstantField) {
 }
 
 TEST(LookaheadPlanner, DeviationWeightScalesWithTheOwnViewsPhi) {
-  const AnalyticField bowl = Bowl();  // Φ = (x − 2)² + (y − 1)²
+  const FormulaField bowl = Bowl();  // Φ = (x − 2)² + (y − 1)²
   LookaheadOptions o = WithSolver(LookaheadSolver::kCeres);
   // Own path at (2, 0): Φ = 1 there; the visitor at the minimum (Φ = 0).
   const OwnPath own{{2.0, 0.0, 0.0}, {}};
@@ -191,7 +191,7 @@ TEST(LookaheadPlanner, DeviationWeightScalesWithTheOwnViewsPhi) {
 }
 
 TEST(LookaheadPlanner, ConstantFieldGivesNoCorrection) {
-  const AnalyticField field = Constant();
+  const FormulaField field = Constant();
   const Velocity input{0.5, -0.2, 15.0};
   for (LookaheadSolver solver : {LookaheadSolver::kCeres, LookaheadSolver::kSampling}) {
     SCOPED_TRACE(LookaheadSolverName(solver));
@@ -213,7 +213,7 @@ TEST(LookaheadPlanner, ConstantFieldGivesNoCorrection) {
 
 // Zero input; Euler integration of the planner's output at 30 Hz.
 Pose WalkTheBowl(LookaheadSolver solver, double seconds) {
-  const AnalyticField field = Bowl();
+  const FormulaField field = Bowl();
   LookaheadOptions o = WithSolver(solver);
   o.max_correction_mps = 1.0;
   o.max_correction_dps = 30.0;
@@ -240,7 +240,7 @@ TEST(LookaheadPlanner, SamplingReachesTheMinimumOfABowl) {
 }
 
 TEST(LookaheadPlanner, CeresCostDoesNotIncreaseOverItsIterations) {
-  const AnalyticField field = Tilted();
+  const FormulaField field = Tilted();
   LookaheadPlanner planner(field, WithSolver(LookaheadSolver::kCeres));
   Pose pose{-0.5, 1.0, 60.0};
   const Velocity input{0.4, 0.1, -5.0};
@@ -264,7 +264,7 @@ TEST(LookaheadPlanner, CeresCostDoesNotIncreaseOverItsIterations) {
 }
 
 TEST(LookaheadPlanner, CeresJacobiansMatchNumericOnes) {
-  const AnalyticField field = Tilted();
+  const FormulaField field = Tilted();
   LookaheadOptions o = WithSolver(LookaheadSolver::kCeres);
   o.check_gradients = true;
   LookaheadPlanner planner(field, o);
@@ -275,7 +275,7 @@ TEST(LookaheadPlanner, CeresJacobiansMatchNumericOnes) {
 }
 
 TEST(LookaheadPlanner, CeresJacobiansMatchNumericOnesWithTheOwnPathAndReversal) {
-  const AnalyticField field = Tilted();
+  const FormulaField field = Tilted();
   LookaheadOptions o = WithSolver(LookaheadSolver::kCeres);
   o.check_gradients = true;
   o.lambda_reversal = 50.0;
@@ -295,7 +295,7 @@ TEST(LookaheadPlanner, CeresJacobiansMatchNumericOnesWithTheOwnPathAndReversal) 
 }
 
 TEST(LookaheadPlanner, SamplingCostDoesNotIncreaseAndBeatsTheWarmStart) {
-  const AnalyticField field = Tilted();
+  const FormulaField field = Tilted();
   LookaheadPlanner planner(field, WithSolver(LookaheadSolver::kSampling));
   const PlannerOutput out = planner.Step({{-0.5, 1.0, 60.0}, 0.0}, {0.4, 0.1, -5.0});
   const LookaheadDiagnostics& d = planner.Diagnostics();
@@ -307,7 +307,7 @@ TEST(LookaheadPlanner, SamplingCostDoesNotIncreaseAndBeatsTheWarmStart) {
 }
 
 std::vector<Velocity> SamplingOutputs(std::uint64_t seed) {
-  const AnalyticField field = Tilted();
+  const FormulaField field = Tilted();
   LookaheadOptions o = WithSolver(LookaheadSolver::kSampling);
   o.seed = seed;
   LookaheadPlanner planner(field, o);
@@ -336,7 +336,7 @@ TEST(LookaheadPlanner, SamplingIsDeterministicForASeed) {
 }
 
 TEST(LookaheadPlanner, ResetRestartsTheSamplingSequence) {
-  const AnalyticField field = Tilted();
+  const FormulaField field = Tilted();
   LookaheadPlanner planner(field, WithSolver(LookaheadSolver::kSampling));
   const PlannerOutput first = planner.Step({{-0.5, 1.0, 60.0}, 0.0}, {0.4, 0.1, -5.0});
   planner.Step({{-0.4, 1.0, 60.0}, 0.1}, {0.4, 0.1, -5.0});
@@ -348,7 +348,7 @@ TEST(LookaheadPlanner, ResetRestartsTheSamplingSequence) {
 
 TEST(LookaheadPlanner, CorrectionNeverExceedsTheBounds) {
   // A steep bowl far away pushes both solvers against the bounds.
-  const AnalyticField field = Bowl();
+  const FormulaField field = Bowl();
   for (LookaheadSolver solver : {LookaheadSolver::kCeres, LookaheadSolver::kSampling}) {
     SCOPED_TRACE(LookaheadSolverName(solver));
     LookaheadOptions o = WithSolver(solver);
@@ -381,7 +381,7 @@ TEST(LookaheadPlanner, CorrectionNeverExceedsTheBounds) {
 }
 
 TEST(LookaheadPlanner, WarmStartsFromTheLastPlanShiftedByTheElapsedTime) {
-  const AnalyticField field = Tilted();
+  const FormulaField field = Tilted();
   for (LookaheadSolver solver : {LookaheadSolver::kCeres, LookaheadSolver::kSampling}) {
     SCOPED_TRACE(LookaheadSolverName(solver));
     LookaheadPlanner planner(field, WithSolver(solver));
@@ -413,7 +413,7 @@ TEST(LookaheadPlanner, WarmStartsFromTheLastPlanShiftedByTheElapsedTime) {
 }
 
 TEST(LookaheadPlanner, UsesThePredictorForTheInputAhead) {
-  const AnalyticField field = Tilted();
+  const FormulaField field = Tilted();
   // The user is predicted to slow down linearly to a stop over the horizon.
   LookaheadPlanner planner(field, {}, [](const PlannerState&, const Velocity& now, double ahead_s) {
     return Velocity{now.vx_mps * (1.0 - ahead_s), now.vy_mps * (1.0 - ahead_s), now.omega_dps};
@@ -467,14 +467,14 @@ TEST(LookaheadPlanner, ReportsTheCostAndTheWorstConfidenceOfTheSolve) {
 }
 
 TEST(LookaheadPlanner, RejectsANonFiniteStateOrInput) {
-  const AnalyticField field = Constant();
+  const FormulaField field = Constant();
   LookaheadPlanner planner(field);
   EXPECT_THROW(planner.Step({{std::nan(""), 0.0, 0.0}, 0.0}, {}), InputError);
   EXPECT_THROW(planner.Step({{0.0, 0.0, 0.0}, 0.0}, {INFINITY, 0.0, 0.0}), InputError);
 }
 
 TEST(LookaheadPlanner, NamesItsSolver) {
-  const AnalyticField field = Constant();
+  const FormulaField field = Constant();
   EXPECT_EQ(LookaheadPlanner(field, WithSolver(LookaheadSolver::kCeres)).Name(), "planned-ceres");
   EXPECT_EQ(LookaheadPlanner(field, WithSolver(LookaheadSolver::kSampling)).Name(), "planned-sampling");
 }

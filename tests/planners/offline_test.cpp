@@ -18,13 +18,13 @@
 namespace gf {
 namespace {
 
-AnalyticField Constant() { return test::ConstantField(); }
-AnalyticField Bowl() { return test::BowlField(); }
+FormulaField Constant() { return test::ConstantField(); }
+FormulaField Bowl() { return test::BowlField(); }
 
 // A shallower bowl with a heading term, smooth everywhere:
 // Φ = 0.05·((x − 2)² + (y − 1)²) + 1e-5·(θ − 90)².
-AnalyticField Smooth() {
-  return AnalyticField(
+FormulaField Smooth() {
+  return FormulaField(
       "smooth",
       [](const Pose& p) {
         const double dth = AngleDifferenceDegrees(p.theta_deg, 90.0);
@@ -154,7 +154,7 @@ TEST(OfflineOptions, RejectsBadSettings) {
 }
 
 TEST(OfflineOptimizer, RejectsAZeroDurationAndAZeroKnotSpacing) {
-  const AnalyticField field = Bowl();
+  const FormulaField field = Bowl();
   const ConstantInput zero({0.0, 0.5, 0.0}, {0.5, 0.0, 0.0}, 0.0);
   EXPECT_THROW(OptimizeOffline(field, zero), InputError);
   OfflineOptions o;
@@ -176,7 +176,7 @@ TEST(OfflineOptimizer, SamplesTheInputAtTheKnots) {
 }
 
 TEST(OfflineOptimizer, ConstantFieldGivesZeroCorrection) {
-  const AnalyticField field = Constant();
+  const FormulaField field = Constant();
   const ConstantInput scenario({1.0, 2.0, 30.0}, {0.5, -0.2, 15.0}, 3.0);
   const OfflinePlan plan = OptimizeOffline(field, scenario);
   ASSERT_EQ(plan.corrections.size(), 30u);
@@ -191,7 +191,7 @@ TEST(OfflineOptimizer, ConstantFieldGivesZeroCorrection) {
 }
 
 TEST(OfflineOptimizer, QuadraticBowlLowersJAndMeetsTheEndCondition) {
-  const AnalyticField field = Bowl();
+  const FormulaField field = Bowl();
   const ConstantInput scenario = PastTheCentre();
   const OfflineOptions o;
   const OfflinePlan plan = OptimizeOffline(field, scenario, o);
@@ -216,7 +216,7 @@ TEST(OfflineOptimizer, QuadraticBowlLowersJAndMeetsTheEndCondition) {
 }
 
 TEST(OfflineOptimizer, NeverWorseThanGreedyOnTheSameInput) {
-  const AnalyticField field = Smooth();
+  const FormulaField field = Smooth();
   const ConstantInput scenario = PastTheCentre();
   OfflineOptions o;
   GuidanceOptions g;
@@ -257,7 +257,7 @@ TEST(OfflineOptimizer, JacobiansMatchNumericOnes) {
   // keeps the end penalty active (away from its dead zone's kink) from the
   // non-zero warm start on. A Jacobian mismatch makes Ceres fail
   // (RuntimeFailure); the weak end weight then leaves it infeasible.
-  const AnalyticField field = Smooth();
+  const FormulaField field = Smooth();
   const ConstantInput scenario({0.5, 0.2, 60.0}, {0.5, 0.3, 5.0}, 1.0);
   OfflineOptions o;
   o.check_gradients = true;
@@ -272,7 +272,7 @@ TEST(OfflineOptimizer, JacobiansMatchNumericOnes) {
 TEST(OfflineOptimizer, InfeasibleEndFailsWithAClearError) {
   // Zero tolerance with a weak end penalty: the bowl pulls the end away from
   // where the input ends, and nothing pulls it back exactly.
-  const AnalyticField field = Bowl();
+  const FormulaField field = Bowl();
   OfflineOptions o;
   o.end_tolerance_m = 0.0;
   o.end_tolerance_deg = 0.0;
@@ -286,7 +286,7 @@ TEST(OfflineOptimizer, InfeasibleEndFailsWithAClearError) {
 }
 
 TEST(OfflinePlanner, ReproducesThePlansRollout) {
-  const AnalyticField field = Bowl();
+  const FormulaField field = Bowl();
   const ConstantInput scenario = PastTheCentre();
   const OfflinePlan plan = OptimizeOffline(field, scenario);
   OfflinePlanner planner(field, plan);
@@ -332,7 +332,7 @@ TEST(OfflineOptimizer, RefusesAGoalNoVisitorCanReachBeforeSolving) {
   const Scene scene = test::MakeBoxRoom(4, {test::Omni(1, 1, 1.5)}, test::SmallViewSettings(8, 6, 70));
   const Raycaster raycaster(scene.GetMesh());
   const MotionModel motion(scene, raycaster);
-  const AnalyticField field = Constant();
+  const FormulaField field = Constant();
   OfflineOptions options;
   options.max_iterations = 5;
   const ConstantInput open({1.0, 1.0, 0.0}, {0.5, 0.0, 0.0}, 2.0);

@@ -34,7 +34,7 @@ double Radians(double degrees) { return degrees * kPi / 180.0; }
 struct CountingField {
   static double Phi(const Pose& p) { return 1.0 + 0.5 * p.x_m - 0.25 * p.y_m + 0.01 * WrapDegrees(p.theta_deg); }
   std::atomic<int> calls{0};
-  AnalyticField field{"counting",
+  FormulaField field{"counting",
                       [this](const Pose& p) {
                         ++calls;
                         return Phi(p);
@@ -245,7 +245,7 @@ TEST(Cache, ZeroToleranceReusesOnlyTheSamePose) {
 
 TEST(Cache, NonFiniteValuesAreNotStored) {
   std::atomic<int> calls{0};
-  AnalyticField nan_field(
+  FormulaField nan_field(
       "nan",
       [&](const Pose&) {
         ++calls;
@@ -648,7 +648,7 @@ TEST(CacheFile, SaveFailureThrowsAndLeavesNothing) {
 
 TEST(CacheGradient, CentralDifferenceThroughTheCache) {
   std::atomic<int> calls{0};
-  AnalyticField linear(
+  FormulaField linear(
       "linear",
       [&](const Pose& p) {
         ++calls;

@@ -13,8 +13,8 @@ namespace {
 constexpr double kRadPerDeg = 3.14159265358979323846 / 180.0;
 
 // A smooth field with a known gradient: Φ = sin(x)·cos(y) + 0.05·sin(θ).
-AnalyticField SmoothField() {
-  return AnalyticField(
+FormulaField SmoothField() {
+  return FormulaField(
       "smooth",
       [](const Pose& p) { return std::sin(p.x_m) * std::cos(p.y_m) + 0.05 * std::sin(p.theta_deg * kRadPerDeg); },
       [](const Pose& p) {
@@ -33,7 +33,7 @@ double ErrorX(const FieldSource& values, FdScheme scheme, double h, const Pose& 
 }
 
 TEST(FiniteDifference, ForwardIsFirstOrderAndCentralSecondOrder) {
-  const AnalyticField field = SmoothField();
+  const FormulaField field = SmoothField();
   const Pose p{0.7, 0.3, 40.0};
   // Halving h halves the forward error (O(h)) and quarters the central one (O(h²)).
   const double forward_ratio = ErrorX(field, FdScheme::kForward, 0.02, p) / ErrorX(field, FdScheme::kForward, 0.01, p);
@@ -43,7 +43,7 @@ TEST(FiniteDifference, ForwardIsFirstOrderAndCentralSecondOrder) {
 }
 
 TEST(FiniteDifference, AllThreeAxesAgreeWithTheAnalyticGradient) {
-  const AnalyticField field = SmoothField();
+  const FormulaField field = SmoothField();
   for (const Pose p : {Pose{0.7, 0.3, 40.0}, Pose{2.0, -1.0, 359.0}, Pose{-0.4, 1.2, 0.5}}) {
     const PoseGradient exact = field.Gradient(p).gradient;
     FdOptions options;
@@ -59,7 +59,7 @@ TEST(FiniteDifference, AllThreeAxesAgreeWithTheAnalyticGradient) {
 }
 
 TEST(FiniteDifference, RiddersExtrapolatesFarBeyondCentralAndEstimatesItsError) {
-  const AnalyticField field = SmoothField();
+  const FormulaField field = SmoothField();
   const Pose p{0.7, 0.3, 40.0};
   FdOptions options;
   options.scheme = FdScheme::kRidders;
@@ -79,7 +79,7 @@ TEST(FiniteDifference, RiddersExtrapolatesFarBeyondCentralAndEstimatesItsError) 
 
 TEST(FiniteDifference, RiddersFlagsAJumpAsLowConfidenceAndStaysFinite) {
   // A step of 0.01 at x = 1: no derivative exists there.
-  const AnalyticField step("step", [](const Pose& p) { return p.x_m > 1.0 ? 0.01 : 0.0; },
+  const FormulaField step("step", [](const Pose& p) { return p.x_m > 1.0 ? 0.01 : 0.0; },
                            [](const Pose&) { return PoseGradient{}; });
   FdOptions options;
   options.scheme = FdScheme::kRidders;
@@ -90,7 +90,7 @@ TEST(FiniteDifference, RiddersFlagsAJumpAsLowConfidenceAndStaysFinite) {
 }
 
 TEST(FiniteDifference, RejectsBadSteps) {
-  const AnalyticField field = SmoothField();
+  const FormulaField field = SmoothField();
   FdOptions options;
   options.step_m = 0.0;
   EXPECT_THROW(FiniteDifference(field, options), InputError);

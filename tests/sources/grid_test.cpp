@@ -30,7 +30,7 @@ double Bilinear(const Pose& p) {
 const Bounds kBounds{0.0, 0.0, 2.0, 1.5};
 
 TEST(SampledGrid, NodesAreCentredOnTheBoundsAndExact) {
-  const AnalyticField field("bilinear", Bilinear, [](const Pose&) { return PoseGradient{}; });
+  const FormulaField field("bilinear", Bilinear, [](const Pose&) { return PoseGradient{}; });
   const SampledGrid grid(field, kBounds, SmallGrid(), 7);
   EXPECT_DOUBLE_EQ(grid.NodeX(0), 0.0);  // centre 1.0 − 2 × 0.5
   EXPECT_DOUBLE_EQ(grid.NodeY(0), 0.0);  // centre 0.75 − 1.5 × 0.5
@@ -42,7 +42,7 @@ TEST(SampledGrid, NodesAreCentredOnTheBoundsAndExact) {
 }
 
 TEST(SampledGrid, InterpolantAndItsGradientAreExactForBilinearFields) {
-  const AnalyticField field("bilinear", Bilinear, [](const Pose&) { return PoseGradient{}; });
+  const FormulaField field("bilinear", Bilinear, [](const Pose&) { return PoseGradient{}; });
   const SampledGrid grid(field, kBounds, SmallGrid(), 7);
   const Pose p{1.3, 0.8, 20.0};  // on a heading node, between position nodes
   const FieldGradient g = grid.Gradient(p);
@@ -53,7 +53,7 @@ TEST(SampledGrid, InterpolantAndItsGradientAreExactForBilinearFields) {
 }
 
 TEST(SampledGrid, HeadingIsPeriodic) {
-  const AnalyticField field("bilinear", Bilinear, [](const Pose&) { return PoseGradient{}; });
+  const FormulaField field("bilinear", Bilinear, [](const Pose&) { return PoseGradient{}; });
   const SampledGrid grid(field, kBounds, SmallGrid(), 7);
   const double x = grid.NodeX(1), y = grid.NodeY(1);
   // 355° lies halfway between the nodes at 350° and 0° (= 360°).
@@ -67,7 +67,7 @@ TEST(SampledGrid, HeadingIsPeriodic) {
 }
 
 TEST(SampledGrid, OutsideTheGridIsClampedAndSaysSo) {
-  const AnalyticField field("bilinear", Bilinear, [](const Pose&) { return PoseGradient{}; });
+  const FormulaField field("bilinear", Bilinear, [](const Pose&) { return PoseGradient{}; });
   const SampledGrid grid(field, kBounds, SmallGrid(), 7);
   const FieldGradient g = grid.Gradient({5.0, 0.8, 0.0});
   EXPECT_EQ(g.confidence, Confidence::kOutsideData);
@@ -77,7 +77,7 @@ TEST(SampledGrid, OutsideTheGridIsClampedAndSaysSo) {
 }
 
 TEST(SampledGrid, SavesAndRefusesForeignOrCorruptFiles) {
-  const AnalyticField field("bilinear", Bilinear, [](const Pose&) { return PoseGradient{}; });
+  const FormulaField field("bilinear", Bilinear, [](const Pose&) { return PoseGradient{}; });
   const SampledGrid grid(field, kBounds, SmallGrid(), 7);
   const std::string dir = test::ScratchDir();
   const std::string path = dir + "/grid.bin";

@@ -54,7 +54,7 @@ PoseGradient QuadGradient(const Pose& p) {
 }
 
 TEST(LocalSurrogate, ReproducesAQuadraticExactlyIncludingAcrossTheSeam) {
-  const AnalyticField field("quadratic", QuadValue, QuadGradient);
+  const FormulaField field("quadratic", QuadValue, QuadGradient);
   const Pose poses[] = {{1.0, 2.0, 40.0}, {0.3, -0.5, 0.0},   {0.3, -0.5, 359.5}, {-1.2, 0.7, 2.0},
                         {2.0, 1.0, 358.0}, {0.0, 0.0, 359.99}, {0.5, 0.5, 0.01},   {-0.4, 1.1, 725.0}};
   for (RobustLoss loss : {RobustLoss::kNone, RobustLoss::kHuber, RobustLoss::kCauchy}) {
@@ -79,7 +79,7 @@ TEST(LocalSurrogate, ReproducesAQuadraticExactlyIncludingAcrossTheSeam) {
 TEST(LocalSurrogate, PeriodicSinusoidInThetaWithinTwoPercent) {
   // Φ = 0.5 + 0.2 sin(4θ) + 0.05 x: four periods per turn, continuous at 0/360.
   const double k = 4.0 * kPi / 180.0;  // radians per degree
-  const AnalyticField field(
+  const FormulaField field(
       "sinusoid", [&](const Pose& p) { return 0.5 + 0.2 * std::sin(k * p.theta_deg) + 0.05 * p.x_m; },
       [&](const Pose& p) { return PoseGradient{0.05, 0.0, 0.2 * k * std::cos(k * p.theta_deg)}; });
   CachedField cache(field, 2);
@@ -101,8 +101,8 @@ TEST(LocalSurrogate, PeriodicSinusoidInThetaWithinTwoPercent) {
 
 // Φ = 0.01 x + a step of 0.05 beyond y = p.y + offset (a visibility jump on
 // one side of the neighbourhood; the query itself is on the smooth side).
-AnalyticField StepField(const Pose& p, double offset) {
-  return AnalyticField(
+FormulaField StepField(const Pose& p, double offset) {
+  return FormulaField(
       "step", [p, offset](const Pose& q) { return 0.01 * q.x_m + (q.y_m > p.y_m + offset ? 0.05 : 0.0); },
       [](const Pose&) { return PoseGradient{0.01, 0.0, 0.0}; });
 }
@@ -114,7 +114,7 @@ FieldGradient GradientOnFreshCache(const FieldSource& field, const Pose& p, Robu
 
 TEST(LocalSurrogate, RobustLossResistsAStepInTheNeighbourhood) {
   const Pose p{1.0, 2.0, 40.0};
-  const AnalyticField step = StepField(p, 0.02);
+  const FormulaField step = StepField(p, 0.02);
   const PoseGradient truth{0.01, 0.0, 0.0};
   const FieldGradient plain = GradientOnFreshCache(step, p, RobustLoss::kNone);
   ASSERT_TRUE(Finite(plain));
@@ -136,8 +136,8 @@ TEST(LocalSurrogate, RobustLossResistsAStepInTheNeighbourhood) {
 TEST(LocalSurrogate, ConfidenceIsLowOnAStepCoveringMuchOfTheNeighbourhoodAndHighWhenSmooth) {
   const Pose p{1.0, 2.0, 40.0};
   // A step closer to the query: a third of the neighbourhood lies beyond it.
-  const AnalyticField step = StepField(p, 0.01);
-  const AnalyticField plane("plane", [](const Pose& q) { return 0.01 * q.x_m; },
+  const FormulaField step = StepField(p, 0.01);
+  const FormulaField plane("plane", [](const Pose& q) { return 0.01 * q.x_m; },
                             [](const Pose&) { return PoseGradient{0.01, 0.0, 0.0}; });
   for (RobustLoss loss : {RobustLoss::kNone, RobustLoss::kHuber, RobustLoss::kCauchy}) {
     SCOPED_TRACE(testing::Message() << "loss " << static_cast<int>(loss));
@@ -154,7 +154,7 @@ TEST(LocalSurrogate, ConfidenceIsLowOnAStepCoveringMuchOfTheNeighbourhoodAndHigh
 }
 
 TEST(LocalSurrogate, ColdQueryEvaluatesTheStencilAndARepeatCostsNothing) {
-  const AnalyticField field("quadratic", QuadValue, QuadGradient);
+  const FormulaField field("quadratic", QuadValue, QuadGradient);
   CachedField cache(field, 4);
   const LocalSurrogate surrogate(cache, LocalSurrogateOptions{});
   const Pose p{0.2, 0.3, 10.0};
@@ -175,7 +175,7 @@ TEST(LocalSurrogate, ColdQueryEvaluatesTheStencilAndARepeatCostsNothing) {
 }
 
 TEST(LocalSurrogate, ConstantFieldGivesAZeroGradient) {
-  const AnalyticField field("constant", [](const Pose&) { return 0.42; },
+  const FormulaField field("constant", [](const Pose&) { return 0.42; },
                             [](const Pose&) { return PoseGradient{}; });
   for (RobustLoss loss : {RobustLoss::kNone, RobustLoss::kHuber, RobustLoss::kCauchy}) {
     CachedField cache(field, 5);
@@ -193,7 +193,7 @@ TEST(LocalSurrogate, ConstantFieldGivesAZeroGradient) {
 }
 
 TEST(LocalSurrogate, AllSamplesAtOnePoseGiveAFiniteLowConfidenceAnswer) {
-  const AnalyticField field("plane", [](const Pose& q) { return 0.1 * q.x_m; },
+  const FormulaField field("plane", [](const Pose& q) { return 0.1 * q.x_m; },
                             [](const Pose&) { return PoseGradient{0.1, 0.0, 0.0}; });
   for (RobustLoss loss : {RobustLoss::kNone, RobustLoss::kHuber, RobustLoss::kCauchy}) {
     CachedField cache(field, 6);
@@ -213,7 +213,7 @@ TEST(LocalSurrogate, AllSamplesAtOnePoseGiveAFiniteLowConfidenceAnswer) {
 }
 
 TEST(LocalSurrogate, SamplesOnALineAreIllConditionedButKeepTheirSlope) {
-  const AnalyticField field("plane", [](const Pose& q) { return 0.3 + 0.1 * q.x_m; },
+  const FormulaField field("plane", [](const Pose& q) { return 0.3 + 0.1 * q.x_m; },
                             [](const Pose&) { return PoseGradient{0.1, 0.0, 0.0}; });
   CachedField cache(field, 7);
   const Pose p{0.5, 0.5, 90.0};
@@ -232,7 +232,7 @@ TEST(LocalSurrogate, SamplesOnALineAreIllConditionedButKeepTheirSlope) {
 }
 
 TEST(LocalSurrogate, NonFinitePoseGivesAFiniteAnswer) {
-  const AnalyticField field("quadratic", QuadValue, QuadGradient);
+  const FormulaField field("quadratic", QuadValue, QuadGradient);
   CachedField cache(field, 8);
   const LocalSurrogate surrogate(cache, LocalSurrogateOptions{});
   const FieldGradient g = surrogate.Gradient(Pose{NAN, 0.0, 0.0});
@@ -241,7 +241,7 @@ TEST(LocalSurrogate, NonFinitePoseGivesAFiniteAnswer) {
 }
 
 TEST(LocalSurrogate, ConcurrentQueriesAgreeWithSerialOnes) {
-  const AnalyticField field("quadratic", QuadValue, QuadGradient);
+  const FormulaField field("quadratic", QuadValue, QuadGradient);
   CachedField cache(field, 9);
   const LocalSurrogate surrogate(cache, WithLoss(RobustLoss::kCauchy));
   std::vector<Pose> poses;
@@ -287,7 +287,7 @@ TEST(LocalSurrogateOptions, ValidateRejectsBadSettings) {
     options.loss_scale = scale;
     EXPECT_TRUE(rejects(options)) << "loss_scale " << scale;
   }
-  const AnalyticField field("constant", [](const Pose&) { return 0.0; }, [](const Pose&) { return PoseGradient{}; });
+  const FormulaField field("constant", [](const Pose&) { return 0.0; }, [](const Pose&) { return PoseGradient{}; });
   CachedField cache(field, 10);
   options = LocalSurrogateOptions{};
   options.neighbours = 3;

@@ -18,7 +18,7 @@ FieldGradient DirectField::Gradient(const Pose& pose) const {
   return FiniteDifference(*this, options).Gradient(pose);
 }
 
-FieldValue AnalyticField::Value(const Pose& pose) const {
+FieldValue FormulaField::Value(const Pose& pose) const {
   FieldValue value;
   value.phi = value_(pose);
   value.cost.evaluations = 1;
@@ -26,7 +26,7 @@ FieldValue AnalyticField::Value(const Pose& pose) const {
   return value;
 }
 
-FieldGradient AnalyticField::Gradient(const Pose& pose) const {
+FieldGradient FormulaField::Gradient(const Pose& pose) const {
   FieldGradient gradient;
   gradient.phi = value_(pose);
   gradient.gradient = gradient_(pose);

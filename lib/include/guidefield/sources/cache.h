@@ -26,8 +26,18 @@ struct CacheOptions {
 };
 
 struct CachedSample {
-  Pose pose;   // θ wrapped into [0, 360)
-  double phi;
+  CachedSample() = default;
+  CachedSample(const Pose& pose_in, double phi_in) : pose(pose_in), phi(phi_in) {}
+  CachedSample(const Pose& pose_in, double phi_in, const PoseGradient& gradient_in)
+      : pose(pose_in), phi(phi_in), gradient(gradient_in), has_gradient(true) {}
+
+  Pose pose;                  // θ wrapped into [0, 360)
+  double phi = 0.0;
+  // ∇Φ at the pose (per metre, per metre, per degree), when the source that
+  // made the sample computed one (the analytic gradient); surrogates then fit
+  // values and gradients together.
+  PoseGradient gradient;
+  bool has_gradient = false;
 };
 
 class CachedField final : public FieldSource {

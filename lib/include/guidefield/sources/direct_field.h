@@ -29,11 +29,11 @@ class DirectField final : public FieldSource {
 
 // A field given by formulas: for tests, and for trying planners on fields
 // whose gradient is known. Each Value counts as one evaluation.
-class AnalyticField final : public FieldSource {
+class FormulaField final : public FieldSource {
  public:
   using ValueFunction = std::function<double(const Pose&)>;
   using GradientFunction = std::function<PoseGradient(const Pose&)>;
-  AnalyticField(std::string name, ValueFunction value, GradientFunction gradient)
+  FormulaField(std::string name, ValueFunction value, GradientFunction gradient)
       : name_(std::move(name)), value_(std::move(value)), gradient_(std::move(gradient)) {}
   std::string Name() const override { return name_; }
   FieldValue Value(const Pose& pose) const override;

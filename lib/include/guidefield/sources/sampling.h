@@ -21,4 +21,11 @@ std::vector<CachedSample> SampleField(const FieldSource& source, const std::vect
                                       const std::string& label,
                                       const ProgressCallback& progress);
 
+// Φ and ∇Φ at every pose through source.Gradient (has_gradient set), for
+// sources whose gradient is exact or nearly so (the analytic gradient); the
+// same threading and progress as SampleField.
+std::vector<CachedSample> SampleFieldWithGradients(const FieldSource& source, const std::vector<Pose>& poses,
+                                                   const std::string& label,
+                                                   const ProgressCallback& progress);
+
 }  // namespace gf
