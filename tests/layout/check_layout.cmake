@@ -58,7 +58,7 @@ forbid("the core includes no viz, study, scenes, planner or CLI header"
   "${include}(guidefield/(viz|study|scenes|planners|experiments)/|cli_util|commands|progress_bar)"
   ${core_files})
 forbid("no public header includes a private one (only guidefield/... in quotes)"
-  "#[ \t]*include[ \t]*(\"([^g]|g[^u])|<(guidefield/)?(internal|scene/io|field/quality_kernel|field/fast_acos)[/.])"
+  "#[ \t]*include[ \t]*(\"([^g]|g[^u])|<(guidefield/)?(internal|scene/io|field/quality_kernel|field/fast_acos|field/view_gradient)[/.])"
   "lib/include/*.h" "planners/include/*.h")
 forbid("planners see the field only through FieldSource and ViewJudge (no evaluator, source or store)"
   "${include}guidefield/(sources|store|study|viz|scenes|experiments)/|${include}guidefield/field/(field|quality|slice)\\.h"

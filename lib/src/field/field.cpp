@@ -10,7 +10,9 @@
 #include <tbb/task_arena.h>
 
 #include "guidefield/core/error.h"
+#include "guidefield/core/units.h"
 #include "internal/check.h"
+#include "view_gradient.h"
 
 namespace gf {
 
@@ -40,11 +42,19 @@ struct FieldEvaluator::Workspace::Buffers {
   std::vector<std::uint32_t> weights;
   std::vector<double> chunk_sums;
   std::vector<double> sums;
+  // For gradients: each pixel's hit depth, φ̃ per face for each texture slot
+  // (face-indexed, written only for the faces seen), per-row-chunk sums.
+  std::vector<float> depths;
+  std::vector<float> phi_tilde[detail::kMaxGradientTextures];
+  std::vector<double> gradient_chunk_sums;
 };
 
 namespace {
 // Faces per unit of parallel work in the quality kernel (~20 µs each).
 constexpr std::size_t kFacesPerChunk = 512;
+// Pixel rows per unit of parallel work in the gradient's pixel pass. Fixed,
+// so that the sums (added chunk by chunk in order) do not depend on threads.
+constexpr int kGradientRowsPerChunk = 8;
 }  // namespace
 
 FieldEvaluator::Workspace::Workspace() : buffers_(std::make_unique<Buffers>()) {}
@@ -116,12 +126,33 @@ void FieldEvaluator::ForEach(int count, const Body& body) const {
   }
 }
 
-void FieldEvaluator::CastView(const ViewFrame& frame, std::uint32_t* face_ids) const {
+void FieldEvaluator::CastView(const ViewFrame& frame, std::uint32_t* face_ids, float* depths) const {
   ForEach(Raycaster::TileRows(frame.height),
-          [&](int begin, int end) { raycaster_->CastTileRows(frame, begin, end, face_ids); });
+          [&](int begin, int end) { raycaster_->CastTileRows(frame, begin, end, face_ids, depths); });
 }
 
 void FieldEvaluator::Evaluate(const Pose& pose, Workspace& workspace, FieldSample* sample) const {
+  EvaluateImpl(pose, nullptr, workspace, sample);
+}
+
+void FieldEvaluator::EvaluateWithGradient(const Pose& pose, const GradientRequest& request, Workspace& workspace,
+                                          FieldSample* sample) const {
+  if (request.texture < -1 || request.texture >= static_cast<int>(table_->CameraCount())) {
+    throw InputError("gradient texture " + std::to_string(request.texture) + " is not a camera index (0–" +
+                     std::to_string(table_->CameraCount() - 1) + ")");
+  }
+  EvaluateImpl(pose, &request, workspace, sample);
+}
+
+FieldSample FieldEvaluator::EvaluateWithGradient(const Pose& pose, const GradientRequest& request) const {
+  static tbb::enumerable_thread_specific<Workspace> workspaces;
+  FieldSample sample;
+  EvaluateWithGradient(pose, request, workspaces.local(), &sample);
+  return sample;
+}
+
+void FieldEvaluator::EvaluateImpl(const Pose& pose, const GradientRequest* request, Workspace& workspace,
+                                  FieldSample* sample) const {
   GF_CHECK(sample != nullptr);
   auto& b = *workspace.buffers_;
   const ViewSettings& view = options_.view;
@@ -137,7 +168,8 @@ void FieldEvaluator::Evaluate(const Pose& pose, Workspace& workspace, FieldSampl
   b.weights.clear();
 
   const ViewFrame frame = MakeViewFrame(pose, scene_.Settings().eye_height_m, view);
-  CastView(frame, b.face_ids.data());
+  if (request && b.depths.size() != pixels) b.depths.assign(pixels, 0.0f);
+  CastView(frame, b.face_ids.data(), request ? b.depths.data() : nullptr);
 
   // Pixels that see the same face share its φ: count them once per face.
   // The distinct faces are then listed in index order (a bitmap scan), which
@@ -192,11 +224,74 @@ void FieldEvaluator::Evaluate(const Pose& pose, Workspace& workspace, FieldSampl
     sample->per_texture[c] = phi_c;
     if (phi_c < sample->per_texture[best]) best = static_cast<int>(c);
   }
+  sample->runner_up_phi = cameras > 1 ? INFINITY : sample->per_texture[best];
+  for (std::size_t c = 0; c < cameras; ++c) {
+    if (static_cast<int>(c) != best) sample->runner_up_phi = std::min(sample->runner_up_phi, sample->per_texture[c]);
+  }
   sample->phi = sample->per_texture[best];
   sample->texture = best;
   sample->nearest_texture = NearestCamera(frame.eye);
   sample->phi_nearest = sample->per_texture[sample->nearest_texture];
   sample->outside_fraction = static_cast<double>(outside) * inverse_pixels;
+  sample->has_gradient = request != nullptr;
+  if (request) AddGradients(frame, *request, workspace, sample);
+}
+
+void FieldEvaluator::AddGradients(const ViewFrame& frame, const GradientRequest& request, Workspace& workspace,
+                                  FieldSample* sample) const {
+  auto& b = *workspace.buffers_;
+  // The textures asked for; one slot each (the argmin always first).
+  int textures[detail::kMaxGradientTextures] = {sample->texture, -1, -1};
+  int slots = 1;
+  if (request.nearest) textures[slots++] = sample->nearest_texture;
+  if (request.texture >= 0) textures[slots++] = request.texture;
+
+  // Quality term, per face: n_k ∂φ_c,k/∂p (face order: deterministic).
+  double quality_term[detail::kMaxGradientTextures][2] = {};
+  detail::ViewGradientInput input;
+  input.frame = &frame;
+  input.face_ids = b.face_ids.data();
+  input.depths = b.depths.data();
+  input.face_normals = table_->FaceNormalsFloat();
+  input.textures = slots;
+  for (int s = 0; s < slots; ++s) {
+    if (b.phi_tilde[s].size() != table_->FaceCount()) b.phi_tilde[s].assign(table_->FaceCount(), 0.0f);
+    table_->QualityAndEyeGradient(frame.eye, static_cast<std::size_t>(textures[s]), b.faces_seen.data(),
+                                  b.weights.data(), b.faces_seen.size(), b.phi_tilde[s].data(), quality_term[s]);
+    input.phi_tilde[s] = b.phi_tilde[s].data();
+  }
+
+  // Area, frustum and silhouette terms, per pixel, in fixed row chunks.
+  const int height = frame.height;
+  const int chunks = (height + kGradientRowsPerChunk - 1) / kGradientRowsPerChunk;
+  constexpr int kStride = 3 * detail::kMaxGradientTextures;
+  b.gradient_chunk_sums.assign(static_cast<std::size_t>(chunks) * kStride, 0.0);
+  ForEach(chunks, [&](int begin, int end) {
+    for (int chunk = begin; chunk < end; ++chunk) {
+      const int row_begin = chunk * kGradientRowsPerChunk;
+      detail::AccumulateViewGradient(input, row_begin, std::min(height, row_begin + kGradientRowsPerChunk),
+                                     b.gradient_chunk_sums.data() + static_cast<std::size_t>(chunk) * kStride);
+    }
+  });
+  double geometric[kStride] = {};
+  for (int chunk = 0; chunk < chunks; ++chunk) {
+    for (int k = 0; k < kStride; ++k) geometric[k] += b.gradient_chunk_sums[static_cast<std::size_t>(chunk) * kStride + k];
+  }
+
+  const double inverse_pixels = 1.0 / (static_cast<double>(frame.width) * frame.height);
+  const double per_degree = kPi / 180.0;  // ∂/∂θ per radian → per degree
+  PoseGradient* outputs[detail::kMaxGradientTextures] = {&sample->gradient, nullptr, nullptr};
+  int slot = 1;
+  if (request.nearest) outputs[slot++] = &sample->gradient_nearest;
+  if (request.texture >= 0) outputs[slot++] = &sample->gradient_texture;
+  for (int s = 0; s < slots; ++s) {
+    PoseGradient& g = *outputs[s];
+    g.d_dx = (quality_term[s][0] + geometric[3 * s + 0]) * inverse_pixels;
+    g.d_dy = (quality_term[s][1] + geometric[3 * s + 1]) * inverse_pixels;
+    g.d_dtheta = geometric[3 * s + 2] * inverse_pixels * per_degree;
+  }
+  if (!request.nearest) sample->gradient_nearest = PoseGradient{};
+  if (request.texture < 0) sample->gradient_texture = PoseGradient{};
 }
 
 FieldSample FieldEvaluator::Evaluate(const Pose& pose) const {

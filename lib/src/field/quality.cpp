@@ -57,6 +57,7 @@ QualityTable::QualityTable(const Scene& scene, const VisibilityTable& visibility
       face_centres_(scene.GetMesh().FaceCentres()),
       face_normals_(scene.GetMesh().FaceNormals()),
       face_centres_f_(3 * face_count_),
+      face_normals_f_(3 * face_count_),
       camera_x_(padded_cameras_, 0.0f),
       camera_y_(padded_cameras_, 0.0f),
       camera_z_(padded_cameras_, 0.0f),
@@ -73,6 +74,7 @@ QualityTable::QualityTable(const Scene& scene, const VisibilityTable& visibility
     face_centres_f_[3 * k + 0] = static_cast<float>(face_centres_[k].x);
     face_centres_f_[3 * k + 1] = static_cast<float>(face_centres_[k].y);
     face_centres_f_[3 * k + 2] = static_cast<float>(face_centres_[k].z);
+    for (int axis = 0; axis < 3; ++axis) face_normals_f_[3 * k + axis] = static_cast<float>(face_normals_[k][axis]);
     float* w = weights_.data() + k * padded_cameras_;
     for (std::size_t c = 0; c < camera_count_; ++c) {
       if (!visibility.Visible(k, c)) continue;  // stays kInvisibleWeight
@@ -101,6 +103,41 @@ double QualityTable::Quality(std::size_t face, std::size_t camera, const glm::dv
                           face_centres_f_[3 * face + 2] - camera_z_[camera]);
   const glm::vec3 a = to_face / std::sqrt(glm::dot(to_face, to_face));
   return static_cast<double>(detail::AngleBetweenUnit(glm::dot(a, b), glm::dot(a - b, a - b), glm::dot(a + b, a + b)) * w);
+}
+
+void QualityTable::QualityAndEyeGradient(const glm::dvec3& viewpoint, std::size_t camera,
+                                         const std::uint32_t* faces, const std::uint32_t* weights,
+                                         std::size_t face_count, float* phi_tilde, double eye_gradient[2]) const {
+  GF_CHECK_LT(camera, camera_count_);
+  const float camera_x = camera_x_[camera], camera_y = camera_y_[camera], camera_z = camera_z_[camera];
+  const float c_invisible = static_cast<float>(c_invisible_);
+  double gx = 0.0, gy = 0.0;
+  for (std::size_t n = 0; n < face_count; ++n) {
+    const std::uint32_t face = faces[n];
+    const float w = weights_[face * padded_cameras_ + camera];
+    if (w < 0.0f) {
+      phi_tilde[face] = 0.0f;
+      continue;
+    }
+    const glm::dvec3 to_face_v = face_centres_[face] - viewpoint;
+    const double length_v = glm::length(to_face_v);
+    const glm::vec3 b(length_v > kDegenerateLengthM ? to_face_v / length_v : -face_normals_[face]);
+    const glm::vec3 to_face(face_centres_f_[3 * face] - camera_x, face_centres_f_[3 * face + 1] - camera_y,
+                            face_centres_f_[3 * face + 2] - camera_z);
+    const glm::vec3 a = to_face / std::sqrt(glm::dot(to_face, to_face));
+    const float cosine = glm::dot(a, b);
+    const float angle = detail::AngleBetweenUnit(cosine, glm::dot(a - b, a - b), glm::dot(a + b, a + b));
+    phi_tilde[face] = angle * w - c_invisible;
+    const float sine = glm::length(glm::cross(a, b));
+    // Below this the direction of steepest ascent is lost in rounding: the cusp.
+    constexpr float kCuspSine = 1e-6f;
+    if (!(sine > kCuspSine) || !(length_v > kDegenerateLengthM)) continue;
+    const glm::vec3 ascent = (a - cosine * b) * (w / (static_cast<float>(length_v) * sine));
+    gx += static_cast<double>(ascent.x) * weights[n];
+    gy += static_cast<double>(ascent.y) * weights[n];
+  }
+  eye_gradient[0] += gx;
+  eye_gradient[1] += gy;
 }
 
 }  // namespace gf

@@ -35,6 +35,22 @@ struct FieldSample {
   double phi_nearest = 0.0;         // Φ_c of the nearest camera
   std::vector<double> per_texture;  // Φ_c in camera order
   double outside_fraction = 0.0;    // share of pixels whose ray hits nothing, [0, 1]
+  double runner_up_phi = 0.0;       // the second smallest Φ_c (= phi with one camera)
+
+  // Filled by EvaluateWithGradient only (has_gradient), per metre, per
+  // metre, per degree, always finite; see GradientRequest.
+  bool has_gradient = false;
+  PoseGradient gradient;            // ∇Φ_c of `texture` (the argmin): ∇Φ at the pose
+  PoseGradient gradient_nearest;    // ∇Φ_c of `nearest_texture`, if requested
+  PoseGradient gradient_texture;    // ∇Φ_c of GradientRequest::texture, if requested
+};
+
+// Which gradients EvaluateWithGradient computes besides the argmin's. Each
+// costs one texture's derivative work (a per-face pass and a per-pixel
+// multiply-add); the shared geometry is computed once.
+struct GradientRequest {
+  bool nearest = false;  // also ∇Φ_c of the nearest camera's texture
+  int texture = -1;      // also ∇Φ_c of this camera's texture (−1: none)
 };
 
 struct FieldOptions {
@@ -81,6 +97,18 @@ class FieldEvaluator final : public ViewJudge {
   // workspace, or through the overload that keeps one per thread).
   void Evaluate(const Pose& pose, Workspace& workspace, FieldSample* sample) const;
   FieldSample Evaluate(const Pose& pose) const;
+
+  // Φ and the exact gradient of its continuum limit from the same cast
+  // (docs/method.md, "The gradient of Φ"): the quality, area, frustum-border
+  // and silhouette terms, accumulated per pixel and per face. Φ = min_c Φ_c
+  // has a kink where the argmin switches; the gradient is that of the
+  // argmin at the pose (runner_up_phi says how close a switch is). Finite
+  // everywhere: on a camera centre the cone point of Eq. 1–2 contributes 0.
+  // Bit-identical for any thread count. Throws InputError if
+  // request.texture is not −1 or a camera index.
+  void EvaluateWithGradient(const Pose& pose, const GradientRequest& request, Workspace& workspace,
+                            FieldSample* sample) const;
+  FieldSample EvaluateWithGradient(const Pose& pose, const GradientRequest& request = {}) const;
   // ViewJudge: Φ_c of the argmin (kBest) or the nearest camera's (kNearest)
   // texture at `pose`, from Evaluate.
   ViewScore JudgeView(const Pose& pose, TextureSelection selection) const override;
@@ -99,7 +127,12 @@ class FieldEvaluator final : public ViewJudge {
   int NearestCamera(const glm::dvec3& eye) const;
 
  private:
-  void CastView(const ViewFrame& frame, std::uint32_t* face_ids) const;
+  void CastView(const ViewFrame& frame, std::uint32_t* face_ids, float* depths = nullptr) const;
+  // Evaluate and, if `request` is given, EvaluateWithGradient.
+  void EvaluateImpl(const Pose& pose, const GradientRequest* request, Workspace& workspace,
+                    FieldSample* sample) const;
+  void AddGradients(const ViewFrame& frame, const GradientRequest& request, Workspace& workspace,
+                    FieldSample* sample) const;
   // Runs body(begin, end) over [0, count), on options_.threads threads.
   template <typename Body>
   void ForEach(int count, const Body& body) const;

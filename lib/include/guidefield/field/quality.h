@@ -75,6 +75,22 @@ class QualityTable {
   // (single precision, the fast arc cosine). Within 2e−6 of FaceQuality.
   double Quality(std::size_t face, std::size_t camera, const glm::dvec3& viewpoint) const;
 
+  // For texture `camera` and each listed face: writes φ − C_invisible (the
+  // kernel's φ, as Quality gives it) to phi_tilde[face] (indexed by face, so
+  // FaceCount() entries), and adds Σ_n weights[n] · ∂φ(faces[n])/∂p_x and
+  // ∂/∂p_y (per metre, p the viewpoint) to eye_gradient[0] and [1]: the
+  // quality term of ∇Φ_c. Only v̂_v moves with the eye:
+  //   ∂acos(v̂_c·v̂_v)/∂p = (v̂_c − (v̂_c·v̂_v) v̂_v) / (|c_k − p| · |v̂_c × v̂_v|),
+  // taken as 0 on the cusp (v̂_v = v̂_c: the eye on a camera ray, where the
+  // angle has a cone point and 0 is a subgradient). Invisible pairs have
+  // φ̃ = 0 and no derivative.
+  void QualityAndEyeGradient(const glm::dvec3& viewpoint, std::size_t camera, const std::uint32_t* faces,
+                             const std::uint32_t* weights, std::size_t face_count, float* phi_tilde,
+                             double eye_gradient[2]) const;
+
+  // Unit face normals in single precision, x, y, z per face.
+  const float* FaceNormalsFloat() const { return face_normals_f_.data(); }
+
  private:
   // v̂_v = normalize(c_k − viewpoint); −n_k if the viewpoint is on the centre.
   glm::dvec3 ViewDirection(std::size_t face, const glm::dvec3& viewpoint) const;
@@ -85,6 +101,7 @@ class QualityTable {
   std::vector<glm::dvec3> face_centres_;
   std::vector<glm::dvec3> face_normals_;
   std::vector<float> face_centres_f_;  // x, y, z per face
+  std::vector<float> face_normals_f_;  // x, y, z per face
   std::vector<float> camera_x_, camera_y_, camera_z_;  // padded to PaddedCameraCount()
   std::vector<float> weights_;         // [face][padded camera]
 };

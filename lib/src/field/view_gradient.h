@@ -1,0 +1,55 @@
+// Internal: the geometric part of the exact gradient of Φ_c (Eq. 3 in its
+// continuum limit) from one view's cast — the area, frustum-border and
+// silhouette terms of docs/method.md, "The gradient of Φ".
+//
+// Written over the surface instead of the image, Φ_c is
+//   Φ_c = C_invisible + (1/A) Σ_k φ̃_c,k ∫_{V_k} ρ dA,   φ̃ = φ − C_invisible,
+// with ρ = |n·(p − X)| / (f·(X − p))³ the image area per surface area and V_k
+// the visible part of face k inside the frustum. φ̃ is constant per face (Eq. 1
+// and 2 are evaluated at the face centre), so edges between faces do not move
+// and only three things change Φ_c besides φ̃ itself:
+//   area:       ∂ln ρ/∂p = (3f − n/(n·d)) / t,  ∂ln ρ/∂θ = 3a  (per pixel);
+//   frustum:    content leaving or entering the image at its border,
+//               −(1/A) ∮ φ̃ v·ν dl, with the image velocity v of a fixed point
+//               (1 + a², ab) under yaw and ((a f − r), (b f − u)) / t under
+//               translation;
+//   silhouette: the far surface uncovered or covered at an occluder's edge,
+//               (1/A) ∫ φ̃_far (v_far − v_near)·ν dl, translation only.
+// Here d = f + a r + b u is the pixel's unnormalised direction and t its hit
+// depth f·(X − p). The quality term Σ_k n_k ∂φ_c,k/∂p is the caller's.
+#pragma once
+
+#include <cstdint>
+
+#include "guidefield/scene/view.h"
+
+namespace gf::detail {
+
+// Up to this many textures' gradients in one pass.
+inline constexpr int kMaxGradientTextures = 3;
+
+// Two neighbouring pixels see an occluder's edge when the far depth exceeds
+// the near one by more than this fraction and the far hit is not on the near
+// face's plane (a surface seen at a grazing angle also jumps in depth).
+inline constexpr float kSilhouetteDepthRatio = 0.1f;
+
+struct ViewGradientInput {
+  const ViewFrame* frame = nullptr;
+  const std::uint32_t* face_ids = nullptr;  // per pixel, row-major; kNoHit for a miss
+  const float* depths = nullptr;            // per pixel, f·(X − eye), metres
+  const float* face_normals = nullptr;      // x, y, z per face (unit)
+  int textures = 0;                         // 1 .. kMaxGradientTextures
+  // phi_tilde[s][face] = φ_c,face − C_invisible for texture slot s; read only
+  // for faces some pixel sees.
+  const float* phi_tilde[kMaxGradientTextures] = {nullptr, nullptr, nullptr};
+};
+
+// Adds, for pixel rows [row_begin, row_end) and every texture slot s, the
+// area, frustum and silhouette terms to sums[3 s + q] (q = x per metre,
+// y per metre, θ per radian) in units of one pixel: ∂Φ_c/∂q gets them
+// divided by W·H. A pixel's right and lower neighbours are its silhouette
+// partners, so rows can be split among threads without a pair counted twice.
+// Sums in pixel order within the rows: the result depends only on the rows.
+void AccumulateViewGradient(const ViewGradientInput& input, int row_begin, int row_end, double* sums);
+
+}  // namespace gf::detail
