@@ -147,6 +147,9 @@ class KBest final : public flann::ResultSet<double> {
 
 constexpr char kMagic[8] = {'G', 'F', 'C', 'A', 'C', 'H', 'E', '\0'};
 constexpr std::uint32_t kVersion = 1;
+// A cache that stores gradients (cached-analytic) has its own magic: its
+// records carry ∇Φ too, and a value-only reader must not take it for one.
+constexpr char kGradientMagic[8] = {'G', 'F', 'C', 'A', 'C', 'H', 'G', '\0'};
 
 }  // namespace
 
@@ -212,9 +215,10 @@ struct CachedField::Index {
     return std::move(best).Sorted();
   }
 
-  // Caller holds the lock exclusively. `pose` is wrapped and finite, `phi` finite.
-  void Append(const Pose& pose, const Embedded& embedded, double phi) {
-    samples.push_back(CachedSample{pose, phi});
+  // Caller holds the lock exclusively. `pose` is wrapped and finite, `phi`
+  // (and `gradient`, if given) finite.
+  void Append(const Pose& pose, const Embedded& embedded, double phi, const PoseGradient* gradient = nullptr) {
+    samples.push_back(gradient ? CachedSample{pose, phi, *gradient} : CachedSample{pose, phi});
     try {
       buffer.push_back(embedded);
     } catch (...) {
@@ -223,15 +227,25 @@ struct CachedField::Index {
     }
   }
 
+  // Caller holds the lock. The sample nearest `query` if it lies within
+  // `tolerance` (and its squared distance), else nullptr.
+  const CachedSample* Lookup(const Embedded& query, double tolerance, double* d2) const {
+    const auto nearest = Search(query, 1);
+    if (nearest.empty() || !(std::sqrt(nearest[0].d2) <= tolerance)) return nullptr;
+    *d2 = nearest[0].d2;
+    return &samples[nearest[0].index];
+  }
+
   // Caller holds the lock. True (and the answer in *hit) if a sample lies
   // within `tolerance` of `query`.
   bool Lookup(const Embedded& query, double tolerance, FieldValue* hit) const {
-    const auto nearest = Search(query, 1);
-    if (nearest.empty() || !(std::sqrt(nearest[0].d2) <= tolerance)) return false;
+    double d2 = 0.0;
+    const CachedSample* sample = Lookup(query, tolerance, &d2);
+    if (!sample) return false;
     *hit = FieldValue{};
-    hit->phi = samples[nearest[0].index].phi;
+    hit->phi = sample->phi;
     hit->cost.cache_hits = 1;
-    hit->confidence = nearest[0].d2 == 0.0 ? Confidence::kExact : Confidence::kHigh;
+    hit->confidence = d2 == 0.0 ? Confidence::kExact : Confidence::kHigh;
     return true;
   }
 
@@ -246,8 +260,10 @@ struct CachedField::Index {
     return false;
   }
 
-  // Ends computation `ticket`: stores *phi (if given) and wakes the waiters.
-  void Finish(std::uint64_t ticket, const Pose& pose, const Embedded& embedded, const double* phi) {
+  // Ends computation `ticket`: stores *phi (if given, with *gradient if
+  // given) and wakes the waiters.
+  void Finish(std::uint64_t ticket, const Pose& pose, const Embedded& embedded, const double* phi,
+              const PoseGradient* gradient = nullptr) {
     struct Notify {
       std::condition_variable_any& cv;
       ~Notify() { cv.notify_all(); }
@@ -258,7 +274,7 @@ struct CachedField::Index {
     GF_CHECK(it != in_flight.end());
     in_flight.erase(it);
     if (phi) {
-      Append(pose, embedded, *phi);
+      Append(pose, embedded, *phi, gradient);
       MaybeFlush();
     }
   }
@@ -300,17 +316,46 @@ CachedField::CachedField(const FieldSource& base, std::uint64_t fingerprint, con
 
 CachedField::~CachedField() = default;
 
-FieldValue CachedField::Value(const Pose& pose) const {
+FieldValue CachedField::Value(const Pose& pose) const { return Resolve(pose, false).value; }
+
+CachedField::Answer CachedField::Resolve(const Pose& pose, bool want_gradient) const {
+  Answer answer;
   // A pose that is not finite cannot be placed in the tree: the base decides
   // what it means, and nothing is stored.
-  if (!IsFinite(pose)) return base_.Value(pose);
+  if (!IsFinite(pose)) {
+    if (want_gradient) {
+      answer.gradient = base_.Gradient(pose);
+      answer.has_gradient = true;
+    } else {
+      answer.value = base_.Value(pose);
+    }
+    return answer;
+  }
   const Pose wrapped = Wrapped(pose);
   const Embedded query = Embed(wrapped);
   Index& index = *index_;
-  FieldValue hit;
+  // A hit: the stored value (and gradient, if this cache stores them).
+  auto from_sample = [&](const CachedSample& sample, double d2) {
+    answer.value = FieldValue{};
+    answer.value.phi = sample.phi;
+    answer.value.cost.cache_hits = 1;
+    answer.value.confidence = d2 == 0.0 ? Confidence::kExact : Confidence::kHigh;
+    if (sample.has_gradient) {
+      answer.gradient = FieldGradient{};
+      answer.gradient.phi = sample.phi;
+      answer.gradient.gradient = sample.gradient;
+      answer.gradient.cost.cache_hits = 1;
+      answer.gradient.confidence = Confidence::kHigh;
+      answer.has_gradient = true;
+    }
+  };
+  double d2 = 0.0;
   {
     std::shared_lock<std::shared_mutex> lock(index.mutex);
-    if (index.Lookup(query, options_.tolerance_m, &hit)) return hit;
+    if (const CachedSample* sample = index.Lookup(query, options_.tolerance_m, &d2)) {
+      from_sample(*sample, d2);
+      return answer;
+    }
   }
   std::uint64_t ticket = 0;
   {
@@ -318,27 +363,50 @@ FieldValue CachedField::Value(const Pose& pose) const {
     // Stored meanwhile, or being computed by another thread for a pose within
     // the tolerance: wait for that instead of computing it twice.
     for (;;) {
-      if (index.Lookup(query, options_.tolerance_m, &hit)) return hit;
+      if (const CachedSample* sample = index.Lookup(query, options_.tolerance_m, &d2)) {
+        from_sample(*sample, d2);
+        return answer;
+      }
       if (!index.OtherThreadComputing(query, options_.tolerance_m)) break;
       index.computed.wait(lock);
     }
     ticket = index.next_ticket++;
     index.in_flight.push_back(Index::InFlight{ticket, query, std::this_thread::get_id()});
   }
-  // The expensive part, outside any lock.
-  FieldValue value;
+  // The expensive part, outside any lock. A cache that stores gradients
+  // computes them on every miss, so that later gradient queries hit.
   try {
-    value = base_.Value(wrapped);
+    if (options_.store_gradients) {
+      answer.gradient = base_.Gradient(wrapped);
+      answer.has_gradient = true;
+      answer.value = FieldValue{};
+      answer.value.phi = answer.gradient.phi;
+      answer.value.cost = answer.gradient.cost;
+      answer.value.confidence = Confidence::kExact;
+    } else {
+      answer.value = base_.Value(wrapped);
+    }
   } catch (...) {
     index.Finish(ticket, wrapped, query, nullptr);
     throw;
   }
   // A non-finite value is returned as the base gave it, but never stored.
-  index.Finish(ticket, wrapped, query, std::isfinite(value.phi) ? &value.phi : nullptr);
-  return value;
+  const PoseGradient& g = answer.gradient.gradient;
+  const bool finite_gradient = std::isfinite(g.d_dx) && std::isfinite(g.d_dy) && std::isfinite(g.d_dtheta);
+  const bool store = std::isfinite(answer.value.phi) && (!answer.has_gradient || finite_gradient);
+  index.Finish(ticket, wrapped, query, store ? &answer.value.phi : nullptr,
+               store && answer.has_gradient ? &g : nullptr);
+  return answer;
 }
 
 FieldGradient CachedField::Gradient(const Pose& pose) const {
+  if (options_.store_gradients) {
+    const Answer answer = Resolve(pose, true);
+    if (answer.has_gradient) return answer.gradient;
+    // A sample stored without a gradient (Insert, or a value-only file):
+    // ask the base, and do not store it (the pose is taken).
+    return base_.Gradient(pose);
+  }
   FdOptions options;
   options.scheme = FdScheme::kCentral;
   return FiniteDifference(*this, options).Gradient(pose);
@@ -379,10 +447,13 @@ std::size_t CachedField::Size() const {
 //
 // A binary container (internal/binary_io.h) with magic "GFCACHE\0" and
 // version 1 around: f64 tolerance_m, u64 count, count × (f64 x, f64 y,
-// f64 theta_deg, f64 phi).
+// f64 theta_deg, f64 phi). A gradient cache (magic "GFCACHG\0", version 1)
+// adds to each record f64 ∂/∂x, f64 ∂/∂y, f64 ∂/∂θ (per metre, per metre, per
+// degree) and u8 has_gradient (0 or 1; the three are 0 when it is 0).
 
 void CachedField::Save(const std::string& path) const {
-  binary::Writer writer(kMagic, kVersion, fingerprint_);
+  const bool gradients = options_.store_gradients;
+  binary::Writer writer(gradients ? kGradientMagic : kMagic, kVersion, fingerprint_);
   {
     std::shared_lock<std::shared_mutex> lock(index_->mutex);
     const auto& samples = index_->samples;
@@ -393,20 +464,28 @@ void CachedField::Save(const std::string& path) const {
       writer.Put(s.pose.y_m);
       writer.Put(s.pose.theta_deg);
       writer.Put(s.phi);
+      if (gradients) {
+        writer.Put(s.has_gradient ? s.gradient.d_dx : 0.0);
+        writer.Put(s.has_gradient ? s.gradient.d_dy : 0.0);
+        writer.Put(s.has_gradient ? s.gradient.d_dtheta : 0.0);
+        writer.Put<std::uint8_t>(s.has_gradient ? 1 : 0);
+      }
     }
   }
   writer.Commit(path);
 }
 
 void CachedField::Load(const std::string& path) {
-  binary::Reader reader(path, kMagic, kVersion, fingerprint_, "cache");
+  const bool gradients = options_.store_gradients;
+  binary::Reader reader(path, gradients ? kGradientMagic : kMagic, kVersion, fingerprint_,
+                        gradients ? "gradient cache" : "cache");
   // The file's tolerance is a record of how it was made; it does not limit
   // the samples' use (each is an exact value at its pose).
   const double file_tolerance = reader.Get<double>();
   if (!std::isfinite(file_tolerance) || file_tolerance < 0.0) {
     throw InputError(path + ": non-finite or negative tolerance_m (corrupt)");
   }
-  constexpr std::size_t kRecordBytes = 4 * sizeof(double);
+  const std::size_t kRecordBytes = gradients ? 7 * sizeof(double) + 1 : 4 * sizeof(double);
   const auto count = reader.Get<std::uint64_t>();
   // Checked before anything is allocated.
   if (count > reader.Remaining() / kRecordBytes) {
@@ -423,13 +502,22 @@ void CachedField::Load(const std::string& path) {
       throw InputError(path + ": sample " + std::to_string(i) + " holds a non-finite value (corrupt)");
     }
     loaded.push_back(CachedSample{Pose{x, y, WrapDegrees(theta)}, phi});
+    if (!gradients) continue;
+    const double gx = reader.Get<double>(), gy = reader.Get<double>(), gt = reader.Get<double>();
+    const auto flag = reader.Get<std::uint8_t>();
+    if (!std::isfinite(gx) || !std::isfinite(gy) || !std::isfinite(gt) || flag > 1) {
+      throw InputError(path + ": sample " + std::to_string(i) + " holds a non-finite gradient (corrupt)");
+    }
+    if (flag == 1) loaded.back() = CachedSample{loaded.back().pose, phi, PoseGradient{gx, gy, gt}};
   }
   reader.ExpectEnd();
 
   // All or nothing: the file was checked completely before this.
   std::unique_lock<std::shared_mutex> lock(index_->mutex);
   index_->samples.reserve(index_->samples.size() + loaded.size());
-  for (const CachedSample& s : loaded) index_->Append(s.pose, Embed(s.pose), s.phi);
+  for (const CachedSample& s : loaded) {
+    index_->Append(s.pose, Embed(s.pose), s.phi, s.has_gradient ? &s.gradient : nullptr);
+  }
   index_->MaybeFlush();
 }
 

@@ -20,7 +20,8 @@ FieldStore::FieldStore(const FieldEvaluator& field, std::string directory, Progr
       directory_(std::move(directory)),
       progress_(std::move(progress)),
       fingerprint_(FieldFingerprint(field.GetScene(), field.Options())),
-      direct_(field) {
+      direct_(field),
+      analytic_(field) {
   MakeDirectories(directory_);
 }
 
@@ -36,6 +37,9 @@ std::string FieldStore::DirectoryFor(const std::string& scene_path, const std::s
 }
 
 std::string FieldStore::CachePath() const { return directory_ + "/cache-" + FingerprintHex(fingerprint_) + ".bin"; }
+std::string FieldStore::AnalyticCachePath() const {
+  return directory_ + "/cache-analytic-" + FingerprintHex(fingerprint_) + ".bin";
+}
 std::string FieldStore::GridPath() const { return directory_ + "/grid-" + FingerprintHex(fingerprint_) + ".bin"; }
 std::string FieldStore::GlobalPath() const { return directory_ + "/global-" + FingerprintHex(fingerprint_) + ".bin"; }
 
@@ -47,6 +51,24 @@ const CachedField& FieldStore::Cache() {
     saved_cache_size_ = cache_->Size();
   }
   return *cache_;
+}
+
+namespace {
+CacheOptions GradientCacheOptions() {
+  CacheOptions options;
+  options.store_gradients = true;
+  return options;
+}
+}  // namespace
+
+const CachedField& FieldStore::AnalyticCache() {
+  std::lock_guard<std::recursive_mutex> lock(mutex_);
+  if (!analytic_cache_) {
+    analytic_cache_ = std::make_unique<CachedField>(analytic_, fingerprint_, GradientCacheOptions());
+    if (fs::exists(AnalyticCachePath())) analytic_cache_->Load(AnalyticCachePath());
+    saved_analytic_cache_size_ = analytic_cache_->Size();
+  }
+  return *analytic_cache_;
 }
 
 const SampledGrid& FieldStore::Grid() {
@@ -110,7 +132,9 @@ namespace {
 // A source built over `cache`, owning the cache too if `owned_cache` is set.
 std::unique_ptr<FieldSource> OverCache(GradientMethod method, const CachedField& cache,
                                        std::shared_ptr<CachedField> owned_cache) {
-  if (method == GradientMethod::kCachedFd) return std::make_unique<OwningSource>(std::vector<std::shared_ptr<void>>{owned_cache}, cache);
+  if (method == GradientMethod::kCachedFd || method == GradientMethod::kCachedAnalytic) {
+    return std::make_unique<OwningSource>(std::vector<std::shared_ptr<void>>{owned_cache}, cache);
+  }
   if (method == GradientMethod::kRidders) {
     FdOptions options;
     options.scheme = FdScheme::kRidders;
@@ -128,7 +152,9 @@ std::unique_ptr<FieldSource> OverCache(GradientMethod method, const CachedField&
 std::unique_ptr<FieldSource> FieldStore::MakePrivateGradientSource(GradientMethod method) {
   std::lock_guard<std::recursive_mutex> lock(mutex_);
   if (!UsesCache(method)) return MakeGradientSource(method);
-  auto cache = std::make_shared<CachedField>(direct_, fingerprint_);
+  auto cache = method == GradientMethod::kCachedAnalytic
+                   ? std::make_shared<CachedField>(analytic_, fingerprint_, GradientCacheOptions())
+                   : std::make_shared<CachedField>(direct_, fingerprint_);
   return OverCache(method, *cache, cache);
 }
 
@@ -145,6 +171,10 @@ std::unique_ptr<FieldSource> FieldStore::MakeGradientSource(GradientMethod metho
       return std::make_unique<OwningSource>(std::vector<std::shared_ptr<void>>{}, Global());
     case GradientMethod::kGrid:
       return std::make_unique<OwningSource>(std::vector<std::shared_ptr<void>>{}, Grid());
+    case GradientMethod::kAnalytic:
+      return std::make_unique<OwningSource>(std::vector<std::shared_ptr<void>>{}, analytic_);
+    case GradientMethod::kCachedAnalytic:
+      return OverCache(method, AnalyticCache(), nullptr);
   }
   GF_CHECK(false);
   return nullptr;
@@ -155,6 +185,10 @@ void FieldStore::Save() {
   if (cache_ && cache_->Size() != saved_cache_size_) {
     cache_->Save(CachePath());
     saved_cache_size_ = cache_->Size();
+  }
+  if (analytic_cache_ && analytic_cache_->Size() != saved_analytic_cache_size_) {
+    analytic_cache_->Save(AnalyticCachePath());
+    saved_analytic_cache_size_ = analytic_cache_->Size();
   }
 }
 

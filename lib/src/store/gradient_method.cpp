@@ -8,7 +8,8 @@ namespace gf {
 const std::vector<GradientMethod>& AllGradientMethods() {
   static const std::vector<GradientMethod> methods = {GradientMethod::kDirectFd, GradientMethod::kCachedFd,
                                                       GradientMethod::kRidders,  GradientMethod::kLocal,
-                                                      GradientMethod::kGlobal,   GradientMethod::kGrid};
+                                                      GradientMethod::kGlobal,   GradientMethod::kGrid,
+                                                      GradientMethod::kAnalytic, GradientMethod::kCachedAnalytic};
   return methods;
 }
 
@@ -20,6 +21,8 @@ const char* GradientMethodName(GradientMethod method) {
     case GradientMethod::kLocal: return "local";
     case GradientMethod::kGlobal: return "global";
     case GradientMethod::kGrid: return "grid";
+    case GradientMethod::kAnalytic: return "analytic";
+    case GradientMethod::kCachedAnalytic: return "cached-analytic";
   }
   GF_CHECK(false);
   return "";
@@ -35,7 +38,8 @@ GradientMethod ParseGradientMethod(const std::string& name) {
 }
 
 bool UsesCache(GradientMethod method) {
-  return method == GradientMethod::kCachedFd || method == GradientMethod::kRidders || method == GradientMethod::kLocal;
+  return method == GradientMethod::kCachedFd || method == GradientMethod::kRidders || method == GradientMethod::kLocal ||
+         method == GradientMethod::kCachedAnalytic;
 }
 
 }  // namespace gf

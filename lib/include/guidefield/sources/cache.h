@@ -21,6 +21,11 @@ struct CacheOptions {
   // A stored value is reused when the query is within this distance in the
   // embedding (metres; 0.005 m ≙ 0.5° of turning).
   double tolerance_m = 0.005;
+  // Store ∇Φ with every sample: a miss asks the base for its Gradient (the
+  // analytic gradient, one evaluation) and keeps value and gradient; a hit
+  // returns both. The method "cached-analytic". Without it the cache keeps
+  // values and its gradient is a central difference over them ("cached-fd").
+  bool store_gradients = false;
   // Throws InputError naming `context` for a negative or non-finite tolerance.
   void Validate(const std::string& context) const;
 };
@@ -48,13 +53,14 @@ class CachedField final : public FieldSource {
   CachedField(const FieldSource& base, std::uint64_t fingerprint, const CacheOptions& options = {});
   ~CachedField() override;
 
-  std::string Name() const override { return "cached"; }
+  std::string Name() const override { return options_.store_gradients ? "cached-analytic" : "cached"; }
   // A hit costs no evaluation (cost.cache_hits = 1); a miss evaluates `base`
-  // and stores the result. Thread-safe: queries share a lock, inserts take
-  // it alone.
+  // (its Gradient when store_gradients) and stores the result. Thread-safe:
+  // queries share a lock, inserts take it alone.
   FieldValue Value(const Pose& pose) const override;
-  // Central difference through Value (kDefaultStepM, kDefaultStepDeg): the
-  // method "cached-fd".
+  // With store_gradients: the stored gradient of the sample within the
+  // tolerance, else base.Gradient (stored). Without: the central difference
+  // through Value (kDefaultStepM, kDefaultStepDeg), the method "cached-fd".
   FieldGradient Gradient(const Pose& pose) const override;
 
   // Stores a value computed elsewhere (e.g. a precomputed grid).
@@ -68,7 +74,9 @@ class CachedField final : public FieldSource {
   std::uint64_t Fingerprint() const { return fingerprint_; }
   const CacheOptions& Options() const { return options_; }
 
-  // Versioned binary file. Save writes to a temporary name and renames.
+  // Versioned binary file (another magic when store_gradients: value-only
+  // and gradient caches never load into each other). Save writes to a
+  // temporary name and renames.
   // Load adds the file's samples; it throws InputError naming the file if it
   // is not a guidefield cache, is of another version, is truncated or
   // corrupt (checksum), or was made for another fingerprint.
@@ -77,6 +85,14 @@ class CachedField final : public FieldSource {
 
  private:
   struct Index;
+  struct Answer {
+    FieldValue value;
+    FieldGradient gradient;
+    bool has_gradient = false;
+  };
+  // The value (and gradient, when stored or asked for) at `pose`, from the
+  // tree or computed and stored.
+  Answer Resolve(const Pose& pose, bool want_gradient) const;
   const FieldSource& base_;
   std::uint64_t fingerprint_;
   CacheOptions options_;

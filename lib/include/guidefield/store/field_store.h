@@ -13,6 +13,7 @@
 
 #include "guidefield/core/progress.h"
 #include "guidefield/field/field.h"
+#include "guidefield/sources/analytic_field.h"
 #include "guidefield/sources/cache.h"
 #include "guidefield/sources/direct_field.h"
 #include "guidefield/sources/global_surrogate.h"
@@ -38,8 +39,11 @@ class FieldStore {
   static std::string DirectoryFor(const std::string& scene_path, const std::string& directory);
 
   const DirectField& Direct() const { return direct_; }
+  const AnalyticField& Analytic() const { return analytic_; }
   // Loaded from disk on first use if a file exists.
   const CachedField& Cache();
+  // The cache of values and exact gradients (cached-analytic), likewise.
+  const CachedField& AnalyticCache();
   // Loaded, or built (57,600 evaluations) and saved.
   const SampledGrid& Grid();
   // Loaded, or fitted to `samples` fresh walkable samples and saved.
@@ -59,6 +63,7 @@ class FieldStore {
 
   std::uint64_t Fingerprint() const { return fingerprint_; }
   std::string CachePath() const;
+  std::string AnalyticCachePath() const;
   std::string GridPath() const;
   std::string GlobalPath() const;
 
@@ -68,8 +73,11 @@ class FieldStore {
   ProgressCallback progress_;
   std::uint64_t fingerprint_;
   DirectField direct_;
+  AnalyticField analytic_;
   std::unique_ptr<CachedField> cache_;
   std::size_t saved_cache_size_ = 0;
+  std::unique_ptr<CachedField> analytic_cache_;
+  std::size_t saved_analytic_cache_size_ = 0;
   std::unique_ptr<SampledGrid> grid_;
   std::unique_ptr<GlobalSurrogate> global_;
   // Guards the lazily built models, so that the store may be asked for

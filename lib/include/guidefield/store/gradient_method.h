@@ -17,20 +17,24 @@ enum class GradientMethod {
   kLocal,     // "local": surrogate L, a quadratic fitted to cached neighbours
   kGlobal,    // "global": surrogate G, a cubic B-spline fitted to the whole field
   kGrid,      // "grid": the paper's sampled grid (40 × 40 × 36), interpolated
+  kAnalytic,        // "analytic": the exact gradient from the same cast (one evaluation)
+  kCachedAnalytic,  // "cached-analytic": the same through a FLANN cache that keeps ∇Φ
 };
 
 // Every method, in the order above.
 const std::vector<GradientMethod>& AllGradientMethods();
 
-// The method's name: "direct-fd", "cached-fd", "ridders", "local", "global", "grid".
+// The method's name: "direct-fd", "cached-fd", "ridders", "local", "global",
+// "grid", "analytic", "cached-analytic".
 const char* GradientMethodName(GradientMethod method);
 
 // The method called `name`; throws InputError "gradient method 'NAME' is
 // unknown (known: direct-fd, ...)" otherwise.
 GradientMethod ParseGradientMethod(const std::string& name);
 
-// True for the methods that answer through the cache (cached-fd, ridders,
-// local): they can be given a private cache (FieldStore::MakePrivateGradientSource).
+// True for the methods that answer through a cache (cached-fd, ridders,
+// local, cached-analytic): they can be given a private cache
+// (FieldStore::MakePrivateGradientSource).
 bool UsesCache(GradientMethod method);
 
 }  // namespace gf
