@@ -3,7 +3,7 @@
 //
 //   build/bin/guidefield_bench --benchmark_filter='BM_(RawCast|FieldEval)'
 //
-// Both benchmarks walk the same seeded list of walkable poses, at the same
+// All benchmarks walk the same seeded list of walkable poses, at the same
 // resolution and thread count, so FieldEval / RawCast is the cost of the
 // quality model over the cast itself.
 #include <benchmark/benchmark.h>
@@ -82,6 +82,20 @@ void BM_FieldEval(benchmark::State& state) {
   }
 }
 
+// Φ and its exact gradient (the argmin texture's) from the same cast:
+// against BM_FieldEval, the price of ∇Φ.
+void BM_FieldEvalGradient(benchmark::State& state) {
+  Fixture& f = GetFixture();
+  const auto field = f.field->WithOptions(Options(f, static_cast<int>(state.range(0)), static_cast<int>(state.range(1))));
+  gf::FieldEvaluator::Workspace workspace;
+  gf::FieldSample sample;
+  std::size_t n = 0;
+  for (auto _ : state) {
+    field->EvaluateWithGradient(f.poses[n++ % f.poses.size()], gf::GradientRequest{}, workspace, &sample);
+    benchmark::DoNotOptimize(sample.gradient.d_dx);
+  }
+}
+
 // Arguments: view width (height = 3/4 of it), threads inside one evaluation.
 void ViewSizes(benchmark::internal::Benchmark* b) {
   for (int threads : {1, 2}) {
@@ -92,6 +106,7 @@ void ViewSizes(benchmark::internal::Benchmark* b) {
 
 BENCHMARK(BM_RawCast)->Apply(ViewSizes);
 BENCHMARK(BM_FieldEval)->Apply(ViewSizes);
+BENCHMARK(BM_FieldEvalGradient)->Apply(ViewSizes);
 
 }  // namespace
 

@@ -671,5 +671,76 @@ TEST(CacheGradient, CentralDifferenceThroughTheCache) {
   EXPECT_NEAR(second.gradient.d_dx, 2.0, 1e-9);
 }
 
+// ---- a cache that keeps gradients (cached-analytic) -----------------------------
+
+// A linear field whose gradient is known: (0.5, −0.25, 0.01 per degree).
+struct GradientCountingField {
+  std::atomic<int> calls{0};
+  FormulaField field{"gradient counting", [](const Pose& p) { return CountingField::Phi(p); },
+                     [this](const Pose&) {
+                       ++calls;
+                       return PoseGradient{0.5, -0.25, 0.01};
+                     }};
+};
+
+CacheOptions KeepsGradients() {
+  CacheOptions options;
+  options.store_gradients = true;
+  return options;
+}
+
+TEST(CacheGradients, AHitReturnsTheStoredValueAndGradientWithoutEvaluating) {
+  GradientCountingField base;
+  CachedField cache(base.field, 7, KeepsGradients());
+  EXPECT_EQ(cache.Name(), "cached-analytic");
+  const Pose pose{1.0, 2.0, 30.0};
+  const FieldGradient miss = cache.Gradient(pose);
+  EXPECT_EQ(base.calls.load(), 1);
+  EXPECT_EQ(miss.cost.evaluations, 1u);
+  EXPECT_DOUBLE_EQ(miss.phi, CountingField::Phi(pose));
+  // Within the tolerance (5 mm): the same answer, no evaluation.
+  const FieldGradient hit = cache.Gradient({1.003, 2.0, 30.0});
+  EXPECT_EQ(base.calls.load(), 1);
+  EXPECT_EQ(hit.cost.evaluations, 0u);
+  EXPECT_EQ(hit.cost.cache_hits, 1u);
+  EXPECT_EQ(hit.phi, miss.phi);
+  EXPECT_EQ(hit.gradient.d_dx, 0.5);
+  EXPECT_EQ(hit.gradient.d_dy, -0.25);
+  EXPECT_EQ(hit.gradient.d_dtheta, 0.01);
+  // A value query is a hit too; a miss through Value stores a gradient.
+  EXPECT_EQ(cache.Value({1.0, 2.0, 30.2}).cost.cache_hits, 1u);
+  cache.Value({3.0, 1.0, 100.0});
+  EXPECT_EQ(base.calls.load(), 2);
+  EXPECT_EQ(cache.Gradient({3.0, 1.0, 100.0}).cost.evaluations, 0u);
+}
+
+TEST(CacheGradients, FilesRoundTripAndNeverLoadIntoAValueCache) {
+  GradientCountingField base;
+  CachedField cache(base.field, 7, KeepsGradients());
+  for (int i = 0; i < 40; ++i) cache.Gradient({0.1 * i, 0.05 * i, 9.0 * i});
+  cache.Insert({9.0, 9.0, 9.0}, 4.0);  // a value without a gradient
+  const std::string dir = test::ScratchDir();
+  const std::string path = dir + "/gradients.bin";
+  cache.Save(path);
+  GradientCountingField other;
+  CachedField loaded(other.field, 7, KeepsGradients());
+  loaded.Load(path);
+  ASSERT_EQ(loaded.Size(), 41u);
+  const auto a = cache.Samples(), b = loaded.Samples();
+  for (std::size_t n = 0; n < a.size(); ++n) {
+    EXPECT_EQ(a[n].phi, b[n].phi);
+    EXPECT_EQ(a[n].has_gradient, b[n].has_gradient);
+    EXPECT_EQ(a[n].gradient.d_dtheta, b[n].gradient.d_dtheta);
+  }
+  EXPECT_FALSE(b.back().has_gradient);
+  EXPECT_EQ(loaded.Gradient({0.1, 0.05, 9.0}).cost.evaluations, 0u);
+  EXPECT_EQ(other.calls.load(), 0);
+  CountingField plain;
+  CachedField value_cache(plain.field, 7);
+  EXPECT_THROW(value_cache.Load(path), InputError);
+  value_cache.Save(dir + "/values.bin");
+  EXPECT_THROW(loaded.Load(dir + "/values.bin"), InputError);
+}
+
 }  // namespace
 }  // namespace gf

@@ -46,6 +46,7 @@ struct FieldEvaluator::Workspace::Buffers {
   // (face-indexed, written only for the faces seen), per-row-chunk sums.
   std::vector<float> depths;
   std::vector<float> phi_tilde[detail::kMaxGradientTextures];
+  std::vector<detail::FaceTerms> face_terms[detail::kMaxGradientTextures];
   std::vector<double> gradient_chunk_sums;
 };
 
@@ -256,9 +257,12 @@ void FieldEvaluator::AddGradients(const ViewFrame& frame, const GradientRequest&
   input.textures = slots;
   for (int s = 0; s < slots; ++s) {
     if (b.phi_tilde[s].size() != table_->FaceCount()) b.phi_tilde[s].assign(table_->FaceCount(), 0.0f);
+    if (b.face_terms[s].size() != table_->FaceCount()) b.face_terms[s].resize(table_->FaceCount());
     table_->QualityAndEyeGradient(frame.eye, static_cast<std::size_t>(textures[s]), b.faces_seen.data(),
                                   b.weights.data(), b.faces_seen.size(), b.phi_tilde[s].data(), quality_term[s]);
-    input.phi_tilde[s] = b.phi_tilde[s].data();
+    detail::PrepareFaceTerms(b.phi_tilde[s].data(), table_->FaceNormalsFloat(), table_->FaceCentresFloat(), frame.eye,
+                             b.faces_seen.data(), b.faces_seen.size(), b.face_terms[s].data());
+    input.terms[s] = b.face_terms[s].data();
   }
 
   // Area, frustum and silhouette terms, per pixel, in fixed row chunks.

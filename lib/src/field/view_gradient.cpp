@@ -10,11 +10,6 @@
 namespace gf::detail {
 namespace {
 
-// |n·d| below this is a ray grazing its face; ∂ln ρ/∂p has n/(n·d), which the
-// floor keeps finite (such a pixel covers a sliver, and its true term is
-// large but bounded by the pixel's extent).
-constexpr float kMinNormalDotDirection = 1e-4f;
-
 struct Frame {
   float fx, fy, rx, ry;  // forward and right, x and y (both horizontal)
   float tx, ty;          // half extents of the image plane
@@ -35,6 +30,24 @@ bool OnNearPlane(const glm::vec3& n_near, const glm::vec3& d_near, float t_near,
 }
 
 }  // namespace
+
+void PrepareFaceTerms(const float* phi_tilde, const float* face_normals, const float* face_centres,
+                      const glm::dvec3& eye, const std::uint32_t* faces, std::size_t face_count, FaceTerms* terms) {
+  constexpr float kMinPlaneDistanceM = 1e-3f;
+  const glm::vec3 p(eye);
+  for (std::size_t n = 0; n < face_count; ++n) {
+    const std::uint32_t face = faces[n];
+    const glm::vec3 normal(face_normals[3 * face], face_normals[3 * face + 1], face_normals[3 * face + 2]);
+    const glm::vec3 centre(face_centres[3 * face], face_centres[3 * face + 1], face_centres[3 * face + 2]);
+    float h = glm::dot(normal, p - centre);
+    if (std::fabs(h) < kMinPlaneDistanceM) h = std::copysign(kMinPlaneDistanceM, h);
+    FaceTerms& t = terms[face];
+    t.phi_tilde = phi_tilde[face];
+    const float scale = t.phi_tilde / h;
+    t.plane_x = scale * normal.x;
+    t.plane_y = scale * normal.y;
+  }
+}
 
 void AccumulateViewGradient(const ViewGradientInput& in, int row_begin, int row_end, double* sums) {
   GF_CHECK(in.frame != nullptr && in.textures >= 1 && in.textures <= kMaxGradientTextures);
@@ -68,15 +81,10 @@ void AccumulateViewGradient(const ViewGradientInput& in, int row_begin, int row_
       const std::uint32_t face = in.face_ids[pixel];
       const float a = fr.A(i);
       if (face != kNoHit) {
-        const float t = in.depths[pixel];
-        const float inv_t = 1.0f / t;
-        const glm::vec3 n = normal(face);
-        const glm::vec3 d = direction(a, b);
-        float nd = glm::dot(n, d);
-        if (std::fabs(nd) < kMinNormalDotDirection) nd = std::copysign(kMinNormalDotDirection, nd);
-        // Area term: ∂ln ρ/∂(x, y, θ).
-        float gx = (3.0f * fr.fx - n.x / nd) * inv_t;
-        float gy = (3.0f * fr.fy - n.y / nd) * inv_t;
+        const float inv_t = 1.0f / in.depths[pixel];
+        // Area term: φ̃ ∂ln ρ/∂(x, y, θ) = φ̃ (n/(n·(p − X)) + 3f/t, 3a).
+        float gx = 3.0f * fr.fx * inv_t;
+        float gy = 3.0f * fr.fy * inv_t;
         float gt = 3.0f * a;
         // Frustum border: −(v·ν)/(pixel size) where the pixel touches it.
         if (i == 0 || i == fr.width - 1) {
@@ -96,10 +104,10 @@ void AccumulateViewGradient(const ViewGradientInput& in, int row_begin, int row_
           gt += scale * a * edge_b;
         }
         for (int s = 0; s < slots; ++s) {
-          const float phi = in.phi_tilde[s][face];
-          row[3 * s + 0] += static_cast<double>(phi * gx);
-          row[3 * s + 1] += static_cast<double>(phi * gy);
-          row[3 * s + 2] += static_cast<double>(phi * gt);
+          const FaceTerms& t = in.terms[s][face];
+          row[3 * s + 0] += static_cast<double>(t.phi_tilde * gx + t.plane_x);
+          row[3 * s + 1] += static_cast<double>(t.phi_tilde * gy + t.plane_y);
+          row[3 * s + 2] += static_cast<double>(t.phi_tilde * gt);
         }
       }
       // Silhouettes with the right and the lower neighbour. The boundary
@@ -138,7 +146,7 @@ void AccumulateViewGradient(const ViewGradientInput& in, int row_begin, int row_
           gy = nu * b_mid * fr.fy * inverse_depth_change / fr.db;
         }
         for (int s = 0; s < slots; ++s) {
-          const float phi = in.phi_tilde[s][far_face];
+          const float phi = in.terms[s][far_face].phi_tilde;
           row[3 * s + 0] += static_cast<double>(phi * gx);
           row[3 * s + 1] += static_cast<double>(phi * gy);
         }

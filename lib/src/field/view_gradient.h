@@ -19,7 +19,10 @@
 // depth f·(X − p). The quality term Σ_k n_k ∂φ_c,k/∂p is the caller's.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
+
+#include <glm/vec3.hpp>
 
 #include "guidefield/scene/view.h"
 
@@ -33,15 +36,33 @@ inline constexpr int kMaxGradientTextures = 3;
 // face's plane (a surface seen at a grazing angle also jumps in depth).
 inline constexpr float kSilhouetteDepthRatio = 0.1f;
 
+// What the pixel pass needs of a face, for one texture: φ̃ and the part of
+// φ̃ · ∂ln ρ/∂p that is constant over a planar face,
+//   φ̃ · n / (n·(p − X)) = φ̃ · n / (n·(p − c_k))   (X on the face's plane),
+// so that a pixel adds only φ̃ · 3f / t.
+struct alignas(16) FaceTerms {
+  float phi_tilde = 0.0f;
+  float plane_x = 0.0f;  // per metre
+  float plane_y = 0.0f;
+  float unused = 0.0f;
+};
+
+// Fills terms[face] for the listed faces from phi_tilde[face] (face-indexed),
+// unit normals and centres (x, y, z per face) and the eye. An eye within
+// 1 mm of a face's plane sees it edge-on, where it covers no area: the
+// plane part is then taken at 1 mm (finite, and such a face covers a sliver).
+void PrepareFaceTerms(const float* phi_tilde, const float* face_normals, const float* face_centres,
+                      const glm::dvec3& eye, const std::uint32_t* faces, std::size_t face_count, FaceTerms* terms);
+
 struct ViewGradientInput {
   const ViewFrame* frame = nullptr;
   const std::uint32_t* face_ids = nullptr;  // per pixel, row-major; kNoHit for a miss
   const float* depths = nullptr;            // per pixel, f·(X − eye), metres
-  const float* face_normals = nullptr;      // x, y, z per face (unit)
+  const float* face_normals = nullptr;      // x, y, z per face (unit), for the silhouette test
   int textures = 0;                         // 1 .. kMaxGradientTextures
-  // phi_tilde[s][face] = φ_c,face − C_invisible for texture slot s; read only
-  // for faces some pixel sees.
-  const float* phi_tilde[kMaxGradientTextures] = {nullptr, nullptr, nullptr};
+  // terms[s][face] for texture slot s (PrepareFaceTerms); read only for
+  // faces some pixel sees.
+  const FaceTerms* terms[kMaxGradientTextures] = {nullptr, nullptr, nullptr};
 };
 
 // Adds, for pixel rows [row_begin, row_end) and every texture slot s, the

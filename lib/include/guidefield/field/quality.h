@@ -90,6 +90,8 @@ class QualityTable {
 
   // Unit face normals in single precision, x, y, z per face.
   const float* FaceNormalsFloat() const { return face_normals_f_.data(); }
+  // Face centres in single precision, x, y, z per face.
+  const float* FaceCentresFloat() const { return face_centres_f_.data(); }
 
  private:
   // v̂_v = normalize(c_k − viewpoint); −n_k if the viewpoint is on the centre.
