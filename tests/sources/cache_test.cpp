@@ -14,6 +14,8 @@
 #include <vector>
 
 #include <gtest/gtest.h>
+#include <pmmintrin.h>
+#include <xmmintrin.h>
 
 #include "guidefield/core/error.h"
 #include "guidefield/sources/direct_field.h"
@@ -371,6 +373,22 @@ TEST(CacheNearest, EmptyCacheAndZeroK) {
   cache.Insert(Pose{1.0, 1.0, 1.0}, 1.0);
   EXPECT_TRUE(cache.Nearest(Pose{0.0, 0.0, 0.0}, 0).empty());
   ASSERT_EQ(cache.Nearest(Pose{0.0, 0.0, 0.0}, 5).size(), 1u);
+}
+
+TEST(CacheNearest, EqualDistancesGoToTheOlderSampleAlsoWithDenormalsAsZero) {
+  // A thread that has cast rays runs with flush-to-zero and
+  // denormals-are-zero (Embree asks for them): the tie-break must not rely
+  // on a subnormal distance. This failed whenever a ray test ran first.
+  const unsigned saved = _mm_getcsr();
+  _MM_SET_FLUSH_ZERO_MODE(_MM_FLUSH_ZERO_ON);
+  _MM_SET_DENORMALS_ZERO_MODE(_MM_DENORMALS_ZERO_ON);
+  CountingField base;
+  CachedField cache(base.field, 7);
+  for (int i = 0; i < 300; ++i) cache.Insert(Pose{1.0, 1.0, 10.0}, i);
+  const auto nearest = cache.Nearest(Pose{1.0, 1.0, 10.0}, 5);
+  _mm_setcsr(saved);
+  ASSERT_EQ(nearest.size(), 5u);
+  for (int j = 0; j < 5; ++j) EXPECT_EQ(nearest[j].phi, j);
 }
 
 TEST(CacheNearest, EqualDistancesGoToTheOlderSample) {

@@ -11,8 +11,8 @@ namespace gf {
 namespace {
 
 TEST(GradientMethod, NamesAreTheCommandLineContractAndRoundTrip) {
-  // The names `--gradient` has always accepted, in this order.
-  const std::vector<std::string> expected = {"direct-fd", "cached-fd", "ridders", "local", "global", "grid"};
+  // The names `--gradient` accepts, in this order (issue 10 added the last two).
+  const std::vector<std::string> expected = {"direct-fd", "cached-fd", "ridders", "local", "global", "grid", "analytic", "cached-analytic"};
   ASSERT_EQ(AllGradientMethods().size(), expected.size());
   for (std::size_t i = 0; i < expected.size(); ++i) {
     const GradientMethod method = AllGradientMethods()[i];
@@ -29,7 +29,7 @@ TEST(GradientMethod, UnknownNameIsAnInputErrorListingTheKnownOnes) {
     } catch (const InputError& e) {
       const std::string message = e.what();
       EXPECT_NE(message.find("'" + bad + "' is unknown"), std::string::npos) << message;
-      EXPECT_NE(message.find("direct-fd, cached-fd, ridders, local, global, grid"), std::string::npos) << message;
+      EXPECT_NE(message.find("direct-fd, cached-fd, ridders, local, global, grid, analytic, cached-analytic"), std::string::npos) << message;
       EXPECT_EQ(message.find("--"), std::string::npos) << "a library message names no flag: " << message;
     }
   }
@@ -40,7 +40,7 @@ TEST(GradientMethod, OnlyTheCachedMethodsUseTheCache) {
   for (GradientMethod method : AllGradientMethods()) {
     if (UsesCache(method)) cached.insert(GradientMethodName(method));
   }
-  EXPECT_EQ(cached, (std::set<std::string>{"cached-fd", "ridders", "local"}));
+  EXPECT_EQ(cached, (std::set<std::string>{"cached-fd", "ridders", "local", "cached-analytic"}));
 }
 
 }  // namespace

@@ -114,9 +114,13 @@ class KBest final : public flann::ResultSet<double> {
   bool full() const override { return heap_.size() == k_; }
   void addPoint(double dist, size_t index) override { Add(dist, offset_ + index); }
   // FLANN only offers points strictly closer than this; one step above the
-  // worst lets an equally distant older sample in, to break the tie.
+  // worst lets an equally distant older sample in, to break the tie. Never
+  // a subnormal: a thread that has traced with Embree runs with
+  // denormals-are-zero, where nextafter(0) compares equal to 0 and the tie
+  // at distance 0 (the same pose stored twice) would be lost.
   double worstDist() const override {
-    return full() ? std::nextafter(heap_.front().d2, std::numeric_limits<double>::max())
+    return full() ? std::max(std::nextafter(heap_.front().d2, std::numeric_limits<double>::max()),
+                             std::numeric_limits<double>::min())
                   : std::numeric_limits<double>::max();
   }
 
