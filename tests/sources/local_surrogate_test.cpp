@@ -262,6 +262,98 @@ TEST(LocalSurrogate, ConcurrentQueriesAgreeWithSerialOnes) {
   }
 }
 
+// Samples of `field` (value and gradient) at `poses`.
+std::vector<CachedSample> WithGradients(const FieldSource& field, const std::vector<Pose>& poses) {
+  std::vector<CachedSample> samples;
+  for (const Pose& pose : poses) {
+    const FieldGradient g = field.Gradient(pose);
+    samples.emplace_back(pose, g.phi, g.gradient);
+  }
+  return samples;
+}
+
+// Four poses around p, not in one plane of (x, y, θ / kPoseMetricDegreesPerMetre).
+std::vector<Pose> Tetrahedron(const Pose& p, double h) {
+  return {{p.x_m + h, p.y_m, p.theta_deg},
+          {p.x_m - 0.5 * h, p.y_m + 0.8 * h, p.theta_deg - 30.0 * h},
+          {p.x_m - 0.4 * h, p.y_m - 0.7 * h, p.theta_deg + 50.0 * h},
+          {p.x_m + 0.1 * h, p.y_m + 0.2 * h, p.theta_deg + 90.0 * h}};
+}
+
+TEST(LocalSurrogate, FourGradientSamplesReproduceAQuadraticExactly) {
+  const FormulaField field("quadratic", QuadValue, QuadGradient);
+  for (const Pose& p : {Pose{1.0, 2.0, 40.0}, Pose{0.3, -0.5, 359.5}, Pose{-1.2, 0.7, 2.0}}) {
+    SCOPED_TRACE(testing::Message() << "pose (" << p.x_m << ", " << p.y_m << ", " << p.theta_deg << ")");
+    for (RobustLoss loss : {RobustLoss::kNone, RobustLoss::kHuber, RobustLoss::kCauchy}) {
+      const LocalQuadraticFit fit = FitLocalQuadratic(WithGradients(field, Tetrahedron(p, 0.02)), p, WithLoss(loss));
+      EXPECT_EQ(fit.samples, 4u);
+      EXPECT_EQ(fit.equations, 16u);  // 4 × (value + 3 gradient components) for 10 terms
+      EXPECT_EQ(fit.confidence, Confidence::kHigh);
+      const PoseGradient exact = QuadGradient(p);
+      EXPECT_LE(GradientDistance(fit.gradient, exact), 1e-6 * GradientNorm(exact));
+      EXPECT_NEAR(fit.phi, QuadValue(p), 1e-9);
+    }
+  }
+}
+
+TEST(LocalSurrogate, GradientSamplesNeedFewerSamplesThanValues) {
+  // Six samples: 6 value equations cannot determine the quadratic's 10 terms
+  // (ill-conditioned: kLow, and the gradient is off); with gradients they
+  // give 24 equations and reproduce it.
+  const FormulaField field("quadratic", QuadValue, QuadGradient);
+  const Pose p{0.4, 0.6, 120.0};
+  std::vector<Pose> poses = Tetrahedron(p, 0.02);
+  poses.push_back({p.x_m, p.y_m - 0.015, p.theta_deg + 1.0});
+  poses.push_back({p.x_m - 0.01, p.y_m + 0.01, p.theta_deg - 1.5});
+  std::vector<CachedSample> values = WithGradients(field, poses);
+  for (CachedSample& s : values) s.has_gradient = false;
+  const LocalQuadraticFit without = FitLocalQuadratic(values, p, LocalSurrogateOptions{});
+  const LocalQuadraticFit with = FitLocalQuadratic(WithGradients(field, poses), p, LocalSurrogateOptions{});
+  const PoseGradient exact = QuadGradient(p);
+  EXPECT_EQ(without.equations, 6u);
+  EXPECT_EQ(without.confidence, Confidence::kLow);
+  EXPECT_EQ(with.equations, 24u);
+  EXPECT_EQ(with.confidence, Confidence::kHigh);
+  EXPECT_LE(GradientDistance(with.gradient, exact), 1e-6 * GradientNorm(exact));
+  EXPECT_GT(GradientDistance(without.gradient, exact), 1e3 * GradientDistance(with.gradient, exact));
+}
+
+TEST(LocalSurrogate, GradientOfASmoothFieldWithinItsTaylorBound) {
+  // Φ = A sin(k·x) + B cos(k·y) + C sin(m·θ): its third derivatives (per
+  // metre of the local coordinates, θ through kPoseMetricDegreesPerMetre)
+  // are bounded by M3 = A k³ + B k³ + C (m · 100 · π / 180)³. On samples
+  // within r of the query the quadratic's data misfit is the Taylor
+  // remainder: at most M3 r³ / 6 in value and M3 r² / 2 in gradient; a
+  // least-squares fit on a well-spread neighbourhood passes that to its
+  // gradient at the centre at most doubled, so |Δ∇Φ| ≤ M3 r² (the
+  // remainder's value misfit, weighted into the gradient by 1/r, adds
+  // M3 r² / 6 · 2 at most and is within the same bound's slack).
+  constexpr double A = 0.1, B = 0.08, C = 0.05, k = 3.0, m = 2.0;
+  constexpr double kThetaPerMetre = kPoseMetricDegreesPerMetre * kPi / 180.0;  // radians of θ per metre of u
+  const FormulaField field(
+      "smooth",
+      [](const Pose& q) {
+        return A * std::sin(k * q.x_m) + B * std::cos(k * q.y_m) + C * std::sin(m * q.theta_deg * kPi / 180.0);
+      },
+      [](const Pose& q) {
+        return PoseGradient{A * k * std::cos(k * q.x_m), -B * k * std::sin(k * q.y_m),
+                            C * m * (kPi / 180.0) * std::cos(m * q.theta_deg * kPi / 180.0)};
+      });
+  const double m3 = A * k * k * k + B * k * k * k + C * std::pow(m * kThetaPerMetre, 3.0);
+  const double r = 0.05;
+  LocalSurrogateOptions options;
+  options.radius_m = r;
+  options.loss = RobustLoss::kNone;
+  for (const Pose& p : {Pose{0.2, 0.3, 10.0}, Pose{1.1, -0.4, 200.0}, Pose{-0.7, 0.9, 300.0}}) {
+    std::vector<Pose> poses = Tetrahedron(p, 0.6 * r);
+    for (const Pose& q : Tetrahedron(p, -0.7 * r)) poses.push_back(q);
+    const LocalQuadraticFit fit = FitLocalQuadratic(WithGradients(field, poses), p, options);
+    ASSERT_EQ(fit.samples, 8u);
+    const PoseGradient exact = field.Gradient(p).gradient;
+    EXPECT_LE(GradientDistance(fit.gradient, exact), m3 * r * r) << p.x_m;
+  }
+}
+
 TEST(LocalSurrogateOptions, ValidateRejectsBadSettings) {
   EXPECT_NO_THROW(LocalSurrogateOptions{}.Validate("test"));
   auto rejects = [](const LocalSurrogateOptions& options) {
@@ -276,6 +368,10 @@ TEST(LocalSurrogateOptions, ValidateRejectsBadSettings) {
   options.neighbours = 9;
   EXPECT_TRUE(rejects(options));
   options.neighbours = 10;
+  EXPECT_NO_THROW(options.Validate("test"));
+  options.neighbours_with_gradients = 3;
+  EXPECT_TRUE(rejects(options));
+  options.neighbours_with_gradients = 4;
   EXPECT_NO_THROW(options.Validate("test"));
   for (double radius : {0.0, -0.01, static_cast<double>(NAN), static_cast<double>(INFINITY)}) {
     options = LocalSurrogateOptions{};

@@ -14,6 +14,18 @@
 // is down-weighted instead of tilting g. ∇Φ(p) = g, per metre for x, y and
 // per degree for θ.
 //
+// Gradient samples (gradient-enhanced least squares, as in gradient-enhanced
+// kriging / Hermite fitting: each sample constrains the model's value and
+// its derivatives). A sample with a gradient g contributes, besides its
+// value residual q(s) − φ, the three residuals ∂q/∂s_d − scale · ĝ_d, where
+// ĝ = (g_x, g_y, g_θ · kPoseMetricDegreesPerMetre) is the gradient per metre
+// of u (per degree × degrees per metre) and scale the neighbourhood's extent
+// (metres), so each is scale · (∂q/∂u_d − ĝ_d): the change of Φ across the
+// neighbourhood that the gradient mismatch implies, in units of Φ like the
+// value residual. The four residuals of a sample form one block under the
+// robust loss (ρ of their squared norm): a sample beyond a visibility jump is
+// wrong in value and gradient alike, and is down-weighted as a whole.
+//
 // Robustness has a limit worth knowing: the quadratic has 10 terms, and a
 // jump that covers a large share of the neighbourhood (samples beyond it are
 // at its edge, where they steer the quadratic most) can be absorbed by the
@@ -31,6 +43,7 @@
 #include "guidefield/core/error.h"
 #include "guidefield/core/units.h"
 #include "internal/ceres.h"
+#include "internal/check.h"
 
 namespace gf {
 namespace {
@@ -57,41 +70,61 @@ Row Basis(const double s[3]) {
   return row;
 }
 
-// One sample's residual q(s) − φ. The model is linear in its parameters, so
-// the Jacobian is the basis row itself.
-class SampleResidual final : public ceres::SizedCostFunction<1, kTerms> {
+// The derivatives of the basis along s_0, s_1, s_2 (rows of ∂q/∂s).
+void BasisDerivatives(const double s[3], Row d[3]) {
+  d[0] << 0.0, 1.0, 0.0, 0.0, s[0], 0.0, 0.0, s[1], s[2], 0.0;
+  d[1] << 0.0, 0.0, 1.0, 0.0, 0.0, s[1], 0.0, s[0], 0.0, s[2];
+  d[2] << 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, s[2], 0.0, s[0], s[1];
+}
+
+// One sample's residuals: q(s) − φ, and with a gradient also the three
+// derivative residuals (see the top of the file). The model is linear in its
+// parameters, so the Jacobian is the rows themselves.
+class SampleResidual final : public ceres::CostFunction {
  public:
-  void Set(const double* row, double phi) {
-    row_ = row;
-    phi_ = phi;
+  SampleResidual() { mutable_parameter_block_sizes()->assign(1, kTerms); }
+  void Set(const double* rows, const double* targets, int count) {
+    rows_ = rows;
+    targets_ = targets;
+    set_num_residuals(count);
   }
   bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
     const double* beta = parameters[0];
-    double r = -phi_;
-    for (int i = 0; i < kTerms; ++i) r += row_[i] * beta[i];
-    residuals[0] = r;
+    const int count = num_residuals();
+    for (int r = 0; r < count; ++r) {
+      const double* row = rows_ + r * kTerms;
+      double sum = -targets_[r];
+      for (int i = 0; i < kTerms; ++i) sum += row[i] * beta[i];
+      residuals[r] = sum;
+    }
     if (jacobians != nullptr && jacobians[0] != nullptr) {
-      for (int i = 0; i < kTerms; ++i) jacobians[0][i] = row_[i];
+      std::copy(rows_, rows_ + count * kTerms, jacobians[0]);  // row-major, as Ceres expects
     }
     return true;
   }
 
  private:
-  const double* row_ = nullptr;
-  double phi_ = 0.0;
+  const double* rows_ = nullptr;
+  const double* targets_ = nullptr;
 };
 
 // Per-thread scratch, so that warm queries do not rebuild the cost functions.
+// Equations are stored per sample in consecutive rows: sample i owns rows
+// first[i] .. first[i] + count[i] − 1 (count 1, or 4 with a gradient).
 struct Scratch {
   std::vector<std::array<double, kTerms>> rows;
-  std::vector<double> phi;
+  std::vector<double> targets;
+  std::vector<std::size_t> first;
+  std::vector<int> count;
   std::vector<std::array<double, 3>> local;
   std::vector<std::unique_ptr<SampleResidual>> costs;
-  void Resize(std::size_t n) {
-    rows.resize(n);
-    phi.resize(n);
-    local.resize(n);
-    while (costs.size() < n) costs.push_back(std::make_unique<SampleResidual>());
+  void Resize(std::size_t samples, std::size_t equations) {
+    rows.resize(equations);
+    targets.resize(equations);
+    first.resize(samples);
+    count.resize(samples);
+    local.resize(samples);
+    while (costs.size() < samples) costs.push_back(std::make_unique<SampleResidual>());
   }
 };
 
@@ -122,9 +155,10 @@ std::unique_ptr<ceres::LossFunction> MakeLoss(RobustLoss loss, double scale) {
   return nullptr;
 }
 
-double Weight(const ceres::LossFunction& loss, double residual) {
+// `squared` is the squared norm of a sample's residual block.
+double Weight(const ceres::LossFunction& loss, double squared) {
   double rho[3];
-  loss.Evaluate(residual * residual, rho);
+  loss.Evaluate(squared, rho);
   return rho[1];
 }
 
@@ -136,18 +170,38 @@ struct Fit {
   FieldCost cost;
   Confidence confidence = Confidence::kHigh;
   double error_estimate = 0.0;
+  std::size_t samples = 0;
+  std::size_t equations = 0;
 };
 
-// Fills the scratch with the usable samples (finite φ, within the radius)
-// among the k nearest, and returns how many.
-std::size_t Gather(const CachedField& cache, const LocalSurrogateOptions& options, const Pose& p,
-                   std::vector<CachedSample>& samples) {
-  samples = cache.Nearest(p, options.neighbours);
+bool UsableGradient(const CachedSample& s) {
+  return s.has_gradient && std::isfinite(s.gradient.d_dx) && std::isfinite(s.gradient.d_dy) &&
+         std::isfinite(s.gradient.d_dtheta);
+}
+
+// Keeps the usable samples (finite φ, within the radius) and returns how many.
+std::size_t KeepUsable(const LocalSurrogateOptions& options, const Pose& p, std::vector<CachedSample>& samples) {
   const auto outside = [&](const CachedSample& s) {
     return !std::isfinite(s.phi) || !(EmbeddedDistance(s.pose, p) <= options.radius_m);
   };
   samples.erase(std::remove_if(samples.begin(), samples.end(), outside), samples.end());
   return samples.size();
+}
+
+// The usable samples among the k nearest.
+std::size_t Gather(const CachedField& cache, const LocalSurrogateOptions& options, const Pose& p, std::size_t k,
+                   std::vector<CachedSample>& samples) {
+  samples = cache.Nearest(p, k);
+  return KeepUsable(options, p, samples);
+}
+
+// Whether the gathered samples determine the fit well enough that no stencil
+// is needed: `neighbours` of them, or `neighbours_with_gradients` that carry
+// gradients (four equations each).
+bool Enough(const LocalSurrogateOptions& options, const std::vector<CachedSample>& samples) {
+  if (samples.size() >= options.neighbours) return true;
+  const auto with = static_cast<std::size_t>(std::count_if(samples.begin(), samples.end(), UsableGradient));
+  return with >= options.neighbours_with_gradients;
 }
 
 // The stencil evaluated where the neighbourhood is thin: the centre, the 6
@@ -242,36 +296,20 @@ double SolveNormal(const Normal& normal, const Params& rhs, Params& beta, Normal
   return largest > 0.0 ? std::max(values.minCoeff(), 0.0) / largest : 0.0;
 }
 
-Fit FitAt(const CachedField& cache, const LocalSurrogateOptions& options, const Pose& query) {
-  Fit fit;
-  if (!(std::isfinite(query.x_m) && std::isfinite(query.y_m) && std::isfinite(query.theta_deg))) {
-    fit.confidence = Confidence::kLow;  // no neighbourhood: a zero gradient, never NaN
-    return fit;
-  }
-  const Pose p{query.x_m, query.y_m, WrapDegrees(query.theta_deg)};
-
-  // Gather, and if the neighbourhood is thin evaluate the stencil (it is
-  // stored by the cache, so the next query nearby finds it) and gather again.
-  std::vector<CachedSample> samples;
-  std::size_t n = Gather(cache, options, p, samples);
-  if (n < options.neighbours) {
-    const std::array<Pose, kStencilSize> stencil = Stencil(p, options.radius_m);
-    if (StencilStored(stencil, samples, cache.Options().tolerance_m, options.radius_m)) {
-      // Every stencil pose would be a cache hit on a sample already gathered:
-      // nothing would be stored, and gathering again would find the same set.
-      fit.cost.cache_hits += kStencilSize;
-    } else {
-      for (const Pose& pose : stencil) fit.cost += cache.Value(pose).cost;
-      n = Gather(cache, options, p, samples);
-    }
-  } else {
-    fit.cost.cache_hits += n;  // the fit reuses n stored values and evaluates none
-  }
-  if (n == 0) return CentralFallback(cache, p, fit);
+// The robust quadratic fit around p to the n usable samples (KeepUsable
+// applied), without the central-difference fallback: `ok` is false where the
+// fit produced no finite answer. fit.cost is left as it is.
+Fit FitSamples(const std::vector<CachedSample>& samples, const LocalSurrogateOptions& options, const Pose& p,
+               Fit fit, bool* ok) {
+  *ok = false;
+  const std::size_t n = samples.size();
+  if (n == 0) return fit;
 
   // The scaled design: local coordinates divided by their largest norm.
   Scratch& scratch = ThreadScratch();
-  scratch.Resize(n);
+  std::size_t equations = 0;
+  for (const CachedSample& s : samples) equations += UsableGradient(s) ? 4 : 1;
+  scratch.Resize(n, equations);
   double extent = 0.0;
   auto& local = scratch.local;
   for (std::size_t i = 0; i < n; ++i) {
@@ -282,14 +320,48 @@ Fit FitAt(const CachedField& cache, const LocalSurrogateOptions& options, const 
   const double scale = extent > 0.0 ? extent : 1.0;
   Normal normal = Normal::Zero();
   Params rhs = Params::Zero();
+  std::size_t e = 0;
+  const auto add = [&](const Row& row, double target) {
+    Eigen::Map<Row>(scratch.rows[e].data()) = row;
+    scratch.targets[e] = target;
+    normal.noalias() += row.transpose() * row;
+    rhs.noalias() += row.transpose() * target;
+    ++e;
+  };
   for (std::size_t i = 0; i < n; ++i) {
     const double s[3] = {local[i][0] / scale, local[i][1] / scale, local[i][2] / scale};
-    const Row row = Basis(s);
-    Eigen::Map<Row>(scratch.rows[i].data()) = row;
-    scratch.phi[i] = samples[i].phi;
-    normal.noalias() += row.transpose() * row;
-    rhs.noalias() += row.transpose() * samples[i].phi;
+    scratch.first[i] = e;
+    add(Basis(s), samples[i].phi);
+    if (UsableGradient(samples[i])) {
+      // ∂q/∂s_d against scale · ĝ_d, ĝ per metre of u (θ: per degree × °/m).
+      const PoseGradient& g = samples[i].gradient;
+      const double per_metre[3] = {g.d_dx, g.d_dy, g.d_dtheta * kPoseMetricDegreesPerMetre};
+      Row d[3];
+      BasisDerivatives(s, d);
+      for (int k = 0; k < 3; ++k) add(d[k], scale * per_metre[k]);
+    }
+    scratch.count[i] = static_cast<int>(e - scratch.first[i]);
   }
+  GF_CHECK_EQ(e, equations);
+  // A sample's squared residual norm under parameters b.
+  const auto squared = [&](std::size_t i, const Params& b) {
+    double sum = 0.0;
+    for (int r = 0; r < scratch.count[i]; ++r) {
+      const std::size_t row = scratch.first[i] + static_cast<std::size_t>(r);
+      const double residual = Eigen::Map<const Row>(scratch.rows[row].data()).dot(b) - scratch.targets[row];
+      sum += residual * residual;
+    }
+    return sum;
+  };
+  // Σ over a sample's rows of w · rowᵀrow and w · target · rowᵀ.
+  const auto accumulate = [&](std::size_t i, double w, Normal& m, Params& v) {
+    for (int r = 0; r < scratch.count[i]; ++r) {
+      const std::size_t row = scratch.first[i] + static_cast<std::size_t>(r);
+      const Eigen::Map<const Row> a(scratch.rows[row].data());
+      m.noalias() += w * (a.transpose() * a);
+      v.noalias() += (w * scratch.targets[row]) * a.transpose();
+    }
+  };
 
   // Ordinary least squares: the start, and the fallback.
   Params ols;
@@ -300,16 +372,14 @@ Fit FitAt(const CachedField& cache, const LocalSurrogateOptions& options, const 
   // The robust fit.
   const std::unique_ptr<ceres::LossFunction> loss = MakeLoss(options.loss, options.loss_scale);
   Params beta = ols;
-  // Where every OLS residual lies in Huber's quadratic zone, OLS already is
-  // the Huber minimum (the loss is convex and equals r² there): Ceres would
-  // stop at its start, so it is not called.
+  // Where every OLS residual block lies in Huber's quadratic zone, OLS already
+  // is the Huber minimum (the loss is convex and equals |r|² there): Ceres
+  // would stop at its start, so it is not called.
   bool huber_settled = false;
   if (options.loss == RobustLoss::kHuber && AllFinite(ols)) {
     double largest = 0.0;
-    for (std::size_t i = 0; i < n; ++i) {
-      largest = std::max(largest, std::fabs(Eigen::Map<const Row>(scratch.rows[i].data()).dot(ols) - scratch.phi[i]));
-    }
-    huber_settled = largest <= options.loss_scale;
+    for (std::size_t i = 0; i < n; ++i) largest = std::max(largest, squared(i, ols));
+    huber_settled = largest <= options.loss_scale * options.loss_scale;
   }
   if (loss != nullptr && !ill_conditioned && !huber_settled && AllFinite(ols)) {
     // Iteratively reweighted least squares from the OLS start walks down the
@@ -319,12 +389,7 @@ Fit FitAt(const CachedField& cache, const LocalSurrogateOptions& options, const 
     for (int step = 0; step < kReweightingSteps; ++step) {
       Normal weighted = Normal::Zero();
       Params weighted_rhs = Params::Zero();
-      for (std::size_t i = 0; i < n; ++i) {
-        const Eigen::Map<const Row> row(scratch.rows[i].data());
-        const double w = Weight(*loss, row.dot(beta) - scratch.phi[i]);
-        weighted.noalias() += w * (row.transpose() * row);
-        weighted_rhs.noalias() += (w * scratch.phi[i]) * row.transpose();
-      }
+      for (std::size_t i = 0; i < n; ++i) accumulate(i, Weight(*loss, squared(i, beta)), weighted, weighted_rhs);
       const Params next = weighted.ldlt().solve(weighted_rhs);
       if (!next.allFinite()) break;
       const double change = (next - beta).norm();
@@ -341,7 +406,8 @@ Fit FitAt(const CachedField& cache, const LocalSurrogateOptions& options, const 
     ceres::Problem problem(problem_options);
     double* parameters = beta.data();
     for (std::size_t i = 0; i < n; ++i) {
-      scratch.costs[i]->Set(scratch.rows[i].data(), scratch.phi[i]);
+      scratch.costs[i]->Set(scratch.rows[scratch.first[i]].data(), &scratch.targets[scratch.first[i]],
+                            scratch.count[i]);
       problem.AddResidualBlock(scratch.costs[i].get(), loss.get(), parameters);
     }
     ceres::Solver::Options solver_options;
@@ -356,23 +422,23 @@ Fit FitAt(const CachedField& cache, const LocalSurrogateOptions& options, const 
     ceres::Solve(solver_options, &problem, &summary);
     if (summary.termination_type == ceres::FAILURE || !AllFinite(beta)) beta = AllFinite(start) ? start : ols;
   }
-  if (!AllFinite(beta)) return CentralFallback(cache, p, fit);
+  if (!AllFinite(beta)) return fit;
 
-  // Residuals, robust weights, and the outlier share.
+  // Residuals, robust weights, and the outlier share (per sample).
   const ceres::HuberLoss diagnostic(options.loss_scale);  // for kNone: what Huber would weigh
   const ceres::LossFunction& weigh = loss != nullptr ? *loss : static_cast<const ceres::LossFunction&>(diagnostic);
   std::size_t outliers = 0;
   double weighted_ss = 0.0, weight_sum = 0.0;
   Normal weighted_normal = Normal::Zero();
+  Params unused = Params::Zero();
   for (std::size_t i = 0; i < n; ++i) {
-    const Eigen::Map<const Row> row(scratch.rows[i].data());
-    const double r = row.dot(beta) - scratch.phi[i];
-    const double w_diag = Weight(weigh, r);
+    const double r2 = squared(i, beta);
+    const double w_diag = Weight(weigh, r2);
     if (w_diag < kOutlierWeight) ++outliers;
     const double w = loss != nullptr ? w_diag : 1.0;
-    weighted_ss += w * r * r;
-    weight_sum += w;
-    weighted_normal.noalias() += w * (row.transpose() * row);
+    weighted_ss += w * r2;
+    weight_sum += w * scratch.count[i];  // each equation is one degree of freedom
+    accumulate(i, w, weighted_normal, unused);
   }
 
   fit.phi = beta[0];
@@ -381,7 +447,7 @@ Fit FitAt(const CachedField& cache, const LocalSurrogateOptions& options, const 
   fit.gradient.d_dy = gu[1];
   fit.gradient.d_dtheta = gu[2] / kPoseMetricDegreesPerMetre;
   if (!(std::isfinite(fit.phi) && std::isfinite(gu[0]) && std::isfinite(gu[1]) && std::isfinite(gu[2]))) {
-    return CentralFallback(cache, p, fit);
+    return fit;
   }
   fit.confidence = ill_conditioned || static_cast<double>(outliers) > kOutlierShareLimit * static_cast<double>(n)
                        ? Confidence::kLow
@@ -389,6 +455,7 @@ Fit FitAt(const CachedField& cache, const LocalSurrogateOptions& options, const 
 
   // Standard error of g: σ² (AᵀWA)⁻¹ with σ² = Σ w r² / (Σ w − 10).
   const double dof = weight_sum - kTerms;
+  fit.error_estimate = 0.0;
   if (!ill_conditioned && dof > 0.5) {
     Normal inverse = ols_inverse;  // plain least squares: W = I
     if (loss != nullptr) inverse = weighted_normal.ldlt().solve(Normal::Identity());
@@ -397,16 +464,93 @@ Fit FitAt(const CachedField& cache, const LocalSurrogateOptions& options, const 
     for (int i = 1; i <= 3; ++i) e2 += sigma2 * std::max(inverse(i, i), 0.0) / (scale * scale);
     fit.error_estimate = std::isfinite(e2) ? std::sqrt(e2) : 0.0;
   }
+  fit.samples = n;
+  fit.equations = equations;
+  *ok = true;
+  return fit;
+}
+
+Fit FitAt(const CachedField& cache, const LocalSurrogateOptions& options, const Pose& query) {
+  Fit fit;
+  if (!(std::isfinite(query.x_m) && std::isfinite(query.y_m) && std::isfinite(query.theta_deg))) {
+    fit.confidence = Confidence::kLow;  // no neighbourhood: a zero gradient, never NaN
+    return fit;
+  }
+  const Pose p{query.x_m, query.y_m, WrapDegrees(query.theta_deg)};
+
+  // Gather `neighbours` samples (one k-nearest search, as without
+  // gradients); if the nearest neighbours_with_gradients of them all carry
+  // gradients, those alone are fitted (fewer residual blocks, the same
+  // determination). If the neighbourhood is thin, evaluate the stencil (it is
+  // stored by the cache, so the next query nearby finds it) and gather again.
+  std::vector<CachedSample> samples;
+  const auto gather = [&] {
+    std::size_t count = Gather(cache, options, p, options.neighbours, samples);
+    const std::size_t few = options.neighbours_with_gradients;
+    if (few < count &&
+        std::all_of(samples.begin(), samples.begin() + static_cast<std::ptrdiff_t>(few), UsableGradient)) {
+      samples.resize(few);  // nearest first
+      count = few;
+    }
+    return count;
+  };
+  std::size_t n = gather();
+  const bool enough = Enough(options, samples);
+  if (!enough) {
+    const std::array<Pose, kStencilSize> stencil = Stencil(p, options.radius_m);
+    if (StencilStored(stencil, samples, cache.Options().tolerance_m, options.radius_m)) {
+      // Every stencil pose would be a cache hit on a sample already gathered:
+      // nothing would be stored, and gathering again would find the same set.
+      fit.cost.cache_hits += kStencilSize;
+    } else {
+      for (const Pose& pose : stencil) fit.cost += cache.Value(pose).cost;
+      n = gather();
+    }
+  } else {
+    fit.cost.cache_hits += n;  // the fit reuses n stored values and evaluates none
+  }
+  if (n == 0) return CentralFallback(cache, p, fit);
+  bool ok = false;
+  fit = FitSamples(samples, options, p, fit, &ok);
+  if (!ok) return CentralFallback(cache, p, fit);
   return fit;
 }
 
 }  // namespace
+
+LocalQuadraticFit FitLocalQuadratic(const std::vector<CachedSample>& samples, const Pose& at,
+                                    const LocalSurrogateOptions& options) {
+  options.Validate("local quadratic fit");
+  LocalQuadraticFit out;
+  if (!(std::isfinite(at.x_m) && std::isfinite(at.y_m) && std::isfinite(at.theta_deg))) return out;
+  const Pose p{at.x_m, at.y_m, WrapDegrees(at.theta_deg)};
+  std::vector<CachedSample> usable = samples;
+  KeepUsable(options, p, usable);
+  bool ok = false;
+  const Fit fit = FitSamples(usable, options, p, Fit{}, &ok);
+  if (!ok) return out;
+  out.phi = fit.phi;
+  out.gradient = fit.gradient;
+  out.confidence = fit.confidence;
+  out.error_estimate = fit.error_estimate;
+  out.samples = fit.samples;
+  out.equations = fit.equations;
+  return out;
+}
 
 void LocalSurrogateOptions::Validate(const std::string& context) const {
   if (neighbours < static_cast<std::size_t>(kTerms)) {
     throw InputError(context + ": neighbours must be at least 10 (the quadratic has 10 terms)");
   }
   if (neighbours > 100000) throw InputError(context + ": neighbours must be at most 100000");
+  if (neighbours_with_gradients < 4) {
+    // 3 samples give 12 equations for 10 terms, but 3 points always lie in a
+    // plane and the curvature across it stays undetermined.
+    throw InputError(context + ": neighbours_with_gradients must be at least 4 (3 poses are coplanar)");
+  }
+  if (neighbours_with_gradients > 100000) {
+    throw InputError(context + ": neighbours_with_gradients must be at most 100000");
+  }
   if (!(std::isfinite(radius_m) && radius_m > 0.0)) {
     throw InputError(context + ": radius_m must be a positive number of metres");
   }
