@@ -174,7 +174,8 @@ TEST(SimulationStability, FiniteAndBoundedForEverySourceAndTimeStep) {
   grid_options.spacing_m = 0.4;
   SampledGrid grid(room.direct, room.scene.Settings().bounds, grid_options, fingerprint);
   GlobalSurrogateOptions global_options;
-  global_options.candidates = {{1.0, 60.0}};
+  global_options.coarse = {1.0, 60.0};
+  global_options.max_levels = 1;
   const GlobalSurrogate global = GlobalSurrogate::Fit(
       SampleField(cache, RandomWalkablePoses(room.scene, room.field.GetRaycaster(), 1500, 3), "samples", {}),
       room.scene.Settings().bounds, global_options, fingerprint);

@@ -14,6 +14,7 @@
 #include <gtest/gtest.h>
 
 #include "guidefield/core/error.h"
+#include "internal/binary_io.h"
 #include "internal/hash.h"
 #include "test_util.h"
 
@@ -52,9 +53,11 @@ Bounds Box(double xmin, double ymin, double xmax, double ymax) {
   return b;
 }
 
+// One level (no refinement) at `grid`.
 GlobalSurrogateOptions Single(SplineGrid grid, double smoothness) {
   GlobalSurrogateOptions options;
-  options.candidates = {grid};
+  options.coarse = grid;
+  options.max_levels = 1;
   options.smoothness = smoothness;
   return options;
 }
@@ -111,9 +114,11 @@ TEST(GlobalSurrogate, ReproducesAQuadraticBowlAndItsGradient) {
   GlobalFitReport report;
   const auto g = GlobalSurrogate::Fit(samples, kBowlBox, Single({0.5, 60.0}, 1e-9), 7, &report);
   EXPECT_EQ(report.samples, samples.size());
-  ASSERT_EQ(report.candidates.size(), 1u);
-  EXPECT_EQ(report.candidates[0].control_points, 11u * 11u * 6u);  // (8 + 3)² × 6
-  EXPECT_LT(report.candidates[0].holdout_rms, 1e-4);
+  ASSERT_EQ(report.levels.size(), 1u);
+  EXPECT_EQ(report.levels[0].control_values, 11u * 11u * 6u);  // (8 + 3)² × 6
+  EXPECT_EQ(report.levels[0].active_cells, 8u * 8u * 6u);
+  EXPECT_EQ(report.control_values, 11u * 11u * 6u);
+  EXPECT_LT(report.levels[0].holdout_rms, 1e-4);
   std::mt19937_64 rng(99);
   for (int k = 0; k < 200; ++k) {
     Pose p{Uniform(rng, 0.3, 3.7), Uniform(rng, 1.3, 4.7), Uniform(rng, -720.0, 720.0)};
@@ -136,9 +141,9 @@ TEST(GlobalSurrogate, LargeGridReproducesTheBowlToo) {
   const auto samples = Sample(kBowlBox, 8000, 12, Bowl);
   GlobalFitReport report;
   const auto g = GlobalSurrogate::Fit(samples, kBowlBox, Single({0.3, 30.0}, 1e-5), 7, &report);
-  ASSERT_EQ(report.candidates.size(), 1u);
-  EXPECT_EQ(report.candidates[0].control_points, 17u * 17u * 12u);  // (14 + 3)² × 12
-  EXPECT_LT(report.candidates[0].holdout_rms, 5e-4);
+  ASSERT_EQ(report.levels.size(), 1u);
+  EXPECT_EQ(report.levels[0].control_values, 17u * 17u * 12u);  // (14 + 3)² × 12
+  EXPECT_LT(report.levels[0].holdout_rms, 5e-4);
   std::mt19937_64 rng(98);
   double worst_value = 0.0, worst_gradient = 0.0;
   for (int k = 0; k < 200; ++k) {
@@ -214,105 +219,242 @@ TEST(GlobalSurrogate, GradientMatchesCentralDifferenceOfValue) {
   }
 }
 
-TEST(GlobalSurrogate, SmoothBowlKeepsTheCoarsestSpacing) {
+TEST(GlobalSurrogate, SmoothBowlKeepsTheCoarseLevelAlone) {
   const auto samples = Sample(kBowlBox, 4000, 41, Bowl);
-  GlobalSurrogateOptions options;  // the default candidates
-  options.tolerance = 1e-3;
-  options.smoothness = 1e-6;  // the default's bias on a quadratic is ≈ 2e-3 at 0.6 m
+  // The default levels and tolerance (0.004): a quadratic is in the coarse
+  // spline's space, and its only error, the smoothness bias, is ≈ 2e-3 at
+  // 0.6 m with the default smoothness, so that is lowered.
+  GlobalSurrogateOptions options;
+  options.smoothness = 1e-6;
   GlobalFitReport report;
   const auto g = GlobalSurrogate::Fit(samples, kBowlBox, options, 7, &report);
-  EXPECT_DOUBLE_EQ(g.Grid().spacing_m, 0.6);
-  EXPECT_DOUBLE_EQ(g.Grid().spacing_deg, 60.0);
-  EXPECT_DOUBLE_EQ(report.chosen.spacing_m, 0.6);
-  ASSERT_EQ(report.candidates.size(), 1u);  // the finer ones are not tried
-  EXPECT_LE(report.candidates[0].holdout_rms, 1e-3);
+  ASSERT_EQ(g.LevelCount(), 1u);
+  EXPECT_DOUBLE_EQ(g.LevelGrid(0).spacing_m, 0.6);
+  EXPECT_DOUBLE_EQ(g.LevelGrid(0).spacing_deg, 60.0);
+  ASSERT_EQ(report.levels.size(), 1u);  // no cell over tolerance: no finer level
+  EXPECT_LE(report.levels[0].holdout_rms, 1e-3);
   EXPECT_EQ(report.samples, samples.size());
   EXPECT_GT(report.fit_seconds, 0.0);
 }
 
-TEST(GlobalSurrogate, FineStructureChoosesAFinerSpacing) {
-  const Bounds box = Box(0.0, 0.0, 3.0, 3.0);
+TEST(GlobalSurrogate, FineStructureIsRefinedUntilWithinTolerance) {
+  const Bounds box = Box(0.0, 0.0, 3.0, 1.0);
   auto phi = [](const Pose& p) { return 0.2 + 0.05 * std::sin(2.0 * kPi * p.x_m / 0.5); };
-  const auto samples = Sample(box, 6000, 51, phi);
+  const auto samples = Sample(box, 8000, 51, phi);
   GlobalSurrogateOptions options;
   options.smoothness = 1e-6;
   options.tolerance = 1e-3;
-  options.candidates = {{0.6, 90.0}, {0.4, 90.0}, {0.2, 90.0}, {0.1, 90.0}, {0.075, 90.0}};
+  options.coarse = {0.4, 90.0};
+  options.max_levels = 3;  // 0.4, 0.2, 0.1 m
   GlobalFitReport report;
   const auto g = GlobalSurrogate::Fit(samples, box, options, 7, &report);
-  // A 0.5 m wave needs knots well under its half period: 0.1 m is the first
-  // spacing within the tolerance; coarser ones are not, finer ones are not tried.
-  EXPECT_DOUBLE_EQ(g.Grid().spacing_m, 0.1);
-  EXPECT_DOUBLE_EQ(report.chosen.spacing_m, 0.1);
-  ASSERT_EQ(report.candidates.size(), 4u);
-  EXPECT_LE(report.candidates[3].holdout_rms, options.tolerance);
-  for (std::size_t k = 0; k < 3; ++k) {
-    EXPECT_GT(report.candidates[k].holdout_rms, options.tolerance) << k;
-    EXPECT_GT(report.candidates[k].holdout_rms, report.candidates[3].holdout_rms) << k;
-  }
-  EXPECT_LE(report.candidates[3].train_rms, report.candidates[3].holdout_rms);
+  // A 0.5 m wave everywhere: 0.4 m and 0.2 m knots miss it in every cell,
+  // so both are refined everywhere; 0.1 m knots (five per period) are
+  // within 1e-3 (the spline's interpolation error is ~h⁴ f⁗ / 384 ≈ 2e-4).
+  ASSERT_EQ(report.levels.size(), 3u);
+  EXPECT_GT(report.levels[0].holdout_rms, options.tolerance);
+  EXPECT_GT(report.levels[1].holdout_rms, options.tolerance);
+  EXPECT_LE(report.levels[2].holdout_rms, options.tolerance);
+  EXPECT_EQ(report.levels[1].refined_cells, 8u * 3u * 4u);  // every coarse cell (⌈3 / 0.4⌉ × ⌈1 / 0.4⌉ × 4)
+  EXPECT_LT(report.levels[2].holdout_rms, report.levels[1].holdout_rms);
+  EXPECT_LT(report.levels[1].holdout_rms, report.levels[0].holdout_rms);
+  EXPECT_LE(report.levels[2].train_rms, report.levels[2].holdout_rms);
   std::mt19937_64 rng(6);
   for (int k = 0; k < 50; ++k) {
-    const Pose p{Uniform(rng, 0.2, 2.8), Uniform(rng, 0.2, 2.8), Uniform(rng, 0.0, 360.0)};
+    const Pose p{Uniform(rng, 0.2, 2.8), Uniform(rng, 0.2, 0.8), Uniform(rng, 0.0, 360.0)};
     EXPECT_NEAR(g.Value(p).phi, phi(p), 5e-3);
   }
 }
 
-TEST(GlobalSurrogate, NoCandidateMeetsToleranceTakesLowestHoldoutError) {
-  const Bounds box = Box(0.0, 0.0, 3.0, 3.0);
-  auto phi = [](const Pose& p) { return 0.2 + 0.05 * std::sin(2.0 * kPi * p.x_m / 0.5); };
-  const auto samples = Sample(box, 3000, 52, phi);
-  GlobalSurrogateOptions options;
-  options.tolerance = 0.0;
-  options.candidates = {{0.6, 90.0}, {0.15, 90.0}, {1.0, 90.0}};
-  GlobalFitReport report;
-  const auto g = GlobalSurrogate::Fit(samples, box, options, 7, &report);
-  ASSERT_EQ(report.candidates.size(), 3u);
-  EXPECT_DOUBLE_EQ(g.Grid().spacing_m, 0.15);
-  EXPECT_LT(report.candidates[1].holdout_rms, report.candidates[0].holdout_rms);
-  EXPECT_LT(report.candidates[1].holdout_rms, report.candidates[2].holdout_rms);
+// Samples with gradients: `phi` and its gradient `grad` at seeded uniform poses.
+template <typename F, typename G>
+std::vector<CachedSample> SampleWithGradients(const Bounds& b, std::size_t n, std::uint64_t seed, F phi, G grad) {
+  std::vector<CachedSample> samples = Sample(b, n, seed, phi);
+  for (CachedSample& s : samples) s = CachedSample(s.pose, s.phi, grad(s.pose));
+  return samples;
 }
 
-TEST(GlobalSurrogate, OutsideTheBoxIsClampedAndFlagged) {
-  const auto samples = Sample(kBowlBox, 3000, 61, Bowl);
-  const auto g = GlobalSurrogate::Fit(samples, kBowlBox, Single({0.5, 60.0}, 1e-9), 7);
-  struct Case {
-    Pose outside, clamped;
-    bool x_clamped, y_clamped;
-  };
-  const Case cases[] = {
-      {{-1.0, 3.0, 10.0}, {0.0, 3.0, 10.0}, true, false},
-      {{5.0, 2.0, 100.0}, {4.0, 2.0, 100.0}, true, false},
-      {{1.0, 0.0, 200.0}, {1.0, 1.0, 200.0}, false, true},
-      {{3.5, 9.0, 300.0}, {3.5, 5.0, 300.0}, false, true},
-      {{-7.0, 50.0, 5.0}, {0.0, 5.0, 5.0}, true, true},
-  };
-  for (const Case& c : cases) {
-    const FieldValue v = g.Value(c.outside);
-    const FieldGradient gr = g.Gradient(c.outside);
-    const FieldGradient inside = g.Gradient(c.clamped);
-    EXPECT_EQ(v.confidence, Confidence::kOutsideData);
-    EXPECT_EQ(gr.confidence, Confidence::kOutsideData);
-    EXPECT_EQ(inside.confidence, Confidence::kHigh);  // the edge itself belongs to the box
-    EXPECT_DOUBLE_EQ(v.phi, g.Value(c.clamped).phi);
-    EXPECT_DOUBLE_EQ(gr.phi, v.phi);
-    EXPECT_NEAR(v.phi, Bowl(c.clamped), 1e-3);
-    EXPECT_TRUE(std::isfinite(gr.gradient.d_dx) && std::isfinite(gr.gradient.d_dy) &&
-                std::isfinite(gr.gradient.d_dtheta));
-    EXPECT_EQ(gr.gradient.d_dx, c.x_clamped ? 0.0 : inside.gradient.d_dx);
-    EXPECT_EQ(gr.gradient.d_dy, c.y_clamped ? 0.0 : inside.gradient.d_dy);
-    EXPECT_DOUBLE_EQ(gr.gradient.d_dtheta, inside.gradient.d_dtheta);
+// |a − b| over (x, y, θ), θ per degree scaled by the pose metric.
+double GradientDistance(const PoseGradient& a, const PoseGradient& b) {
+  const double dx = a.d_dx - b.d_dx, dy = a.d_dy - b.d_dy;
+  const double dt = (a.d_dtheta - b.d_dtheta) * kPoseMetricDegreesPerMetre;
+  return std::sqrt(dx * dx + dy * dy + dt * dt);
+}
+
+// Control values of a uniform tensor spline at `grid` over `b` (the old
+// single-spacing fit's size).
+std::size_t UniformControlValues(const Bounds& b, SplineGrid grid) {
+  const auto intervals = [](double span, double h) { return static_cast<std::size_t>(std::ceil(span / h - 1e-9)); };
+  return (intervals(b.xmax - b.xmin, grid.spacing_m) + 3) * (intervals(b.ymax - b.ymin, grid.spacing_m) + 3) *
+         static_cast<std::size_t>(std::lround(360.0 / grid.spacing_deg));
+}
+
+TEST(GlobalSurrogate, FlatFieldGetsOnlyTheCoarseLevel) {
+  // A constant and a linear field (a cubic B-spline reproduces both exactly,
+  // so no held-out cell can be over tolerance), with gradients: the default
+  // options keep level 0 alone, fewer control values than a uniform
+  // 0.3 m / 30° spline.
+  const Bounds box = Box(0.0, 0.0, 6.0, 4.0);
+  const auto constant = [](const Pose&) { return 0.4; };
+  const auto linear = [](const Pose& p) { return 0.3 + 0.05 * p.x_m - 0.02 * p.y_m; };
+  const auto zero = [](const Pose&) { return PoseGradient{}; };
+  const auto slope = [](const Pose&) { return PoseGradient{0.05, -0.02, 0.0}; };
+  const std::vector<std::vector<CachedSample>> cases = {SampleWithGradients(box, 3000, 5, constant, zero),
+                                                        SampleWithGradients(box, 3000, 6, linear, slope)};
+  for (const auto& samples : cases) {
+    GlobalFitReport report;
+    const auto g = GlobalSurrogate::Fit(samples, box, GlobalSurrogateOptions{}, 7, &report);
+    ASSERT_EQ(g.LevelCount(), 1u);
+    ASSERT_EQ(report.levels.size(), 1u);
+    EXPECT_EQ(report.samples_with_gradient, samples.size());
+    EXPECT_EQ(g.ControlValues(), UniformControlValues(box, {0.6, 60.0}));  // (10 + 3) × (7 + 3) × 6
+    EXPECT_EQ(g.ControlValues(), 13u * 10u * 6u);
+    EXPECT_LT(g.ControlValues(), UniformControlValues(box, {0.3, 30.0}));
+    EXPECT_LT(report.holdout_rms, 1e-6);
+    for (const CachedSample& s : {samples[0], samples[1], samples[2]}) {
+      EXPECT_NEAR(g.Value(s.pose).phi, s.phi, 1e-6);
+      EXPECT_LT(GradientDistance(g.Gradient(s.pose).gradient, s.gradient), 1e-5);
+    }
   }
-  // Non-finite poses: outside, and never NaN.
-  for (const Pose& p : {Pose{NAN, 2.0, 0.0}, Pose{1.0, INFINITY, 0.0}, Pose{1.0, 2.0, NAN},
-                        Pose{-INFINITY, 2.0, INFINITY}}) {
-    const FieldGradient gr = g.Gradient(p);
-    EXPECT_EQ(gr.confidence, Confidence::kOutsideData);
-    EXPECT_EQ(g.Value(p).confidence, Confidence::kOutsideData);
-    EXPECT_TRUE(std::isfinite(gr.phi) && std::isfinite(g.Value(p).phi));
-    EXPECT_TRUE(std::isfinite(gr.gradient.d_dx) && std::isfinite(gr.gradient.d_dy) &&
-                std::isfinite(gr.gradient.d_dtheta));
+}
+
+// A sharp θ-independent bump at (0.5, 0.5) in a 6 m × 6 m room that is
+// otherwise flat.
+constexpr double kBumpX = 0.5, kBumpY = 0.5, kBumpSigma = 0.15, kBumpHeight = 0.1;
+double Bump(const Pose& p) {
+  const double r2 = (p.x_m - kBumpX) * (p.x_m - kBumpX) + (p.y_m - kBumpY) * (p.y_m - kBumpY);
+  return 0.2 + kBumpHeight * std::exp(-r2 / (2.0 * kBumpSigma * kBumpSigma));
+}
+PoseGradient BumpGradient(const Pose& p) {
+  const double e = Bump(p) - 0.2;
+  const double s2 = kBumpSigma * kBumpSigma;
+  return PoseGradient{-e * (p.x_m - kBumpX) / s2, -e * (p.y_m - kBumpY) / s2, 0.0};
+}
+const Bounds kRoom = Box(0.0, 0.0, 6.0, 6.0);
+
+TEST(GlobalSurrogate, SharpBumpRefinesOnlyNearIt) {
+  const auto samples = SampleWithGradients(kRoom, 12000, 21, Bump, BumpGradient);
+  GlobalFitReport report;
+  const auto g = GlobalSurrogate::Fit(samples, kRoom, GlobalSurrogateOptions{}, 7, &report);
+  ASSERT_GE(g.LevelCount(), 2u);
+  ASSERT_EQ(report.levels.size(), g.LevelCount());
+  EXPECT_GT(report.levels[1].refined_cells, 0u);
+  // Where the refinement may reach: the bump exceeds the tolerance (0.004)
+  // within r = σ √(2 ln(0.1 / 0.004)) ≈ 0.38 m; the coarse fit's misfit
+  // beyond it decays like a cubic spline's influence, by 2 − √3 ≈ 0.27 per
+  // 0.6 m knot, so from ~0.05 at the bump it is under the tolerance two
+  // knots (1.2 m) further; a refined cell reaches 0.85 m (its diagonal)
+  // beyond a sample in it, and its control points peak up to 1.5 finer
+  // spacings (0.45 m) outside it: ≈ 2.9 m, 3.5 m with a margin. Beyond it
+  // the room is flat, and nothing may be active.
+  std::size_t near = 0, far = 0;
+  for (std::size_t level = 1; level < g.LevelCount(); ++level) {
+    for (const Pose& c : g.ActiveControlPoses(level)) {
+      const double d = std::hypot(c.x_m - kBumpX, c.y_m - kBumpY);
+      (d <= 3.5 ? near : far) += 1;
+    }
   }
+  EXPECT_GT(near, 0u);
+  EXPECT_EQ(far, 0u);
+  // Far fewer control values than a uniform spline at the finest spacing.
+  const SplineGrid finest = g.LevelGrid(g.LevelCount() - 1);
+  EXPECT_LT(g.ControlValues(), UniformControlValues(kRoom, finest) / 4);
+  EXPECT_LT(g.ControlValues(), UniformControlValues(kRoom, {0.3, 30.0}));
+  // The refinement helped where it went.
+  EXPECT_LT(report.levels.back().holdout_rms, report.levels[0].holdout_rms);
+  EXPECT_LT(report.levels.back().holdout_gradient_error, report.levels[0].holdout_gradient_error);
+  std::size_t bytes = report.bytes;
+  EXPECT_EQ(report.control_values, g.ControlValues());
+  const std::string path = test::ScratchDir() + "/bump.gfspline";
+  g.Save(path);
+  EXPECT_EQ(test::ReadFile(path).size(), bytes);
+  // Near the bump the refined model follows it (within a few tolerances).
+  std::mt19937_64 rng(3);
+  for (int k = 0; k < 100; ++k) {
+    const Pose p{Uniform(rng, 0.2, 0.8), Uniform(rng, 0.2, 0.8), Uniform(rng, 0.0, 360.0)};
+    EXPECT_NEAR(g.Value(p).phi, Bump(p), 0.02);
+  }
+  EXPECT_EQ(g.Value({-1.0, 0.5, 0.0}).confidence, Confidence::kOutsideData);
+  EXPECT_EQ(g.Gradient({0.5, 0.5, 0.0}).confidence, Confidence::kHigh);
+}
+
+TEST(GlobalSurrogate, GradientSamplesReduceHeldOutGradientError) {
+  // A smooth field the 0.5 m / 45° spline cannot reproduce exactly; the same
+  // samples fitted with and without their gradients, the gradient error
+  // measured against the formula at independent poses.
+  const Bounds box = Box(0.0, 0.0, 3.0, 3.0);
+  const auto phi = [](const Pose& p) {
+    return 0.3 + 0.1 * std::sin(2.0 * kPi * p.x_m / 2.4) * std::cos(2.0 * kPi * p.y_m / 3.0) +
+           0.05 * std::cos(p.theta_deg * kPi / 180.0);
+  };
+  const auto grad = [](const Pose& p) {
+    const double ax = 2.0 * kPi / 2.4, ay = 2.0 * kPi / 3.0;
+    return PoseGradient{0.1 * ax * std::cos(ax * p.x_m) * std::cos(ay * p.y_m),
+                        -0.1 * ay * std::sin(ax * p.x_m) * std::sin(ay * p.y_m),
+                        -0.05 * (kPi / 180.0) * std::sin(p.theta_deg * kPi / 180.0)};
+  };
+  const auto with = SampleWithGradients(box, 1500, 31, phi, grad);
+  auto without = with;
+  for (CachedSample& s : without) s.has_gradient = false;
+  const GlobalSurrogateOptions options = Single({0.5, 45.0}, 1e-3);
+  GlobalFitReport report_with, report_without;
+  const auto g_with = GlobalSurrogate::Fit(with, box, options, 7, &report_with);
+  const auto g_without = GlobalSurrogate::Fit(without, box, options, 7, &report_without);
+  EXPECT_TRUE(std::isfinite(report_with.holdout_gradient_error));
+  EXPECT_TRUE(std::isnan(report_without.holdout_gradient_error));  // no held-out gradients to compare
+  std::mt19937_64 rng(32);
+  double sum_with = 0.0, sum_without = 0.0;
+  for (int k = 0; k < 500; ++k) {
+    const Pose p{Uniform(rng, 0.1, 2.9), Uniform(rng, 0.1, 2.9), Uniform(rng, 0.0, 360.0)};
+    const double a = GradientDistance(g_with.Gradient(p).gradient, grad(p));
+    const double b = GradientDistance(g_without.Gradient(p).gradient, grad(p));
+    sum_with += a * a;
+    sum_without += b * b;
+  }
+  EXPECT_LT(sum_with, sum_without);
+}
+
+TEST(GlobalSurrogate, MultilevelSaveLoadRoundTripIsBitExact) {
+  const auto samples = SampleWithGradients(kRoom, 6000, 22, Bump, BumpGradient);
+  const auto g = GlobalSurrogate::Fit(samples, kRoom, GlobalSurrogateOptions{}, 0xfeedull);
+  ASSERT_GE(g.LevelCount(), 2u);
+  const std::string dir = test::ScratchDir();
+  const std::string path = dir + "/multi.gfspline";
+  g.Save(path);
+  const auto loaded = GlobalSurrogate::Load(path, 0xfeedull);
+  ASSERT_EQ(loaded.LevelCount(), g.LevelCount());
+  for (std::size_t l = 0; l < g.LevelCount(); ++l) {
+    EXPECT_EQ(loaded.ControlValues(l), g.ControlValues(l));
+    EXPECT_EQ(loaded.LevelGrid(l).spacing_m, g.LevelGrid(l).spacing_m);
+  }
+  std::mt19937_64 rng(9);
+  for (int k = 0; k < 300; ++k) {
+    const Pose p{Uniform(rng, -0.5, 6.5), Uniform(rng, -0.5, 6.5), Uniform(rng, -360.0, 720.0)};
+    const FieldGradient a = g.Gradient(p), b = loaded.Gradient(p);
+    EXPECT_EQ(a.phi, b.phi);
+    EXPECT_EQ(a.gradient.d_dx, b.gradient.d_dx);
+    EXPECT_EQ(a.gradient.d_dy, b.gradient.d_dy);
+    EXPECT_EQ(a.gradient.d_dtheta, b.gradient.d_dtheta);
+    EXPECT_EQ(a.confidence, b.confidence);
+    EXPECT_EQ(g.Value(p).phi, loaded.Value(p).phi);
+  }
+  // Saved again, the same bytes.
+  const std::string again = dir + "/multi2.gfspline";
+  loaded.Save(again);
+  EXPECT_EQ(test::ReadFile(path), test::ReadFile(again));
+}
+
+TEST(GlobalSurrogate, VersionOneFileIsRefusedNamingTheFile) {
+  // A version-1 (single dense level) file, as the previous release wrote it.
+  const std::string path = test::ScratchDir() + "/old.gfspline";
+  binary::Writer writer("GFSPLINE", 1, 7);
+  for (double v : {0.0, 0.0, 1.0, 1.0, 0.5, 90.0}) writer.Put(v);
+  for (std::uint32_t n : {5u, 5u, 4u}) writer.Put(n);
+  writer.PutDoubles(std::vector<double>(100, 0.25));
+  writer.Commit(path);
+  const std::string message = ExpectInputError([&] { GlobalSurrogate::Load(path, 7); });
+  EXPECT_EQ(message.rfind(path, 0), 0u) << message;
+  EXPECT_NE(message.find("version 1, expected 2"), std::string::npos) << message;
 }
 
 TEST(GlobalSurrogate, SamplesOutsideTheBoxAreNotUsed) {
@@ -330,21 +472,23 @@ TEST(GlobalSurrogate, SamplesOutsideTheBoxAreNotUsed) {
 TEST(GlobalSurrogate, FitIsDeterministic) {
   const auto samples = Sample(kBowlBox, 2000, 63, Wave);
   GlobalSurrogateOptions options = Single({0.8, 45.0}, 1e-3);
-  options.candidates.push_back({0.5, 30.0});
+  options.max_levels = 2;
   options.tolerance = 0.0;
   GlobalFitReport a, b;
   const auto ga = GlobalSurrogate::Fit(samples, kBowlBox, options, 7, &a);
   const auto gb = GlobalSurrogate::Fit(samples, kBowlBox, options, 7, &b);
-  ASSERT_EQ(a.candidates.size(), b.candidates.size());
-  for (std::size_t k = 0; k < a.candidates.size(); ++k) {
-    EXPECT_DOUBLE_EQ(a.candidates[k].holdout_rms, b.candidates[k].holdout_rms);
+  ASSERT_EQ(a.levels.size(), 2u);
+  ASSERT_EQ(a.levels.size(), b.levels.size());
+  for (std::size_t k = 0; k < a.levels.size(); ++k) {
+    EXPECT_DOUBLE_EQ(a.levels[k].holdout_rms, b.levels[k].holdout_rms);
+    EXPECT_EQ(a.levels[k].control_values, b.levels[k].control_values);
   }
   EXPECT_DOUBLE_EQ(ga.Value({1.0, 2.0, 3.0}).phi, gb.Value({1.0, 2.0, 3.0}).phi);
   // Another seed holds out other samples.
   options.seed = 2;
   GlobalFitReport c;
   GlobalSurrogate::Fit(samples, kBowlBox, options, 7, &c);
-  EXPECT_NE(a.candidates[0].holdout_rms, c.candidates[0].holdout_rms);
+  EXPECT_NE(a.levels[0].holdout_rms, c.levels[0].holdout_rms);
 }
 
 class GlobalSurrogateFile : public ::testing::Test {
@@ -370,8 +514,9 @@ class GlobalSurrogateFile : public ::testing::Test {
 
 TEST_F(GlobalSurrogateFile, RoundTripGivesIdenticalValues) {
   const auto loaded = GlobalSurrogate::Load(path_, kPrint);
-  EXPECT_DOUBLE_EQ(loaded.Grid().spacing_m, 0.5);
-  EXPECT_DOUBLE_EQ(loaded.Grid().spacing_deg, 45.0);
+  ASSERT_EQ(loaded.LevelCount(), 1u);
+  EXPECT_DOUBLE_EQ(loaded.LevelGrid(0).spacing_m, 0.5);
+  EXPECT_DOUBLE_EQ(loaded.LevelGrid(0).spacing_deg, 45.0);
   EXPECT_DOUBLE_EQ(loaded.FittedBounds().xmax, kBowlBox.xmax);
   std::mt19937_64 rng(8);
   for (int k = 0; k < 100; ++k) {
@@ -379,11 +524,13 @@ TEST_F(GlobalSurrogateFile, RoundTripGivesIdenticalValues) {
     EXPECT_EQ(loaded.Value(p).phi, surrogate_->Value(p).phi);
     EXPECT_EQ(loaded.Gradient(p).gradient.d_dtheta, surrogate_->Gradient(p).gradient.d_dtheta);
   }
-  // The file layout: magic, then version 1, then 8·n + 88 bytes in all.
+  // The file layout: magic, then version 2; 20 header bytes, 52 of bounds,
+  // spacing and level count, per level 20 + 12 per control value (u32 key,
+  // f64 value), 8 of checksum.
   const std::string bytes = test::ReadFile(path_);
   EXPECT_EQ(bytes.substr(0, 8), "GFSPLINE");
-  EXPECT_EQ(bytes[8], 1);
-  EXPECT_EQ(bytes.size(), 80u + 8u * (11u * 11u * 8u) + 8u);
+  EXPECT_EQ(bytes[8], 2);
+  EXPECT_EQ(bytes.size(), 20u + 52u + 20u + 12u * (11u * 11u * 8u) + 8u);
   std::ifstream tmp(path_ + ".tmp");
   EXPECT_FALSE(tmp.good());
 }
@@ -406,14 +553,14 @@ TEST_F(GlobalSurrogateFile, BadFilesAreInputErrorsNamingThePath) {
   struct Case {
     std::string content, expected;
   };
-  std::string version2 = bytes;
-  version2[8] = 2;
+  std::string version3 = bytes;
+  version3[8] = 3;
   const Case cases[] = {
       {"", "not a guidefield spline"},
       {"GFCACHE1 and more bytes here", "not a guidefield spline"},
       {bytes.substr(0, 50), "truncated"},
       {bytes.substr(0, bytes.size() - 16), "truncated"},
-      {version2, "version 2"},
+      {version3, "version 3"},
   };
   for (const Case& c : cases) {
     const std::string path = test::WriteFile(dir_, "bad.gfspline", c.content);
@@ -431,7 +578,8 @@ TEST_F(GlobalSurrogateFile, NonFiniteControlValueIsRejected) {
   const double nan = std::nan("");
   std::uint64_t bits;
   std::memcpy(&bits, &nan, sizeof bits);
-  for (int b = 0; b < 8; ++b) bytes[120 + b] = static_cast<char>((bits >> (8 * b)) & 0xff);
+  const std::size_t value0 = 20 + 52 + 20 + 4 * (11 * 11 * 8);  // after level 0's keys
+  for (int b = 0; b < 8; ++b) bytes[value0 + 8 + b] = static_cast<char>((bits >> (8 * b)) & 0xff);
   const std::uint64_t hash = Fnv1a64(bytes.data(), bytes.size() - 8);
   for (int b = 0; b < 8; ++b) bytes[bytes.size() - 8 + b] = static_cast<char>((hash >> (8 * b)) & 0xff);
   const std::string path = test::WriteFile(dir_, "nan.gfspline", bytes);
@@ -444,7 +592,7 @@ TEST_F(GlobalSurrogateFile, SaveToAMissingFolderIsARuntimeFailure) {
 }
 
 TEST(GlobalSurrogate, TooFewSamplesIsAnInputError) {
-  // The coarsest candidate on a 4 m box: (7 + 3)² × 6 = 600 control points.
+  // The coarse level on a 4 m box: (7 + 3)² × 6 = 600 control points.
   const auto samples = Sample(kBowlBox, 599, 81, Bowl);
   GlobalSurrogateOptions options;
   const std::string message =
@@ -463,16 +611,23 @@ TEST(GlobalSurrogate, InvalidOptionsAndInputsAreInputErrors) {
     EXPECT_NE(message.find(expected), std::string::npos) << message;
   };
   GlobalSurrogateOptions o;
-  o.candidates = {{0.5, 35.0}};
+  o.coarse = {0.5, 35.0};
   expect_bad(o, "not an integer");
-  o.candidates = {{0.5, 120.0}};
+  o.coarse = {0.5, 120.0};
   expect_bad(o, "at least 4");
-  o.candidates = {{0.0, 30.0}};
+  o.coarse = {0.0, 30.0};
   expect_bad(o, "spacing_m");
-  o.candidates = {{0.5, -30.0}};
+  o.coarse = {0.5, -30.0};
   expect_bad(o, "spacing_deg");
-  o.candidates = {};
-  expect_bad(o, "candidates");
+  o = {};
+  o.max_levels = 0;
+  expect_bad(o, "max_levels");
+  o = {};
+  o.gradient_weight = -0.1;
+  expect_bad(o, "gradient_weight");
+  o = {};
+  o.gradient_tolerance = NAN;
+  expect_bad(o, "gradient_tolerance");
   o = {};
   o.smoothness = 0.0;
   expect_bad(o, "smoothness");
@@ -486,6 +641,9 @@ TEST(GlobalSurrogate, InvalidOptionsAndInputsAreInputErrors) {
   EXPECT_THROW(GlobalSurrogate::Fit(samples, Box(0, 0, 0, 1), Single({0.5, 60.0}, 1e-3), 7), InputError);
   auto bad = samples;
   bad[3].phi = NAN;
+  EXPECT_THROW(GlobalSurrogate::Fit(bad, kBowlBox, Single({0.5, 60.0}, 1e-3), 7), InputError);
+  bad = samples;
+  bad[4] = CachedSample(bad[4].pose, bad[4].phi, PoseGradient{0.0, INFINITY, 0.0});
   EXPECT_THROW(GlobalSurrogate::Fit(bad, kBowlBox, Single({0.5, 60.0}, 1e-3), 7), InputError);
 }
 

@@ -43,7 +43,8 @@ TEST(GradientStability, EveryMethodIsFiniteAndBoundedAtEveryHardPose) {
   grid_options.spacing_m = 0.5;
   const SampledGrid grid(direct, scene.Settings().bounds, grid_options, fingerprint);
   GlobalSurrogateOptions global_options;
-  global_options.candidates = {{0.6, 60.0}};
+  global_options.coarse = {0.6, 60.0};
+  global_options.max_levels = 1;
   const GlobalSurrogate global = GlobalSurrogate::Fit(
       SampleField(cache, RandomWalkablePoses(scene, field.GetRaycaster(), 3000, 5), "samples", {}),
       scene.Settings().bounds, global_options, fingerprint);

@@ -1,6 +1,7 @@
 #include "guidefield/sources/global_surrogate.h"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -135,91 +136,141 @@ struct Geometry {
 };
 
 // ---------------------------------------------------------------------------
-// Fitting.
+// Levels.
+//
+// Level ℓ has knot spacing coarse / 2^ℓ over the same box, so its knots
+// contain those of level ℓ − 1 and knot cell (I, J, K) of level ℓ − 1 splits
+// into cells (2I..2I+1, 2J..2J+1, 2K..2K+1) of level ℓ. A level stores only
+// its active control values (sorted keys (t·ny + j)·nx + i and values);
+// an inactive one is 0. For evaluation each row of control points (fixed
+// t, j) keeps the span [begin, end) of i from its first to its last active
+// value, zero-filled between, in one pool: a query reads 16 rows of 4
+// values per level, as a dense grid would, with one range test per row.
 
-// The samples of one knot cell, one residual each: Σ_k w_k c_k − φ over the
-// 64 control values that shape the cell. Grouping the samples that share a
-// support into one residual block keeps the normal equations' block
-// products per cell rather than per sample.
-class CellCost final : public ceres::CostFunction {
- public:
-  CellCost(std::vector<double> weights, std::vector<double> phi)
-      : weights_(std::move(weights)), phi_(std::move(phi)) {
-    GF_CHECK_EQ(weights_.size(), 64 * phi_.size());
-    set_num_residuals(static_cast<int>(phi_.size()));
-    mutable_parameter_block_sizes()->assign(64, 1);
-  }
-  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
-    double c[64];
-    for (int k = 0; k < 64; ++k) c[k] = parameters[k][0];
-    const std::size_t rows = phi_.size();
-    for (std::size_t r = 0; r < rows; ++r) {
-      const double* w = &weights_[64 * r];
-      double sum = -phi_[r];
-      for (int k = 0; k < 64; ++k) sum += w[k] * c[k];
-      residuals[r] = sum;
-    }
-    if (jacobians) {
-      for (int k = 0; k < 64; ++k) {
-        if (!jacobians[k]) continue;
-        for (std::size_t r = 0; r < rows; ++r) jacobians[k][r] = weights_[64 * r + static_cast<std::size_t>(k)];
-      }
-    }
-    return true;
-  }
-
- private:
-  std::vector<double> weights_;  // [residual][64]
-  std::vector<double> phi_;
+struct Span {
+  std::int32_t begin = 0, end = 0;  // i range; empty if begin == end
+  std::size_t offset = 0;           // pool index of i = begin
 };
 
-// sqrt(smoothness) · (c_a − 2 c_b + c_c).
-class SecondDifferenceCost final : public ceres::SizedCostFunction<1, 1, 1, 1> {
- public:
-  explicit SecondDifferenceCost(double weight) : weight_(weight) {}
-  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
-    residuals[0] = weight_ * (parameters[0][0] - 2.0 * parameters[1][0] + parameters[2][0]);
-    if (jacobians) {
-      if (jacobians[0]) jacobians[0][0] = weight_;
-      if (jacobians[1]) jacobians[1][0] = -2.0 * weight_;
-      if (jacobians[2]) jacobians[2][0] = weight_;
+struct Level {
+  Geometry geometry;
+  std::vector<std::uint32_t> keys;  // increasing
+  std::vector<double> values;
+  std::vector<Span> spans;          // [t · ny + j]
+  std::vector<double> pool;
+
+  void Build() {
+    const Layout& layout = geometry.layout;
+    spans.assign(static_cast<std::size_t>(layout.ny) * static_cast<std::size_t>(layout.nt), Span{});
+    pool.clear();
+    const std::size_t nx = static_cast<std::size_t>(layout.nx);
+    std::size_t k = 0;
+    while (k < keys.size()) {
+      const std::size_t row = keys[k] / nx;
+      std::size_t last = k;
+      while (last + 1 < keys.size() && keys[last + 1] / nx == row) ++last;
+      Span& span = spans[row];
+      span.begin = static_cast<std::int32_t>(keys[k] % nx);
+      span.end = static_cast<std::int32_t>(keys[last] % nx) + 1;
+      span.offset = pool.size();
+      pool.resize(pool.size() + static_cast<std::size_t>(span.end - span.begin), 0.0);
+      for (std::size_t m = k; m <= last; ++m) {
+        pool[span.offset + keys[m] % nx - static_cast<std::size_t>(span.begin)] = values[m];
+      }
+      k = last + 1;
     }
-    return true;
   }
 
- private:
-  double weight_;
-};
+  // The 4 control values of row (t, j) at i0 .. i0 + 3 (0 where inactive).
+  inline void Row(int t, int j, int i0, double out[4]) const {
+    const Span& span = spans[static_cast<std::size_t>(t) * static_cast<std::size_t>(geometry.layout.ny) +
+                             static_cast<std::size_t>(j)];
+    if (i0 >= span.begin && i0 + 4 <= span.end) {
+      const double* p = pool.data() + span.offset + static_cast<std::size_t>(i0 - span.begin);
+      out[0] = p[0];
+      out[1] = p[1];
+      out[2] = p[2];
+      out[3] = p[3];
+      return;
+    }
+    for (int a = 0; a < 4; ++a) {
+      const int i = i0 + a;
+      out[a] = (i >= span.begin && i < span.end)
+                   ? pool[span.offset + static_cast<std::size_t>(i - span.begin)]
+                   : 0.0;
+    }
+  }
 
-inline std::size_t ControlIndex(const Layout& layout, int i, int j, int t) {
-  return (static_cast<std::size_t>(t) * static_cast<std::size_t>(layout.ny) + static_cast<std::size_t>(j)) *
-             static_cast<std::size_t>(layout.nx) +
-         static_cast<std::size_t>(i);
-}
-
-// The 64 weights and control indices of a pose, ordered [t][j][i].
-void DesignRow(const Geometry& geometry, const Pose& pose, double weights[64], std::size_t indices[64]) {
-  Stencil s;
-  geometry.Locate(pose, &s);
-  int k = 0;
-  for (int c = 0; c < 4; ++c) {
-    for (int b = 0; b < 4; ++b) {
-      const double wtb = s.bt[c] * s.by[b];
-      for (int a = 0; a < 4; ++a, ++k) {
-        weights[k] = wtb * s.bx[a];
-        indices[k] = ControlIndex(geometry.layout, s.i0 + a, s.j0 + b, s.t[c]);
+  // Adds this level's value and gradient (per metre, per degree) at a located pose.
+  inline void Accumulate(const Stencil& s, bool gradient, double out[4]) const {
+    double value = 0.0, gx = 0.0, gy = 0.0, gt = 0.0;
+    for (int c = 0; c < 4; ++c) {
+      double v_t = 0.0, x_t = 0.0, y_t = 0.0;
+      for (int b = 0; b < 4; ++b) {
+        double row[4];
+        Row(s.t[c], s.j0 + b, s.i0, row);
+        const double a = s.bx[0] * row[0] + s.bx[1] * row[1] + s.bx[2] * row[2] + s.bx[3] * row[3];
+        v_t += s.by[b] * a;
+        if (gradient) {
+          x_t += s.by[b] * (s.dx[0] * row[0] + s.dx[1] * row[1] + s.dx[2] * row[2] + s.dx[3] * row[3]);
+          y_t += s.dy[b] * a;
+        }
+      }
+      value += s.bt[c] * v_t;
+      if (gradient) {
+        gx += s.bt[c] * x_t;
+        gy += s.bt[c] * y_t;
+        gt += s.dt[c] * v_t;
       }
     }
+    out[0] += value;
+    if (gradient) {
+      out[1] += gx / geometry.grid.spacing_m;
+      out[2] += gy / geometry.grid.spacing_m;
+      out[3] += gt / geometry.grid.spacing_deg;
+    }
   }
+};
+
+// The grid of level ℓ.
+SplineGrid LevelGridFor(const SplineGrid& coarse, std::size_t level) {
+  const double factor = std::ldexp(1.0, -static_cast<int>(level));
+  return SplineGrid{coarse.spacing_m * factor, coarse.spacing_deg * factor};
 }
 
-double EvaluateValue(const Geometry& geometry, const std::vector<double>& control, const Pose& pose) {
-  double weights[64];
-  std::size_t indices[64];
-  DesignRow(geometry, pose, weights, indices);
-  double sum = 0.0;
-  for (int k = 0; k < 64; ++k) sum += weights[k] * control[indices[k]];
-  return sum;
+// Bytes a level takes in the file: u32 nx ny nt, u64 count, then a u32 key
+// and an f64 value per active control value.
+std::size_t LevelBytes(std::size_t count) { return 3 * 4 + 8 + count * (4 + 8); }
+
+}  // namespace
+
+struct GlobalSurrogate::Model {
+  std::vector<Level> levels;
+};
+
+namespace {
+
+// Σ over levels of value and gradient; `flags` from level 0 (every level
+// spans the same box, so they agree).
+struct Evaluation {
+  double v[4] = {0.0, 0.0, 0.0, 0.0};  // value, ∂x, ∂y, ∂θ
+  bool clamped_x = false, clamped_y = false, bad_theta = false;
+};
+
+inline Evaluation EvaluateLevels(const std::vector<Level>& levels, std::size_t count, const Pose& pose,
+                                 bool gradient) {
+  Evaluation e;
+  for (std::size_t l = 0; l < count; ++l) {
+    Stencil s;
+    levels[l].geometry.Locate(pose, &s);
+    if (l == 0) {
+      e.clamped_x = s.clamped_x;
+      e.clamped_y = s.clamped_y;
+      e.bad_theta = s.bad_theta;
+    }
+    levels[l].Accumulate(s, gradient, e.v);
+  }
+  return e;
 }
 
 // Linear solvers. The system is linear, so one Levenberg–Marquardt step with
@@ -235,6 +286,11 @@ double EvaluateValue(const Geometry& geometry, const std::vector<double>& contro
 constexpr std::size_t kDirectMaxControl = 2000;
 constexpr int kMaxCgIterations = 2000;
 constexpr double kCgTolerance = 1e-10;
+
+// Samples whose |∇Φ| is under this share of the held-out RMS |∇Φ| are left
+// out of the median relative gradient error: in a flat stretch ∇Φ is 0 to
+// rounding and |Δ∇Φ| / |∇Φ| would be noise over noise.
+constexpr double kNegligibleGradient = 1e-3;
 
 bool SparseCholeskyAvailable(ceres::SparseLinearAlgebraLibraryType* library) {
   if (ceres::IsSparseLinearAlgebraLibraryTypeAvailable(ceres::SUITE_SPARSE)) {
@@ -275,90 +331,222 @@ ceres::Solver::Options SolverOptions(bool direct, int iterations) {
   return options;
 }
 
-// Least-squares control values on `geometry` for samples[order[first..last)].
-std::vector<double> FitControl(const Geometry& geometry, const std::vector<CachedSample>& samples,
-                               const std::vector<std::size_t>& order, std::size_t first, std::size_t last,
-                               double smoothness) {
+// ---------------------------------------------------------------------------
+// Fitting.
+
+// A linear residual block: rows × blocks coefficients (row-major) against
+// targets, one scalar parameter block per column. Used for the samples of one
+// knot cell (value and gradient rows over the cell's active control values;
+// grouping the samples that share a support keeps the normal equations'
+// block products per cell rather than per sample) and for the smoothness
+// terms next to inactive control values.
+class LinearCost final : public ceres::CostFunction {
+ public:
+  LinearCost(int blocks, std::vector<double> coefficients, std::vector<double> targets)
+      : blocks_(blocks), coefficients_(std::move(coefficients)), targets_(std::move(targets)) {
+    GF_CHECK_EQ(coefficients_.size(), static_cast<std::size_t>(blocks_) * targets_.size());
+    set_num_residuals(static_cast<int>(targets_.size()));
+    mutable_parameter_block_sizes()->assign(static_cast<std::size_t>(blocks_), 1);
+  }
+  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
+    const std::size_t rows = targets_.size(), blocks = static_cast<std::size_t>(blocks_);
+    for (std::size_t r = 0; r < rows; ++r) {
+      const double* w = &coefficients_[blocks * r];
+      double sum = -targets_[r];
+      for (std::size_t k = 0; k < blocks; ++k) sum += w[k] * parameters[k][0];
+      residuals[r] = sum;
+    }
+    if (jacobians) {
+      for (std::size_t k = 0; k < blocks; ++k) {
+        if (!jacobians[k]) continue;
+        for (std::size_t r = 0; r < rows; ++r) jacobians[k][r] = coefficients_[blocks * r + k];
+      }
+    }
+    return true;
+  }
+
+ private:
+  int blocks_;
+  std::vector<double> coefficients_;
+  std::vector<double> targets_;
+};
+
+// sqrt(smoothness) · (c_a − 2 c_b + c_c), all three active.
+class SecondDifferenceCost final : public ceres::SizedCostFunction<1, 1, 1, 1> {
+ public:
+  explicit SecondDifferenceCost(double weight) : weight_(weight) {}
+  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
+    residuals[0] = weight_ * (parameters[0][0] - 2.0 * parameters[1][0] + parameters[2][0]);
+    if (jacobians) {
+      if (jacobians[0]) jacobians[0][0] = weight_;
+      if (jacobians[1]) jacobians[1][0] = -2.0 * weight_;
+      if (jacobians[2]) jacobians[2][0] = weight_;
+    }
+    return true;
+  }
+
+ private:
+  double weight_;
+};
+
+inline std::uint32_t ControlKey(const Layout& layout, int i, int j, int t) {
+  return static_cast<std::uint32_t>(
+      (static_cast<std::size_t>(t) * static_cast<std::size_t>(layout.ny) + static_cast<std::size_t>(j)) *
+          static_cast<std::size_t>(layout.nx) +
+      static_cast<std::size_t>(i));
+}
+
+// What a level is fitted to: a sample's value and gradient minus those of
+// the levels before it.
+struct Target {
+  Pose pose;
+  double phi = 0.0;
+  double gradient[3] = {0.0, 0.0, 0.0};  // per metre, per metre, per degree
+  bool has_gradient = false;
+};
+
+// Position of `key` in the sorted `keys`, or −1.
+inline std::ptrdiff_t Find(const std::vector<std::uint32_t>& keys, std::uint32_t key) {
+  const auto it = std::lower_bound(keys.begin(), keys.end(), key);
+  return (it != keys.end() && *it == key) ? it - keys.begin() : -1;
+}
+
+// Least-squares values of the active control points `keys` of a level for
+// `targets` (value rows, and gradient rows weighted by gradient_weight), with
+// the second-difference penalty; inactive control values are 0.
+std::vector<double> FitLevel(const Geometry& geometry, const std::vector<std::uint32_t>& keys,
+                             const std::vector<Target>& targets, double smoothness, double gradient_weight,
+                             double start) {
   const Layout& layout = geometry.layout;
-  double mean = 0.0;
-  for (std::size_t n = first; n < last; ++n) mean += samples[order[n]].phi;
-  if (last > first) mean /= static_cast<double>(last - first);
-  std::vector<double> control(layout.Count(), mean);
+  std::vector<double> control(keys.size(), start);
+  if (keys.empty()) return control;
+
+  // Each target's cell and basis, grouped by cell.
+  struct Located {
+    std::uint64_t cell;
+    std::size_t target;
+  };
+  std::vector<Located> located;
+  located.reserve(targets.size());
+  std::vector<Stencil> stencils(targets.size());
+  for (std::size_t n = 0; n < targets.size(); ++n) {
+    geometry.Locate(targets[n].pose, &stencils[n]);
+    const Stencil& s = stencils[n];
+    const std::uint64_t cell = (static_cast<std::uint64_t>(s.t[1]) * static_cast<std::uint64_t>(layout.ny) +
+                                static_cast<std::uint64_t>(s.j0)) *
+                                   static_cast<std::uint64_t>(layout.nx) +
+                               static_cast<std::uint64_t>(s.i0);
+    located.push_back({cell, n});
+  }
+  std::sort(located.begin(), located.end(), [](const Located& a, const Located& b) {
+    return a.cell != b.cell ? a.cell < b.cell : a.target < b.target;
+  });
 
   ceres::Problem::Options problem_options;
   problem_options.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-  problem_options.enable_fast_removal = false;
   ceres::Problem problem(problem_options);
   for (double& c : control) problem.AddParameterBlock(&c, 1);
+  std::vector<std::unique_ptr<ceres::CostFunction>> costs;
 
-  // One residual per sample, grouped by knot cell (identified by its first
-  // control index) in a fixed order.
-  struct Row {
-    std::size_t cell;
-    std::size_t sample;
-    double weights[64];
-    std::size_t indices[64];
-  };
-  std::vector<Row> rows(last - first);
-  for (std::size_t n = first; n < last; ++n) {
-    Row& row = rows[n - first];
-    row.sample = order[n];
-    DesignRow(geometry, samples[row.sample].pose, row.weights, row.indices);
-    row.cell = row.indices[0];
-  }
-  std::vector<std::size_t> by_cell(rows.size());
-  for (std::size_t n = 0; n < by_cell.size(); ++n) by_cell[n] = n;
-  std::sort(by_cell.begin(), by_cell.end(), [&rows](std::size_t a, std::size_t b) {
-    return rows[a].cell != rows[b].cell ? rows[a].cell < rows[b].cell : rows[a].sample < rows[b].sample;
-  });
-  std::vector<std::unique_ptr<CellCost>> cell_costs;
-  std::vector<double*> blocks(64);
-  for (std::size_t begin = 0; begin < by_cell.size();) {
+  const double wx = gradient_weight / geometry.grid.spacing_m;
+  const double wt = gradient_weight * kPoseMetricDegreesPerMetre / geometry.grid.spacing_deg;
+  std::size_t begin = 0;
+  while (begin < located.size()) {
     std::size_t end = begin + 1;
-    while (end < by_cell.size() && rows[by_cell[end]].cell == rows[by_cell[begin]].cell) ++end;
-    std::vector<double> weights, phi;
-    weights.reserve(64 * (end - begin));
-    phi.reserve(end - begin);
-    for (std::size_t n = begin; n < end; ++n) {
-      const Row& row = rows[by_cell[n]];
-      weights.insert(weights.end(), row.weights, row.weights + 64);
-      phi.push_back(samples[row.sample].phi);
-    }
-    const Row& first_row = rows[by_cell[begin]];
-    for (int k = 0; k < 64; ++k) blocks[static_cast<std::size_t>(k)] = &control[first_row.indices[k]];
-    cell_costs.push_back(std::make_unique<CellCost>(std::move(weights), std::move(phi)));
-    problem.AddResidualBlock(cell_costs.back().get(), nullptr, blocks);
-    begin = end;
-  }
-  rows.clear();
-  rows.shrink_to_fit();
-
-  // Second differences of the control values along x and y (clamped) and θ
-  // (periodic). The cost function is shared: the problem does not own it.
-  SecondDifferenceCost smooth(std::sqrt(smoothness));
-  for (int t = 0; t < layout.nt; ++t) {
-    const int tm = (t == 0) ? layout.nt - 1 : t - 1;
-    const int tp = (t + 1 == layout.nt) ? 0 : t + 1;
-    for (int j = 0; j < layout.ny; ++j) {
-      for (int i = 0; i < layout.nx; ++i) {
-        double* centre = &control[ControlIndex(layout, i, j, t)];
-        if (i > 0 && i + 1 < layout.nx) {
-          problem.AddResidualBlock(&smooth, nullptr, &control[ControlIndex(layout, i - 1, j, t)], centre,
-                                   &control[ControlIndex(layout, i + 1, j, t)]);
+    while (end < located.size() && located[end].cell == located[begin].cell) ++end;
+    // The cell's active control values among its 64 ([t][j][i] order).
+    const Stencil& first = stencils[located[begin].target];
+    int columns[64];
+    std::vector<double*> blocks;
+    for (int c = 0, k = 0; c < 4; ++c) {
+      for (int b = 0; b < 4; ++b) {
+        for (int a = 0; a < 4; ++a, ++k) {
+          const std::ptrdiff_t at = Find(keys, ControlKey(layout, first.i0 + a, first.j0 + b, first.t[c]));
+          columns[k] = at < 0 ? -1 : static_cast<int>(blocks.size());
+          if (at >= 0) blocks.push_back(&control[static_cast<std::size_t>(at)]);
         }
-        if (j > 0 && j + 1 < layout.ny) {
-          problem.AddResidualBlock(&smooth, nullptr, &control[ControlIndex(layout, i, j - 1, t)], centre,
-                                   &control[ControlIndex(layout, i, j + 1, t)]);
-        }
-        problem.AddResidualBlock(&smooth, nullptr, &control[ControlIndex(layout, i, j, tm)], centre,
-                                 &control[ControlIndex(layout, i, j, tp)]);
       }
     }
+    if (!blocks.empty()) {
+      const std::size_t width = blocks.size();
+      std::vector<double> coefficients, rhs;
+      for (std::size_t n = begin; n < end; ++n) {
+        const Target& target = targets[located[n].target];
+        const Stencil& s = stencils[located[n].target];
+        const int rows = (target.has_gradient && gradient_weight > 0.0) ? 4 : 1;
+        const std::size_t at = coefficients.size();
+        coefficients.resize(at + static_cast<std::size_t>(rows) * width, 0.0);
+        double* row = &coefficients[at];
+        for (int c = 0, k = 0; c < 4; ++c) {
+          for (int b = 0; b < 4; ++b) {
+            for (int a = 0; a < 4; ++a, ++k) {
+              if (columns[k] < 0) continue;
+              const std::size_t col = static_cast<std::size_t>(columns[k]);
+              row[col] = s.bt[c] * s.by[b] * s.bx[a];
+              if (rows == 4) {
+                row[width + col] = wx * s.bt[c] * s.by[b] * s.dx[a];
+                row[2 * width + col] = wx * s.bt[c] * s.dy[b] * s.bx[a];
+                row[3 * width + col] = wt * s.dt[c] * s.by[b] * s.bx[a];
+              }
+            }
+          }
+        }
+        rhs.push_back(target.phi);
+        if (rows == 4) {
+          rhs.push_back(gradient_weight * target.gradient[0]);
+          rhs.push_back(gradient_weight * target.gradient[1]);
+          rhs.push_back(gradient_weight * kPoseMetricDegreesPerMetre * target.gradient[2]);
+        }
+      }
+      costs.push_back(std::make_unique<LinearCost>(static_cast<int>(width), std::move(coefficients), std::move(rhs)));
+      problem.AddResidualBlock(costs.back().get(), nullptr, blocks);
+    }
+    begin = end;
+  }
+  located.clear();
+  located.shrink_to_fit();
+  stencils.clear();
+  stencils.shrink_to_fit();
+
+  // Second differences along x and y (clamped: only interior centres) and θ
+  // (periodic), centred on each active control value; a neighbour that is
+  // inactive is the constant 0.
+  const double weight = std::sqrt(smoothness);
+  SecondDifferenceCost smooth(weight);
+  const auto difference = [&](std::size_t centre, int ia, int ja, int ta, int ib, int jb, int tb) {
+    const std::ptrdiff_t a = Find(keys, ControlKey(layout, ia, ja, ta));
+    const std::ptrdiff_t b = Find(keys, ControlKey(layout, ib, jb, tb));
+    if (a >= 0 && b >= 0) {
+      problem.AddResidualBlock(&smooth, nullptr, &control[static_cast<std::size_t>(a)], &control[centre],
+                               &control[static_cast<std::size_t>(b)]);
+      return;
+    }
+    std::vector<double*> blocks{&control[centre]};
+    std::vector<double> coefficients{-2.0 * weight};
+    for (std::ptrdiff_t side : {a, b}) {
+      if (side < 0) continue;
+      blocks.push_back(&control[static_cast<std::size_t>(side)]);
+      coefficients.push_back(weight);
+    }
+    costs.push_back(std::make_unique<LinearCost>(static_cast<int>(blocks.size()), std::move(coefficients),
+                                                 std::vector<double>{0.0}));
+    problem.AddResidualBlock(costs.back().get(), nullptr, blocks);
+  };
+  const std::size_t nx = static_cast<std::size_t>(layout.nx), ny = static_cast<std::size_t>(layout.ny);
+  for (std::size_t k = 0; k < keys.size(); ++k) {
+    const int i = static_cast<int>(keys[k] % nx);
+    const int j = static_cast<int>((keys[k] / nx) % ny);
+    const int t = static_cast<int>(keys[k] / (nx * ny));
+    if (i > 0 && i + 1 < layout.nx) difference(k, i - 1, j, t, i + 1, j, t);
+    if (j > 0 && j + 1 < layout.ny) difference(k, i, j - 1, t, i, j + 1, t);
+    const int tm = (t == 0) ? layout.nt - 1 : t - 1;
+    const int tp = (t + 1 == layout.nt) ? 0 : t + 1;
+    difference(k, i, j, tm, i, j, tp);
   }
 
   ceres::SparseLinearAlgebraLibraryType library;
   const bool can_factor = SparseCholeskyAvailable(&library);
-  const bool direct = can_factor && layout.Count() <= kDirectMaxControl;
+  const bool direct = can_factor && keys.size() <= kDirectMaxControl;
   ceres::Solver::Summary summary;
   ceres::Solve(SolverOptions(direct, 1), &problem, &summary);
   const auto stalled = [&summary] {
@@ -381,16 +569,169 @@ std::vector<double> FitControl(const Geometry& geometry, const std::vector<Cache
   return control;
 }
 
-double Rms(const Geometry& geometry, const std::vector<double>& control, const std::vector<CachedSample>& samples,
-           const std::vector<std::size_t>& order, std::size_t first, std::size_t last) {
-  if (last <= first) return 0.0;
+// The norm over (x, y, θ) with θ per degree scaled by the pose metric.
+inline double MetricNorm(double gx, double gy, double gt) {
+  const double t = gt * kPoseMetricDegreesPerMetre;
+  return std::sqrt(gx * gx + gy * gy + t * t);
+}
+
+double Median(std::vector<double> values) {
+  if (values.empty()) return std::numeric_limits<double>::quiet_NaN();
+  const std::size_t mid = values.size() / 2;
+  std::nth_element(values.begin(), values.begin() + static_cast<std::ptrdiff_t>(mid), values.end());
+  const double upper = values[mid];
+  if (values.size() % 2 == 1) return upper;
+  return 0.5 * (upper + *std::max_element(values.begin(), values.begin() + static_cast<std::ptrdiff_t>(mid)));
+}
+
+// Errors of the model through `count` levels on samples[order[first..last)].
+struct Errors {
+  double rms = 0.0;
+  double gradient_median = std::numeric_limits<double>::quiet_NaN();
+};
+
+// The relative gradient error counts samples whose |∇Φ| exceeds
+// `gradient_floor` (where ∇Φ vanishes a relative error means nothing).
+Errors Measure(const std::vector<Level>& levels, std::size_t count, const std::vector<CachedSample>& samples,
+               const std::vector<std::size_t>& order, std::size_t first, std::size_t last, double gradient_floor) {
+  Errors errors;
+  if (last <= first) return errors;
   double sum = 0.0;
+  std::vector<double> relative;
   for (std::size_t n = first; n < last; ++n) {
     const CachedSample& sample = samples[order[n]];
-    const double e = EvaluateValue(geometry, control, sample.pose) - sample.phi;
-    sum += e * e;
+    const Evaluation e = EvaluateLevels(levels, count, sample.pose, sample.has_gradient);
+    sum += (e.v[0] - sample.phi) * (e.v[0] - sample.phi);
+    if (sample.has_gradient) {
+      const double norm = MetricNorm(sample.gradient.d_dx, sample.gradient.d_dy, sample.gradient.d_dtheta);
+      if (norm > gradient_floor) {
+        relative.push_back(MetricNorm(e.v[1] - sample.gradient.d_dx, e.v[2] - sample.gradient.d_dy,
+                                      e.v[3] - sample.gradient.d_dtheta) /
+                           norm);
+      }
+    }
   }
-  return std::sqrt(sum / static_cast<double>(last - first));
+  errors.rms = std::sqrt(sum / static_cast<double>(last - first));
+  errors.gradient_median = Median(std::move(relative));
+  return errors;
+}
+
+// What level `count` is fitted to on samples[order[first..last)]: the
+// samples minus the levels before it.
+std::vector<Target> Targets(const std::vector<Level>& levels, std::size_t count,
+                            const std::vector<CachedSample>& samples, const std::vector<std::size_t>& order,
+                            std::size_t first, std::size_t last) {
+  std::vector<Target> targets;
+  targets.reserve(last - first);
+  for (std::size_t n = first; n < last; ++n) {
+    const CachedSample& sample = samples[order[n]];
+    const Evaluation e = EvaluateLevels(levels, count, sample.pose, sample.has_gradient);
+    Target target;
+    target.pose = sample.pose;
+    target.phi = sample.phi - e.v[0];
+    target.has_gradient = sample.has_gradient;
+    if (sample.has_gradient) {
+      target.gradient[0] = sample.gradient.d_dx - e.v[1];
+      target.gradient[1] = sample.gradient.d_dy - e.v[2];
+      target.gradient[2] = sample.gradient.d_dtheta - e.v[3];
+    }
+    targets.push_back(target);
+  }
+  return targets;
+}
+
+// The knot cells of level `count − 1` (the last fitted) whose held-out
+// samples (samples[order[first..last)]) are over tolerance, as cell keys
+// (K · cy + J) · cx + I with cx, cy the level's interval counts.
+std::vector<std::uint64_t> CellsOverTolerance(const std::vector<Level>& levels, std::size_t count,
+                                              const std::vector<CachedSample>& samples,
+                                              const std::vector<std::size_t>& order, std::size_t first,
+                                              std::size_t last, double tolerance, double gradient_threshold) {
+  const Geometry& geometry = levels[count - 1].geometry;
+  const std::uint64_t cx = static_cast<std::uint64_t>(geometry.layout.nx - 3);
+  const std::uint64_t cy = static_cast<std::uint64_t>(geometry.layout.ny - 3);
+  struct Sums {
+    double value = 0.0, gradient = 0.0;
+    std::size_t values = 0, gradients = 0;
+  };
+  std::vector<std::pair<std::uint64_t, std::array<double, 2>>> entries;
+  for (std::size_t n = first; n < last; ++n) {
+    const CachedSample& sample = samples[order[n]];
+    const Evaluation e = EvaluateLevels(levels, count, sample.pose, sample.has_gradient);
+    Stencil s;
+    geometry.Locate(sample.pose, &s);
+    const std::uint64_t cell = (static_cast<std::uint64_t>(s.t[1]) * cy + static_cast<std::uint64_t>(s.j0)) * cx +
+                               static_cast<std::uint64_t>(s.i0);
+    const double ev = e.v[0] - sample.phi;
+    const double eg = sample.has_gradient ? MetricNorm(e.v[1] - sample.gradient.d_dx, e.v[2] - sample.gradient.d_dy,
+                                                       e.v[3] - sample.gradient.d_dtheta)
+                                          : -1.0;  // none
+    entries.push_back({cell, {ev * ev, eg}});
+  }
+  std::sort(entries.begin(), entries.end(),
+            [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::vector<std::uint64_t> over;
+  std::size_t begin = 0;
+  while (begin < entries.size()) {
+    std::size_t end = begin;
+    Sums sums;
+    while (end < entries.size() && entries[end].first == entries[begin].first) {
+      sums.value += entries[end].second[0];
+      ++sums.values;
+      if (entries[end].second[1] >= 0.0) {
+        sums.gradient += entries[end].second[1] * entries[end].second[1];
+        ++sums.gradients;
+      }
+      ++end;
+    }
+    const bool value_over = std::sqrt(sums.value / static_cast<double>(sums.values)) > tolerance;
+    const bool gradient_over =
+        sums.gradients > 0 && std::sqrt(sums.gradient / static_cast<double>(sums.gradients)) > gradient_threshold;
+    if (value_over || gradient_over) over.push_back(entries[begin].first);
+    begin = end;
+  }
+  return over;
+}
+
+// The control points of level `geometry` that shape the children of the
+// given cells of the level before (cell keys as CellsOverTolerance gives),
+// sorted; `child_cells` counts those children.
+std::vector<std::uint32_t> ActivateChildren(const Geometry& parent, const Geometry& geometry,
+                                            const std::vector<std::uint64_t>& cells, std::size_t* child_cells) {
+  const std::uint64_t pcx = static_cast<std::uint64_t>(parent.layout.nx - 3);
+  const std::uint64_t pcy = static_cast<std::uint64_t>(parent.layout.ny - 3);
+  const Layout& layout = geometry.layout;
+  const int cx = layout.nx - 3, cy = layout.ny - 3, nt = layout.nt;
+  std::vector<std::uint64_t> children;
+  std::vector<std::uint32_t> keys;
+  for (std::uint64_t cell : cells) {
+    const int pi = static_cast<int>(cell % pcx);
+    const int pj = static_cast<int>((cell / pcx) % pcy);
+    const int pk = static_cast<int>(cell / (pcx * pcy));
+    for (int dk = 0; dk < 2; ++dk) {
+      for (int dj = 0; dj < 2; ++dj) {
+        for (int di = 0; di < 2; ++di) {
+          const int i0 = 2 * pi + di, j0 = 2 * pj + dj, k = 2 * pk + dk;
+          if (i0 >= cx || j0 >= cy || k >= nt) continue;  // the box ends inside the parent cell
+          children.push_back((static_cast<std::uint64_t>(k) * static_cast<std::uint64_t>(cy) +
+                              static_cast<std::uint64_t>(j0)) *
+                                 static_cast<std::uint64_t>(cx) +
+                             static_cast<std::uint64_t>(i0));
+          for (int c = -1; c <= 2; ++c) {
+            const int t = (k + c + nt) % nt;
+            for (int b = 0; b < 4; ++b) {
+              for (int a = 0; a < 4; ++a) keys.push_back(ControlKey(layout, i0 + a, j0 + b, t));
+            }
+          }
+        }
+      }
+    }
+  }
+  std::sort(children.begin(), children.end());
+  *child_cells = static_cast<std::size_t>(std::unique(children.begin(), children.end()) - children.begin());
+  std::sort(keys.begin(), keys.end());
+  keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
+  return keys;
 }
 
 std::string GridName(const SplineGrid& grid) {
@@ -411,11 +752,16 @@ void CheckBounds(const Bounds& b, const std::string& context) {
 
 // ---------------------------------------------------------------------------
 // File format: a binary container (internal/binary_io.h) with magic
-// "GFSPLINE" and version 1 around: f64 xmin ymin xmax ymax, f64 spacing_m
-// spacing_deg, u32 nx ny ntheta, f64 control[ntheta][ny][nx].
+// "GFSPLINE" and version 2 around: f64 xmin ymin xmax ymax, f64 coarse
+// spacing_m spacing_deg, u32 levels, then per level ℓ (spacing coarse / 2^ℓ):
+// u32 nx ny ntheta, u64 count, u32 keys[count] (increasing, each
+// (t·ny + j)·nx + i < nx·ny·ntheta), f64 values[count]. Version 1 (one dense
+// level) is refused: the store refits.
 
 constexpr char kMagic[8] = {'G', 'F', 'S', 'P', 'L', 'I', 'N', 'E'};
-constexpr std::uint32_t kVersion = 1;
+constexpr std::uint32_t kVersion = 2;
+constexpr int kMaxLevels = 8;
+constexpr std::size_t kHeaderBytes = 8 + 4 + 8 + 6 * 8 + 4 + 8;  // container + payload header + checksum
 
 }  // namespace
 
@@ -428,28 +774,35 @@ void GlobalSurrogateOptions::Validate(const std::string& context) const {
   if (!std::isfinite(tolerance) || tolerance < 0.0) {
     throw InputError(context + ": tolerance must be finite and >= 0, got " + std::to_string(tolerance));
   }
+  if (std::isnan(gradient_tolerance) || gradient_tolerance < 0.0) {
+    throw InputError(context + ": gradient_tolerance must be >= 0 (infinity: gradients never refine), got " +
+                     std::to_string(gradient_tolerance));
+  }
+  if (!std::isfinite(gradient_weight) || gradient_weight < 0.0) {
+    throw InputError(context + ": gradient_weight must be finite and >= 0 metres, got " +
+                     std::to_string(gradient_weight));
+  }
   if (!std::isfinite(holdout_fraction) || !(holdout_fraction > 0.0) || !(holdout_fraction < 1.0)) {
     throw InputError(context + ": holdout_fraction must lie in (0, 1), got " + std::to_string(holdout_fraction));
   }
-  if (candidates.empty()) throw InputError(context + ": candidates: at least one knot spacing is needed");
-  for (std::size_t k = 0; k < candidates.size(); ++k) {
-    const SplineGrid& grid = candidates[k];
-    const std::string where = context + ": candidates[" + std::to_string(k) + "]: ";
-    if (!std::isfinite(grid.spacing_m) || !(grid.spacing_m > 0.0)) {
-      throw InputError(where + "spacing_m must be finite and > 0, got " + std::to_string(grid.spacing_m));
-    }
-    if (!std::isfinite(grid.spacing_deg) || !(grid.spacing_deg > 0.0)) {
-      throw InputError(where + "spacing_deg must be finite and > 0, got " + std::to_string(grid.spacing_deg));
-    }
-    const int nt = ThetaCount(grid.spacing_deg);
-    if (nt == 0) {
-      throw InputError(where + "360 / spacing_deg = 360 / " + std::to_string(grid.spacing_deg) +
-                       " is not an integer");
-    }
-    if (nt < 4) {
-      throw InputError(where + "spacing_deg " + std::to_string(grid.spacing_deg) +
-                       " is too coarse: 360 / spacing_deg must be at least 4");
-    }
+  if (max_levels < 1 || max_levels > kMaxLevels) {
+    throw InputError(context + ": max_levels must lie in [1, " + std::to_string(kMaxLevels) + "], got " +
+                     std::to_string(max_levels));
+  }
+  const std::string where = context + ": coarse: ";
+  if (!std::isfinite(coarse.spacing_m) || !(coarse.spacing_m > 0.0)) {
+    throw InputError(where + "spacing_m must be finite and > 0, got " + std::to_string(coarse.spacing_m));
+  }
+  if (!std::isfinite(coarse.spacing_deg) || !(coarse.spacing_deg > 0.0)) {
+    throw InputError(where + "spacing_deg must be finite and > 0, got " + std::to_string(coarse.spacing_deg));
+  }
+  const int nt = ThetaCount(coarse.spacing_deg);
+  if (nt == 0) {
+    throw InputError(where + "360 / spacing_deg = 360 / " + std::to_string(coarse.spacing_deg) + " is not an integer");
+  }
+  if (nt < 4) {
+    throw InputError(where + "spacing_deg " + std::to_string(coarse.spacing_deg) +
+                     " is too coarse: 360 / spacing_deg must be at least 4");
   }
 }
 
@@ -461,23 +814,20 @@ GlobalSurrogate GlobalSurrogate::Fit(const std::vector<CachedSample>& samples, c
   options.Validate(context + " options");
   CheckBounds(bounds, context);
 
-  // Control points of every candidate; the coarsest needs at least as many samples.
-  std::vector<Layout> layouts;
-  std::size_t fewest = std::numeric_limits<std::size_t>::max();
-  std::size_t coarsest = 0;
-  for (std::size_t k = 0; k < options.candidates.size(); ++k) {
-    const SplineGrid& grid = options.candidates[k];
+  // Every level's layout; the finest must stay within the size guards.
+  const std::size_t max_levels = static_cast<std::size_t>(options.max_levels);
+  std::vector<Geometry> geometries;
+  for (std::size_t l = 0; l < max_levels; ++l) {
+    const SplineGrid grid = LevelGridFor(options.coarse, l);
     const double span = std::max(bounds.xmax - bounds.xmin, bounds.ymax - bounds.ymin);
     if (span / grid.spacing_m > kMaxIntervals) {
-      throw InputError(context + ": knot spacing " + GridName(grid) + " is far too fine for the box");
+      throw InputError(context + ": knot spacing " + GridName(grid) + " of level " + std::to_string(l) +
+                       " is far too fine for the box");
     }
-    layouts.push_back(LayoutFor(bounds, grid));
-    if (layouts.back().Count() > kMaxControl) {
-      throw InputError(context + ": knot spacing " + GridName(grid) + " needs too many control points");
-    }
-    if (layouts.back().Count() < fewest) {
-      fewest = layouts.back().Count();
-      coarsest = k;
+    geometries.push_back(Geometry{bounds, grid, LayoutFor(bounds, grid)});
+    if (geometries.back().layout.Count() > kMaxControl) {
+      throw InputError(context + ": knot spacing " + GridName(grid) + " of level " + std::to_string(l) +
+                       " needs too many control points");
     }
   }
 
@@ -485,21 +835,29 @@ GlobalSurrogate GlobalSurrogate::Fit(const std::vector<CachedSample>& samples, c
   const double slack = 1e-9 * std::max(bounds.xmax - bounds.xmin, bounds.ymax - bounds.ymin);
   std::vector<std::size_t> order;
   order.reserve(samples.size());
+  std::size_t equations = 0, with_gradient = 0;
   for (std::size_t n = 0; n < samples.size(); ++n) {
     const CachedSample& s = samples[n];
     if (!std::isfinite(s.pose.x_m) || !std::isfinite(s.pose.y_m) || !std::isfinite(s.pose.theta_deg) ||
-        !std::isfinite(s.phi)) {
+        !std::isfinite(s.phi) ||
+        (s.has_gradient && !(std::isfinite(s.gradient.d_dx) && std::isfinite(s.gradient.d_dy) &&
+                             std::isfinite(s.gradient.d_dtheta)))) {
       throw InputError(context + ": sample " + std::to_string(n) + " is not finite");
     }
     if (s.pose.x_m >= bounds.xmin - slack && s.pose.x_m <= bounds.xmax + slack &&
         s.pose.y_m >= bounds.ymin - slack && s.pose.y_m <= bounds.ymax + slack) {
       order.push_back(n);
+      const bool gradient = s.has_gradient && options.gradient_weight > 0.0;
+      equations += gradient ? 4 : 1;
+      with_gradient += s.has_gradient ? 1 : 0;
     }
   }
-  if (order.size() < fewest) {
+  const std::size_t fewest = geometries[0].layout.Count();
+  if (equations < fewest || order.size() < 2) {
     throw InputError(context + ": " + std::to_string(order.size()) + " samples inside the box (of " +
-                     std::to_string(samples.size()) + "), fewer than the " + std::to_string(fewest) +
-                     " control points of the coarsest knot spacing " + GridName(options.candidates[coarsest]));
+                     std::to_string(samples.size()) + ") give " + std::to_string(equations) +
+                     " equations, fewer than the " + std::to_string(fewest) +
+                     " control points of the coarse knot spacing " + GridName(options.coarse));
   }
 
   // Seeded Fisher–Yates on raw generator output: the same split everywhere.
@@ -512,98 +870,151 @@ GlobalSurrogate GlobalSurrogate::Fit(const std::vector<CachedSample>& samples, c
   holdout = std::clamp<std::size_t>(holdout, 1, order.size() - 1);
   const std::size_t all = order.size();
 
+  // The gradient threshold of the refinement (see GlobalSurrogateOptions).
+  double gradient_sum = 0.0;
+  std::size_t gradient_count = 0;
+  for (std::size_t n = 0; n < holdout; ++n) {
+    const CachedSample& s = samples[order[n]];
+    if (!s.has_gradient) continue;
+    const double norm = MetricNorm(s.gradient.d_dx, s.gradient.d_dy, s.gradient.d_dtheta);
+    gradient_sum += norm * norm;
+    ++gradient_count;
+  }
+  const double gradient_rms = gradient_count > 0 ? std::sqrt(gradient_sum / static_cast<double>(gradient_count)) : 0.0;
+  const double gradient_threshold =
+      std::max(options.gradient_tolerance * gradient_rms, options.tolerance / options.coarse.spacing_m);
+  const double gradient_floor = kNegligibleGradient * gradient_rms;
+
+  double mean = 0.0;
+  for (std::size_t n = holdout; n < all; ++n) mean += samples[order[n]].phi;
+  mean /= static_cast<double>(all - holdout);
+
+  // Levels on the training split, each refining the cells of the one before
+  // whose held-out error is over tolerance, until none is or max_levels.
   GlobalFitReport local_report;
   local_report.samples = all;
-  std::size_t chosen = options.candidates.size();
-  for (std::size_t k = 0; k < options.candidates.size(); ++k) {
-    Geometry geometry{bounds, options.candidates[k], layouts[k]};
-    const std::vector<double> control = FitControl(geometry, samples, order, holdout, all, options.smoothness);
-    GlobalFitReport::Candidate candidate;
-    candidate.grid = options.candidates[k];
-    candidate.control_points = layouts[k].Count();
-    candidate.train_rms = Rms(geometry, control, samples, order, holdout, all);
-    candidate.holdout_rms = Rms(geometry, control, samples, order, 0, holdout);
-    local_report.candidates.push_back(candidate);
-    if (candidate.holdout_rms <= options.tolerance) {
-      chosen = k;
-      break;
+  local_report.samples_with_gradient = with_gradient;
+  std::vector<Level> levels;
+  std::vector<std::vector<std::uint32_t>> active;
+  for (std::size_t l = 0; l < max_levels; ++l) {
+    GlobalFitReport::Level entry;
+    entry.grid = geometries[l].grid;
+    std::vector<std::uint32_t> keys;
+    if (l == 0) {
+      keys.resize(geometries[0].layout.Count());
+      for (std::size_t k = 0; k < keys.size(); ++k) keys[k] = static_cast<std::uint32_t>(k);
+      entry.active_cells = static_cast<std::size_t>(geometries[0].layout.nx - 3) *
+                           static_cast<std::size_t>(geometries[0].layout.ny - 3) *
+                           static_cast<std::size_t>(geometries[0].layout.nt);
+    } else {
+      const std::vector<std::uint64_t> over = CellsOverTolerance(levels, l, samples, order, 0, holdout,
+                                                                 options.tolerance, gradient_threshold);
+      if (over.empty()) break;
+      entry.refined_cells = over.size();
+      keys = ActivateChildren(geometries[l - 1], geometries[l], over, &entry.active_cells);
     }
+    Level level;
+    level.geometry = geometries[l];
+    level.values = FitLevel(geometries[l], keys, Targets(levels, l, samples, order, holdout, all),
+                            options.smoothness, options.gradient_weight, l == 0 ? mean : 0.0);
+    level.keys = keys;
+    level.Build();
+    levels.push_back(std::move(level));
+    active.push_back(std::move(keys));
+    const Errors train = Measure(levels, levels.size(), samples, order, holdout, all, gradient_floor);
+    const Errors held = Measure(levels, levels.size(), samples, order, 0, holdout, gradient_floor);
+    entry.control_values = active.back().size();
+    entry.bytes = LevelBytes(entry.control_values);
+    entry.train_rms = train.rms;
+    entry.holdout_rms = held.rms;
+    entry.holdout_gradient_error = held.gradient_median;
+    local_report.levels.push_back(entry);
   }
-  if (chosen == options.candidates.size()) {
-    chosen = 0;
-    for (std::size_t k = 1; k < local_report.candidates.size(); ++k) {
-      if (local_report.candidates[k].holdout_rms < local_report.candidates[chosen].holdout_rms) chosen = k;
-    }
+
+  // The returned model: the same levels and active control points, refitted
+  // level by level to all samples.
+  auto model = std::make_shared<Model>();
+  for (std::size_t l = 0; l < active.size(); ++l) {
+    Level level;
+    level.geometry = geometries[l];
+    level.values = FitLevel(geometries[l], active[l], Targets(model->levels, l, samples, order, 0, all),
+                            options.smoothness, options.gradient_weight, l == 0 ? mean : 0.0);
+    level.keys = std::move(active[l]);
+    level.Build();
+    model->levels.push_back(std::move(level));
   }
 
   GlobalSurrogate surrogate;
-  surrogate.grid_ = options.candidates[chosen];
   surrogate.bounds_ = bounds;
   surrogate.fingerprint_ = fingerprint;
-  surrogate.nx_ = layouts[chosen].nx;
-  surrogate.ny_ = layouts[chosen].ny;
-  surrogate.ntheta_ = layouts[chosen].nt;
-  const Geometry geometry{bounds, surrogate.grid_, layouts[chosen]};
-  surrogate.control_ = FitControl(geometry, samples, order, 0, all, options.smoothness);
+  surrogate.model_ = std::move(model);
 
-  local_report.chosen = surrogate.grid_;
-  local_report.fit_seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  local_report.control_values = surrogate.ControlValues();
+  local_report.bytes = kHeaderBytes;
+  for (const GlobalFitReport::Level& entry : local_report.levels) local_report.bytes += entry.bytes;
+  local_report.holdout_rms = local_report.levels.back().holdout_rms;
+  local_report.holdout_gradient_error = local_report.levels.back().holdout_gradient_error;
+  local_report.fit_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (report) *report = std::move(local_report);
   return surrogate;
 }
 
 FieldGradient GlobalSurrogate::Gradient(const Pose& pose) const {
-  const Geometry geometry{bounds_, grid_, Layout{nx_, ny_, ntheta_}};
-  Stencil s;
-  geometry.Locate(pose, &s);
-  // Contract over x, then y, then θ, keeping the derivative terms.
-  double value = 0.0, gx = 0.0, gy = 0.0, gt = 0.0;
-  const std::size_t nx = static_cast<std::size_t>(nx_);
-  for (int c = 0; c < 4; ++c) {
-    double v_t = 0.0, x_t = 0.0, y_t = 0.0;
-    const double* row = control_.data() + ControlIndex(Layout{nx_, ny_, ntheta_}, s.i0, s.j0, s.t[c]);
-    for (int b = 0; b < 4; ++b, row += nx) {
-      const double a = s.bx[0] * row[0] + s.bx[1] * row[1] + s.bx[2] * row[2] + s.bx[3] * row[3];
-      const double ad = s.dx[0] * row[0] + s.dx[1] * row[1] + s.dx[2] * row[2] + s.dx[3] * row[3];
-      v_t += s.by[b] * a;
-      x_t += s.by[b] * ad;
-      y_t += s.dy[b] * a;
-    }
-    value += s.bt[c] * v_t;
-    gx += s.bt[c] * x_t;
-    gy += s.bt[c] * y_t;
-    gt += s.dt[c] * v_t;
-  }
+  const std::vector<Level>& levels = model_->levels;
+  const Evaluation e = EvaluateLevels(levels, levels.size(), pose, true);
   FieldGradient out;
-  out.phi = value;
-  out.gradient.d_dx = s.clamped_x ? 0.0 : gx / grid_.spacing_m;
-  out.gradient.d_dy = s.clamped_y ? 0.0 : gy / grid_.spacing_m;
-  out.gradient.d_dtheta = s.bad_theta ? 0.0 : gt / grid_.spacing_deg;
-  out.confidence = (s.clamped_x || s.clamped_y || s.bad_theta) ? Confidence::kOutsideData : Confidence::kHigh;
+  out.phi = e.v[0];
+  out.gradient.d_dx = e.clamped_x ? 0.0 : e.v[1];
+  out.gradient.d_dy = e.clamped_y ? 0.0 : e.v[2];
+  out.gradient.d_dtheta = e.bad_theta ? 0.0 : e.v[3];
+  out.confidence = (e.clamped_x || e.clamped_y || e.bad_theta) ? Confidence::kOutsideData : Confidence::kHigh;
   out.error_estimate = 0.0;
   return out;
 }
 
 FieldValue GlobalSurrogate::Value(const Pose& pose) const {
-  const Geometry geometry{bounds_, grid_, Layout{nx_, ny_, ntheta_}};
-  Stencil s;
-  geometry.Locate(pose, &s);
-  double value = 0.0;
-  const std::size_t nx = static_cast<std::size_t>(nx_);
-  for (int c = 0; c < 4; ++c) {
-    double v_t = 0.0;
-    const double* row = control_.data() + ControlIndex(Layout{nx_, ny_, ntheta_}, s.i0, s.j0, s.t[c]);
-    for (int b = 0; b < 4; ++b, row += nx) {
-      v_t += s.by[b] * (s.bx[0] * row[0] + s.bx[1] * row[1] + s.bx[2] * row[2] + s.bx[3] * row[3]);
-    }
-    value += s.bt[c] * v_t;
-  }
+  const std::vector<Level>& levels = model_->levels;
+  const Evaluation e = EvaluateLevels(levels, levels.size(), pose, false);
   FieldValue out;
-  out.phi = value;
+  out.phi = e.v[0];
   out.cost = FieldCost{};
-  out.confidence = (s.clamped_x || s.clamped_y || s.bad_theta) ? Confidence::kOutsideData : Confidence::kHigh;
+  out.confidence = (e.clamped_x || e.clamped_y || e.bad_theta) ? Confidence::kOutsideData : Confidence::kHigh;
   return out;
+}
+
+std::size_t GlobalSurrogate::LevelCount() const { return model_->levels.size(); }
+
+SplineGrid GlobalSurrogate::LevelGrid(std::size_t level) const {
+  GF_CHECK_LT(level, model_->levels.size());
+  return model_->levels[level].geometry.grid;
+}
+
+std::size_t GlobalSurrogate::ControlValues(std::size_t level) const {
+  GF_CHECK_LT(level, model_->levels.size());
+  return model_->levels[level].keys.size();
+}
+
+std::size_t GlobalSurrogate::ControlValues() const {
+  std::size_t count = 0;
+  for (const Level& level : model_->levels) count += level.keys.size();
+  return count;
+}
+
+std::vector<Pose> GlobalSurrogate::ActiveControlPoses(std::size_t level) const {
+  GF_CHECK_LT(level, model_->levels.size());
+  const Level& l = model_->levels[level];
+  const std::size_t nx = static_cast<std::size_t>(l.geometry.layout.nx);
+  const std::size_t ny = static_cast<std::size_t>(l.geometry.layout.ny);
+  std::vector<Pose> poses;
+  poses.reserve(l.keys.size());
+  for (std::uint32_t key : l.keys) {
+    // Control point i peaks at u = i − 1 (x), t at θ = t · spacing_deg.
+    const double i = static_cast<double>(key % nx), j = static_cast<double>((key / nx) % ny);
+    const double t = static_cast<double>(key / (nx * ny));
+    poses.push_back(Pose{bounds_.xmin + (i - 1.0) * l.geometry.grid.spacing_m,
+                         bounds_.ymin + (j - 1.0) * l.geometry.grid.spacing_m, t * l.geometry.grid.spacing_deg});
+  }
+  return poses;
 }
 
 void GlobalSurrogate::Save(const std::string& path) const {
@@ -612,12 +1023,18 @@ void GlobalSurrogate::Save(const std::string& path) const {
   writer.Put(bounds_.ymin);
   writer.Put(bounds_.xmax);
   writer.Put(bounds_.ymax);
-  writer.Put(grid_.spacing_m);
-  writer.Put(grid_.spacing_deg);
-  writer.Put(static_cast<std::uint32_t>(nx_));
-  writer.Put(static_cast<std::uint32_t>(ny_));
-  writer.Put(static_cast<std::uint32_t>(ntheta_));
-  writer.PutDoubles(control_);
+  const SplineGrid& coarse = model_->levels.front().geometry.grid;
+  writer.Put(coarse.spacing_m);
+  writer.Put(coarse.spacing_deg);
+  writer.Put(static_cast<std::uint32_t>(model_->levels.size()));
+  for (const Level& level : model_->levels) {
+    writer.Put(static_cast<std::uint32_t>(level.geometry.layout.nx));
+    writer.Put(static_cast<std::uint32_t>(level.geometry.layout.ny));
+    writer.Put(static_cast<std::uint32_t>(level.geometry.layout.nt));
+    writer.Put(static_cast<std::uint64_t>(level.keys.size()));
+    for (std::uint32_t key : level.keys) writer.Put(key);
+    writer.PutDoubles(level.values);
+  }
   writer.Commit(path);
 }
 
@@ -628,33 +1045,58 @@ GlobalSurrogate GlobalSurrogate::Load(const std::string& path, std::uint64_t fin
   bounds.ymin = reader.Get<double>();
   bounds.xmax = reader.Get<double>();
   bounds.ymax = reader.Get<double>();
-  SplineGrid grid;
-  grid.spacing_m = reader.Get<double>();
-  grid.spacing_deg = reader.Get<double>();
-  const auto nx = reader.Get<std::uint32_t>(), ny = reader.Get<std::uint32_t>(), nt = reader.Get<std::uint32_t>();
+  SplineGrid coarse;
+  coarse.spacing_m = reader.Get<double>();
+  coarse.spacing_deg = reader.Get<double>();
+  const auto count = reader.Get<std::uint32_t>();
   if (!std::isfinite(bounds.xmin) || !std::isfinite(bounds.ymin) || !std::isfinite(bounds.xmax) ||
-      !std::isfinite(bounds.ymax) || !std::isfinite(grid.spacing_m) || !std::isfinite(grid.spacing_deg)) {
+      !std::isfinite(bounds.ymax) || !std::isfinite(coarse.spacing_m) || !std::isfinite(coarse.spacing_deg)) {
     throw InputError(path + ": non-finite bounds or spacing in the spline file");
   }
-  if (!(bounds.xmax > bounds.xmin) || !(bounds.ymax > bounds.ymin) || !(grid.spacing_m > 0.0) ||
-      std::max(bounds.xmax - bounds.xmin, bounds.ymax - bounds.ymin) / grid.spacing_m > kMaxIntervals) {
-    throw InputError(path + ": invalid bounds or spacing in the spline file");
+  if (count < 1 || count > static_cast<std::uint32_t>(kMaxLevels)) {
+    throw InputError(path + ": invalid level count " + std::to_string(count) + " in the spline file");
   }
-  const Layout layout = LayoutFor(bounds, grid);
-  if (layout.nt < 4 || static_cast<std::uint32_t>(layout.nx) != nx || static_cast<std::uint32_t>(layout.ny) != ny ||
-      static_cast<std::uint32_t>(layout.nt) != nt) {
-    throw InputError(path + ": the spline file's grid size does not match its bounds and spacing");
+  auto model = std::make_shared<Model>();
+  for (std::uint32_t l = 0; l < count; ++l) {
+    const SplineGrid grid = LevelGridFor(coarse, l);
+    if (!(bounds.xmax > bounds.xmin) || !(bounds.ymax > bounds.ymin) || !(grid.spacing_m > 0.0) ||
+        std::max(bounds.xmax - bounds.xmin, bounds.ymax - bounds.ymin) / grid.spacing_m > kMaxIntervals) {
+      throw InputError(path + ": invalid bounds or spacing in the spline file");
+    }
+    const Layout layout = LayoutFor(bounds, grid);
+    const auto nx = reader.Get<std::uint32_t>(), ny = reader.Get<std::uint32_t>(),
+               nt = reader.Get<std::uint32_t>();
+    if (layout.nt < 4 || static_cast<std::uint32_t>(layout.nx) != nx ||
+        static_cast<std::uint32_t>(layout.ny) != ny || static_cast<std::uint32_t>(layout.nt) != nt ||
+        layout.Count() > kMaxControl) {
+      throw InputError(path + ": the spline file's grid size of level " + std::to_string(l) +
+                       " does not match its bounds and spacing");
+    }
+    const auto values = reader.Get<std::uint64_t>();
+    // Checked before anything is allocated.
+    if (values > layout.Count() || values > reader.Remaining() / 12) {
+      throw InputError(path + ": corrupt spline file (" + std::to_string(values) + " control values announced)");
+    }
+    Level level;
+    level.geometry = Geometry{bounds, grid, layout};
+    level.keys.resize(static_cast<std::size_t>(values));
+    for (std::size_t k = 0; k < level.keys.size(); ++k) {
+      level.keys[k] = reader.Get<std::uint32_t>();
+      if (level.keys[k] >= layout.Count() || (k > 0 && level.keys[k] <= level.keys[k - 1])) {
+        throw InputError(path + ": corrupt spline file (control keys of level " + std::to_string(l) +
+                         " out of range or order)");
+      }
+    }
+    level.values = reader.GetFiniteDoubles(level.keys.size());
+    level.Build();
+    model->levels.push_back(std::move(level));
   }
+  reader.ExpectEnd();
 
   GlobalSurrogate surrogate;
-  surrogate.grid_ = grid;
   surrogate.bounds_ = bounds;
   surrogate.fingerprint_ = fingerprint;
-  surrogate.nx_ = layout.nx;
-  surrogate.ny_ = layout.ny;
-  surrogate.ntheta_ = layout.nt;
-  surrogate.control_ = reader.GetFiniteDoubles(layout.Count());
-  reader.ExpectEnd();
+  surrogate.model_ = std::move(model);
   return surrogate;
 }
 

@@ -174,11 +174,12 @@ std::vector<Method> MakeMethods(const FieldEvaluator& field, const StudyOptions&
     }
   }
   methods.push_back({GradientMethodName(GradientMethod::kLocal), "no robust loss k=20 r=0.06m", local(20, 0.06, RobustLoss::kNone), 20});
-  // The global surrogate: the automatic choice, and each candidate alone.
+  // The global surrogate: the adaptive default, and each number of levels
+  // from the default coarse grid (1: the coarse level alone).
   const int sample_count = options.quick ? 3000 : options.global_samples;
   const std::uint64_t seed = options.seed;
   auto samples = std::make_shared<std::vector<CachedSample>>();
-  auto global = [=](std::vector<SplineGrid> candidates, double tolerance) {
+  auto global = [=](int max_levels, double tolerance) {
     return [=] {
       Stack s;
       if (samples->empty()) {
@@ -188,7 +189,7 @@ std::vector<Method> MakeMethods(const FieldEvaluator& field, const StudyOptions&
                                "global surrogate samples", progress);
       }
       GlobalSurrogateOptions go;
-      go.candidates = candidates;
+      go.max_levels = max_levels;
       go.tolerance = tolerance;
       go.seed = seed;
       s.source = s.Own(std::make_shared<GlobalSurrogate>(
@@ -197,9 +198,12 @@ std::vector<Method> MakeMethods(const FieldEvaluator& field, const StudyOptions&
     };
   };
   const GlobalSurrogateOptions defaults;
-  methods.push_back({GradientMethodName(GradientMethod::kGlobal), Format("auto tol=%.3g", defaults.tolerance), global(defaults.candidates, defaults.tolerance), 200});
-  for (const SplineGrid& g : options.quick ? std::vector<SplineGrid>{defaults.candidates.front()} : defaults.candidates) {
-    methods.push_back({GradientMethodName(GradientMethod::kGlobal), Format("knots %.3gm/%.3gdeg", g.spacing_m, g.spacing_deg), global({g}, 0.0), 200});
+  methods.push_back({GradientMethodName(GradientMethod::kGlobal), Format("auto tol=%.3g", defaults.tolerance), global(defaults.max_levels, defaults.tolerance), 200});
+  for (int levels = 1; levels <= (options.quick ? 1 : defaults.max_levels); ++levels) {
+    methods.push_back({GradientMethodName(GradientMethod::kGlobal),
+                       Format("levels<=%d from %.3gm/%.3gdeg tol=0", levels, defaults.coarse.spacing_m,
+                              defaults.coarse.spacing_deg),
+                       global(levels, 0.0), 200});
   }
   return methods;
 }
