@@ -95,13 +95,20 @@ const GlobalSurrogate& FieldStore::Global(int samples) {
   std::lock_guard<std::recursive_mutex> lock(mutex_);
   if (!global_) {
     if (fs::exists(GlobalPath())) {
-      global_ = std::make_unique<GlobalSurrogate>(GlobalSurrogate::Load(GlobalPath(), fingerprint_));
-      return *global_;
+      try {
+        global_ = std::make_unique<GlobalSurrogate>(GlobalSurrogate::Load(GlobalPath(), fingerprint_));
+        return *global_;
+      } catch (const InputError&) {
+        // A file of an older format (or a damaged one) in the store's own
+        // folder: it is a cache, so refit and replace it.
+      }
     }
     const Scene& scene = field_.GetScene();
-    const CachedField& cache = Cache();
+    // Fitted to values and exact gradients (four equations per sample),
+    // drawn through the analytic cache so that they are kept for later runs.
+    const CachedField& cache = AnalyticCache();
     tbb::this_task_arena::isolate([&] {  // as in Grid(): no outer task while the lock is held
-      const std::vector<CachedSample> values = SampleField(
+      const std::vector<CachedSample> values = SampleFieldWithGradients(
           cache, RandomWalkablePoses(scene, field_.GetRaycaster(), samples, /*seed=*/1), "global surrogate samples",
           progress_);
       global_ = std::make_unique<GlobalSurrogate>(
@@ -152,7 +159,7 @@ std::unique_ptr<FieldSource> OverCache(GradientMethod method, const CachedField&
 std::unique_ptr<FieldSource> FieldStore::MakePrivateGradientSource(GradientMethod method) {
   std::lock_guard<std::recursive_mutex> lock(mutex_);
   if (!UsesCache(method)) return MakeGradientSource(method);
-  auto cache = method == GradientMethod::kCachedAnalytic
+  auto cache = method == GradientMethod::kCachedAnalytic || method == GradientMethod::kLocal
                    ? std::make_shared<CachedField>(analytic_, fingerprint_, GradientCacheOptions())
                    : std::make_shared<CachedField>(direct_, fingerprint_);
   return OverCache(method, *cache, cache);
@@ -165,8 +172,9 @@ std::unique_ptr<FieldSource> FieldStore::MakeGradientSource(GradientMethod metho
       return std::make_unique<OwningSource>(std::vector<std::shared_ptr<void>>{}, direct_);
     case GradientMethod::kCachedFd:
     case GradientMethod::kRidders:
-    case GradientMethod::kLocal:
       return OverCache(method, Cache(), nullptr);
+    case GradientMethod::kLocal:  // fitted to values and gradients
+      return OverCache(method, AnalyticCache(), nullptr);
     case GradientMethod::kGlobal:
       return std::make_unique<OwningSource>(std::vector<std::shared_ptr<void>>{}, Global());
     case GradientMethod::kGrid:

@@ -46,7 +46,9 @@ class FieldStore {
   const CachedField& AnalyticCache();
   // Loaded, or built (57,600 evaluations) and saved.
   const SampledGrid& Grid();
-  // Loaded, or fitted to `samples` fresh walkable samples and saved.
+  // Loaded, or fitted to `samples` fresh walkable samples (values and exact
+  // gradients, through AnalyticCache) and saved; a file of an older format
+  // is refitted and replaced.
   const GlobalSurrogate& Global(int samples = 12000);
 
   // A field source for `method` (gradient_method.h). The source may refer to

@@ -14,8 +14,8 @@ enum class GradientMethod {
   kDirectFd,  // "direct-fd": central differences of ray-cast Φ (6 evaluations)
   kCachedFd,  // "cached-fd": the same through the FLANN cache of evaluated poses
   kRidders,   // "ridders": Ridders' extrapolated differences through the cache
-  kLocal,     // "local": surrogate L, a quadratic fitted to cached neighbours
-  kGlobal,    // "global": surrogate G, a cubic B-spline fitted to the whole field
+  kLocal,     // "local": surrogate L, a quadratic fitted to cached neighbours' values and gradients
+  kGlobal,    // "global": surrogate G, a multilevel cubic B-spline fitted to values and gradients
   kGrid,      // "grid": the paper's sampled grid (40 × 40 × 36), interpolated
   kAnalytic,        // "analytic": the exact gradient from the same cast (one evaluation)
   kCachedAnalytic,  // "cached-analytic": the same through a FLANN cache that keeps ∇Φ
