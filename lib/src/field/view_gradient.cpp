@@ -1,6 +1,8 @@
 #include "view_gradient.h"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include <glm/geometric.hpp>
 
@@ -9,6 +11,8 @@
 
 namespace gf::detail {
 namespace {
+
+constexpr float kInfinity = std::numeric_limits<float>::infinity();
 
 struct Frame {
   float fx, fy, rx, ry;  // forward and right, x and y (both horizontal)
@@ -74,85 +78,109 @@ void AccumulateViewGradient(const ViewGradientInput& in, int row_begin, int row_
 
   for (int j = row_begin; j < row_end; ++j) {
     const float b = fr.B(j);
+    const std::size_t row_start = static_cast<std::size_t>(j) * width;
     // Per-row partial sums in double, added to the caller's at the row's end.
     double row[3 * kMaxGradientTextures] = {};
-    for (int i = 0; i < fr.width; ++i) {
-      const std::size_t pixel = static_cast<std::size_t>(j) * width + static_cast<std::size_t>(i);
-      const std::uint32_t face = in.face_ids[pixel];
-      const float a = fr.A(i);
-      if (face != kNoHit) {
-        const float inv_t = 1.0f / in.depths[pixel];
-        // Area term: φ̃ ∂ln ρ/∂(x, y, θ) = φ̃ (n/(n·(p − X)) + 3f/t, 3a).
-        float gx = 3.0f * fr.fx * inv_t;
-        float gy = 3.0f * fr.fy * inv_t;
-        float gt = 3.0f * a;
-        // Frustum border: −(v·ν)/(pixel size) where the pixel touches it.
-        if (i == 0 || i == fr.width - 1) {
-          const float edge_a = i == 0 ? -fr.tx : fr.tx;
-          const float outward = i == 0 ? -1.0f : 1.0f;
-          const float scale = -outward / fr.da;
-          gx += scale * (edge_a * fr.fx - fr.rx) * inv_t;
-          gy += scale * (edge_a * fr.fy - fr.ry) * inv_t;
-          gt += scale * (1.0f + edge_a * edge_a);
-        }
-        if (j == 0 || j == fr.height - 1) {
-          const float edge_b = j == 0 ? fr.ty : -fr.ty;
-          const float outward = j == 0 ? 1.0f : -1.0f;
-          const float scale = -outward / fr.db;
-          gx += scale * edge_b * fr.fx * inv_t;  // u has no x or y component
-          gy += scale * edge_b * fr.fy * inv_t;
-          gt += scale * a * edge_b;
-        }
-        for (int s = 0; s < slots; ++s) {
-          const FaceTerms& t = in.terms[s][face];
-          row[3 * s + 0] += static_cast<double>(t.phi_tilde * gx + t.plane_x);
-          row[3 * s + 1] += static_cast<double>(t.phi_tilde * gy + t.plane_y);
-          row[3 * s + 2] += static_cast<double>(t.phi_tilde * gt);
-        }
+    auto add = [&](std::uint32_t face, float gx, float gy, float gt, bool with_plane) {
+      for (int s = 0; s < slots; ++s) {
+        const FaceTerms& t = in.terms[s][face];
+        row[3 * s + 0] += static_cast<double>(t.phi_tilde * gx + (with_plane ? t.plane_x : 0.0f));
+        row[3 * s + 1] += static_cast<double>(t.phi_tilde * gy + (with_plane ? t.plane_y : 0.0f));
+        row[3 * s + 2] += static_cast<double>(t.phi_tilde * gt);
       }
-      // Silhouettes with the right and the lower neighbour. The boundary
-      // between the two pixels moves with the near depth; the far surface's
-      // content with the far depth; only the far face's visible area changes.
-      auto pair = [&](std::size_t other, bool horizontal) {
-        const std::uint32_t face_other = in.face_ids[other];
-        if (face == kNoHit || face_other == kNoHit) return;  // a miss's φ̃ is 0; no far term
-        const float t_here = in.depths[pixel], t_other = in.depths[other];
-        const bool here_near = t_here < t_other;
-        const float t_near = here_near ? t_here : t_other, t_far = here_near ? t_other : t_here;
-        if (!(t_far > (1.0f + kSilhouetteDepthRatio) * t_near)) return;
-        const float a_other = horizontal ? fr.A(i + 1) : a;
-        const float b_other = horizontal ? b : fr.B(j + 1);
-        const glm::vec3 d_here = direction(a, b), d_other = direction(a_other, b_other);
-        const std::uint32_t near_face = here_near ? face : face_other;
-        if (OnNearPlane(normal(near_face), here_near ? d_here : d_other, t_near, here_near ? d_other : d_here,
-                        t_far)) {
-          return;
-        }
-        const std::uint32_t far_face = here_near ? face_other : face;
-        const float inverse_depth_change = 1.0f / t_far - 1.0f / t_near;
-        float gx, gy;
-        if (horizontal) {
-          // Boundary at a between the pixels; ν points from near to far:
-          // +a if this (left) pixel is near.
-          const float a_mid = a + 0.5f * fr.da;
-          const float nu = here_near ? 1.0f : -1.0f;
-          gx = nu * (a_mid * fr.fx - fr.rx) * inverse_depth_change / fr.da;
-          gy = nu * (a_mid * fr.fy - fr.ry) * inverse_depth_change / fr.da;
-        } else {
-          // The lower pixel has the smaller b: ν = −b if this (upper) one is near.
-          const float b_mid = b - 0.5f * fr.db;
-          const float nu = here_near ? -1.0f : 1.0f;
-          gx = nu * b_mid * fr.fx * inverse_depth_change / fr.db;
-          gy = nu * b_mid * fr.fy * inverse_depth_change / fr.db;
-        }
-        for (int s = 0; s < slots; ++s) {
-          const float phi = in.terms[s][far_face].phi_tilde;
-          row[3 * s + 0] += static_cast<double>(phi * gx);
-          row[3 * s + 1] += static_cast<double>(phi * gy);
-        }
-      };
-      if (i + 1 < fr.width) pair(pixel + 1, true);
-      if (j + 1 < fr.height) pair(pixel + width, false);
+    };
+    // Area term: φ̃ ∂ln ρ/∂(x, y, θ) = φ̃ (n/(n·(p − X)) + 3f/t, 3a).
+    for (int i = 0; i < fr.width; ++i) {
+      const std::uint32_t face = in.face_ids[row_start + static_cast<std::size_t>(i)];
+      if (face == kNoHit) continue;
+      const float inv_t = 1.0f / in.depths[row_start + static_cast<std::size_t>(i)];
+      add(face, 3.0f * fr.fx * inv_t, 3.0f * fr.fy * inv_t, 3.0f * fr.A(i), true);
+    }
+    // Frustum border: −φ̃ (v·ν)/(pixel size) where a pixel touches it.
+    auto border = [&](int i, float edge_a, float edge_b, float scale_a, float scale_b) {
+      const std::size_t pixel = row_start + static_cast<std::size_t>(i);
+      const std::uint32_t face = in.face_ids[pixel];
+      if (face == kNoHit) return;
+      const float inv_t = 1.0f / in.depths[pixel];
+      float gx = 0.0f, gy = 0.0f, gt = 0.0f;
+      if (scale_a != 0.0f) {
+        gx += scale_a * (edge_a * fr.fx - fr.rx) * inv_t;
+        gy += scale_a * (edge_a * fr.fy - fr.ry) * inv_t;
+        gt += scale_a * (1.0f + edge_a * edge_a);
+      }
+      if (scale_b != 0.0f) {
+        gx += scale_b * edge_b * fr.fx * inv_t;  // u has no x or y component
+        gy += scale_b * edge_b * fr.fy * inv_t;
+        gt += scale_b * fr.A(i) * edge_b;
+      }
+      add(face, gx, gy, gt, false);
+    };
+    const bool top = j == 0, bottom = j == fr.height - 1;
+    const float edge_b = top ? fr.ty : -fr.ty;
+    const float scale_b = top ? -1.0f / fr.db : (bottom ? 1.0f / fr.db : 0.0f);
+    if (top || bottom) {
+      for (int i = 1; i + 1 < fr.width; ++i) border(i, 0.0f, edge_b, 0.0f, scale_b);
+    }
+    if (fr.width == 1) {
+      // Both side borders through the one column.
+      border(0, -fr.tx, edge_b, 1.0f / fr.da, scale_b);
+      border(0, fr.tx, edge_b, -1.0f / fr.da, 0.0f);
+    } else {
+      border(0, -fr.tx, edge_b, 1.0f / fr.da, scale_b);
+      border(fr.width - 1, fr.tx, edge_b, -1.0f / fr.da, scale_b);
+    }
+    // Silhouettes with the right and the lower neighbour. The boundary
+    // between the two pixels moves with the near depth; the far surface's
+    // content with the far depth; only the far face's visible area changes.
+    // A miss has depth +inf and φ̃ = 0: no term.
+    auto pair = [&](int i, std::size_t pixel, std::size_t other, bool horizontal) {
+      const std::uint32_t face = in.face_ids[pixel], face_other = in.face_ids[other];
+      const float t_here = in.depths[pixel], t_other = in.depths[other];
+      const bool here_near = t_here < t_other;
+      const float t_near = here_near ? t_here : t_other, t_far = here_near ? t_other : t_here;
+      const float a = fr.A(i);
+      const float a_other = horizontal ? fr.A(i + 1) : a;
+      const float b_other = horizontal ? b : fr.B(j + 1);
+      const glm::vec3 d_here = direction(a, b), d_other = direction(a_other, b_other);
+      const std::uint32_t near_face = here_near ? face : face_other;
+      if (OnNearPlane(normal(near_face), here_near ? d_here : d_other, t_near, here_near ? d_other : d_here,
+                      t_far)) {
+        return;
+      }
+      const std::uint32_t far_face = here_near ? face_other : face;
+      const float inverse_depth_change = 1.0f / t_far - 1.0f / t_near;
+      float gx, gy;
+      if (horizontal) {
+        // Boundary at a between the pixels; ν points from near to far:
+        // +a if this (left) pixel is near.
+        const float a_mid = a + 0.5f * fr.da;
+        const float nu = here_near ? 1.0f : -1.0f;
+        gx = nu * (a_mid * fr.fx - fr.rx) * inverse_depth_change / fr.da;
+        gy = nu * (a_mid * fr.fy - fr.ry) * inverse_depth_change / fr.da;
+      } else {
+        // The lower pixel has the smaller b: ν = −b if this (upper) one is near.
+        const float b_mid = b - 0.5f * fr.db;
+        const float nu = here_near ? -1.0f : 1.0f;
+        gx = nu * b_mid * fr.fx * inverse_depth_change / fr.db;
+        gy = nu * b_mid * fr.fy * inverse_depth_change / fr.db;
+      }
+      add(far_face, gx, gy, 0.0f, false);
+    };
+    // The cheap test first: a depth jump between two hits.
+    auto jump = [&](std::size_t p, std::size_t q) {
+      const float t0 = in.depths[p], t1 = in.depths[q];
+      const float lo = std::min(t0, t1), hi = std::max(t0, t1);
+      return hi > (1.0f + kSilhouetteDepthRatio) * lo && hi < kInfinity;
+    };
+    for (int i = 0; i + 1 < fr.width; ++i) {
+      const std::size_t pixel = row_start + static_cast<std::size_t>(i);
+      if (jump(pixel, pixel + 1)) pair(i, pixel, pixel + 1, true);
+    }
+    if (j + 1 < fr.height) {
+      for (int i = 0; i < fr.width; ++i) {
+        const std::size_t pixel = row_start + static_cast<std::size_t>(i);
+        if (jump(pixel, pixel + width)) pair(i, pixel, pixel + width, false);
+      }
     }
     for (int k = 0; k < 3 * slots; ++k) sums[k] += row[k];
   }
