@@ -236,8 +236,11 @@ int RunReference(const ReferenceArgs& args) {
   ReferenceOptions reference_options;
   reference_options.progress = TerminalProgress();
   reference_options.seed = args.seed;
+  reference_options.width = args.width;
+  reference_options.height = args.height;
   ReferenceSet reference = ComputeReference(loaded.field, reference_options);
   reference.command = "guidefield reference --scene " + args.scene_path + " --seed " + std::to_string(args.seed) +
+                      " --width " + std::to_string(args.width) + " --height " + std::to_string(args.height) +
                       " --out " + args.out_path;
   MakeParentDirectory(args.out_path);
   SaveReferenceJson(reference, args.out_path);
@@ -255,15 +258,21 @@ int RunGradients(const GradientsArgs& args) {
   ReferenceSet reference;
   ReferenceOptions reference_options;
   reference_options.progress = TerminalProgress();
-  FieldOptions fine = field.Options();
-  fine.view.width = reference_options.width;
-  fine.view.height = reference_options.height;
-  const std::uint64_t expected = FieldFingerprint(scene, fine);
+  // A given reference is checked at its own resolution (older files are at
+  // 640 × 480); a computed one is at the default.
+  auto fingerprint_at = [&](int width, int height) {
+    FieldOptions fine = field.Options();
+    fine.view.width = width;
+    fine.view.height = height;
+    return FieldFingerprint(scene, fine);
+  };
   if (!args.reference_path.empty()) {
     reference = LoadReferenceJson(args.reference_path);
+    const std::uint64_t expected = fingerprint_at(reference.width, reference.height);
     if (reference.fingerprint != expected) {
       throw InputError(args.reference_path + ": reference made for another scene or settings (fingerprint " +
-                       FingerprintHex(reference.fingerprint) + ", expected " + FingerprintHex(expected) + ")");
+                       FingerprintHex(reference.fingerprint) + ", expected " + FingerprintHex(expected) + " at " +
+                       std::to_string(reference.width) + "x" + std::to_string(reference.height) + ")");
     }
   } else {
     if (args.quick) {
@@ -271,7 +280,9 @@ int RunGradients(const GradientsArgs& args) {
       reference_options.per_hard_kind = 1;
     }
     reference = ComputeReference(field, reference_options);
-    reference.command = "guidefield reference --scene " + args.scene_path;
+    reference.command = "guidefield reference --scene " + args.scene_path + " --width " +
+                        std::to_string(reference_options.width) + " --height " +
+                        std::to_string(reference_options.height);
     SaveReferenceJson(reference, args.out_dir + "/reference.json");
   }
   StudyOptions study;

@@ -63,6 +63,7 @@ struct ReferenceArgs {
   std::string scene_path;
   std::string out_path;
   std::uint64_t seed = 1;
+  int width = 1280, height = 960;  // the reference resolution
   int threads = 0;
 };
 int RunReference(const ReferenceArgs& args);

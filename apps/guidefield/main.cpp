@@ -133,10 +133,12 @@ int main(int argc, char** argv) {
   AddFieldOverrides(slice, &slice_args.field);
 
   gf::cli::ReferenceArgs reference_args;
-  CLI::App* reference = app.add_subcommand("reference", "the accuracy reference: Phi and Ridders gradients at 640x480");
+  CLI::App* reference = app.add_subcommand("reference", "the accuracy reference: Phi, Ridders and one-sided gradients at 1280x960");
   reference->add_option("--scene", reference_args.scene_path, "scene.json")->required();
   reference->add_option("--out", reference_args.out_path, "JSON file to write")->required();
   reference->add_option("--seed", reference_args.seed, "seed of the pose set");
+  reference->add_option("--width", reference_args.width, "reference resolution, pixels across")->check(CLI::Range(16, 8192));
+  reference->add_option("--height", reference_args.height, "reference resolution, pixels down")->check(CLI::Range(16, 8192));
   reference->add_option("--threads", reference_args.threads, "worker threads (0 = all cores)")->check(CLI::Range(0, 1024));
 
   gf::cli::GradientsArgs gradients_args;

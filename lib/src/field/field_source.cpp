@@ -1,5 +1,7 @@
 #include "guidefield/field/field_source.h"
 
+#include <cmath>
+
 namespace gf {
 
 const char* ConfidenceName(Confidence confidence) {
@@ -10,6 +12,11 @@ const char* ConfidenceName(Confidence confidence) {
     case Confidence::kOutsideData: return "outside_data";
   }
   return "unknown";
+}
+
+double PoseMetricNorm(const PoseGradient& g) {
+  const double t = g.d_dtheta * kPoseMetricDegreesPerMetre;
+  return std::sqrt(g.d_dx * g.d_dx + g.d_dy * g.d_dy + t * t);
 }
 
 }  // namespace gf

@@ -1,5 +1,6 @@
 #include "guidefield/sources/finite_difference.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "guidefield/core/error.h"
@@ -7,8 +8,13 @@
 namespace gf {
 namespace {
 
-// Moves `pose` by `step` along axis 0 (x, metres), 1 (y, metres) or 2 (θ, degrees).
-Pose Shifted(const Pose& pose, int axis, double step) {
+// Weight that makes a per-degree component commensurable with per-metre
+// ones in a norm (field_source.h): ∂Φ/∂θ per degree × degrees per metre.
+double AxisScale(int axis) { return axis == 2 ? kPoseMetricDegreesPerMetre : 1.0; }
+
+}  // namespace
+
+Pose ShiftedPose(const Pose& pose, int axis, double step) {
   Pose shifted = pose;
   if (axis == 0) shifted.x_m += step;
   if (axis == 1) shifted.y_m += step;
@@ -16,13 +22,40 @@ Pose Shifted(const Pose& pose, int axis, double step) {
   return shifted;
 }
 
-double& Component(PoseGradient& g, int axis) { return axis == 0 ? g.d_dx : axis == 1 ? g.d_dy : g.d_dtheta; }
+double& GradientComponent(PoseGradient& g, int axis) { return axis == 0 ? g.d_dx : axis == 1 ? g.d_dy : g.d_dtheta; }
+double GradientComponent(const PoseGradient& g, int axis) {
+  return axis == 0 ? g.d_dx : axis == 1 ? g.d_dy : g.d_dtheta;
+}
 
-// Weight that makes a per-degree component commensurable with per-metre
-// ones in a norm (field_source.h): ∂Φ/∂θ per degree × degrees per metre.
-double AxisScale(int axis) { return axis == 2 ? kPoseMetricDegreesPerMetre : 1.0; }
-
-}  // namespace
+double RiddersDerivative(const std::function<double(double)>& central, double first_step, int levels,
+                         double* error_out) {
+  constexpr double kShrink = 1.4, kShrink2 = kShrink * kShrink;
+  constexpr int kMaxLevels = 20;
+  levels = std::clamp(levels, 2, kMaxLevels);
+  double tableau[kMaxLevels][kMaxLevels];
+  double h = first_step;
+  tableau[0][0] = central(h);
+  double best = tableau[0][0];
+  double error = INFINITY;
+  for (int i = 1; i < levels; ++i) {
+    h /= kShrink;
+    tableau[0][i] = central(h);
+    double factor = kShrink2;
+    for (int j = 1; j <= i; ++j) {
+      tableau[j][i] = (tableau[j - 1][i] * factor - tableau[j - 1][i - 1]) / (factor - 1.0);
+      factor *= kShrink2;
+      const double change = std::fmax(std::fabs(tableau[j][i] - tableau[j - 1][i]),
+                                      std::fabs(tableau[j][i] - tableau[j - 1][i - 1]));
+      if (change <= error) {
+        error = change;
+        best = tableau[j][i];
+      }
+    }
+    if (std::fabs(tableau[i][i] - tableau[i - 1][i - 1]) >= 2.0 * error) break;
+  }
+  if (error_out) *error_out = std::isfinite(error) ? error : 0.0;
+  return best;
+}
 
 const char* FdSchemeName(FdScheme scheme) {
   switch (scheme) {
@@ -63,53 +96,28 @@ FieldGradient FiniteDifference::Gradient(const Pose& pose) const {
   result.confidence = Confidence::kHigh;
   if (options_.scheme == FdScheme::kForward) {
     for (int axis = 0; axis < 3; ++axis) {
-      Component(result.gradient, axis) = (value(Shifted(pose, axis, steps[axis])) - result.phi) / steps[axis];
+      GradientComponent(result.gradient, axis) = (value(ShiftedPose(pose, axis, steps[axis])) - result.phi) / steps[axis];
     }
     return result;
   }
   auto central = [&](int axis, double h) {
-    return (value(Shifted(pose, axis, h)) - value(Shifted(pose, axis, -h))) / (2.0 * h);
+    return (value(ShiftedPose(pose, axis, h)) - value(ShiftedPose(pose, axis, -h))) / (2.0 * h);
   };
   if (options_.scheme == FdScheme::kCentral) {
-    for (int axis = 0; axis < 3; ++axis) Component(result.gradient, axis) = central(axis, steps[axis]);
+    for (int axis = 0; axis < 3; ++axis) GradientComponent(result.gradient, axis) = central(axis, steps[axis]);
     return result;
   }
-  // Ridders' method (Numerical Recipes §5.7, dfridr): a Neville tableau of
-  // central differences at steps shrinking by 1.4, extrapolated to h → 0;
-  // stops when the error grows (the field's jumps start to dominate).
-  constexpr double kShrink = 1.4, kShrink2 = kShrink * kShrink;
-  constexpr int kMaxLevels = 20;
+  // Ridders' method, per axis (RiddersDerivative).
   double error_norm2 = 0.0;
   for (int axis = 0; axis < 3; ++axis) {
-    double tableau[kMaxLevels][kMaxLevels];
-    double h = steps[axis];
-    tableau[0][0] = central(axis, h);
-    double best = tableau[0][0];
-    double error = INFINITY;
-    for (int i = 1; i < options_.ridders_levels; ++i) {
-      h /= kShrink;
-      tableau[0][i] = central(axis, h);
-      double factor = kShrink2;
-      for (int j = 1; j <= i; ++j) {
-        tableau[j][i] = (tableau[j - 1][i] * factor - tableau[j - 1][i - 1]) / (factor - 1.0);
-        factor *= kShrink2;
-        const double change = std::fmax(std::fabs(tableau[j][i] - tableau[j - 1][i]),
-                                        std::fabs(tableau[j][i] - tableau[j - 1][i - 1]));
-        if (change <= error) {
-          error = change;
-          best = tableau[j][i];
-        }
-      }
-      if (std::fabs(tableau[i][i] - tableau[i - 1][i - 1]) >= 2.0 * error) break;
-    }
-    Component(result.gradient, axis) = best;
-    const double scaled = (std::isfinite(error) ? error : 0.0) * AxisScale(axis);
+    double error = 0.0;
+    GradientComponent(result.gradient, axis) =
+        RiddersDerivative([&](double h) { return central(axis, h); }, steps[axis], options_.ridders_levels, &error);
+    const double scaled = error * AxisScale(axis);
     error_norm2 += scaled * scaled;
   }
   result.error_estimate = std::sqrt(error_norm2);
-  const PoseGradient& g = result.gradient;
-  const double norm = std::sqrt(g.d_dx * g.d_dx + g.d_dy * g.d_dy +
-                                (g.d_dtheta * kPoseMetricDegreesPerMetre) * (g.d_dtheta * kPoseMetricDegreesPerMetre));
+  const double norm = PoseMetricNorm(result.gradient);
   if (result.error_estimate > options_.low_confidence_ratio * norm) result.confidence = Confidence::kLow;
   return result;
 }

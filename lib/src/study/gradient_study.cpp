@@ -34,11 +34,6 @@ double MicrosecondsSince(Clock::time_point start) {
   return std::chrono::duration<double, std::micro>(Clock::now() - start).count();
 }
 
-double ScaledNorm(const PoseGradient& g) {
-  const double t = g.d_dtheta * kPoseMetricDegreesPerMetre;
-  return std::sqrt(g.d_dx * g.d_dx + g.d_dy * g.d_dy + t * t);
-}
-
 // What one method with one setting needs alive while it answers: the
 // objects are built by `make` (its time is the method's build time).
 struct Stack {
@@ -207,9 +202,8 @@ std::vector<Method> MakeMethods(const FieldEvaluator& field, const StudyOptions&
 }  // namespace
 
 void CompareGradients(const PoseGradient& g, const PoseGradient& reference, double* relative_error, double* angle_deg) {
-  const PoseGradient d{g.d_dx - reference.d_dx, g.d_dy - reference.d_dy, g.d_dtheta - reference.d_dtheta};
-  const double norm_ref = ScaledNorm(reference), norm_g = ScaledNorm(g);
-  *relative_error = norm_ref > 0.0 ? ScaledNorm(d) / norm_ref : norm_g;
+  const double norm_ref = PoseMetricNorm(reference), norm_g = PoseMetricNorm(g);
+  *relative_error = RelativeGradientError(g, reference);
   if (norm_ref == 0.0 || norm_g == 0.0) {
     *angle_deg = (norm_ref == 0.0 && norm_g == 0.0) ? 0.0 : 90.0;
     return;
@@ -258,7 +252,11 @@ std::vector<StudyRow> RunGradientStudy(const FieldEvaluator& field, const Refere
       m.warm_us = MicrosecondsSince(t) / method.warm_repeats;
       m.evaluations = static_cast<double>(first.cost.evaluations);
       m.value_error = std::fabs(first.phi - r.phi);
-      CompareGradients(first.gradient, r.gradient, &m.gradient_rel_error, &m.gradient_angle_deg);
+      // Against the reference per component: central, or at a kink the
+      // one-sided slope nearer to the answer (reference.h).
+      double unused = 0.0;
+      CompareGradients(first.gradient, ReferenceGradientFor(r, first.gradient), &unused, &m.gradient_angle_deg);
+      m.gradient_rel_error = ReferenceError(r, first.gradient);
       m.finite = std::isfinite(first.phi) && std::isfinite(first.gradient.d_dx) &&
                  std::isfinite(first.gradient.d_dy) && std::isfinite(first.gradient.d_dtheta);
       m.confidence = ConfidenceName(first.confidence);

@@ -13,7 +13,6 @@
 #include "guidefield/core/random.h"
 #include "guidefield/core/units.h"
 #include "guidefield/raycast/walkable.h"
-#include "guidefield/sources/direct_field.h"
 #include "guidefield/sources/finite_difference.h"
 #include "guidefield/sources/sampling.h"
 #include "guidefield/store/fingerprint.h"
@@ -72,6 +71,48 @@ bool SilhouetteAtCentre(const FieldEvaluator& field, const Pose& pose) {
   const RayHit right = field.GetRaycaster().Intersect(frame.eye, frame.PixelDirection(i + 2, j));
   if (left.face == kNoHit || right.face == kNoHit) return false;
   return std::fabs(left.distance - right.distance) > 0.5;
+}
+
+// Least squares of a polynomial of degree `degree` through (t, v), solved
+// by Gauss–Jordan on the normal equations in scaled t (|t| ≤ 1). Returns the
+// coefficient of t and its standard error from the residuals.
+double PolynomialSlope(const std::vector<double>& t, const std::vector<double>& v, int degree, double* noise) {
+  const int m = degree + 1;
+  const std::size_t n = t.size();
+  double scale = 0.0;
+  for (double x : t) scale = std::max(scale, std::fabs(x));
+  if (!(scale > 0.0)) scale = 1.0;
+  // [normal matrix | right-hand side | identity], reduced to [I | coefficients | inverse].
+  double a[3][3 + 1 + 3] = {};
+  for (std::size_t k = 0; k < n; ++k) {
+    const double u = t[k] / scale;
+    double pu[5] = {1.0, u, u * u, u * u * u, u * u * u * u};
+    for (int i = 0; i < m; ++i) {
+      for (int j = 0; j < m; ++j) a[i][j] += pu[i + j];
+      a[i][m] += pu[i] * v[k];
+    }
+  }
+  for (int i = 0; i < m; ++i) a[i][m + 1 + i] = 1.0;
+  const int columns = m + 1 + m;
+  for (int i = 0; i < m; ++i) {
+    const double pivot = a[i][i];
+    for (int j = 0; j < columns; ++j) a[i][j] /= pivot;
+    for (int r = 0; r < m; ++r) {
+      if (r == i) continue;
+      const double f = a[r][i];
+      for (int j = 0; j < columns; ++j) a[r][j] -= f * a[i][j];
+    }
+  }
+  double rss = 0.0;
+  for (std::size_t k = 0; k < n; ++k) {
+    const double u = t[k] / scale;
+    double fit = 0.0, power = 1.0;
+    for (int i = 0; i < m; ++i, power *= u) fit += a[i][m] * power;
+    rss += (v[k] - fit) * (v[k] - fit);
+  }
+  const double sigma2 = n > static_cast<std::size_t>(m) ? rss / static_cast<double>(n - m) : 0.0;
+  if (noise) *noise = std::sqrt(sigma2 * std::max(0.0, a[1][m + 1 + 1])) / scale;
+  return a[1][m] / scale;
 }
 
 }  // namespace
@@ -173,38 +214,132 @@ std::vector<std::pair<Pose, PoseKind>> ChooseReferencePoses(const FieldEvaluator
   return poses;
 }
 
+double FitOneSidedSlope(const std::vector<double>& offsets, const std::vector<double>& values, double value0,
+                        OneSidedFit fit, double* noise) {
+  const int degree = fit == OneSidedFit::kQuadratic ? 2 : 1;
+  // One more sample than coefficients, so the residuals say something.
+  if (offsets.size() != values.size() || offsets.size() < static_cast<std::size_t>(degree + 1)) {
+    throw InputError("one-sided fit: needs at least " + std::to_string(degree + 1) + " samples besides the pose");
+  }
+  std::vector<double> t{0.0}, v{value0};
+  t.insert(t.end(), offsets.begin(), offsets.end());
+  v.insert(v.end(), values.begin(), values.end());
+  return PolynomialSlope(t, v, degree, noise);
+}
+
+bool SlopesDisagree(double forward, double noise_forward, double backward, double noise_backward) {
+  const double combined = std::hypot(noise_forward, noise_backward);
+  return std::fabs(forward - backward) > 3.0 * combined + 0.05 * std::fmax(std::fabs(forward), std::fabs(backward));
+}
+
+PoseGradient ReferenceGradientFor(const ReferencePose& r, const PoseGradient& g) {
+  PoseGradient ref = r.gradient;
+  for (int axis = 0; axis < 3; ++axis) {
+    if (!r.kink[axis]) continue;
+    const double forward = GradientComponent(r.gradient_forward, axis);
+    const double backward = GradientComponent(r.gradient_backward, axis);
+    const double mine = GradientComponent(g, axis);
+    GradientComponent(ref, axis) = std::fabs(mine - forward) <= std::fabs(mine - backward) ? forward : backward;
+  }
+  return ref;
+}
+
+double RelativeGradientError(const PoseGradient& g, const PoseGradient& reference) {
+  const PoseGradient d{g.d_dx - reference.d_dx, g.d_dy - reference.d_dy, g.d_dtheta - reference.d_dtheta};
+  const double norm_ref = PoseMetricNorm(reference);
+  return norm_ref > 0.0 ? PoseMetricNorm(d) / norm_ref : PoseMetricNorm(g);
+}
+
+double ReferenceError(const ReferencePose& r, const PoseGradient& g) {
+  return RelativeGradientError(g, ReferenceGradientFor(r, g));
+}
+
+double ReferenceUncertainty(const ReferencePose& r) {
+  PoseGradient ref = r.gradient;
+  for (int axis = 0; axis < 3; ++axis) {
+    if (!r.kink[axis]) continue;
+    const double forward = GradientComponent(r.gradient_forward, axis);
+    const double backward = GradientComponent(r.gradient_backward, axis);
+    GradientComponent(ref, axis) = std::fabs(forward) <= std::fabs(backward) ? forward : backward;
+  }
+  const double norm_ref = PoseMetricNorm(ref), norm_u = PoseMetricNorm(r.uncertainty);
+  if (norm_u == 0.0) return 0.0;
+  return norm_ref > 0.0 ? norm_u / norm_ref : INFINITY;
+}
+
 ReferenceSet ComputeReference(const FieldEvaluator& field, const ReferenceOptions& options) {
+  if (options.one_sided_samples < 3 || options.one_sided_samples > 100 || !(options.one_sided_step_m > 0.0) ||
+      !(options.one_sided_step_deg > 0.0)) {
+    throw InputError("reference: one-sided fits need 3 to 100 samples and positive steps");
+  }
   FieldOptions fine = field.Options();
   fine.view.width = options.width;
   fine.view.height = options.height;
-  fine.threads = 1;  // parallel over poses instead
+  // The search for poses is serial, so its evaluations use `field`'s
+  // threads; the derivatives run in parallel over poses instead (the
+  // results are the same for any number of threads, field.h).
+  const auto chooser = field.WithOptions(fine);
+  const auto chosen = ChooseReferencePoses(*chooser, options);
+  fine.threads = 1;
   const auto reference_field = field.WithOptions(fine);
-  const auto chosen = ChooseReferencePoses(*reference_field, options);
   ReferenceSet set;
   set.fingerprint = FieldFingerprint(field.GetScene(), fine);
   set.width = options.width;
   set.height = options.height;
   set.poses.resize(chosen.size());
-  const DirectField direct(*reference_field);
-  FdOptions fd;
-  fd.scheme = FdScheme::kRidders;
-  fd.step_m = options.ridders_step_m;
-  fd.step_deg = options.ridders_step_deg;
-  fd.ridders_levels = options.ridders_levels;
-  const FiniteDifference ridders(direct, fd);
+  const double ridders_steps[3] = {options.ridders_step_m, options.ridders_step_m, options.ridders_step_deg};
+  const double one_sided_steps[3] = {options.one_sided_step_m, options.one_sided_step_m, options.one_sided_step_deg};
+  const double axis_scale[3] = {1.0, 1.0, kPoseMetricDegreesPerMetre};
   ProgressReporter progress(options.progress, "reference gradients", chosen.size());
   tbb::parallel_for(std::size_t(0), chosen.size(), [&](std::size_t n) {
     ReferencePose& r = set.poses[n];
     r.pose = chosen[n].first;
     r.pose.theta_deg = WrapDegrees(r.pose.theta_deg);
     r.kind = chosen[n].second;
-    const FieldSample sample = reference_field->Evaluate(r.pose);
+    FieldEvaluator::Workspace workspace;
+    FieldSample sample;
+    reference_field->Evaluate(r.pose, workspace, &sample);
     r.phi = sample.phi;
     r.outside_fraction = sample.outside_fraction;
     r.texture = sample.texture;
-    const FieldGradient g = ridders.Gradient(r.pose);
-    r.gradient = g.gradient;
-    r.error_estimate = g.error_estimate;
+    const std::size_t c = static_cast<std::size_t>(sample.texture);
+    const double phi0 = sample.per_texture[c];
+    // Φ_c* of the pose's own texture, wherever the argmin goes.
+    auto phi_c = [&](const Pose& p) {
+      reference_field->Evaluate(p, workspace, &sample);
+      return sample.per_texture[c];
+    };
+    double error_norm2 = 0.0;
+    for (int axis = 0; axis < 3; ++axis) {
+      double ridders_error = 0.0;
+      const double central = RiddersDerivative(
+          [&](double h) {
+            return (phi_c(ShiftedPose(r.pose, axis, h)) - phi_c(ShiftedPose(r.pose, axis, -h))) / (2.0 * h);
+          },
+          ridders_steps[axis], options.ridders_levels, &ridders_error);
+      GradientComponent(r.gradient, axis) = central;
+      error_norm2 += (ridders_error * axis_scale[axis]) * (ridders_error * axis_scale[axis]);
+      double slope[2], noise[2];
+      for (int side = 0; side < 2; ++side) {
+        std::vector<double> offsets, values;
+        for (int k = 1; k <= options.one_sided_samples; ++k) {
+          const double offset = (side == 0 ? 1.0 : -1.0) * one_sided_steps[axis] * k / options.one_sided_samples;
+          offsets.push_back(offset);
+          values.push_back(phi_c(ShiftedPose(r.pose, axis, offset)));
+        }
+        slope[side] = FitOneSidedSlope(offsets, values, phi0, options.one_sided_fit, &noise[side]);
+      }
+      GradientComponent(r.gradient_forward, axis) = slope[0];
+      GradientComponent(r.gradient_backward, axis) = slope[1];
+      GradientComponent(r.noise_forward, axis) = noise[0];
+      GradientComponent(r.noise_backward, axis) = noise[1];
+      r.kink[axis] = SlopesDisagree(slope[0], noise[0], slope[1], noise[1]);
+      GradientComponent(r.uncertainty, axis) =
+          r.kink[axis] ? std::fmax(noise[0], noise[1])
+                       : std::max({ridders_error, std::fabs(central - 0.5 * (slope[0] + slope[1])),
+                                    0.5 * std::hypot(noise[0], noise[1])});
+    }
+    r.error_estimate = std::sqrt(error_norm2);
     progress.Advance();
   });
   progress.Finish();
@@ -217,7 +352,8 @@ void SaveReferenceJson(const ReferenceSet& reference, const std::string& path) {
   root["fingerprint"] = FingerprintHex(reference.fingerprint);
   root["width"] = reference.width;
   root["height"] = reference.height;
-  root["units"] = "x_m, y_m metres; theta_deg degrees; gradient [per m, per m, per degree]";
+  root["units"] = "x_m, y_m metres; theta_deg degrees; gradient [per m, per m, per degree] of Phi_c for c = texture";
+  auto triple = [](const PoseGradient& g) { return nlohmann::ordered_json{g.d_dx, g.d_dy, g.d_dtheta}; };
   nlohmann::ordered_json poses = nlohmann::ordered_json::array();
   for (const ReferencePose& r : reference.poses) {
     nlohmann::ordered_json p;
@@ -226,8 +362,14 @@ void SaveReferenceJson(const ReferenceSet& reference, const std::string& path) {
     p["theta_deg"] = r.pose.theta_deg;
     p["kind"] = PoseKindName(r.kind);
     p["phi"] = r.phi;
-    p["gradient"] = {r.gradient.d_dx, r.gradient.d_dy, r.gradient.d_dtheta};
+    p["gradient"] = triple(r.gradient);
     p["error_estimate"] = r.error_estimate;
+    p["gradient_forward"] = triple(r.gradient_forward);
+    p["gradient_backward"] = triple(r.gradient_backward);
+    p["noise_forward"] = triple(r.noise_forward);
+    p["noise_backward"] = triple(r.noise_backward);
+    p["kink"] = {r.kink[0], r.kink[1], r.kink[2]};
+    p["uncertainty"] = triple(r.uncertainty);
     p["outside_fraction"] = r.outside_fraction;
     p["texture"] = r.texture;
     poses.push_back(p);
@@ -235,6 +377,19 @@ void SaveReferenceJson(const ReferenceSet& reference, const std::string& path) {
   root["poses"] = poses;
   WriteFileAtomically(path, root.dump(1) + "\n");
 }
+
+namespace {
+
+// [x, y, θ] under `key` of `object`, three finite numbers.
+PoseGradient ReadTriple(const nlohmann::json& object, const char* key, const std::string& where) {
+  const auto& g = object.at(key);
+  if (!g.is_array() || g.size() != 3) throw InputError(where + ": " + key + " must be [dx, dy, dtheta]");
+  double v[3];
+  for (int i = 0; i < 3; ++i) v[i] = json_util::FiniteValue(g[i], std::string(key) + "[" + std::to_string(i) + "]", where);
+  return {v[0], v[1], v[2]};
+}
+
+}  // namespace
 
 ReferenceSet LoadReferenceJson(const std::string& path) {
   const auto root = json_util::ParseFile(path);
@@ -253,9 +408,11 @@ ReferenceSet LoadReferenceJson(const std::string& path) {
   for (std::size_t n = 0; n < root["poses"].size(); ++n) {
     const auto& p = root["poses"][n];
     const std::string where = path + ": poses[" + std::to_string(n) + "]";
-    json_util::RequireOnlyKeys(
-        p, {"x_m", "y_m", "theta_deg", "kind", "phi", "gradient", "error_estimate", "outside_fraction", "texture"},
-        where);
+    json_util::RequireOnlyKeys(p,
+                               {"x_m", "y_m", "theta_deg", "kind", "phi", "gradient", "error_estimate",
+                                "gradient_forward", "gradient_backward", "noise_forward", "noise_backward", "kink",
+                                "uncertainty", "outside_fraction", "texture"},
+                               where);
     ReferencePose r;
     r.pose = {json_util::FiniteNumber(p, "x_m", where), json_util::FiniteNumber(p, "y_m", where),
               json_util::FiniteNumber(p, "theta_deg", where)};
@@ -271,14 +428,26 @@ ReferenceSet LoadReferenceJson(const std::string& path) {
     if (!known) throw InputError(where + ": unknown kind '" + kind + "'");
     r.phi = json_util::FiniteNumber(p, "phi", where);
     if (!p.contains("gradient")) throw InputError(where + ": gradient is missing");
-    const auto& g = p.at("gradient");
-    if (!g.is_array() || g.size() != 3) throw InputError(where + ": gradient must be [dx, dy, dtheta]");
-    double gradient[3];
-    for (int i = 0; i < 3; ++i) {
-      gradient[i] = json_util::FiniteValue(g[i], "gradient[" + std::to_string(i) + "]", where);
-    }
-    r.gradient = {gradient[0], gradient[1], gradient[2]};
+    r.gradient = ReadTriple(p, "gradient", where);
     r.error_estimate = json_util::FiniteNumberOr(p, "error_estimate", 0.0, where);
+    r.gradient_forward = p.contains("gradient_forward") ? ReadTriple(p, "gradient_forward", where) : r.gradient;
+    r.gradient_backward = p.contains("gradient_backward") ? ReadTriple(p, "gradient_backward", where) : r.gradient;
+    r.noise_forward = p.contains("noise_forward") ? ReadTriple(p, "noise_forward", where) : PoseGradient{};
+    r.noise_backward = p.contains("noise_backward") ? ReadTriple(p, "noise_backward", where) : PoseGradient{};
+    if (p.contains("kink")) {
+      const auto& k = p.at("kink");
+      if (!k.is_array() || k.size() != 3 || !k[0].is_boolean() || !k[1].is_boolean() || !k[2].is_boolean()) {
+        throw InputError(where + ": kink must be [bool, bool, bool]");
+      }
+      for (int i = 0; i < 3; ++i) r.kink[i] = k[i].get<bool>();
+    }
+    if (p.contains("uncertainty")) {
+      r.uncertainty = ReadTriple(p, "uncertainty", where);
+    } else {
+      // Ridders' norm spread evenly: the pose-metric norm of this is error_estimate.
+      const double each = r.error_estimate / std::sqrt(3.0);
+      r.uncertainty = {each, each, each / kPoseMetricDegreesPerMetre};
+    }
     r.outside_fraction = json_util::FiniteNumberOr(p, "outside_fraction", 0.0, where);
     r.texture = json_util::IntegerOr(p, "texture", -1, where);
     set.poses.push_back(r);

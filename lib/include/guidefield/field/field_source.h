@@ -68,6 +68,10 @@ struct FieldGradient {
 // measurement.
 inline constexpr double kPoseMetricDegreesPerMetre = 100.0;
 
+// The norm of a gradient in the pose metric: ∂Φ/∂θ (per degree) × degrees
+// per metre makes it commensurable with the per-metre components.
+double PoseMetricNorm(const PoseGradient& g);
+
 class FieldSource {
  public:
   virtual ~FieldSource() = default;

@@ -1,6 +1,7 @@
 // guidefield — gradients of Φ by finite differences over any value source.
 #pragma once
 
+#include <functional>
 #include <string>
 
 #include "guidefield/field/field_source.h"
@@ -33,6 +34,22 @@ struct FdOptions {
   // Throws InputError naming `context` for non-positive steps or levels < 2.
   void Validate(const std::string& context) const;
 };
+
+// `pose` moved by `step` along axis 0 (x, metres), 1 (y, metres) or 2 (θ,
+// degrees, wrapped to [0, 360)).
+Pose ShiftedPose(const Pose& pose, int axis, double step);
+// Component `axis` of a gradient (0: d_dx, 1: d_dy, 2: d_dtheta).
+double& GradientComponent(PoseGradient& g, int axis);
+double GradientComponent(const PoseGradient& g, int axis);
+
+// Ridders' method (Numerical Recipes §5.7, dfridr) for one derivative: a
+// Neville tableau of `central(h)` (a central difference at step h) at steps
+// shrinking by 1.4 from `first_step` over `levels` levels, extrapolated to
+// h → 0; stops when the error grows (the field's jumps start to dominate).
+// Returns the derivative; `*error` (if not null) receives its own error
+// estimate (same units; 0 if the tableau never produced one).
+double RiddersDerivative(const std::function<double(double)>& central, double first_step, int levels,
+                         double* error);
 
 class FiniteDifference final : public FieldSource {
  public:

@@ -33,8 +33,8 @@ struct StudyMeasurement {
   double cold_us = 0.0, warm_us = 0.0;
   double evaluations = 0.0;  // ray-cast Φ evaluations of the cold query
   double value_error = 0.0;  // |Φ − Φ_ref|
-  double gradient_rel_error = 0.0;  // |g − g_ref| / |g_ref|, θ scaled by kPoseMetricDegreesPerMetre
-  double gradient_angle_deg = 0.0;  // angle between g and g_ref (same scaling)
+  double gradient_rel_error = 0.0;  // ReferenceError (reference.h): |g − g_ref| / |g_ref| in the pose metric
+  double gradient_angle_deg = 0.0;  // angle between g and the same g_ref (ReferenceGradientFor)
   bool finite = true;
   std::string confidence;
 };
@@ -54,9 +54,9 @@ struct StudyRow {
   bool pareto = false;                     // no other row is both faster (warm) and more accurate
 };
 
-// Relative norm error and angle between two gradients, θ scaled by
-// kPoseMetricDegreesPerMetre (field_source.h). A zero reference gives relative error
-// |g| (and angle 0 if g is zero too).
+// Relative norm error (RelativeGradientError, reference.h) and angle between
+// two gradients, θ scaled by kPoseMetricDegreesPerMetre (field_source.h). A
+// zero reference gives relative error |g| (and angle 0 if g is zero too).
 void CompareGradients(const PoseGradient& g, const PoseGradient& reference, double* relative_error,
                       double* angle_deg);
 
