@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "guidefield/core/error.h"
+#include "guidefield/field/field_source.h"
 #include "guidefield/study/reference.h"
 #include "test_util.h"
 

@@ -12,6 +12,7 @@
 #include "guidefield/core/error.h"
 #include "guidefield/core/random.h"
 #include "guidefield/core/units.h"
+#include "guidefield/field/field_source.h"
 #include "guidefield/raycast/walkable.h"
 #include "guidefield/sources/finite_difference.h"
 #include "guidefield/sources/sampling.h"
