@@ -52,6 +52,42 @@ TEST(ReferenceData, MatchesTheReferenceSceneAndCoversEveryKind) {
   }
 }
 
+// The high-resolution reference: the same scene at 1280 × 960, every kind,
+// the one-sided keys filled in and consistent with the kink flags.
+TEST(ReferenceData, HighResolutionFileMatchesTheReferenceScene) {
+  const ReferenceSet reference = LoadReferenceJson(std::string(GF_TEST_DATA) + "/reference_bathhouse_hires.json");
+  const Scene scene = MakeBathhouse();
+  FieldOptions fine = FieldOptions::FromScene(scene);
+  fine.view.width = 1280;
+  fine.view.height = 960;
+  EXPECT_EQ(reference.fingerprint, FieldFingerprint(scene, fine)) << "regenerate with: " << reference.command;
+  EXPECT_EQ(reference.width, 1280);
+  EXPECT_EQ(reference.height, 960);
+  EXPECT_NE(reference.command.find("--width 1280 --height 960"), std::string::npos);
+  std::map<PoseKind, int> counts;
+  int kinks = 0;
+  std::vector<double> open_uncertainty;
+  for (const ReferencePose& r : reference.poses) {
+    ++counts[r.kind];
+    EXPECT_GE(r.texture, 0);
+    for (int axis = 0; axis < 3; ++axis) {
+      const double f = GradientComponent(r.gradient_forward, axis), b = GradientComponent(r.gradient_backward, axis);
+      EXPECT_EQ(r.kink[axis], SlopesDisagree(f, GradientComponent(r.noise_forward, axis), b,
+                                             GradientComponent(r.noise_backward, axis)));
+      EXPECT_GT(GradientComponent(r.uncertainty, axis), 0.0);
+      kinks += r.kink[axis];
+    }
+    if (r.kind == PoseKind::kOpen) open_uncertainty.push_back(ReferenceUncertainty(r));
+  }
+  EXPECT_GT(kinks, 0);
+  for (PoseKind kind : {PoseKind::kOpen, PoseKind::kWall, PoseKind::kSilhouette, PoseKind::kCamera,
+                        PoseKind::kTextureSwitch, PoseKind::kOutside}) {
+    EXPECT_GE(counts[kind], 1) << PoseKindName(kind);
+  }
+  std::sort(open_uncertainty.begin(), open_uncertainty.end());
+  EXPECT_LT(open_uncertainty[open_uncertainty.size() / 2], 0.03);
+}
+
 // Two different methods at two resolutions agree: central differences at
 // 320 × 240 against the Ridders reference at 640 × 480, on the open poses.
 TEST(ReferenceData, CentralDifferencesAt320AgreeWithTheReference) {

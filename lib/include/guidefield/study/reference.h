@@ -86,7 +86,17 @@ struct ReferenceOptions {
   double ridders_step_deg = 3.0;    // first Ridders step, degrees
   int ridders_levels = 5;
   // One-sided fits: `one_sided_samples` samples at steps s/n, 2s/n, …, s on
-  // each side (plus the pose's own value), s = one_sided_step_*.
+  // each side (plus the pose's own value), s = one_sided_step_*. Chosen by
+  // measurement at 1280 × 960 on the bathhouse (open and hard poses, s =
+  // 0.75 … 3 cm / °, n = 6 … 24): a parabola's slope came with 3–4 × the
+  // line's standard error (x at an open pose: ±0.009 against ±0.002–0.005
+  // per metre), s halved to 0.75 doubled the line's, and s doubled to 3 cm /
+  // 3° more often reached past the next kink (one backward θ slope read
+  // −0.0025, −0.00086, −0.00017 per degree for s = 3°, 1.5°, 0.75°). The
+  // line's price: its slope is that at s/2, biased by Φ''·s/2, which the
+  // residuals under-report (≈ 1/12 of it), so strong curvature alone can be
+  // flagged as a kink; the nearer one-sided value is then still within
+  // Φ''·s/2 of the truth.
   int one_sided_samples = 6;
   double one_sided_step_m = 0.015;
   double one_sided_step_deg = 1.5;
