@@ -617,38 +617,45 @@ int RunDemo(const DemoArgs& args) {
 
   // The paper's experiment (Sect. 4.2): Scene 1 and Scene 2 with and without
   // greedy guidance, with the paper's α and with α scaled to this scene.
+  // Each with the exact gradient (the default source) and, to compare,
+  // with surrogate L (the source before it).
   struct DemoRun {
     std::string name;
     std::unique_ptr<Scenario> scenario;
     double alpha;
     double paper_without, paper_with;
+    GradientMethod gradient;
   };
   std::vector<DemoRun> runs;
-  runs.push_back({"scene1", MakeScene1Scenario(), 4.8e3, 0.015, 0.012});
-  runs.push_back({"scene1_alpha20", MakeScene1Scenario(), 20.0, 0.015, 0.012});
-  runs.push_back({"scene2", MakeScene2Scenario(), 4.8e3, 0.021, 0.0078});
-  runs.push_back({"scene2_alpha20", MakeScene2Scenario(), 20.0, 0.021, 0.0078});
+  for (GradientMethod gradient : {GradientMethod::kAnalytic, GradientMethod::kLocal}) {
+    const std::string suffix = gradient == GradientMethod::kAnalytic ? "" : std::string("_") + GradientMethodName(gradient);
+    runs.push_back({"scene1" + suffix, MakeScene1Scenario(), 4.8e3, 0.015, 0.012, gradient});
+    runs.push_back({"scene1_alpha20" + suffix, MakeScene1Scenario(), 20.0, 0.015, 0.012, gradient});
+    runs.push_back({"scene2" + suffix, MakeScene2Scenario(), 4.8e3, 0.021, 0.0078, gradient});
+    runs.push_back({"scene2_alpha20" + suffix, MakeScene2Scenario(), 20.0, 0.021, 0.0078, gradient});
+  }
   FieldStore store(field, FieldStore::DefaultDirectory(scene_path));
   const MotionModel motion(scene, field.GetRaycaster());
   std::ostringstream table;
   table.precision(4);
-  table << "| run | alpha | mean Phi without | mean Phi with | paper (without -> with) | mean deviation m | "
+  table << "| run | gradient | alpha | mean Phi without | mean Phi with | paper (without -> with) | mean deviation m | "
            "final deviation m | final heading diff deg | chatter flips/s | largest step correction m | step ms (median) |\n"
-        << "|---|---|---|---|---|---|---|---|---|---|---|\n";
+        << "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   t = Clock::now();
   for (const DemoRun& run : runs) {
     GuidanceOptions guidance;
     guidance.alpha = run.alpha;
-    const auto source = store.MakePrivateGradientSource(GradientMethod::kLocal);
+    const auto source = store.MakePrivateGradientSource(run.gradient);
     GreedyGuidance greedy(*source, guidance);
     const ExperimentResult result = RunExperiment(*run.scenario, greedy, store.Direct(), motion, field, 1.0 / 90.0);
     WriteExperiment(args.out_dir + "/" + run.name, result, field, true, {});
     const WalkComparison& c = result.comparison;
-    table << "| " << run.name << " | " << run.alpha << " | " << c.mean_phi_unguided << " | " << c.mean_phi << " | "
+    table << "| " << run.name << " | " << GradientMethodName(run.gradient) << " | " << run.alpha << " | " << c.mean_phi_unguided << " | " << c.mean_phi << " | "
           << run.paper_without << " -> " << run.paper_with << " | " << c.mean_deviation_m << " | "
           << c.final_deviation_m << " | " << c.final_heading_difference_deg << " | " << c.chatter_per_s << " | "
           << c.max_step_correction_m << " | " << c.step_ms_median << " |\n";
-    summary["guidance"][run.name] = {{"alpha", run.alpha},
+    summary["guidance"][run.name] = {{"gradient", GradientMethodName(run.gradient)},
+                                     {"alpha", run.alpha},
                                      {"mean_phi_unguided", c.mean_phi_unguided},
                                      {"mean_phi_guided", c.mean_phi},
                                      {"paper_mean_phi_unguided", run.paper_without},
@@ -687,7 +694,7 @@ int RunDemo(const DemoArgs& args) {
          << "), nearest texture " << p["nearest_texture"].get<int>() << ": " << p["phi_nearest"].get<double>()
          << ", outside " << p["outside_fraction"].get<double>() << "\n";
   }
-  text << "\nGuidance (Eq. 4-5, gradient by surrogate L), mean Phi over 4 s:\n" << table.str();
+  text << "\nGuidance (Eq. 4-5; gradient exact, and by surrogate L to compare), mean Phi over 4 s:\n" << table.str();
   text << "  total " << SecondsSince(start) << " s; pictures and summary.json in " << args.out_dir << "/\n";
   WriteFileAtomically(args.out_dir + "/summary.txt", text.str());
   std::cout << text.str();

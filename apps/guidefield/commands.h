@@ -82,7 +82,7 @@ struct SimulateArgs {
   std::string scenario = "scene1";  // scene1, scene2, or a CSV file
   std::string start;                // X,Y,THETA for a CSV scenario
   std::string guidance = "greedy";  // off or greedy
-  std::string gradient = GradientMethodName(GradientMethod::kCachedFd);
+  std::string gradient = GradientMethodName(GradientMethod::kAnalytic);
   double dt_s = 1.0 / 90.0;
   std::string guidance_config;      // JSON with the Eq. 5 constants
   std::optional<double> alpha, cap_mps, cap_dps;
@@ -96,7 +96,7 @@ struct BatchArgs {
   std::string scene_path;
   int walks = 100;
   std::uint64_t seed = 1;
-  std::string gradient = GradientMethodName(GradientMethod::kGlobal);
+  std::string gradient = GradientMethodName(GradientMethod::kAnalytic);
   double dt_s = 1.0 / 90.0;
   std::string guidance_config;
   std::optional<double> alpha, cap_mps, cap_dps;

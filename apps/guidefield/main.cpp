@@ -68,7 +68,9 @@ struct GuidanceFlags {
 
 template <typename Args>
 void AddGuidanceOptions(CLI::App* command, Args* args, GuidanceFlags* flags) {
-  command->add_option("--gradient", args->gradient, "gradient method")->check(CLI::IsMember(gf::cli::GradientMethodChoices()));
+  command->add_option("--gradient", args->gradient, "gradient method")
+      ->capture_default_str()
+      ->check(CLI::IsMember(gf::cli::GradientMethodChoices()));
   command->add_option("--dt", args->dt_s, "time step in seconds (default 1/90)");
   command->add_option("--guidance-config", args->guidance_config,
                       "JSON with alpha, gain_x, gain_y, gain_theta, max_correction_mps, max_correction_dps");
@@ -173,6 +175,7 @@ int main(int argc, char** argv) {
   compare->add_option("--walks", compare_args.walks, "random walks in the batch")->check(CLI::Range(1, 100000));
   compare->add_option("--seed", compare_args.seed, "seed of the walks");
   compare->add_option("--gradient", compare_args.gradient, "field source of every planner")
+      ->capture_default_str()
       ->check(CLI::IsMember(gf::cli::GradientMethodChoices()));
   compare->add_option("--alpha", compare_args.alpha, "greedy guidance's alpha (default 20, see docs/guidance.md)");
   gf::LookaheadOptions& planning = compare_args.planning;
@@ -197,7 +200,7 @@ int main(int argc, char** argv) {
   optimize->add_option("--scene", optimize_args.scene_path, "scene.json")->required();
   optimize->add_option("--scenario", optimize_args.scenario, "scene1, scene2, or a CSV with columns t,vx,vy,omega");
   optimize->add_option("--start", optimize_args.start, "start pose X,Y,THETA of a CSV scenario");
-  optimize->add_option("--gradient", optimize_args.gradient, "field source")->check(CLI::IsMember(gf::cli::GradientMethodChoices()));
+  optimize->add_option("--gradient", optimize_args.gradient, "field source")->capture_default_str()->check(CLI::IsMember(gf::cli::GradientMethodChoices()));
   optimize->add_option("--end-tolerance", optimize_args.end_tolerance_m, "how near the input's own end the walk must end, m");
   optimize->add_option("--cache", optimize_args.cache_dir, "folder for the kept models (default: beside the scene)");
   optimize->add_option("--out", optimize_args.out_dir, "output folder")->required();

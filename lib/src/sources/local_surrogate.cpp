@@ -207,6 +207,9 @@ bool Enough(const LocalSurrogateOptions& options, const std::vector<CachedSample
 // The stencil evaluated where the neighbourhood is thin: the centre, the 6
 // axis points at ±radius/2 and the 8 cube corners at distance radius/2.
 constexpr std::size_t kStencilSize = 15;
+// Where the cache keeps gradients, the centre and the 6 axis points suffice:
+// 7 × 4 equations for the quadratic's 10 terms, and not coplanar.
+constexpr std::size_t kGradientStencilSize = 7;
 std::array<Pose, kStencilSize> Stencil(const Pose& p, double radius_m) {
   const double h = 0.5 * radius_m;
   const double c = h / std::sqrt(3.0);
@@ -238,15 +241,15 @@ std::array<double, 4> Embedded(const Pose& pose) {
 // gathered set holds every stored sample within the radius (it was thin), so
 // the test is exact when the tolerance is at most half the radius; otherwise
 // it answers false and the stencil is simply evaluated.
-bool StencilStored(const std::array<Pose, kStencilSize>& stencil, const std::vector<CachedSample>& samples,
+bool StencilStored(const Pose* stencil, std::size_t stencil_size, const std::vector<CachedSample>& samples,
                    double tolerance_m, double radius_m) {
   if (samples.empty() || 2.0 * tolerance_m > radius_m) return false;
   const double limit = 0.9 * tolerance_m;  // a margin for the cache's float embedding
   thread_local std::vector<std::array<double, 4>> embedded;
   embedded.clear();
   for (const CachedSample& s : samples) embedded.push_back(Embedded(s.pose));
-  for (const Pose& pose : stencil) {
-    const std::array<double, 4> e = Embedded(pose);
+  for (std::size_t n = 0; n < stencil_size; ++n) {
+    const std::array<double, 4> e = Embedded(stencil[n]);
     bool found = false;
     for (const auto& f : embedded) {
       const double d2 = (e[0] - f[0]) * (e[0] - f[0]) + (e[1] - f[1]) * (e[1] - f[1]) + (e[2] - f[2]) * (e[2] - f[2]) +
@@ -498,12 +501,13 @@ Fit FitAt(const CachedField& cache, const LocalSurrogateOptions& options, const 
   const bool enough = Enough(options, samples);
   if (!enough) {
     const std::array<Pose, kStencilSize> stencil = Stencil(p, options.radius_m);
-    if (StencilStored(stencil, samples, cache.Options().tolerance_m, options.radius_m)) {
+    const std::size_t used = cache.Options().store_gradients ? kGradientStencilSize : kStencilSize;
+    if (StencilStored(stencil.data(), used, samples, cache.Options().tolerance_m, options.radius_m)) {
       // Every stencil pose would be a cache hit on a sample already gathered:
       // nothing would be stored, and gathering again would find the same set.
-      fit.cost.cache_hits += kStencilSize;
+      fit.cost.cache_hits += used;
     } else {
-      for (const Pose& pose : stencil) fit.cost += cache.Value(pose).cost;
+      for (std::size_t s = 0; s < used; ++s) fit.cost += cache.Value(stencil[s]).cost;
       n = gather();
     }
   } else {

@@ -13,6 +13,7 @@
 
 #include "guidefield/core/error.h"
 #include "guidefield/core/units.h"
+#include "guidefield/sources/analytic_field.h"
 #include "guidefield/sources/cache.h"
 #include "guidefield/sources/direct_field.h"
 #include "guidefield/sources/finite_difference.h"
@@ -39,6 +40,8 @@ double MicrosecondsSince(Clock::time_point start) {
 struct Stack {
   std::vector<std::shared_ptr<void>> keep_alive;
   const FieldSource* source = nullptr;
+  std::size_t model_values = 0, model_bytes = 0;  // a fitted model's size
+  double model_holdout_rms = 0.0, model_holdout_gradient_error = 0.0;
   template <typename T>
   T* Own(std::shared_ptr<T> object) {
     keep_alive.push_back(object);
@@ -133,27 +136,56 @@ std::vector<Method> MakeMethods(const FieldEvaluator& field, const StudyOptions&
                        },
                        20});
   }
+  // The exact gradient from the same cast, direct at three resolutions and
+  // through a cache that keeps it.
+  for (const auto& e : resolutions) {
+    methods.push_back({GradientMethodName(GradientMethod::kAnalytic),
+                       Format("%dx%d", e->Options().view.width, e->Options().view.height),
+                       [e] {
+                         Stack s;
+                         s.source = s.Own(std::make_shared<AnalyticField>(*e));
+                         return s;
+                       },
+                       3});
+  }
+  methods.push_back({GradientMethodName(GradientMethod::kCachedAnalytic), "160x120 tol=0.005m",
+                     [e160, fingerprint160] {
+                       Stack s;
+                       auto* analytic = s.Own(std::make_shared<AnalyticField>(*e160));
+                       CacheOptions co;
+                       co.store_gradients = true;
+                       s.source = s.Own(std::make_shared<CachedField>(*analytic, fingerprint160, co));
+                       return s;
+                     },
+                     20});
   const Bounds bounds = scene.Settings().bounds;
   const ProgressCallback progress = options.progress;
   if (!options.quick) {
-    methods.push_back({GradientMethodName(GradientMethod::kGrid), "paper 40x40x36 at 0.15m/10deg, 160x120",
+    methods.push_back({GradientMethodName(GradientMethod::kGrid), "paper 40x40x36 at 0.15m/10deg 160x120",
                        [e160, bounds, fingerprint160, progress] {
                          Stack s;
                          auto* direct = s.Own(std::make_shared<DirectField>(*e160));
                          GridOptions go;
                          go.progress = progress;
                          s.source = s.Own(std::make_shared<SampledGrid>(*direct, bounds, go, fingerprint160));
+                         s.model_values = 40 * 40 * 36;
+                         s.model_bytes = s.model_values * sizeof(double);
                          return s;
                        },
                        200});
   }
   const std::vector<std::size_t> ks = options.quick ? std::vector<std::size_t>{20} : std::vector<std::size_t>{12, 20, 40};
   const std::vector<double> radii = options.quick ? std::vector<double>{0.06} : std::vector<double>{0.03, 0.06, 0.12};
-  auto local = [e160, fingerprint160](std::size_t k, double radius, RobustLoss loss) {
-    return [e160, fingerprint160, k, radius, loss] {
+  // Surrogate L over a cache of values only (fd: its gradient from the
+  // quadratic fitted to values) or of values and exact gradients.
+  auto local = [e160, fingerprint160](std::size_t k, double radius, RobustLoss loss, bool gradients = false) {
+    return [e160, fingerprint160, k, radius, loss, gradients] {
       Stack s;
-      auto* direct = s.Own(std::make_shared<DirectField>(*e160));
-      auto* cache = s.Own(std::make_shared<CachedField>(*direct, fingerprint160));
+      const FieldSource* base = gradients ? static_cast<const FieldSource*>(s.Own(std::make_shared<AnalyticField>(*e160)))
+                                          : s.Own(std::make_shared<DirectField>(*e160));
+      CacheOptions co;
+      co.store_gradients = gradients;
+      auto* cache = s.Own(std::make_shared<CachedField>(*base, fingerprint160, co));
       LocalSurrogateOptions lo;
       lo.neighbours = k;
       lo.radius_m = radius;
@@ -169,36 +201,57 @@ std::vector<Method> MakeMethods(const FieldEvaluator& field, const StudyOptions&
     }
   }
   methods.push_back({GradientMethodName(GradientMethod::kLocal), "no robust loss k=20 r=0.06m", local(20, 0.06, RobustLoss::kNone), 20});
+  for (double r : radii) {
+    methods.push_back({GradientMethodName(GradientMethod::kLocal), Format("with gradients huber k=20 r=%.3gm", r),
+                       local(20, r, RobustLoss::kHuber, true), 20});
+  }
   // The global surrogate: the adaptive default, and each number of levels
   // from the default coarse grid (1: the coarse level alone).
   const int sample_count = options.quick ? 3000 : options.global_samples;
   const std::uint64_t seed = options.seed;
+  // Samples with exact gradients; the values-only fit drops the gradients.
   auto samples = std::make_shared<std::vector<CachedSample>>();
-  auto global = [=](int max_levels, double tolerance) {
+  auto global = [=](int max_levels, double tolerance, bool gradients) {
     return [=] {
       Stack s;
       if (samples->empty()) {
-        DirectField direct(*e160);
-        CachedField cache(direct, fingerprint160);
-        *samples = SampleField(cache, RandomWalkablePoses(e160->GetScene(), e160->GetRaycaster(), sample_count, seed),
-                               "global surrogate samples", progress);
+        AnalyticField analytic(*e160);
+        CacheOptions co;
+        co.store_gradients = true;
+        CachedField cache(analytic, fingerprint160, co);
+        *samples = SampleFieldWithGradients(
+            cache, RandomWalkablePoses(e160->GetScene(), e160->GetRaycaster(), sample_count, seed),
+            "global surrogate samples", progress);
+      }
+      std::vector<CachedSample> values_only;
+      if (!gradients) {
+        for (const CachedSample& sample : *samples) values_only.emplace_back(sample.pose, sample.phi);
       }
       GlobalSurrogateOptions go;
       go.max_levels = max_levels;
       go.tolerance = tolerance;
       go.seed = seed;
+      GlobalFitReport report;
       s.source = s.Own(std::make_shared<GlobalSurrogate>(
-          GlobalSurrogate::Fit(*samples, bounds, go, fingerprint160)));
+          GlobalSurrogate::Fit(gradients ? *samples : values_only, bounds, go, fingerprint160, &report)));
+      s.model_values = report.control_values;
+      s.model_bytes = report.bytes;
+      s.model_holdout_rms = report.holdout_rms;
+      s.model_holdout_gradient_error = report.holdout_gradient_error;
       return s;
     };
   };
   const GlobalSurrogateOptions defaults;
-  methods.push_back({GradientMethodName(GradientMethod::kGlobal), Format("auto tol=%.3g", defaults.tolerance), global(defaults.max_levels, defaults.tolerance), 200});
+  methods.push_back({GradientMethodName(GradientMethod::kGlobal),
+                     Format("adaptive values+gradients tol=%.3g", defaults.tolerance),
+                     global(defaults.max_levels, defaults.tolerance, true), 200});
+  methods.push_back({GradientMethodName(GradientMethod::kGlobal), Format("adaptive values only tol=%.3g", defaults.tolerance),
+                     global(defaults.max_levels, defaults.tolerance, false), 200});
   for (int levels = 1; levels <= (options.quick ? 1 : defaults.max_levels); ++levels) {
     methods.push_back({GradientMethodName(GradientMethod::kGlobal),
-                       Format("levels<=%d from %.3gm/%.3gdeg tol=0", levels, defaults.coarse.spacing_m,
+                       Format("values+gradients levels<=%d from %.3gm/%.3gdeg tol=0", levels, defaults.coarse.spacing_m,
                               defaults.coarse.spacing_deg),
-                       global(levels, 0.0), 200});
+                       global(levels, 0.0, true), 200});
   }
   return methods;
 }
@@ -292,6 +345,10 @@ std::vector<StudyRow> RunGradientStudy(const FieldEvaluator& field, const Refere
     row.hard_gradient_rel_error = Median(hard_errors);
     row.low_confidence_share = reference.poses.empty() ? 0.0 : static_cast<double>(low) / reference.poses.size();
     row.build_s = build_us * 1e-6;
+    row.model_values = stack.model_values;
+    row.model_bytes = stack.model_bytes;
+    row.model_holdout_rms = stack.model_holdout_rms;
+    row.model_holdout_gradient_error = stack.model_holdout_gradient_error;
     rows.push_back(row);
     progress.Advance();
   }
@@ -320,12 +377,14 @@ void WriteStudy(const std::string& directory, const std::vector<StudyRow>& rows,
   std::ostringstream csv;
   csv.precision(6);
   csv << "method,parameters,build_s,cold_us,warm_us,evaluations,value_error,gradient_rel_error,"
-         "gradient_rel_error_p90,gradient_angle_deg,hard_gradient_rel_error,low_confidence_share,pareto\n";
+         "gradient_rel_error_p90,gradient_angle_deg,hard_gradient_rel_error,low_confidence_share,pareto,"
+         "model_values,model_bytes,model_holdout_rms,model_holdout_gradient_error\n";
   for (const StudyRow& r : rows) {
     csv << r.method << ",\"" << r.parameters << "\"," << r.build_s << ',' << r.cold_us << ',' << r.warm_us << ','
         << r.evaluations << ',' << r.value_error << ',' << r.gradient_rel_error << ',' << r.gradient_rel_error_p90
         << ',' << r.gradient_angle_deg << ',' << r.hard_gradient_rel_error << ',' << r.low_confidence_share << ','
-        << (r.pareto ? 1 : 0) << '\n';
+        << (r.pareto ? 1 : 0) << ',' << r.model_values << ',' << r.model_bytes << ',' << r.model_holdout_rms << ','
+        << r.model_holdout_gradient_error << '\n';
   }
   write("gradients.csv", csv.str());
   std::ostringstream detail_csv;
@@ -339,25 +398,37 @@ void WriteStudy(const std::string& directory, const std::vector<StudyRow>& rows,
                << m.confidence << '\n';
   }
   write("gradients_detail.csv", detail_csv.str());
-  // One series per method; the Pareto front as a line through its rows.
+  // Four panels: warm and cold time against the median error on open and
+  // on hard poses, one series per method; the Pareto front (warm, open) as a
+  // line through its rows. The parameters column holds no commas.
   std::ostringstream gp;
   gp << "# Re-plot with: gnuplot gradients.gp (reads gradients.csv)\n"
         "set datafile separator ','\n"
         "set logscale xy\n"
-        "set xlabel 'warm time per gradient (us, log)'\n"
-        "set ylabel 'median relative gradient error, open poses (log)'\n"
         "set key outside right top\n"
         "set grid\n"
-        "methods = 'direct-fd forward-fd ridders cached-fd grid local global'\n"
-        "plot_chart(term, out) = 0\n";
-  const char* body =
-      "plot for [m in methods] 'gradients.csv' using ($5 > 0 ? $5 : 1/0):(strcol(1) eq m && $8 > 0 ? $8 : 1/0) "
-      "with points pointsize 1.5 title m, \\\n"
-      "     '< (head -n 1 gradients.csv; tail -n +2 gradients.csv | awk -F, \"\\$NF==1\" | sort -t, -k5 -g)' "
-      "using 5:8 with linespoints lw 2 lc rgb 'black' pt 6 ps 2.2 title 'Pareto front'\n";
-  gp << "set terminal svg size 1000,650 dynamic font 'Helvetica,13'\nset output 'gradients.svg'\n"
-     << "set title 'Gradients of Phi: speed against accuracy'\n" << body
-     << "set terminal pngcairo size 1000,650 font 'Helvetica,12'\nset output 'gradients.png'\nreplot\n";
+        "methods = 'direct-fd forward-fd ridders cached-fd grid local global analytic cached-analytic'\n";
+  auto panel = [](int time_column, int error_column, const char* xlabel, const char* ylabel, bool front) {
+    std::ostringstream p;
+    p << "set xlabel '" << xlabel << "'\nset ylabel '" << ylabel << "'\n"
+      << "plot for [m in methods] 'gradients.csv' using ($" << time_column << " > 0 ? $" << time_column
+      << " : 1/0):(strcol(1) eq m && $" << error_column << " > 0 ? $" << error_column
+      << " : 1/0) with points pointsize 1.3 title m";
+    if (front) {
+      p << ", \\\n     '< (head -n 1 gradients.csv; tail -n +2 gradients.csv | awk -F, \"\\$13==1\" | sort -t, -k5 -g)' "
+           "using 5:8 with linespoints lw 2 lc rgb 'black' pt 6 ps 2 title 'Pareto front'";
+    }
+    p << "\n";
+    return p.str();
+  };
+  const std::string body = "set multiplot layout 2,2 title 'Gradients of Phi: speed against accuracy'\n" +
+                           panel(5, 8, "warm time per gradient (us)", "median rel. error, open poses", true) +
+                           panel(4, 8, "cold time per gradient (us)", "median rel. error, open poses", false) +
+                           panel(5, 11, "warm time per gradient (us)", "median rel. error, hard poses", false) +
+                           panel(4, 11, "cold time per gradient (us)", "median rel. error, hard poses", false) +
+                           "unset multiplot\n";
+  gp << "set terminal svg size 1500,1000 dynamic font 'Helvetica,12'\nset output 'gradients.svg'\n" << body
+     << "set terminal pngcairo size 1500,1000 font 'Helvetica,11'\nset output 'gradients.png'\n" << body;
   RunGnuplot(directory, "gradients", gp.str());
 }
 

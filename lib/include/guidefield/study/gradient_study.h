@@ -51,6 +51,11 @@ struct StudyRow {
   double gradient_angle_deg = 0.0;         // median, open poses
   double hard_gradient_rel_error = 0.0;    // median, hard poses
   double low_confidence_share = 0.0;       // share of answers not kExact/kHigh
+  // For fitted models (grid, global): stored values and bytes, and the
+  // global fit's own held-out RMS value error and median relative gradient
+  // error (GlobalFitReport); 0 where the method has no model.
+  std::size_t model_values = 0, model_bytes = 0;
+  double model_holdout_rms = 0.0, model_holdout_gradient_error = 0.0;
   bool pareto = false;                     // no other row is both faster (warm) and more accurate
 };
 
