@@ -19,6 +19,7 @@
 #include "guidefield/planners/guidance.h"
 #include "guidefield/planners/lookahead.h"
 #include "guidefield/scenes/bathhouse.h"
+#include "guidefield/sources/analytic_field.h"
 #include "guidefield/sources/sampling.h"
 #include "guidefield/store/fingerprint.h"
 
@@ -77,6 +78,16 @@ void BM_Step_Greedy(benchmark::State& state) {
   StepAlongWalks(state, greedy);
 }
 
+// The same greedy step on the exact gradient: one 160 × 120 cast with its
+// gradient per step (the default source of `simulate` and `batch`).
+void BM_Step_GreedyAnalytic(benchmark::State& state) {
+  gf::GuidanceOptions options;
+  options.alpha = 20.0;
+  const gf::AnalyticField analytic(*Get().field);
+  gf::GreedyGuidance greedy(analytic, options);
+  StepAlongWalks(state, greedy);
+}
+
 void BM_Step_PlannedCeres(benchmark::State& state) {
   gf::LookaheadPlanner planner(*Get().global, {});
   StepAlongWalks(state, planner);
@@ -92,6 +103,7 @@ void BM_Step_PlannedSampling(benchmark::State& state) {
 }  // namespace
 
 BENCHMARK(BM_Step_Greedy)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Step_GreedyAnalytic)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Step_PlannedCeres)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Step_PlannedSampling)->Unit(benchmark::kMicrosecond);
 BENCHMARK_MAIN();

@@ -3,8 +3,8 @@
 //   guidefield_example_evaluate scene.json X Y THETA [METHOD]
 //
 // X, Y in metres, THETA in degrees (counter-clockwise from +x); METHOD is the
-// name of a gf::GradientMethod ("direct-fd" by default: a central difference
-// by ray casting, six evaluations). Uses only the installed public API:
+// name of a gf::GradientMethod ("analytic" by default: the exact gradient
+// from the same cast as Φ, one evaluation). Uses only the installed public API:
 // link guidefield::guidefield.
 #include <cmath>
 #include <cstdio>
@@ -34,14 +34,14 @@ double ParseNumber(const char* text, const char* what) {
 
 int main(int argc, char** argv) {
   if (argc < 5 || argc > 6) {
-    std::fprintf(stderr, "usage: %s scene.json X Y THETA [direct-fd|cached-fd|ridders|local|global|grid]\n",
+    std::fprintf(stderr, "usage: %s scene.json X Y THETA [analytic|cached-analytic|direct-fd|cached-fd|ridders|local|global|grid]\n",
                  argv[0]);
     return 2;
   }
   try {
     const gf::Pose pose{ParseNumber(argv[2], "X"), ParseNumber(argv[3], "Y"), ParseNumber(argv[4], "THETA")};
     // InputError "gradient method 'NAME' is unknown (known: ...)" for a bad name.
-    const gf::GradientMethod method = gf::ParseGradientMethod(argc == 6 ? argv[5] : "direct-fd");
+    const gf::GradientMethod method = gf::ParseGradientMethod(argc == 6 ? argv[5] : "analytic");
 
     // The scene (mesh, cameras, view settings) and the field over it: the
     // evaluator builds the BVH and the per-(face, camera) tables once.

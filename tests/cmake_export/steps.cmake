@@ -69,8 +69,9 @@ elseif(STEP STREQUAL "scene")
   file(REMOVE_RECURSE ${SCENE_DIR})
   must_run(${PREFIX}/bin/guidefield scene bathhouse --out ${SCENE_DIR})
 elseif(STEP STREQUAL "evaluate")
-  # Scene 1's start pose, with the default gradient and with surrogate L.
-  foreach(method direct-fd local)
+  # Scene 1's start pose, with the default (analytic) gradient, central
+  # differences and surrogate L.
+  foreach(method analytic direct-fd local)
     must_run(${CONSUMER_DIR}/evaluate_phi ${SCENE_DIR}/scene.json 3.7 4.2 225 ${method})
     expect_number("${run_out}" "phi" 0 1)
     expect_number("${run_out}" "texture" 0 43)

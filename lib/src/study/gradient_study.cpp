@@ -76,7 +76,7 @@ double Percentile(std::vector<double> values, double p) {
   return values[index];
 }
 
-std::vector<Method> MakeMethods(const FieldEvaluator& field, const StudyOptions& options,
+std::vector<Method> MakeMethods(const FieldEvaluator& field, const ReferenceSet& reference, const StudyOptions& options,
                                 std::vector<std::shared_ptr<FieldEvaluator>>* evaluators) {
   const Scene& scene = field.GetScene();
   auto at_width = [&](int width) {
@@ -210,18 +210,30 @@ std::vector<Method> MakeMethods(const FieldEvaluator& field, const StudyOptions&
   const int sample_count = options.quick ? 3000 : options.global_samples;
   const std::uint64_t seed = options.seed;
   // Samples with exact gradients; the values-only fit drops the gradients.
+  // None within kHeldOutRadiusM of a reference pose: the reference's open
+  // poses are drawn like these (RandomWalkablePoses with the same seed would
+  // give the very same poses), and a surrogate must be judged where it was
+  // not fitted.
+  constexpr double kHeldOutRadiusM = 0.1;
+  std::vector<Pose> reference_poses;
+  for (const ReferencePose& r : reference.poses) reference_poses.push_back(r.pose);
   auto samples = std::make_shared<std::vector<CachedSample>>();
   auto global = [=](int max_levels, double tolerance, bool gradients) {
     return [=] {
       Stack s;
       if (samples->empty()) {
+        std::vector<Pose> poses;
+        for (const Pose& pose : RandomWalkablePoses(e160->GetScene(), e160->GetRaycaster(), sample_count, seed)) {
+          const bool near_reference = std::any_of(reference_poses.begin(), reference_poses.end(), [&](const Pose& r) {
+            return EmbeddedDistance(pose, r) < kHeldOutRadiusM;
+          });
+          if (!near_reference) poses.push_back(pose);
+        }
         AnalyticField analytic(*e160);
         CacheOptions co;
         co.store_gradients = true;
         CachedField cache(analytic, fingerprint160, co);
-        *samples = SampleFieldWithGradients(
-            cache, RandomWalkablePoses(e160->GetScene(), e160->GetRaycaster(), sample_count, seed),
-            "global surrogate samples", progress);
+        *samples = SampleFieldWithGradients(cache, poses, "global surrogate samples", progress);
       }
       std::vector<CachedSample> values_only;
       if (!gradients) {
@@ -275,7 +287,7 @@ std::vector<StudyRow> RunGradientStudy(const FieldEvaluator& field, const Refere
                                        const StudyOptions& options, std::vector<StudyMeasurement>* detail,
                                        std::vector<std::string>* skipped) {
   std::vector<std::shared_ptr<FieldEvaluator>> evaluators;
-  const std::vector<Method> methods = MakeMethods(field, options, &evaluators);
+  const std::vector<Method> methods = MakeMethods(field, reference, options, &evaluators);
   std::vector<StudyRow> rows;
   ProgressReporter progress(options.progress, "gradient methods", methods.size());
   for (const Method& method : methods) {
