@@ -1,6 +1,8 @@
 #include "guidefield/raycast/raycaster.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <string>
 
@@ -47,52 +49,76 @@ constexpr unsigned kRayMask = 0xFFFFFFFFu;
 
 struct Raycaster::Impl {
   RTCDevice device = nullptr;
-  RTCScene scene = nullptr;
+  RTCScene occlusion_scene = nullptr;  // robust: Intersect, Occluded, Occluded16
+  RTCScene view_scene = nullptr;       // CastTileRows; may be occlusion_scene
   ~Impl() {
-    if (scene) rtcReleaseScene(scene);
+    if (view_scene && view_scene != occlusion_scene) rtcReleaseScene(view_scene);
+    if (occlusion_scene) rtcReleaseScene(occlusion_scene);
     if (device) rtcReleaseDevice(device);
   }
 };
 
-Raycaster::Raycaster(const Mesh& mesh) : impl_(std::make_unique<Impl>()) {
+namespace {
+
+// One committed scene of one triangle geometry over the shared buffers.
+RTCScene NewTriangleScene(RTCDevice device, RTCBuffer vertices, std::size_t vertex_count, RTCBuffer indices,
+                          std::size_t triangle_count, RTCSceneFlags flags) {
+  RTCScene scene = rtcNewScene(device);
+  rtcSetSceneBuildQuality(scene, RTC_BUILD_QUALITY_HIGH);
+  rtcSetSceneFlags(scene, flags);
+  RTCGeometry geometry = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
+  rtcSetGeometryBuildQuality(geometry, RTC_BUILD_QUALITY_HIGH);
+  rtcSetGeometryBuffer(geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, vertices, 0, 3 * sizeof(float),
+                       vertex_count);
+  rtcSetGeometryBuffer(geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, indices, 0, 3 * sizeof(unsigned),
+                       triangle_count);
+  rtcCommitGeometry(geometry);
+  rtcAttachGeometryByID(scene, geometry, 0);
+  rtcReleaseGeometry(geometry);
+  rtcCommitScene(scene);
+  return scene;
+}
+
+}  // namespace
+
+Raycaster::Raycaster(const Mesh& mesh, const RaycasterOptions& options) : impl_(std::make_unique<Impl>()) {
   impl_->device = rtcNewDevice(nullptr);
   if (!impl_->device) {
     throw RuntimeFailure("Embree: cannot create a device (error " +
                          std::to_string(static_cast<int>(rtcGetDeviceError(nullptr))) + ")");
   }
   rtcSetDeviceErrorFunction(impl_->device, OnEmbreeError, nullptr);
-  impl_->scene = rtcNewScene(impl_->device);
-  rtcSetSceneBuildQuality(impl_->scene, RTC_BUILD_QUALITY_HIGH);
-  rtcSetSceneFlags(impl_->scene, RTC_SCENE_FLAG_ROBUST);
 
-  RTCGeometry geometry = rtcNewGeometry(impl_->device, RTC_GEOMETRY_TYPE_TRIANGLE);
-  rtcSetGeometryBuildQuality(geometry, RTC_BUILD_QUALITY_HIGH);
+  // One copy of the mesh in Embree buffers, shared by both scenes' geometries
+  // (each holds a reference; the BVHs are per scene).
   const auto& vertices = mesh.Vertices();
   const auto& triangles = mesh.Triangles();
   // Embree reads vertices with 16-byte loads: pad the buffer by one float.
-  auto* vertex_buffer = static_cast<float*>(rtcSetNewGeometryBuffer(
-      geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), vertices.size() + 1));
-  auto* index_buffer = static_cast<unsigned*>(rtcSetNewGeometryBuffer(
-      geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), triangles.size()));
+  RTCBuffer vertex_buffer = rtcNewBuffer(impl_->device, 3 * sizeof(float) * vertices.size() + sizeof(float));
+  RTCBuffer index_buffer = rtcNewBuffer(impl_->device, 3 * sizeof(unsigned) * std::max<std::size_t>(triangles.size(), 1));
   ThrowIfEmbreeFailed("Embree: allocating the mesh buffers");
   GF_CHECK(vertex_buffer != nullptr && index_buffer != nullptr);
-  for (std::size_t v = 0; v < vertices.size(); ++v) {
-    vertex_buffer[3 * v + 0] = vertices[v].x;
-    vertex_buffer[3 * v + 1] = vertices[v].y;
-    vertex_buffer[3 * v + 2] = vertices[v].z;
+  auto* v = static_cast<float*>(rtcGetBufferData(vertex_buffer));
+  auto* f = static_cast<unsigned*>(rtcGetBufferData(index_buffer));
+  for (std::size_t k = 0; k < vertices.size(); ++k) {
+    v[3 * k + 0] = vertices[k].x;
+    v[3 * k + 1] = vertices[k].y;
+    v[3 * k + 2] = vertices[k].z;
   }
-  vertex_buffer[3 * vertices.size() + 0] = 0.0f;
-  vertex_buffer[3 * vertices.size() + 1] = 0.0f;
-  vertex_buffer[3 * vertices.size() + 2] = 0.0f;
-  for (std::size_t f = 0; f < triangles.size(); ++f) {
-    index_buffer[3 * f + 0] = triangles[f].x;
-    index_buffer[3 * f + 1] = triangles[f].y;
-    index_buffer[3 * f + 2] = triangles[f].z;
+  v[3 * vertices.size()] = 0.0f;
+  for (std::size_t k = 0; k < triangles.size(); ++k) {
+    f[3 * k + 0] = triangles[k].x;
+    f[3 * k + 1] = triangles[k].y;
+    f[3 * k + 2] = triangles[k].z;
   }
-  rtcCommitGeometry(geometry);
-  rtcAttachGeometryByID(impl_->scene, geometry, 0);
-  rtcReleaseGeometry(geometry);
-  rtcCommitScene(impl_->scene);
+  impl_->occlusion_scene = NewTriangleScene(impl_->device, vertex_buffer, vertices.size(), index_buffer,
+                                            triangles.size(), RTC_SCENE_FLAG_ROBUST);
+  impl_->view_scene = options.robust_view_cast
+                          ? impl_->occlusion_scene
+                          : NewTriangleScene(impl_->device, vertex_buffer, vertices.size(), index_buffer,
+                                             triangles.size(), RTC_SCENE_FLAG_NONE);
+  rtcReleaseBuffer(vertex_buffer);
+  rtcReleaseBuffer(index_buffer);
   ThrowIfEmbreeFailed("Embree: building the BVH");
 }
 
@@ -100,6 +126,8 @@ Raycaster::~Raycaster() = default;
 
 void Raycaster::CastTileRows(const ViewFrame& frame, int first_tile_row, int end_tile_row,
                              std::uint32_t* face_ids, float* depths) const {
+  static_assert(kTileSize == 4, "the packet is 4 × 4 rays");
+  static_assert(kNoHit == RTC_INVALID_GEOMETRY_ID, "a lane Embree does not hit keeps primID = kNoHit");
   SetTracingFloatMode();
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
@@ -108,40 +136,64 @@ void Raycaster::CastTileRows(const ViewFrame& frame, int first_tile_row, int end
   alignas(64) RTCRayHit16 packet;
   alignas(64) int valid[16];
   const int width = frame.width, height = frame.height;
-  const float ox = static_cast<float>(frame.eye.x);
-  const float oy = static_cast<float>(frame.eye.y);
-  const float oz = static_cast<float>(frame.eye.z);
+  constexpr float kInf = std::numeric_limits<float>::infinity();
+  // Embree writes only ray.tfar and the hit fields, and only for lanes that
+  // hit something: the rest of the ray is set once for all tiles.
+  {
+    const float ox = static_cast<float>(frame.eye.x);
+    const float oy = static_cast<float>(frame.eye.y);
+    const float oz = static_cast<float>(frame.eye.z);
+    for (int lane = 0; lane < 16; ++lane) {
+      packet.ray.org_x[lane] = ox;
+      packet.ray.org_y[lane] = oy;
+      packet.ray.org_z[lane] = oz;
+      packet.ray.tnear[lane] = 0.0f;
+      packet.ray.time[lane] = 0.0f;
+      packet.ray.mask[lane] = kRayMask;
+      packet.ray.id[lane] = static_cast<unsigned>(lane);
+      packet.ray.flags[lane] = 0;
+    }
+  }
+  // The pixel direction forward + a_i·right + b_j·up of ViewFrame::PixelDirection,
+  // evaluated in the same order in double (so the same floats as calling it
+  // per pixel): the column part forward + a_i·right once per tile column, the
+  // row part b_j·up once per tile row.
+  const double width_d = width, height_d = height;
   for (int tile_row = first_tile_row; tile_row < end_tile_row; ++tile_row) {
     const int j0 = tile_row * kTileSize;
+    const int rows = std::min(kTileSize, height - j0);
+    glm::dvec3 row_part[kTileSize];
+    for (int r = 0; r < kTileSize; ++r) {
+      const int j = std::min(j0 + r, height - 1);
+      const double b = (1.0 - (j + 0.5) / height_d * 2.0) * frame.half_extent_y;
+      row_part[r] = b * frame.up;
+    }
     for (int i0 = 0; i0 < width; i0 += kTileSize) {
-      for (int lane = 0; lane < 16; ++lane) {
-        const int i = i0 + lane % kTileSize, j = j0 + lane / kTileSize;
-        const bool inside = i < width && j < height;
-        valid[lane] = inside ? -1 : 0;
-        const glm::dvec3 d = frame.PixelDirection(inside ? i : 0, inside ? j : 0);
-        packet.ray.org_x[lane] = ox;
-        packet.ray.org_y[lane] = oy;
-        packet.ray.org_z[lane] = oz;
-        packet.ray.dir_x[lane] = static_cast<float>(d.x);
-        packet.ray.dir_y[lane] = static_cast<float>(d.y);
-        packet.ray.dir_z[lane] = static_cast<float>(d.z);
-        packet.ray.tnear[lane] = 0.0f;
-        packet.ray.tfar[lane] = std::numeric_limits<float>::infinity();
-        packet.ray.time[lane] = 0.0f;
-        packet.ray.mask[lane] = kRayMask;
-        packet.ray.id[lane] = static_cast<unsigned>(lane);
-        packet.ray.flags[lane] = 0;
-        packet.hit.geomID[lane] = RTC_INVALID_GEOMETRY_ID;
-        packet.hit.primID[lane] = RTC_INVALID_GEOMETRY_ID;
+      const int columns = std::min(kTileSize, width - i0);
+      glm::dvec3 column_part[kTileSize];
+      for (int c = 0; c < kTileSize; ++c) {
+        const int i = std::min(i0 + c, width - 1);
+        const double a = ((i + 0.5) / width_d * 2.0 - 1.0) * frame.half_extent_x;
+        column_part[c] = frame.forward + a * frame.right;
       }
-      rtcIntersect16(valid, impl_->scene, &context, &packet);
-      for (int lane = 0; lane < 16; ++lane) {
-        if (!valid[lane]) continue;
-        const int i = i0 + lane % kTileSize, j = j0 + lane / kTileSize;
-        const std::size_t pixel = static_cast<std::size_t>(j) * width + i;
-        const bool hit = packet.hit.geomID[lane] != RTC_INVALID_GEOMETRY_ID;
-        face_ids[pixel] = hit ? packet.hit.primID[lane] : kNoHit;
-        if (depths) depths[pixel] = hit ? packet.ray.tfar[lane] : std::numeric_limits<float>::infinity();
+      for (int r = 0; r < kTileSize; ++r) {
+        for (int c = 0; c < kTileSize; ++c) {
+          const int lane = r * kTileSize + c;
+          packet.ray.dir_x[lane] = static_cast<float>(column_part[c].x + row_part[r].x);
+          packet.ray.dir_y[lane] = static_cast<float>(column_part[c].y + row_part[r].y);
+          packet.ray.dir_z[lane] = static_cast<float>(column_part[c].z + row_part[r].z);
+          packet.ray.tfar[lane] = kInf;
+          packet.hit.geomID[lane] = RTC_INVALID_GEOMETRY_ID;
+          packet.hit.primID[lane] = RTC_INVALID_GEOMETRY_ID;
+          valid[lane] = (r < rows && c < columns) ? -1 : 0;
+        }
+      }
+      rtcIntersect16(valid, impl_->view_scene, &context, &packet);
+      // A miss leaves primID = kNoHit and tfar = +inf: copy the rows as they are.
+      for (int r = 0; r < rows; ++r) {
+        const std::size_t pixel = static_cast<std::size_t>(j0 + r) * width + i0;
+        std::memcpy(face_ids + pixel, &packet.hit.primID[r * kTileSize], columns * sizeof(std::uint32_t));
+        if (depths) std::memcpy(depths + pixel, &packet.ray.tfar[r * kTileSize], columns * sizeof(float));
       }
     }
   }
@@ -171,7 +223,7 @@ RayHit Raycaster::Intersect(const glm::dvec3& origin, const glm::dvec3& directio
   rayhit.ray.flags = 0;
   rayhit.hit.geomID = RTC_INVALID_GEOMETRY_ID;
   rayhit.hit.primID = RTC_INVALID_GEOMETRY_ID;
-  rtcIntersect1(impl_->scene, &context, &rayhit);
+  rtcIntersect1(impl_->occlusion_scene, &context, &rayhit);
   if (rayhit.hit.geomID != RTC_INVALID_GEOMETRY_ID) {
     result.face = rayhit.hit.primID;
     result.distance = rayhit.ray.tfar;
@@ -196,7 +248,7 @@ bool Raycaster::Occluded(const glm::dvec3& origin, const glm::dvec3& unit_direct
   ray.mask = kRayMask;
   ray.id = 0;
   ray.flags = 0;
-  rtcOccluded1(impl_->scene, &context, &ray);
+  rtcOccluded1(impl_->occlusion_scene, &context, &ray);
   // Embree marks an occluded ray by setting tfar to −inf.
   return ray.tfar < 0.0f;
 }
@@ -224,7 +276,7 @@ void Raycaster::Occluded16(const glm::dvec3 origins[16], const glm::dvec3 unit_d
     packet.id[lane] = static_cast<unsigned>(lane);
     packet.flags[lane] = 0;
   }
-  rtcOccluded16(valid, impl_->scene, &context, &packet);
+  rtcOccluded16(valid, impl_->occlusion_scene, &context, &packet);
   for (int lane = 0; lane < 16; ++lane) {
     occluded[lane] = (valid_in[lane] && packet.tfar[lane] < 0.0f) ? 1 : 0;
   }

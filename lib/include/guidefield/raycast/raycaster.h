@@ -1,7 +1,15 @@
 // guidefield — Embree ray casting over one mesh.
 //
-// One Embree device and one committed scene per mesh (build quality high,
-// robust flag, so that rays through shared edges do not slip through).
+// One Embree device and two committed scenes per mesh over the same vertex
+// and index buffers (one copy of the mesh, one BVH each, build quality high):
+//  - the occlusion scene, with the robust flag so that rays through shared
+//    edges do not slip through, answers Intersect, Occluded and Occluded16
+//    (walkability, the face × camera visibility table, the studies);
+//  - the view scene, without it by default, answers CastTileRows / CastView.
+//    On the reference scene the robust flag cost about 15 % of the view cast
+//    and changed about one primary ray in a million to a farther face or a
+//    miss (docs/performance.md, "The cast itself"); one pixel's face changes
+//    Φ by one pixel's weight, so the view cast takes the speed.
 // Queries on a committed scene are thread-safe; every query method here is
 // const and may be called from many threads at once. Embree errors become
 // gf::RuntimeFailure through rtcSetDeviceErrorFunction.
@@ -25,10 +33,17 @@ struct RayHit {
   double distance = 0.0;        // along the normalised direction, metres
 };
 
+struct RaycasterOptions {
+  // Robust traversal for the view cast too. When set, the view cast uses the
+  // occlusion scene and no second BVH is built (half the build time and BVH
+  // memory, about 15 % slower view casts).
+  bool robust_view_cast = false;
+};
+
 class Raycaster {
  public:
-  // Builds the BVH. Throws RuntimeFailure if Embree cannot.
-  explicit Raycaster(const Mesh& mesh);
+  // Builds the BVHs. Throws RuntimeFailure if Embree cannot.
+  explicit Raycaster(const Mesh& mesh, const RaycasterOptions& options = {});
   ~Raycaster();
   Raycaster(const Raycaster&) = delete;
   Raycaster& operator=(const Raycaster&) = delete;
