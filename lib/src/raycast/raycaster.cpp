@@ -5,6 +5,7 @@
 #include <cstring>
 #include <limits>
 #include <string>
+#include <vector>
 
 #include <embree3/rtcore.h>
 #include <pmmintrin.h>
@@ -156,44 +157,68 @@ void Raycaster::CastTileRows(const ViewFrame& frame, int first_tile_row, int end
   }
   // The pixel direction forward + a_i·right + b_j·up of ViewFrame::PixelDirection,
   // evaluated in the same order in double (so the same floats as calling it
-  // per pixel): the column part forward + a_i·right once per tile column, the
-  // row part b_j·up once per tile row.
-  const double width_d = width, height_d = height;
+  // per pixel): the column terms forward + a_i·right once per call, the row
+  // terms b_j·up once per tile row; a lane adds the two and rounds to float.
+  thread_local std::vector<double> t_columns;  // x, y, z of column i at 3i
+  t_columns.resize(3 * static_cast<std::size_t>(width + kTileSize));
+  double* const columns = t_columns.data();
+  for (int i = 0; i < width + kTileSize; ++i) {
+    const int ic = std::min(i, width - 1);  // lanes past the edge repeat the last column (not cast)
+    const double a = ((ic + 0.5) / width * 2.0 - 1.0) * frame.half_extent_x;
+    const glm::dvec3 column = frame.forward + a * frame.right;
+    columns[3 * i + 0] = column.x;
+    columns[3 * i + 1] = column.y;
+    columns[3 * i + 2] = column.z;
+  }
+  alignas(64) static constexpr int kAllValid[16] = {-1, -1, -1, -1, -1, -1, -1, -1,
+                                                    -1, -1, -1, -1, -1, -1, -1, -1};
   for (int tile_row = first_tile_row; tile_row < end_tile_row; ++tile_row) {
     const int j0 = tile_row * kTileSize;
     const int rows = std::min(kTileSize, height - j0);
-    glm::dvec3 row_part[kTileSize];
+    double row_x[kTileSize], row_y[kTileSize], row_z[kTileSize];
     for (int r = 0; r < kTileSize; ++r) {
       const int j = std::min(j0 + r, height - 1);
-      const double b = (1.0 - (j + 0.5) / height_d * 2.0) * frame.half_extent_y;
-      row_part[r] = b * frame.up;
+      const double b = (1.0 - (j + 0.5) / height * 2.0) * frame.half_extent_y;
+      const glm::dvec3 row = b * frame.up;
+      row_x[r] = row.x, row_y[r] = row.y, row_z[r] = row.z;
     }
     for (int i0 = 0; i0 < width; i0 += kTileSize) {
-      const int columns = std::min(kTileSize, width - i0);
-      glm::dvec3 column_part[kTileSize];
-      for (int c = 0; c < kTileSize; ++c) {
-        const int i = std::min(i0 + c, width - 1);
-        const double a = ((i + 0.5) / width_d * 2.0 - 1.0) * frame.half_extent_x;
-        column_part[c] = frame.forward + a * frame.right;
-      }
+      const int tile_columns = std::min(kTileSize, width - i0);
+      const double* const column = columns + 3 * i0;
       for (int r = 0; r < kTileSize; ++r) {
         for (int c = 0; c < kTileSize; ++c) {
           const int lane = r * kTileSize + c;
-          packet.ray.dir_x[lane] = static_cast<float>(column_part[c].x + row_part[r].x);
-          packet.ray.dir_y[lane] = static_cast<float>(column_part[c].y + row_part[r].y);
-          packet.ray.dir_z[lane] = static_cast<float>(column_part[c].z + row_part[r].z);
+          packet.ray.dir_x[lane] = static_cast<float>(column[3 * c + 0] + row_x[r]);
+          packet.ray.dir_y[lane] = static_cast<float>(column[3 * c + 1] + row_y[r]);
+          packet.ray.dir_z[lane] = static_cast<float>(column[3 * c + 2] + row_z[r]);
           packet.ray.tfar[lane] = kInf;
           packet.hit.geomID[lane] = RTC_INVALID_GEOMETRY_ID;
           packet.hit.primID[lane] = RTC_INVALID_GEOMETRY_ID;
-          valid[lane] = (r < rows && c < columns) ? -1 : 0;
         }
       }
-      rtcIntersect16(valid, impl_->view_scene, &context, &packet);
+      const bool full = rows == kTileSize && tile_columns == kTileSize;
+      if (!full) {
+        for (int lane = 0; lane < 16; ++lane) {
+          valid[lane] = (lane / kTileSize < rows && lane % kTileSize < tile_columns) ? -1 : 0;
+        }
+      }
+      rtcIntersect16(full ? kAllValid : valid, impl_->view_scene, &context, &packet);
       // A miss leaves primID = kNoHit and tfar = +inf: copy the rows as they are.
-      for (int r = 0; r < rows; ++r) {
-        const std::size_t pixel = static_cast<std::size_t>(j0 + r) * width + i0;
-        std::memcpy(face_ids + pixel, &packet.hit.primID[r * kTileSize], columns * sizeof(std::uint32_t));
-        if (depths) std::memcpy(depths + pixel, &packet.ray.tfar[r * kTileSize], columns * sizeof(float));
+      std::uint32_t* const ids_out = face_ids + static_cast<std::size_t>(j0) * width + i0;
+      if (full) {
+        for (int r = 0; r < kTileSize; ++r) {
+          std::memcpy(ids_out + r * width, &packet.hit.primID[r * kTileSize], kTileSize * sizeof(std::uint32_t));
+        }
+      } else {
+        for (int r = 0; r < rows; ++r) {
+          std::memcpy(ids_out + r * width, &packet.hit.primID[r * kTileSize], tile_columns * sizeof(std::uint32_t));
+        }
+      }
+      if (depths) {
+        float* const depths_out = depths + static_cast<std::size_t>(j0) * width + i0;
+        for (int r = 0; r < rows; ++r) {
+          std::memcpy(depths_out + r * width, &packet.ray.tfar[r * kTileSize], tile_columns * sizeof(float));
+        }
       }
     }
   }
