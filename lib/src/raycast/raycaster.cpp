@@ -12,7 +12,6 @@
 #include <xmmintrin.h>
 
 #include "guidefield/core/error.h"
-#include "internal/check.h"
 
 namespace gf {
 namespace {
@@ -97,8 +96,12 @@ Raycaster::Raycaster(const Mesh& mesh, const RaycasterOptions& options) : impl_(
   // Embree reads vertices with 16-byte loads: pad the buffer by one float.
   RTCBuffer vertex_buffer = rtcNewBuffer(impl_->device, 3 * sizeof(float) * vertices.size() + sizeof(float));
   RTCBuffer index_buffer = rtcNewBuffer(impl_->device, 3 * sizeof(unsigned) * std::max<std::size_t>(triangles.size(), 1));
-  ThrowIfEmbreeFailed("Embree: allocating the mesh buffers");
-  GF_CHECK(vertex_buffer != nullptr && index_buffer != nullptr);
+  if (!vertex_buffer || !index_buffer) {
+    if (vertex_buffer) rtcReleaseBuffer(vertex_buffer);
+    if (index_buffer) rtcReleaseBuffer(index_buffer);
+    ThrowIfEmbreeFailed("Embree: allocating the mesh buffers");
+    throw RuntimeFailure("Embree: allocating the mesh buffers failed");
+  }
   auto* v = static_cast<float*>(rtcGetBufferData(vertex_buffer));
   auto* f = static_cast<unsigned*>(rtcGetBufferData(index_buffer));
   for (std::size_t k = 0; k < vertices.size(); ++k) {

@@ -1,15 +1,18 @@
 // guidefield — Embree ray casting over one mesh.
 //
 // One Embree device and two committed scenes per mesh over the same vertex
-// and index buffers (one copy of the mesh, one BVH each, build quality high):
-//  - the occlusion scene, with the robust flag so that rays through shared
-//    edges do not slip through, answers Intersect, Occluded and Occluded16
-//    (walkability, the face × camera visibility table, the studies);
-//  - the view scene, without it by default, answers CastTileRows / CastView.
-//    On the reference scene the robust flag cost about 15 % of the view cast
-//    and changed about one primary ray in a million to a farther face or a
-//    miss (docs/performance.md, "The cast itself"); one pixel's face changes
-//    Φ by one pixel's weight, so the view cast takes the speed.
+// and index buffers (one copy of the mesh; a BVH each, build quality high):
+//  - the occlusion scene, with RTC_SCENE_FLAG_ROBUST so that rays through
+//    shared edges do not slip through, answers Intersect, Occluded and
+//    Occluded16 (walkability, the face × camera visibility table, studies);
+//  - the view scene, without it (unless RaycasterOptions::robust_view_cast),
+//    answers CastTileRows / CastView. On the reference scene the flag made
+//    the view cast about 10–15 % slower, and without it 66 of 138 million
+//    primary rays (0.5 per million, about one pixel in a hundred 160 × 120
+//    views) passed a shared edge to a farther face or to nothing; a leaked
+//    pixel moves Φ by one pixel's share, so the view cast takes the speed.
+//    The second BVH costs about 4 MiB and 150 ms of build on that scene
+//    (docs/performance.md, "The cast itself").
 // Queries on a committed scene are thread-safe; every query method here is
 // const and may be called from many threads at once. Embree errors become
 // gf::RuntimeFailure through rtcSetDeviceErrorFunction.
