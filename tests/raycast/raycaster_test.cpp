@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <optional>
 #include <vector>
 
@@ -216,31 +217,56 @@ TEST(RaycasterOccluded16, AgreesWithBruteForceAndWithOccluded) {
 TEST(RaycasterCastView, MatchesBruteForceInABoxRoom) {
   // Every pixel's face must be at the brute-force nearest distance (a ray
   // through a shared edge may report either neighbour, both at that distance).
+  // Both the default (non-robust) view cast and the robust one.
   const Scene scene = test::MakeBoxRoom(3, {test::Omni(1, 1, 1.5)}, test::SmallViewSettings(20, 15, 80));
   const Mesh& mesh = scene.GetMesh();
-  const Raycaster rc(mesh);
-  for (const Pose pose : {Pose{1.0, 1.0, 30.0}, Pose{2.0, 2.0, 225.0}, Pose{3.5, 1.0, 100.0}}) {
-    const ViewFrame frame = MakeViewFrame(pose, 1.5, scene.Settings().view);
-    std::vector<std::uint32_t> ids(20 * 15, 12345u);
-    rc.CastView(frame, ids.data());
-    for (int j = 0; j < 15; ++j) {
-      for (int i = 0; i < 20; ++i) {
-        const glm::dvec3 d = frame.PixelDirection(i, j);
-        const double best = NearestHit(mesh, frame.eye, d);
-        ASSERT_TRUE(std::isfinite(best));  // a closed room: every ray hits something
-        const std::uint32_t face = ids[j * 20 + i];
-        ASSERT_LT(face, mesh.FaceCount()) << i << "," << j;
-        const glm::uvec3 tri = mesh.Triangles()[face];
-        // Widen the triangle a hair so that an edge hit in float still counts.
-        const glm::dvec3 a(mesh.Vertices()[tri.x]), b(mesh.Vertices()[tri.y]), c(mesh.Vertices()[tri.z]);
-        const glm::dvec3 centre = (a + b + c) / 3.0;
-        const auto t = RayTriangle(frame.eye, d, centre + (a - centre) * 1.001, centre + (b - centre) * 1.001,
-                                   centre + (c - centre) * 1.001);
-        ASSERT_TRUE(t.has_value()) << "pixel " << i << "," << j << " reports a face its ray does not cross";
-        EXPECT_NEAR(*t, best, 1e-4 * best) << i << "," << j;
+  RaycasterOptions robust;
+  robust.robust_view_cast = true;
+  const Raycaster plain_rc(mesh), robust_rc(mesh, robust);
+  for (const Raycaster* const caster : {&plain_rc, &robust_rc}) {
+    const Raycaster& rc = *caster;
+    for (const Pose pose : {Pose{1.0, 1.0, 30.0}, Pose{2.0, 2.0, 225.0}, Pose{3.5, 1.0, 100.0}}) {
+      const ViewFrame frame = MakeViewFrame(pose, 1.5, scene.Settings().view);
+      std::vector<std::uint32_t> ids(20 * 15, 12345u);
+      rc.CastView(frame, ids.data());
+      for (int j = 0; j < 15; ++j) {
+        for (int i = 0; i < 20; ++i) {
+          const glm::dvec3 d = frame.PixelDirection(i, j);
+          const double best = NearestHit(mesh, frame.eye, d);
+          ASSERT_TRUE(std::isfinite(best));  // a closed room: every ray hits something
+          const std::uint32_t face = ids[j * 20 + i];
+          ASSERT_LT(face, mesh.FaceCount()) << i << "," << j;
+          const glm::uvec3 tri = mesh.Triangles()[face];
+          // Widen the triangle a hair so that an edge hit in float still counts.
+          const glm::dvec3 a(mesh.Vertices()[tri.x]), b(mesh.Vertices()[tri.y]), c(mesh.Vertices()[tri.z]);
+          const glm::dvec3 centre = (a + b + c) / 3.0;
+          const auto t = RayTriangle(frame.eye, d, centre + (a - centre) * 1.001, centre + (b - centre) * 1.001,
+                                     centre + (c - centre) * 1.001);
+          ASSERT_TRUE(t.has_value()) << "pixel " << i << "," << j << " reports a face its ray does not cross";
+          EXPECT_NEAR(*t, best, 1e-4 * best) << i << "," << j;
+        }
       }
     }
   }
+}
+
+TEST(RaycasterCastView, AnyTileRowSplitGivesTheSameBits) {
+  // The thread split hands out tile rows in any grouping and order: casting
+  // them one by one, backwards, must give the whole view's ids and depths
+  // bit for bit (a width and height that leave partial tiles).
+  const Scene scene = test::MakeBoxRoom(3, {test::Omni(1, 1, 1.5)}, test::SmallViewSettings(22, 17, 80));
+  const Raycaster rc(scene.GetMesh());
+  const ViewFrame frame = MakeViewFrame({1.2, 0.7, 40.0}, 1.5, scene.Settings().view);
+  const std::size_t n = 22 * 17;
+  std::vector<std::uint32_t> whole(n), split(n, 12345u);
+  std::vector<float> whole_depth(n), split_depth(n, -1.0f);
+  rc.CastView(frame, whole.data(), whole_depth.data());
+  for (int row = Raycaster::TileRows(17) - 1; row >= 0; --row) {
+    rc.CastTileRows(frame, row, row + 1, split.data(), split_depth.data());
+  }
+  EXPECT_EQ(whole, split);
+  EXPECT_EQ(0, std::memcmp(whole_depth.data(), split_depth.data(), n * sizeof(float)));
+  for (std::size_t p = 0; p < n; ++p) EXPECT_NE(whole[p], kNoHit) << p;  // a closed room
 }
 
 }  // namespace
