@@ -7,11 +7,11 @@
 //    Occluded16 (walkability, the face × camera visibility table, studies);
 //  - the view scene, without it (unless RaycasterOptions::robust_view_cast),
 //    answers CastTileRows / CastView. On the reference scene the flag made
-//    the view cast about 10–15 % slower, and without it 66 of 138 million
+//    the view cast 8–19 % slower, and without it 66 of 138 million
 //    primary rays (0.5 per million, about one pixel in a hundred 160 × 120
 //    views) passed a shared edge to a farther face or to nothing; a leaked
 //    pixel moves Φ by one pixel's share, so the view cast takes the speed.
-//    The second BVH costs about 4 MiB and 150 ms of build on that scene
+//    The second BVH costs about 4 MiB and 100–200 ms of build on that scene
 //    (docs/performance.md, "The cast itself").
 // Queries on a committed scene are thread-safe; every query method here is
 // const and may be called from many threads at once. Embree errors become
@@ -38,8 +38,8 @@ struct RayHit {
 
 struct RaycasterOptions {
   // Robust traversal for the view cast too. When set, the view cast uses the
-  // occlusion scene and no second BVH is built (half the build time and BVH
-  // memory, about 15 % slower view casts).
+  // occlusion scene and no second BVH is built (about a third of the build
+  // time and half the BVH memory, 8–19 % slower view casts).
   bool robust_view_cast = false;
 };
 
