@@ -1,7 +1,18 @@
 // guidefield — Embree ray casting over one mesh.
 //
-// One Embree device and one committed scene per mesh (build quality high,
-// robust flag, so that rays through shared edges do not slip through).
+// One Embree device and two committed scenes per mesh over the same vertex
+// and index buffers (one copy of the mesh; a BVH each, build quality high):
+//  - the occlusion scene, with RTC_SCENE_FLAG_ROBUST so that rays through
+//    shared edges do not slip through, answers Intersect, Occluded and
+//    Occluded16 (walkability, the face × camera visibility table, studies);
+//  - the view scene, without it (unless RaycasterOptions::robust_view_cast),
+//    answers CastTileRows / CastView. On the reference scene the flag made
+//    the view cast 8–19 % slower, and without it 66 of 138 million
+//    primary rays (0.5 per million, about one pixel in a hundred 160 × 120
+//    views) passed a shared edge to a farther face or to nothing; a leaked
+//    pixel moves Φ by one pixel's share, so the view cast takes the speed.
+//    The second BVH costs about 4 MiB and 100–200 ms of build on that scene
+//    (docs/performance.md, "The cast itself").
 // Queries on a committed scene are thread-safe; every query method here is
 // const and may be called from many threads at once. Embree errors become
 // gf::RuntimeFailure through rtcSetDeviceErrorFunction.
@@ -25,10 +36,17 @@ struct RayHit {
   double distance = 0.0;        // along the normalised direction, metres
 };
 
+struct RaycasterOptions {
+  // Robust traversal for the view cast too. When set, the view cast uses the
+  // occlusion scene and no second BVH is built (about a third of the build
+  // time and half the BVH memory, 8–19 % slower view casts).
+  bool robust_view_cast = false;
+};
+
 class Raycaster {
  public:
-  // Builds the BVH. Throws RuntimeFailure if Embree cannot.
-  explicit Raycaster(const Mesh& mesh);
+  // Builds the BVHs. Throws RuntimeFailure if Embree cannot.
+  explicit Raycaster(const Mesh& mesh, const RaycasterOptions& options = {});
   ~Raycaster();
   Raycaster(const Raycaster&) = delete;
   Raycaster& operator=(const Raycaster&) = delete;
