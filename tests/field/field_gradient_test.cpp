@@ -2,6 +2,7 @@
 // answers known without it: identities of the continuum field, and a scene
 // whose Φ_c is computed here in closed form by clipping projected triangles.
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <vector>
 
@@ -62,107 +63,109 @@ TEST(FieldGradient, NothingVisibleGivesExactlyZero) {
   EXPECT_EQ(s.gradient.d_dtheta, 0.0);
 }
 
-// The geometric terms alone (area, frustum border, silhouettes) for a
-// constant φ̃ = 1 on every face: inside a closed room every pixel sees a face
-// wherever the eye is, so the integral is constant and its derivative is 0.
-// Without the silhouette term the pillar's edges would leave a residue.
-void ExpectConstantIntegralHasZeroDerivative(const Scene& scene, const Pose& pose, int width, int height,
-                                             double tolerance_per_m) {
+// The geometric terms alone (area, frustum border, silhouettes), per pixel
+// unit, for a per-face φ̃ given by the test: the evaluator's own pieces.
+struct ViewCast {
+  ViewFrame frame;
+  std::vector<std::uint32_t> ids;
+  std::vector<float> depths;
+};
+
+ViewCast Cast(const Scene& scene, const Pose& pose, int width, int height) {
   const Raycaster raycaster(scene.GetMesh());
-  const ViewFrame frame = MakeViewFrame(pose, scene.Settings().eye_height_m,
-                                        Options(scene, width, height).view);
-  const std::size_t pixels = static_cast<std::size_t>(width) * height;
-  std::vector<std::uint32_t> ids(pixels);
-  std::vector<float> depths(pixels);
-  raycaster.CastView(frame, ids.data(), depths.data());
-  for (std::uint32_t id : ids) ASSERT_NE(id, kNoHit);
-  std::vector<float> normals;
-  for (const glm::dvec3& n : scene.GetMesh().FaceNormals()) {
-    normals.insert(normals.end(), {float(n.x), float(n.y), float(n.z)});
+  ViewCast cast;
+  cast.frame = MakeViewFrame(pose, scene.Settings().eye_height_m, Options(scene, width, height).view);
+  cast.ids.resize(static_cast<std::size_t>(width) * height);
+  cast.depths.resize(cast.ids.size());
+  raycaster.CastView(cast.frame, cast.ids.data(), cast.depths.data());
+  return cast;
+}
+
+std::array<double, 3> GeometricTerms(const Scene& scene, const ViewCast& cast, const std::vector<float>& phi_tilde) {
+  const Mesh& mesh = scene.GetMesh();
+  std::vector<float> normals, centres;
+  for (const glm::dvec3& n : mesh.FaceNormals()) normals.insert(normals.end(), {float(n.x), float(n.y), float(n.z)});
+  for (const glm::dvec3& c : mesh.FaceCentres()) centres.insert(centres.end(), {float(c.x), float(c.y), float(c.z)});
+  // The faces seen, with their pixel counts (checked against a plain count)
+  // and the area term's sums.
+  std::vector<std::uint32_t> counts_by_face(mesh.FaceCount(), 0), faces, counts;
+  std::vector<std::uint64_t> seen((mesh.FaceCount() + 63) / 64, 0);
+  std::vector<detail::FacePixelSums> sums(mesh.FaceCount());
+  const std::size_t misses = detail::CountFacePixels(cast.frame, cast.ids.data(), cast.depths.data(),
+                                                     counts_by_face.data(), seen.data(), sums.data());
+  std::size_t plain_misses = 0;
+  std::vector<std::uint32_t> plain(mesh.FaceCount(), 0);
+  for (std::uint32_t id : cast.ids) {
+    if (id == kNoHit) {
+      ++plain_misses;
+    } else {
+      ++plain[id];
+    }
   }
-  std::vector<float> ones(scene.GetMesh().FaceCount(), 1.0f);
-  std::vector<float> centres;
-  for (const glm::dvec3& c : scene.GetMesh().FaceCentres()) centres.insert(centres.end(), {float(c.x), float(c.y), float(c.z)});
-  std::vector<std::uint32_t> all_faces(scene.GetMesh().FaceCount());
-  for (std::size_t k = 0; k < all_faces.size(); ++k) all_faces[k] = static_cast<std::uint32_t>(k);
-  std::vector<detail::FaceTerms> terms(all_faces.size());
-  detail::PrepareFaceTerms(ones.data(), normals.data(), centres.data(), frame.eye, all_faces.data(), all_faces.size(),
-                           terms.data());
+  EXPECT_EQ(misses, plain_misses);
+  EXPECT_EQ(counts_by_face, plain);
+  for (std::uint32_t k = 0; k < mesh.FaceCount(); ++k) {
+    EXPECT_EQ((seen[k >> 6] >> (k & 63)) & 1u, counts_by_face[k] ? 1u : 0u);
+    if (counts_by_face[k]) {
+      faces.push_back(k);
+      counts.push_back(counts_by_face[k]);
+    }
+  }
+  std::vector<detail::FaceTerms> terms(mesh.FaceCount());
+  detail::PrepareFaceTerms(phi_tilde.data(), normals.data(), centres.data(), cast.frame.eye, faces.data(),
+                           faces.size(), terms.data());
   detail::ViewGradientInput input;
-  input.frame = &frame;
-  input.face_ids = ids.data();
-  input.depths = depths.data();
+  input.frame = &cast.frame;
+  input.face_ids = cast.ids.data();
+  input.depths = cast.depths.data();
   input.face_normals = normals.data();
   input.textures = 1;
   input.terms[0] = terms.data();
-  double sums[3 * detail::kMaxGradientTextures] = {};
-  detail::AccumulateViewGradient(input, 0, height, sums);
-  EXPECT_NEAR(sums[0] / pixels, 0.0, tolerance_per_m) << "x";
-  EXPECT_NEAR(sums[1] / pixels, 0.0, tolerance_per_m) << "y";
-  // Yaw: the area term Σ 3a and the border flux cancel by the divergence
-  // theorem, here exactly (to rounding) since both sides are symmetric sums.
-  // (Float rounding of terms of size ~W: 1e−6.)
-  EXPECT_NEAR(sums[2] / pixels, 0.0, 1e-6) << "theta";
+  double out[3 * detail::kMaxGradientTextures] = {};
+  detail::AddAreaTerm(cast.frame, faces.data(), counts.data(), faces.size(), sums.data(), 1, input.terms, out);
+  detail::AccumulateBoundaryTerms(input, 0, cast.frame.height, out);
+  const double pixels = static_cast<double>(cast.ids.size());
+  return {out[0] / pixels, out[1] / pixels, out[2] / pixels};
 }
 
+// For a constant φ̃ = 1 on every face inside a closed room every pixel sees
+// a face wherever the eye is, so the integral is constant and its
+// derivative is 0.
 TEST(FieldGradient, ConstantQualityInAClosedRoomHasZeroGradient) {
   // The room is 4 m; the scale of one term is ~3/distance ≈ 1 per metre, so
   // 0.02 per metre is 2 % of it. The pillar (2.6–3.0 m) is in view.
   const Scene room = test::MakeBoxRoom(4, {Omni(2.0, 2.0, 1.6)}, test::SmallViewSettings(64, 48, 70.0));
+  const std::vector<float> ones(room.GetMesh().FaceCount(), 1.0f);
   for (const Pose& pose : {Pose{1.0, 1.0, 45.0}, Pose{1.2, 2.2, 10.0}, Pose{3.5, 1.0, 110.0}}) {
-    ExpectConstantIntegralHasZeroDerivative(room, pose, 320, 240, 0.02);
+    const ViewCast cast = Cast(room, pose, 320, 240);
+    for (std::uint32_t id : cast.ids) ASSERT_NE(id, kNoHit);
+    const std::array<double, 3> g = GeometricTerms(room, cast, ones);
+    EXPECT_NEAR(g[0], 0.0, 0.02) << "x";
+    EXPECT_NEAR(g[1], 0.0, 0.02) << "y";
+    // Yaw: the area term Σ 3a and the border flux cancel by the divergence
+    // theorem, here exactly up to float rounding of terms of size ~W (1e−6),
+    // since both sides are symmetric sums.
+    EXPECT_NEAR(g[2], 0.0, 1e-6) << "theta";
   }
 }
 
 TEST(FieldGradient, SilhouetteTermIsNeededForTheIdentity) {
-  // The same identity with the pillar's silhouettes: dropping the term (by
-  // making every depth jump look like one surface) breaks it. Checked by
-  // brute force: the residue without it exceeds the tolerance above.
-  const Scene room = test::MakeBoxRoom(4, {Omni(2.0, 2.0, 1.6)}, test::SmallViewSettings(64, 48, 70.0));
-  const Pose pose{1.0, 1.0, 45.0};  // the pillar at 2.6–3.0 in the middle of the view
-  const Raycaster raycaster(room.GetMesh());
-  const ViewFrame frame = MakeViewFrame(pose, room.Settings().eye_height_m, Options(room, 320, 240).view);
-  std::vector<std::uint32_t> ids(320 * 240);
-  std::vector<float> depths(320 * 240);
-  raycaster.CastView(frame, ids.data(), depths.data());
-  std::vector<float> normals;
-  for (const glm::dvec3& n : room.GetMesh().FaceNormals()) normals.insert(normals.end(), {float(n.x), float(n.y), float(n.z)});
-  std::vector<float> ones(room.GetMesh().FaceCount(), 1.0f);
-  std::vector<float> centres;
-  for (const glm::dvec3& c : room.GetMesh().FaceCentres()) centres.insert(centres.end(), {float(c.x), float(c.y), float(c.z)});
-  std::vector<std::uint32_t> all_faces(room.GetMesh().FaceCount());
-  for (std::size_t k = 0; k < all_faces.size(); ++k) all_faces[k] = static_cast<std::uint32_t>(k);
-  std::vector<detail::FaceTerms> terms(all_faces.size());
-  auto prepare = [&](const std::vector<float>& phi) {
-    detail::PrepareFaceTerms(phi.data(), normals.data(), centres.data(), frame.eye, all_faces.data(),
-                             all_faces.size(), terms.data());
-  };
-  prepare(ones);
-  detail::ViewGradientInput input;
-  input.frame = &frame;
-  input.face_ids = ids.data();
-  input.depths = depths.data();
-  input.face_normals = normals.data();
-  input.textures = 1;
-  input.terms[0] = terms.data();
-  double with[3 * detail::kMaxGradientTextures] = {};
-  detail::AccumulateViewGradient(input, 0, 240, with);
   // φ̃ = 1 on the walls only (0 on the pillar): the walls' visible area now
   // changes as the pillar's silhouette sweeps over them, and only the
-  // silhouette term carries that change.
-  std::size_t pillar_pixels = 0;
+  // silhouette term carries that change. A real signal, twice the
+  // identity's tolerance, which the pillar's own terms cancel.
+  const Scene room = test::MakeBoxRoom(4, {Omni(2.0, 2.0, 1.6)}, test::SmallViewSettings(64, 48, 70.0));
+  const ViewCast cast = Cast(room, {1.0, 1.0, 45.0}, 320, 240);  // the pillar in the middle of the view
   const std::size_t room_faces = 6 * 4 * 4 * 2;
+  std::size_t pillar_pixels = 0;
+  for (std::uint32_t id : cast.ids) pillar_pixels += id >= room_faces ? 1 : 0;
+  ASSERT_GT(pillar_pixels, 1000u);
   std::vector<float> room_only(room.GetMesh().FaceCount(), 1.0f);
   for (std::size_t k = room_faces; k < room_only.size(); ++k) room_only[k] = 0.0f;
-  for (std::uint32_t id : ids) pillar_pixels += id >= room_faces ? 1 : 0;
-  ASSERT_GT(pillar_pixels, 1000u);
-  prepare(room_only);
-  double walls[3 * detail::kMaxGradientTextures] = {};
-  detail::AccumulateViewGradient(input, 0, 240, walls);
-  // A real signal, twice the identity's tolerance, which the pillar's own
-  // terms cancel.
-  EXPECT_GT(std::hypot(walls[0], walls[1]) / (320.0 * 240.0), 0.04);
-  EXPECT_LT(std::hypot(with[0], with[1]) / (320.0 * 240.0), 0.02);
+  const std::array<double, 3> walls = GeometricTerms(room, cast, room_only);
+  const std::array<double, 3> all = GeometricTerms(room, cast, std::vector<float>(room_only.size(), 1.0f));
+  EXPECT_GT(std::hypot(walls[0], walls[1]), 0.04);
+  EXPECT_LT(std::hypot(all[0], all[1]), 0.02);
 }
 
 // ---- a scene with Φ_c in closed form --------------------------------------------

@@ -47,6 +47,7 @@ struct FieldEvaluator::Workspace::Buffers {
   std::vector<float> depths;
   std::vector<float> phi_tilde[detail::kMaxGradientTextures];
   std::vector<detail::FaceTerms> face_terms[detail::kMaxGradientTextures];
+  std::vector<detail::FacePixelSums> face_pixel_sums;  // zero between calls
   std::vector<double> gradient_chunk_sums;
 };
 
@@ -177,15 +178,11 @@ void FieldEvaluator::EvaluateImpl(const Pose& pose, const GradientRequest* reque
   // is deterministic whatever the casting threads did, and walks the quality
   // table forwards, as the memory prefetcher likes (measured: 1.3x faster
   // kernel than pixel order).
-  std::size_t outside = 0;
-  for (const std::uint32_t face : b.face_ids) {
-    if (face == kNoHit) {
-      ++outside;
-      continue;
-    }
-    ++b.pixels_per_face[face];
-    b.seen_bits[face >> 6] |= std::uint64_t(1) << (face & 63);
-  }
+  // With a gradient, the area term's per-face sums in the same pass.
+  if (request && b.face_pixel_sums.size() != table_->FaceCount()) b.face_pixel_sums.assign(table_->FaceCount(), {});
+  const std::size_t outside =
+      detail::CountFacePixels(frame, b.face_ids.data(), request ? b.depths.data() : nullptr, b.pixels_per_face.data(),
+                              b.seen_bits.data(), request ? b.face_pixel_sums.data() : nullptr);
   for (std::size_t word = 0; word < b.seen_bits.size(); ++word) {
     std::uint64_t bits = b.seen_bits[word];
     b.seen_bits[word] = 0;
@@ -265,7 +262,8 @@ void FieldEvaluator::AddGradients(const ViewFrame& frame, const GradientRequest&
     input.terms[s] = b.face_terms[s].data();
   }
 
-  // Area, frustum and silhouette terms, per pixel, in fixed row chunks.
+  // Area term, per face; frustum and silhouette terms, per border pixel and
+  // neighbouring pair, in fixed row chunks.
   const int height = frame.height;
   const int chunks = (height + kGradientRowsPerChunk - 1) / kGradientRowsPerChunk;
   constexpr int kStride = 3 * detail::kMaxGradientTextures;
@@ -273,11 +271,14 @@ void FieldEvaluator::AddGradients(const ViewFrame& frame, const GradientRequest&
   ForEach(chunks, [&](int begin, int end) {
     for (int chunk = begin; chunk < end; ++chunk) {
       const int row_begin = chunk * kGradientRowsPerChunk;
-      detail::AccumulateViewGradient(input, row_begin, std::min(height, row_begin + kGradientRowsPerChunk),
-                                     b.gradient_chunk_sums.data() + static_cast<std::size_t>(chunk) * kStride);
+      detail::AccumulateBoundaryTerms(input, row_begin, std::min(height, row_begin + kGradientRowsPerChunk),
+                                      b.gradient_chunk_sums.data() + static_cast<std::size_t>(chunk) * kStride);
     }
   });
   double geometric[kStride] = {};
+  detail::AddAreaTerm(frame, b.faces_seen.data(), b.weights.data(), b.faces_seen.size(), b.face_pixel_sums.data(),
+                      slots, input.terms, geometric);
+  for (const std::uint32_t face : b.faces_seen) b.face_pixel_sums[face] = {};  // zero for the next call
   for (int chunk = 0; chunk < chunks; ++chunk) {
     for (int k = 0; k < kStride; ++k) geometric[k] += b.gradient_chunk_sums[static_cast<std::size_t>(chunk) * kStride + k];
   }

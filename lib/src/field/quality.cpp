@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include <glm/geometric.hpp>
+#include <xmmintrin.h>
 #include <tbb/parallel_for.h>
 
 #include "fast_acos.h"
@@ -14,6 +15,15 @@ namespace {
 
 // Below this length (metres) a direction between two points is undefined.
 constexpr double kDegenerateLengthM = 1e-12;
+
+// Squared lengths below this (m²) are a point on top of another, in float.
+constexpr float kDegenerateLength2 = 1e-20f;
+
+// 1/√x for x > 0: the processor's estimate refined by one Newton step.
+inline float InverseSqrt(float x) {
+  const float estimate = _mm_cvtss_f32(_mm_rsqrt_ss(_mm_set_ss(x)));
+  return estimate * (1.5f - 0.5f * x * estimate * estimate);
+}
 
 // Weight marking an invisible (face, camera) pair in the table.
 constexpr float kInvisibleWeight = -1.0f;
@@ -112,27 +122,47 @@ void QualityTable::QualityAndEyeGradient(const glm::dvec3& viewpoint, std::size_
   const float camera_x = camera_x_[camera], camera_y = camera_y_[camera], camera_z = camera_z_[camera];
   const float c_invisible = static_cast<float>(c_invisible_);
   double gx = 0.0, gy = 0.0;
+  const glm::vec3 eye(viewpoint);
+  // The faces come in index order but sparse: fetch their table entries and
+  // centres a few faces ahead, as the value kernel does (the table is
+  // faces × cameras floats, far beyond the caches).
+  constexpr std::size_t kPrefetchDistance = 8;
   for (std::size_t n = 0; n < face_count; ++n) {
+    if (n + kPrefetchDistance < face_count) {
+      const std::size_t ahead = faces[n + kPrefetchDistance];
+      _mm_prefetch(reinterpret_cast<const char*>(weights_.data() + ahead * padded_cameras_ + camera), _MM_HINT_T0);
+      _mm_prefetch(reinterpret_cast<const char*>(face_centres_f_.data() + 3 * ahead), _MM_HINT_T0);
+    }
     const std::uint32_t face = faces[n];
     const float w = weights_[face * padded_cameras_ + camera];
     if (w < 0.0f) {
       phi_tilde[face] = 0.0f;
       continue;
     }
-    const glm::dvec3 to_face_v = face_centres_[face] - viewpoint;
-    const double length_v = glm::length(to_face_v);
-    const glm::vec3 b(length_v > kDegenerateLengthM ? to_face_v / length_v : -face_normals_[face]);
-    const glm::vec3 to_face(face_centres_f_[3 * face] - camera_x, face_centres_f_[3 * face + 1] - camera_y,
-                            face_centres_f_[3 * face + 2] - camera_z);
-    const glm::vec3 a = to_face / std::sqrt(glm::dot(to_face, to_face));
+    const glm::vec3 centre(face_centres_f_[3 * face], face_centres_f_[3 * face + 1], face_centres_f_[3 * face + 2]);
+    const glm::vec3 to_face_v = centre - eye;
+    const float length2_v = glm::dot(to_face_v, to_face_v);
+    if (!(length2_v > kDegenerateLength2)) {
+      // The eye on the face centre: seen head-on (−n), no direction to move.
+      phi_tilde[face] = Quality(face, camera, viewpoint) - c_invisible_;
+      continue;
+    }
+    // Reciprocal square roots refined by one Newton step (relative error
+    // ~1e−7) instead of square roots and divisions: this loop is latency
+    // bound, one face after another.
+    const float inverse_length_v = InverseSqrt(length2_v);
+    const glm::vec3 b = to_face_v * inverse_length_v;
+    const glm::vec3 to_face(centre.x - camera_x, centre.y - camera_y, centre.z - camera_z);
+    const glm::vec3 a = to_face * InverseSqrt(glm::dot(to_face, to_face));
     const float cosine = glm::dot(a, b);
     const float angle = detail::AngleBetweenUnit(cosine, glm::dot(a - b, a - b), glm::dot(a + b, a + b));
     phi_tilde[face] = angle * w - c_invisible;
-    const float sine = glm::length(glm::cross(a, b));
+    const glm::vec3 normal_to_both = glm::cross(a, b);
+    const float sine2 = glm::dot(normal_to_both, normal_to_both);
     // Below this the direction of steepest ascent is lost in rounding: the cusp.
-    constexpr float kCuspSine = 1e-6f;
-    if (!(sine > kCuspSine) || !(length_v > kDegenerateLengthM)) continue;
-    const glm::vec3 ascent = (a - cosine * b) * (w / (static_cast<float>(length_v) * sine));
+    constexpr float kCuspSine2 = 1e-12f;
+    if (!(sine2 > kCuspSine2)) continue;
+    const glm::vec3 ascent = (a - cosine * b) * (w * inverse_length_v * InverseSqrt(sine2));
     gx += static_cast<double>(ascent.x) * weights[n];
     gy += static_cast<double>(ascent.y) * weights[n];
   }

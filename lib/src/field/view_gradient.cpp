@@ -35,6 +35,66 @@ bool OnNearPlane(const glm::vec3& n_near, const glm::vec3& d_near, float t_near,
 
 }  // namespace
 
+std::size_t CountFacePixels(const ViewFrame& frame, const std::uint32_t* face_ids, const float* depths,
+                            std::uint32_t* pixels_per_face, std::uint64_t* seen_bits, FacePixelSums* sums_by_face) {
+  const std::size_t width = static_cast<std::size_t>(frame.width);
+  const std::size_t pixels = width * static_cast<std::size_t>(frame.height);
+  std::size_t outside = 0;
+  if (!sums_by_face) {
+    for (std::size_t p = 0; p < pixels; ++p) {
+      const std::uint32_t face = face_ids[p];
+      if (face == kNoHit) {
+        ++outside;
+        continue;
+      }
+      ++pixels_per_face[face];
+      seen_bits[face >> 6] |= std::uint64_t(1) << (face & 63);
+    }
+    return outside;
+  }
+  GF_CHECK(depths != nullptr);
+  const float da = static_cast<float>(2.0 * frame.half_extent_x / frame.width);
+  const float tx = static_cast<float>(frame.half_extent_x);
+  for (std::size_t row_start = 0; row_start < pixels; row_start += width) {
+    for (std::size_t i = 0; i < width; ++i) {
+      const std::uint32_t face = face_ids[row_start + i];
+      if (face == kNoHit) {
+        ++outside;
+        continue;
+      }
+      ++pixels_per_face[face];
+      seen_bits[face >> 6] |= std::uint64_t(1) << (face & 63);
+      FacePixelSums& sums = sums_by_face[face];
+      sums.inverse_depth += 1.0f / depths[row_start + i];
+      sums.a += (static_cast<float>(i) + 0.5f) * da - tx;
+    }
+  }
+  return outside;
+}
+
+void AddAreaTerm(const ViewFrame& frame, const std::uint32_t* faces, const std::uint32_t* pixel_counts,
+                 std::size_t face_count, const FacePixelSums* sums_by_face, int textures,
+                 const FaceTerms* const* terms, double* out) {
+  const double fx = frame.forward.x, fy = frame.forward.y;
+  for (int s = 0; s < textures; ++s) {
+    double gx = 0.0, gy = 0.0, gt = 0.0;
+    for (std::size_t n = 0; n < face_count; ++n) {
+      const std::uint32_t face = faces[n];
+      const FaceTerms& t = terms[s][face];
+      if (t.phi_tilde == 0.0f) continue;
+      const FacePixelSums& sums = sums_by_face[face];
+      const double count = pixel_counts[n];
+      const double phi = t.phi_tilde;
+      gx += phi * 3.0 * fx * sums.inverse_depth + count * t.plane_x;
+      gy += phi * 3.0 * fy * sums.inverse_depth + count * t.plane_y;
+      gt += phi * 3.0 * sums.a;
+    }
+    out[3 * s + 0] += gx;
+    out[3 * s + 1] += gy;
+    out[3 * s + 2] += gt;
+  }
+}
+
 void PrepareFaceTerms(const float* phi_tilde, const float* face_normals, const float* face_centres,
                       const glm::dvec3& eye, const std::uint32_t* faces, std::size_t face_count, FaceTerms* terms) {
   constexpr float kMinPlaneDistanceM = 1e-3f;
@@ -53,7 +113,7 @@ void PrepareFaceTerms(const float* phi_tilde, const float* face_normals, const f
   }
 }
 
-void AccumulateViewGradient(const ViewGradientInput& in, int row_begin, int row_end, double* sums) {
+void AccumulateBoundaryTerms(const ViewGradientInput& in, int row_begin, int row_end, double* sums) {
   GF_CHECK(in.frame != nullptr && in.textures >= 1 && in.textures <= kMaxGradientTextures);
   const ViewFrame& vf = *in.frame;
   Frame fr;
@@ -81,21 +141,14 @@ void AccumulateViewGradient(const ViewGradientInput& in, int row_begin, int row_
     const std::size_t row_start = static_cast<std::size_t>(j) * width;
     // Per-row partial sums in double, added to the caller's at the row's end.
     double row[3 * kMaxGradientTextures] = {};
-    auto add = [&](std::uint32_t face, float gx, float gy, float gt, bool with_plane) {
+    auto add = [&](std::uint32_t face, float gx, float gy, float gt) {
       for (int s = 0; s < slots; ++s) {
         const FaceTerms& t = in.terms[s][face];
-        row[3 * s + 0] += static_cast<double>(t.phi_tilde * gx + (with_plane ? t.plane_x : 0.0f));
-        row[3 * s + 1] += static_cast<double>(t.phi_tilde * gy + (with_plane ? t.plane_y : 0.0f));
+        row[3 * s + 0] += static_cast<double>(t.phi_tilde * gx);
+        row[3 * s + 1] += static_cast<double>(t.phi_tilde * gy);
         row[3 * s + 2] += static_cast<double>(t.phi_tilde * gt);
       }
     };
-    // Area term: φ̃ ∂ln ρ/∂(x, y, θ) = φ̃ (n/(n·(p − X)) + 3f/t, 3a).
-    for (int i = 0; i < fr.width; ++i) {
-      const std::uint32_t face = in.face_ids[row_start + static_cast<std::size_t>(i)];
-      if (face == kNoHit) continue;
-      const float inv_t = 1.0f / in.depths[row_start + static_cast<std::size_t>(i)];
-      add(face, 3.0f * fr.fx * inv_t, 3.0f * fr.fy * inv_t, 3.0f * fr.A(i), true);
-    }
     // Frustum border: −φ̃ (v·ν)/(pixel size) where a pixel touches it.
     auto border = [&](int i, float edge_a, float edge_b, float scale_a, float scale_b) {
       const std::size_t pixel = row_start + static_cast<std::size_t>(i);
@@ -113,7 +166,7 @@ void AccumulateViewGradient(const ViewGradientInput& in, int row_begin, int row_
         gy += scale_b * edge_b * fr.fy * inv_t;
         gt += scale_b * fr.A(i) * edge_b;
       }
-      add(face, gx, gy, gt, false);
+      add(face, gx, gy, gt);
     };
     const bool top = j == 0, bottom = j == fr.height - 1;
     const float edge_b = top ? fr.ty : -fr.ty;
@@ -164,7 +217,7 @@ void AccumulateViewGradient(const ViewGradientInput& in, int row_begin, int row_
         gx = nu * b_mid * fr.fx * inverse_depth_change / fr.db;
         gy = nu * b_mid * fr.fy * inverse_depth_change / fr.db;
       }
-      add(far_face, gx, gy, 0.0f, false);
+      add(far_face, gx, gy, 0.0f);
     };
     // The cheap test first: a depth jump between two hits.
     auto jump = [&](std::size_t p, std::size_t q) {

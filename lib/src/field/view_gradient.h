@@ -47,6 +47,29 @@ struct alignas(16) FaceTerms {
   float unused = 0.0f;
 };
 
+// What the area term needs of the pixels that see a face: Σ 1/t and Σ a
+// over them (t the hit depth, a the horizontal image coordinate), summed in
+// pixel order while the pixels are counted (one pass, no second scatter).
+struct FacePixelSums {
+  float inverse_depth = 0.0f;  // per metre
+  float a = 0.0f;
+};
+
+// The pass over a view's pixels that Φ needs anyway: counts each face's
+// pixels (pixels_per_face[face] += 1, its bit set in seen_bits, both indexed
+// by face) and returns the number of misses. With `depths` and
+// `sums_by_face` given (a gradient was asked for), also adds each hit to
+// sums_by_face[face] in the same pass, so the faces are visited once.
+std::size_t CountFacePixels(const ViewFrame& frame, const std::uint32_t* face_ids, const float* depths,
+                            std::uint32_t* pixels_per_face, std::uint64_t* seen_bits, FacePixelSums* sums_by_face);
+
+// The area term for the listed faces, added to out[3 s + q] in units of one
+// pixel (q = x, y per metre, θ per radian):
+//   Σ_k φ̃_k (3f Σ 1/t + n_k·count_k / (n·(p − c_k)),  3 Σ a).
+void AddAreaTerm(const ViewFrame& frame, const std::uint32_t* faces, const std::uint32_t* pixel_counts,
+                 std::size_t face_count, const FacePixelSums* sums_by_face, int textures,
+                 const FaceTerms* const* terms, double* out);
+
 // Fills terms[face] for the listed faces from phi_tilde[face] (face-indexed),
 // unit normals and centres (x, y, z per face) and the eye. An eye within
 // 1 mm of a face's plane sees it edge-on, where it covers no area: the
@@ -66,11 +89,11 @@ struct ViewGradientInput {
 };
 
 // Adds, for pixel rows [row_begin, row_end) and every texture slot s, the
-// area, frustum and silhouette terms to sums[3 s + q] (q = x per metre,
+// frustum-border and silhouette terms to sums[3 s + q] (q = x per metre,
 // y per metre, θ per radian) in units of one pixel: ∂Φ_c/∂q gets them
 // divided by W·H. A pixel's right and lower neighbours are its silhouette
 // partners, so rows can be split among threads without a pair counted twice.
 // Sums in pixel order within the rows: the result depends only on the rows.
-void AccumulateViewGradient(const ViewGradientInput& input, int row_begin, int row_end, double* sums);
+void AccumulateBoundaryTerms(const ViewGradientInput& input, int row_begin, int row_end, double* sums);
 
 }  // namespace gf::detail

@@ -76,7 +76,7 @@ class QualityTable {
   double Quality(std::size_t face, std::size_t camera, const glm::dvec3& viewpoint) const;
 
   // For texture `camera` and each listed face: writes φ − C_invisible (the
-  // kernel's φ, as Quality gives it) to phi_tilde[face] (indexed by face, so
+  // kernel's formula in single precision, within 1e−5 of Quality) to phi_tilde[face] (indexed by face, so
   // FaceCount() entries), and adds Σ_n weights[n] · ∂φ(faces[n])/∂p_x and
   // ∂/∂p_y (per metre, p the viewpoint) to eye_gradient[0] and [1]: the
   // quality term of ∇Φ_c. Only v̂_v moves with the eye:
