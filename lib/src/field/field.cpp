@@ -49,6 +49,7 @@ struct FieldEvaluator::Workspace::Buffers {
   std::vector<detail::FaceTerms> face_terms[detail::kMaxGradientTextures];
   std::vector<detail::FacePixelSums> face_pixel_sums;  // zero between calls
   std::vector<double> gradient_chunk_sums;
+  std::vector<double> face_chunk_sums;
 };
 
 namespace {
@@ -244,8 +245,9 @@ void FieldEvaluator::AddGradients(const ViewFrame& frame, const GradientRequest&
   if (request.nearest) textures[slots++] = sample->nearest_texture;
   if (request.texture >= 0) textures[slots++] = request.texture;
 
-  // Quality term, per face: n_k ∂φ_c,k/∂p (face order: deterministic).
-  double quality_term[detail::kMaxGradientTextures][2] = {};
+  // Per face, in fixed chunks of the faces seen (each summed on its own,
+  // then added in chunk order, as the value kernel does): the quality term
+  // n_k ∂φ_c,k/∂p, the per-face terms the pixel pass reads, and the area term.
   detail::ViewGradientInput input;
   input.frame = &frame;
   input.face_ids = b.face_ids.data();
@@ -255,18 +257,33 @@ void FieldEvaluator::AddGradients(const ViewFrame& frame, const GradientRequest&
   for (int s = 0; s < slots; ++s) {
     if (b.phi_tilde[s].size() != table_->FaceCount()) b.phi_tilde[s].assign(table_->FaceCount(), 0.0f);
     if (b.face_terms[s].size() != table_->FaceCount()) b.face_terms[s].resize(table_->FaceCount());
-    table_->QualityAndEyeGradient(frame.eye, static_cast<std::size_t>(textures[s]), b.faces_seen.data(),
-                                  b.weights.data(), b.faces_seen.size(), b.phi_tilde[s].data(), quality_term[s]);
-    detail::PrepareFaceTerms(b.phi_tilde[s].data(), table_->FaceNormalsFloat(), table_->FaceCentresFloat(), frame.eye,
-                             b.faces_seen.data(), b.faces_seen.size(), b.face_terms[s].data());
     input.terms[s] = b.face_terms[s].data();
   }
+  constexpr int kStride = 3 * detail::kMaxGradientTextures;
+  const std::size_t face_chunks = (b.faces_seen.size() + kFacesPerChunk - 1) / kFacesPerChunk;
+  b.face_chunk_sums.assign(face_chunks * kStride, 0.0);
+  ForEach(static_cast<int>(face_chunks), [&](int begin, int end) {
+    for (int chunk = begin; chunk < end; ++chunk) {
+      const std::size_t first = static_cast<std::size_t>(chunk) * kFacesPerChunk;
+      const std::size_t count = std::min(kFacesPerChunk, b.faces_seen.size() - first);
+      const std::uint32_t* faces = b.faces_seen.data() + first;
+      const std::uint32_t* pixel_counts = b.weights.data() + first;
+      double* sums = b.face_chunk_sums.data() + static_cast<std::size_t>(chunk) * kStride;
+      for (int s = 0; s < slots; ++s) {
+        table_->QualityAndEyeGradient(frame.eye, static_cast<std::size_t>(textures[s]), faces, pixel_counts, count,
+                                      b.phi_tilde[s].data(), sums + 3 * s);
+        detail::PrepareFaceTerms(b.phi_tilde[s].data(), table_->FaceNormalsFloat(), table_->FaceCentresFloat(),
+                                 frame.eye, faces, count, b.face_terms[s].data());
+      }
+      detail::AddAreaTerm(frame, faces, pixel_counts, count, b.face_pixel_sums.data(), slots, input.terms, sums);
+      for (std::size_t n = 0; n < count; ++n) b.face_pixel_sums[faces[n]] = {};  // zero for the next call
+    }
+  });
 
   // Area term, per face; frustum and silhouette terms, per border pixel and
   // neighbouring pair, in fixed row chunks.
   const int height = frame.height;
   const int chunks = (height + kGradientRowsPerChunk - 1) / kGradientRowsPerChunk;
-  constexpr int kStride = 3 * detail::kMaxGradientTextures;
   b.gradient_chunk_sums.assign(static_cast<std::size_t>(chunks) * kStride, 0.0);
   ForEach(chunks, [&](int begin, int end) {
     for (int chunk = begin; chunk < end; ++chunk) {
@@ -276,9 +293,9 @@ void FieldEvaluator::AddGradients(const ViewFrame& frame, const GradientRequest&
     }
   });
   double geometric[kStride] = {};
-  detail::AddAreaTerm(frame, b.faces_seen.data(), b.weights.data(), b.faces_seen.size(), b.face_pixel_sums.data(),
-                      slots, input.terms, geometric);
-  for (const std::uint32_t face : b.faces_seen) b.face_pixel_sums[face] = {};  // zero for the next call
+  for (std::size_t chunk = 0; chunk < face_chunks; ++chunk) {
+    for (int k = 0; k < kStride; ++k) geometric[k] += b.face_chunk_sums[chunk * kStride + k];
+  }
   for (int chunk = 0; chunk < chunks; ++chunk) {
     for (int k = 0; k < kStride; ++k) geometric[k] += b.gradient_chunk_sums[static_cast<std::size_t>(chunk) * kStride + k];
   }
@@ -291,8 +308,8 @@ void FieldEvaluator::AddGradients(const ViewFrame& frame, const GradientRequest&
   if (request.texture >= 0) outputs[slot++] = &sample->gradient_texture;
   for (int s = 0; s < slots; ++s) {
     PoseGradient& g = *outputs[s];
-    g.d_dx = (quality_term[s][0] + geometric[3 * s + 0]) * inverse_pixels;
-    g.d_dy = (quality_term[s][1] + geometric[3 * s + 1]) * inverse_pixels;
+    g.d_dx = geometric[3 * s + 0] * inverse_pixels;
+    g.d_dy = geometric[3 * s + 1] * inverse_pixels;
     g.d_dtheta = geometric[3 * s + 2] * inverse_pixels * per_degree;
   }
   if (!request.nearest) sample->gradient_nearest = PoseGradient{};
