@@ -221,6 +221,39 @@ TEST_F(Cli, EvalJsonIsConsistent) {
   EXPECT_EQ(j.at("metric"), "proposed");
 }
 
+// The contract of issue 10: `--gradient analytic|cached-analytic` print
+// `gradient` and `gradient_cost` like the other methods; --width, --height
+// and --metric apply. The analytic gradient is checked against central
+// differences (direct-fd, an independent method) at the same resolution.
+TEST_F(Cli, EvalAnalyticGradient) {
+  const std::string dir = test::ScratchDir();
+  const std::string at = "--pose 3,3,0 --width 320 --height 240 --cache " + Quote(dir + "/cache") + " ";
+  const json analytic = Eval(dir, at + "--gradient analytic");
+  ASSERT_TRUE(analytic.contains("gradient") && analytic.contains("gradient_cost")) << analytic.dump();
+  EXPECT_EQ(analytic.at("gradient_method"), "analytic");
+  EXPECT_EQ(analytic.at("gradient_cost").at("evaluations"), 1);
+  EXPECT_EQ(analytic.at("width"), 320);
+  const std::vector<double> g = analytic.at("gradient").get<std::vector<double>>();
+  const std::vector<double> fd = Eval(dir, at + "--gradient direct-fd").at("gradient").get<std::vector<double>>();
+  ASSERT_EQ(g.size(), 3u);
+  const double norm = std::hypot(fd[0], fd[1], 100.0 * fd[2]);
+  ASSERT_GT(norm, 0.01);
+  EXPECT_LT(std::hypot(g[0] - fd[0], g[1] - fd[1], 100.0 * (g[2] - fd[2])) / norm, 0.15);
+  // The cached method: a miss costs one evaluation, the second run (the
+  // cache saved in --cache) is a hit that returns the same gradient.
+  const json miss = Eval(dir, at + "--gradient cached-analytic");
+  EXPECT_EQ(miss.at("gradient_method"), "cached-analytic");
+  EXPECT_EQ(miss.at("gradient_cost").at("evaluations"), 1);
+  const json hit = Eval(dir, at + "--gradient cached-analytic");
+  EXPECT_EQ(hit.at("gradient_cost").at("evaluations"), 0);
+  EXPECT_EQ(hit.at("gradient_cost").at("cache_hits"), 1);
+  EXPECT_EQ(hit.at("gradient"), miss.at("gradient"));
+  EXPECT_EQ(miss.at("gradient"), analytic.at("gradient"));
+  // Eq. 1 instead of Eq. 2: another field, another gradient.
+  const json ulr = Eval(dir, at + "--gradient analytic --metric ulr");
+  EXPECT_NE(ulr.at("gradient"), analytic.at("gradient"));
+}
+
 TEST_F(Cli, EvalMetricUlrChangesPhi) {
   const std::string dir = test::ScratchDir();
   const json proposed = Eval(dir, "--pose 3,3,0 --width 40 --height 30");
