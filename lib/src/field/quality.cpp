@@ -133,36 +133,41 @@ void QualityTable::QualityAndEyeGradient(const glm::dvec3& viewpoint, std::size_
       _mm_prefetch(reinterpret_cast<const char*>(weights_.data() + ahead * padded_cameras_ + camera), _MM_HINT_T0);
       _mm_prefetch(reinterpret_cast<const char*>(face_centres_f_.data() + 3 * ahead), _MM_HINT_T0);
     }
+    // Branch-free but for the degenerate eye-on-centre case: whether the
+    // camera sees the face follows no pattern the predictor could learn.
     const std::uint32_t face = faces[n];
     const float w = weights_[face * padded_cameras_ + camera];
-    if (w < 0.0f) {
-      phi_tilde[face] = 0.0f;
-      continue;
-    }
+    const bool visible = w >= 0.0f;
     const glm::vec3 centre(face_centres_f_[3 * face], face_centres_f_[3 * face + 1], face_centres_f_[3 * face + 2]);
     const glm::vec3 to_face_v = centre - eye;
     const float length2_v = glm::dot(to_face_v, to_face_v);
     if (!(length2_v > kDegenerateLength2)) {
       // The eye on the face centre: seen head-on (−n), no direction to move.
-      phi_tilde[face] = Quality(face, camera, viewpoint) - c_invisible_;
+      phi_tilde[face] = visible ? static_cast<float>(Quality(face, camera, viewpoint) - c_invisible_) : 0.0f;
       continue;
     }
     // Reciprocal square roots refined by one Newton step (relative error
-    // ~1e−7) instead of square roots and divisions: this loop is latency
-    // bound, one face after another.
+    // ~1e−7) instead of square roots and divisions.
     const float inverse_length_v = InverseSqrt(length2_v);
     const glm::vec3 b = to_face_v * inverse_length_v;
     const glm::vec3 to_face(centre.x - camera_x, centre.y - camera_y, centre.z - camera_z);
     const glm::vec3 a = to_face * InverseSqrt(glm::dot(to_face, to_face));
     const float cosine = glm::dot(a, b);
-    const float angle = detail::AngleBetweenUnit(cosine, glm::dot(a - b, a - b), glm::dot(a + b, a + b));
-    phi_tilde[face] = angle * w - c_invisible;
+    // detail::AngleBetweenUnit, with selects instead of branches.
+    const bool obtuse = cosine < 0.0f;
+    const glm::vec3 m = obtuse ? a + b : a - b;
+    const float one_minus = std::max(0.5f * glm::dot(m, m), 0.0f);
+    const float r = _mm_cvtss_f32(_mm_sqrt_ss(_mm_set_ss(one_minus))) *
+                    detail::AcosPolynomial(std::min(std::fabs(cosine), 1.0f));
+    const float angle = obtuse ? detail::kPiF - r : r;
+    phi_tilde[face] = visible ? angle * w - c_invisible : 0.0f;
     const glm::vec3 normal_to_both = glm::cross(a, b);
     const float sine2 = glm::dot(normal_to_both, normal_to_both);
     // Below this the direction of steepest ascent is lost in rounding: the cusp.
     constexpr float kCuspSine2 = 1e-12f;
-    if (!(sine2 > kCuspSine2)) continue;
-    const glm::vec3 ascent = (a - cosine * b) * (w * inverse_length_v * InverseSqrt(sine2));
+    const bool moves = visible && sine2 > kCuspSine2;
+    const float scale = moves ? w * inverse_length_v * InverseSqrt(std::max(sine2, kCuspSine2)) : 0.0f;
+    const glm::vec3 ascent = (a - cosine * b) * scale;
     gx += static_cast<double>(ascent.x) * weights[n];
     gy += static_cast<double>(ascent.y) * weights[n];
   }
