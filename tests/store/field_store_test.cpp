@@ -42,6 +42,31 @@ class FieldStoreTest : public ::testing::Test {
   FieldEvaluator field_;
 };
 
+TEST_F(FieldStoreTest, TheAnalyticCacheIsKeptBetweenRuns) {
+  const std::string dir = test::ScratchDir() + "/store";
+  const Pose pose{1.7, 2.1, 30.0};
+  // The exact gradient from the evaluator itself, the reference here.
+  const FieldSample exact = field_.EvaluateWithGradient(pose);
+  {
+    FieldStore store(field_, dir);
+    const auto source = store.MakeGradientSource(GradientMethod::kCachedAnalytic);
+    EXPECT_EQ(source->Name(), "cached-analytic");
+    const FieldGradient cold = source->Gradient(pose);
+    EXPECT_EQ(cold.cost.evaluations, 1u);
+    EXPECT_EQ(cold.gradient.d_dx, exact.gradient.d_dx);
+    EXPECT_EQ(cold.gradient.d_dtheta, exact.gradient.d_dtheta);
+    EXPECT_EQ(store.MakeGradientSource(GradientMethod::kAnalytic)->Gradient(pose).gradient.d_dy, exact.gradient.d_dy);
+    store.Save();
+    EXPECT_TRUE(fs::is_regular_file(store.AnalyticCachePath()));
+    EXPECT_FALSE(fs::exists(store.CachePath()));  // the value cache was never used
+  }
+  FieldStore again(field_, dir);
+  const FieldGradient warm = again.MakeGradientSource(GradientMethod::kCachedAnalytic)->Gradient(pose);
+  EXPECT_EQ(warm.cost.evaluations, 0u);
+  EXPECT_EQ(warm.cost.cache_hits, 1u);
+  EXPECT_EQ(warm.gradient.d_dy, exact.gradient.d_dy);
+}
+
 TEST_F(FieldStoreTest, SharedSourcesShareTheCachePrivateOnesDoNot) {
   FieldStore store(field_, test::ScratchDir() + "/store");
   const Pose pose{1.7, 2.1, 30.0};
