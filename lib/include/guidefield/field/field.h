@@ -46,8 +46,9 @@ struct FieldSample {
 };
 
 // Which gradients EvaluateWithGradient computes besides the argmin's. Each
-// costs one texture's derivative work (a per-face pass and a per-pixel
-// multiply-add); the shared geometry is computed once.
+// costs one texture's derivative work (a pass over the faces seen and over
+// the border and silhouette pixels); the depths and per-face pixel sums are
+// shared.
 struct GradientRequest {
   bool nearest = false;  // also ∇Φ_c of the nearest camera's texture
   int texture = -1;      // also ∇Φ_c of this camera's texture (−1: none)
@@ -100,7 +101,8 @@ class FieldEvaluator final : public ViewJudge {
 
   // Φ and the exact gradient of its continuum limit from the same cast
   // (docs/method.md, "The gradient of Φ"): the quality, area, frustum-border
-  // and silhouette terms, accumulated per pixel and per face. Φ = min_c Φ_c
+  // and silhouette terms, accumulated per face and per border or silhouette
+  // pixel. Φ = min_c Φ_c
   // has a kink where the argmin switches; the gradient is that of the
   // argmin at the pose (runner_up_phi says how close a switch is). Finite
   // everywhere: on a camera centre the cone point of Eq. 1–2 contributes 0.
