@@ -112,8 +112,8 @@ std::array<double, 3> GeometricTerms(const Scene& scene, const ViewCast& cast, c
     }
   }
   std::vector<detail::FaceTerms> terms(mesh.FaceCount());
-  detail::PrepareFaceTerms(phi_tilde.data(), normals.data(), centres.data(), cast.frame.eye, faces.data(),
-                           faces.size(), terms.data());
+  for (std::size_t k = 0; k < terms.size(); ++k) terms[k].phi_tilde = phi_tilde[k];
+  detail::PrepareFaceTerms(normals.data(), centres.data(), cast.frame.eye, faces.data(), faces.size(), terms.data());
   detail::ViewGradientInput input;
   input.frame = &cast.frame;
   input.face_ids = cast.ids.data();

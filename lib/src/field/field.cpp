@@ -42,10 +42,9 @@ struct FieldEvaluator::Workspace::Buffers {
   std::vector<std::uint32_t> weights;
   std::vector<double> chunk_sums;
   std::vector<double> sums;
-  // For gradients: each pixel's hit depth, φ̃ per face for each texture slot
-  // (face-indexed, written only for the faces seen), per-row-chunk sums.
+  // For gradients: each pixel's hit depth, the per-face terms for each
+  // texture slot (face-indexed, written only for the faces seen), per-chunk sums.
   std::vector<float> depths;
-  std::vector<float> phi_tilde[detail::kMaxGradientTextures];
   std::vector<detail::FaceTerms> face_terms[detail::kMaxGradientTextures];
   std::vector<detail::FacePixelSums> face_pixel_sums;  // zero between calls
   std::vector<double> gradient_chunk_sums;
@@ -57,7 +56,7 @@ namespace {
 constexpr std::size_t kFacesPerChunk = 512;
 // Pixel rows per unit of parallel work in the gradient's pixel pass. Fixed,
 // so that the sums (added chunk by chunk in order) do not depend on threads.
-constexpr int kGradientRowsPerChunk = 8;
+constexpr std::size_t kGradientRowsPerChunk = 8;
 }  // namespace
 
 FieldEvaluator::Workspace::Workspace() : buffers_(std::make_unique<Buffers>()) {}
@@ -129,6 +128,22 @@ void FieldEvaluator::ForEach(int count, const Body& body) const {
   }
 }
 
+template <typename Body>
+void FieldEvaluator::SumInChunks(std::size_t items, std::size_t chunk_size, std::size_t stride,
+                                 std::vector<double>& scratch, double* total, const Body& body) const {
+  const std::size_t chunks = (items + chunk_size - 1) / chunk_size;
+  scratch.assign(chunks * stride, 0.0);
+  ForEach(static_cast<int>(chunks), [&](int begin, int end) {
+    for (int chunk = begin; chunk < end; ++chunk) {
+      const std::size_t first = static_cast<std::size_t>(chunk) * chunk_size;
+      body(first, std::min(chunk_size, items - first), scratch.data() + static_cast<std::size_t>(chunk) * stride);
+    }
+  });
+  for (std::size_t chunk = 0; chunk < chunks; ++chunk) {
+    for (std::size_t k = 0; k < stride; ++k) total[k] += scratch[chunk * stride + k];
+  }
+}
+
 void FieldEvaluator::CastView(const ViewFrame& frame, std::uint32_t* face_ids, float* depths) const {
   ForEach(Raycaster::TileRows(frame.height),
           [&](int begin, int end) { raycaster_->CastTileRows(frame, begin, end, face_ids, depths); });
@@ -197,20 +212,11 @@ void FieldEvaluator::EvaluateImpl(const Pose& pose, const GradientRequest* reque
   }
   // Fixed-size chunks of faces, each summed on its own and then added in
   // chunk order: the same sums, bit for bit, on any number of threads.
-  const std::size_t padded = table_->PaddedCameraCount();
-  const std::size_t chunks = (b.faces_seen.size() + kFacesPerChunk - 1) / kFacesPerChunk;
-  b.chunk_sums.assign(chunks * padded, 0.0);
-  ForEach(static_cast<int>(chunks), [&](int begin, int end) {
-    for (int chunk = begin; chunk < end; ++chunk) {
-      const std::size_t first = static_cast<std::size_t>(chunk) * kFacesPerChunk;
-      const std::size_t count = std::min(kFacesPerChunk, b.faces_seen.size() - first);
-      table_->AccumulateViewQuality(frame.eye, b.faces_seen.data() + first, b.weights.data() + first, count,
-                                    b.chunk_sums.data() + static_cast<std::size_t>(chunk) * padded);
-    }
-  });
-  for (std::size_t chunk = 0; chunk < chunks; ++chunk) {
-    for (std::size_t c = 0; c < padded; ++c) b.sums[c] += b.chunk_sums[chunk * padded + c];
-  }
+  SumInChunks(b.faces_seen.size(), kFacesPerChunk, table_->PaddedCameraCount(), b.chunk_sums, b.sums.data(),
+              [&](std::size_t first, std::size_t count, double* sums) {
+                table_->AccumulateViewQuality(frame.eye, b.faces_seen.data() + first, b.weights.data() + first,
+                                              count, sums);
+              });
 
   // Eq. 3: the plain mean over all W·H pixels; a pixel that sees nothing
   // counts C_invisible.
@@ -239,15 +245,22 @@ void FieldEvaluator::EvaluateImpl(const Pose& pose, const GradientRequest* reque
 void FieldEvaluator::AddGradients(const ViewFrame& frame, const GradientRequest& request, Workspace& workspace,
                                   FieldSample* sample) const {
   auto& b = *workspace.buffers_;
-  // The textures asked for; one slot each (the argmin always first).
+  // The textures asked for, one slot each (the argmin always first), and
+  // where each slot's gradient goes.
   int textures[detail::kMaxGradientTextures] = {sample->texture, -1, -1};
+  PoseGradient* outputs[detail::kMaxGradientTextures] = {&sample->gradient, nullptr, nullptr};
   int slots = 1;
-  if (request.nearest) textures[slots++] = sample->nearest_texture;
-  if (request.texture >= 0) textures[slots++] = request.texture;
+  sample->gradient_nearest = PoseGradient{};
+  sample->gradient_texture = PoseGradient{};
+  if (request.nearest) {
+    textures[slots] = sample->nearest_texture;
+    outputs[slots++] = &sample->gradient_nearest;
+  }
+  if (request.texture >= 0) {
+    textures[slots] = request.texture;
+    outputs[slots++] = &sample->gradient_texture;
+  }
 
-  // Per face, in fixed chunks of the faces seen (each summed on its own,
-  // then added in chunk order, as the value kernel does): the quality term
-  // n_k ∂φ_c,k/∂p, the per-face terms the pixel pass reads, and the area term.
   detail::ViewGradientInput input;
   input.frame = &frame;
   input.face_ids = b.face_ids.data();
@@ -255,65 +268,45 @@ void FieldEvaluator::AddGradients(const ViewFrame& frame, const GradientRequest&
   input.face_normals = table_->FaceNormalsFloat();
   input.textures = slots;
   for (int s = 0; s < slots; ++s) {
-    if (b.phi_tilde[s].size() != table_->FaceCount()) b.phi_tilde[s].assign(table_->FaceCount(), 0.0f);
     if (b.face_terms[s].size() != table_->FaceCount()) b.face_terms[s].resize(table_->FaceCount());
     input.terms[s] = b.face_terms[s].data();
   }
-  constexpr int kStride = 3 * detail::kMaxGradientTextures;
-  const std::size_t face_chunks = (b.faces_seen.size() + kFacesPerChunk - 1) / kFacesPerChunk;
-  b.face_chunk_sums.assign(face_chunks * kStride, 0.0);
-  ForEach(static_cast<int>(face_chunks), [&](int begin, int end) {
-    for (int chunk = begin; chunk < end; ++chunk) {
-      const std::size_t first = static_cast<std::size_t>(chunk) * kFacesPerChunk;
-      const std::size_t count = std::min(kFacesPerChunk, b.faces_seen.size() - first);
-      const std::uint32_t* faces = b.faces_seen.data() + first;
-      const std::uint32_t* pixel_counts = b.weights.data() + first;
-      double* sums = b.face_chunk_sums.data() + static_cast<std::size_t>(chunk) * kStride;
-      for (int s = 0; s < slots; ++s) {
-        table_->QualityAndEyeGradient(frame.eye, static_cast<std::size_t>(textures[s]), faces, pixel_counts, count,
-                                      b.phi_tilde[s].data(), sums + 3 * s);
-        detail::PrepareFaceTerms(b.phi_tilde[s].data(), table_->FaceNormalsFloat(), table_->FaceCentresFloat(),
-                                 frame.eye, faces, count, b.face_terms[s].data());
-      }
-      detail::AddAreaTerm(frame, faces, pixel_counts, count, b.face_pixel_sums.data(), slots, input.terms, sums);
-      for (std::size_t n = 0; n < count; ++n) b.face_pixel_sums[faces[n]] = {};  // zero for the next call
-    }
-  });
-
-  // Area term, per face; frustum and silhouette terms, per border pixel and
+  // Per face, in fixed chunks of the faces seen: the quality term
+  // n_k ∂φ_c,k/∂p, the per-face terms the pixel pass reads, and the area
+  // term. Then the frustum and silhouette terms, per border pixel and
   // neighbouring pair, in fixed row chunks.
-  const int height = frame.height;
-  const int chunks = (height + kGradientRowsPerChunk - 1) / kGradientRowsPerChunk;
-  b.gradient_chunk_sums.assign(static_cast<std::size_t>(chunks) * kStride, 0.0);
-  ForEach(chunks, [&](int begin, int end) {
-    for (int chunk = begin; chunk < end; ++chunk) {
-      const int row_begin = chunk * kGradientRowsPerChunk;
-      detail::AccumulateBoundaryTerms(input, row_begin, std::min(height, row_begin + kGradientRowsPerChunk),
-                                      b.gradient_chunk_sums.data() + static_cast<std::size_t>(chunk) * kStride);
-    }
-  });
+  constexpr std::size_t kStride = 3 * detail::kMaxGradientTextures;
   double geometric[kStride] = {};
-  for (std::size_t chunk = 0; chunk < face_chunks; ++chunk) {
-    for (int k = 0; k < kStride; ++k) geometric[k] += b.face_chunk_sums[chunk * kStride + k];
-  }
-  for (int chunk = 0; chunk < chunks; ++chunk) {
-    for (int k = 0; k < kStride; ++k) geometric[k] += b.gradient_chunk_sums[static_cast<std::size_t>(chunk) * kStride + k];
-  }
+  SumInChunks(b.faces_seen.size(), kFacesPerChunk, kStride, b.face_chunk_sums, geometric,
+              [&](std::size_t first, std::size_t count, double* sums) {
+                const std::uint32_t* faces = b.faces_seen.data() + first;
+                const std::uint32_t* pixel_counts = b.weights.data() + first;
+                for (int s = 0; s < slots; ++s) {
+                  detail::FaceTerms* terms = b.face_terms[s].data();
+                  // φ̃ goes straight into the face terms (stride: one FaceTerms).
+                  table_->QualityAndEyeGradient(frame.eye, static_cast<std::size_t>(textures[s]), faces,
+                                                pixel_counts, count, &terms[0].phi_tilde,
+                                                sizeof(detail::FaceTerms) / sizeof(float), sums + 3 * s);
+                  detail::PrepareFaceTerms(table_->FaceNormalsFloat(), table_->FaceCentresFloat(), frame.eye, faces,
+                                           count, terms);
+                }
+                detail::AddAreaTerm(frame, faces, pixel_counts, count, b.face_pixel_sums.data(), slots, input.terms,
+                                    sums);
+                for (std::size_t n = 0; n < count; ++n) b.face_pixel_sums[faces[n]] = {};  // zero for the next call
+              });
+  SumInChunks(static_cast<std::size_t>(frame.height), kGradientRowsPerChunk, kStride, b.gradient_chunk_sums,
+              geometric, [&](std::size_t first, std::size_t count, double* sums) {
+                detail::AccumulateBoundaryTerms(input, static_cast<int>(first), static_cast<int>(first + count), sums);
+              });
 
   const double inverse_pixels = 1.0 / (static_cast<double>(frame.width) * frame.height);
   const double per_degree = kPi / 180.0;  // ∂/∂θ per radian → per degree
-  PoseGradient* outputs[detail::kMaxGradientTextures] = {&sample->gradient, nullptr, nullptr};
-  int slot = 1;
-  if (request.nearest) outputs[slot++] = &sample->gradient_nearest;
-  if (request.texture >= 0) outputs[slot++] = &sample->gradient_texture;
   for (int s = 0; s < slots; ++s) {
     PoseGradient& g = *outputs[s];
     g.d_dx = geometric[3 * s + 0] * inverse_pixels;
     g.d_dy = geometric[3 * s + 1] * inverse_pixels;
     g.d_dtheta = geometric[3 * s + 2] * inverse_pixels * per_degree;
   }
-  if (!request.nearest) sample->gradient_nearest = PoseGradient{};
-  if (request.texture < 0) sample->gradient_texture = PoseGradient{};
 }
 
 FieldSample FieldEvaluator::Evaluate(const Pose& pose) const {

@@ -117,7 +117,8 @@ double QualityTable::Quality(std::size_t face, std::size_t camera, const glm::dv
 
 void QualityTable::QualityAndEyeGradient(const glm::dvec3& viewpoint, std::size_t camera,
                                          const std::uint32_t* faces, const std::uint32_t* weights,
-                                         std::size_t face_count, float* phi_tilde, double eye_gradient[2]) const {
+                                         std::size_t face_count, float* phi_tilde, std::size_t phi_tilde_stride,
+                                         double eye_gradient[2]) const {
   GF_CHECK_LT(camera, camera_count_);
   const float camera_x = camera_x_[camera], camera_y = camera_y_[camera], camera_z = camera_z_[camera];
   const float c_invisible = static_cast<float>(c_invisible_);
@@ -143,7 +144,7 @@ void QualityTable::QualityAndEyeGradient(const glm::dvec3& viewpoint, std::size_
     const float length2_v = glm::dot(to_face_v, to_face_v);
     if (!(length2_v > kDegenerateLength2)) {
       // The eye on the face centre: seen head-on (−n), no direction to move.
-      phi_tilde[face] = visible ? static_cast<float>(Quality(face, camera, viewpoint) - c_invisible_) : 0.0f;
+      phi_tilde[face * phi_tilde_stride] = visible ? static_cast<float>(Quality(face, camera, viewpoint) - c_invisible_) : 0.0f;
       continue;
     }
     // Reciprocal square roots refined by one Newton step (relative error
@@ -160,7 +161,7 @@ void QualityTable::QualityAndEyeGradient(const glm::dvec3& viewpoint, std::size_
     const float r = _mm_cvtss_f32(_mm_sqrt_ss(_mm_set_ss(one_minus))) *
                     detail::AcosPolynomial(std::min(std::fabs(cosine), 1.0f));
     const float angle = obtuse ? detail::kPiF - r : r;
-    phi_tilde[face] = visible ? angle * w - c_invisible : 0.0f;
+    phi_tilde[face * phi_tilde_stride] = visible ? angle * w - c_invisible : 0.0f;
     const glm::vec3 normal_to_both = glm::cross(a, b);
     const float sine2 = glm::dot(normal_to_both, normal_to_both);
     // Below this the direction of steepest ascent is lost in rounding: the cusp.

@@ -95,8 +95,8 @@ void AddAreaTerm(const ViewFrame& frame, const std::uint32_t* faces, const std::
   }
 }
 
-void PrepareFaceTerms(const float* phi_tilde, const float* face_normals, const float* face_centres,
-                      const glm::dvec3& eye, const std::uint32_t* faces, std::size_t face_count, FaceTerms* terms) {
+void PrepareFaceTerms(const float* face_normals, const float* face_centres, const glm::dvec3& eye,
+                      const std::uint32_t* faces, std::size_t face_count, FaceTerms* terms) {
   constexpr float kMinPlaneDistanceM = 1e-3f;
   const glm::vec3 p(eye);
   for (std::size_t n = 0; n < face_count; ++n) {
@@ -106,7 +106,6 @@ void PrepareFaceTerms(const float* phi_tilde, const float* face_normals, const f
     float h = glm::dot(normal, p - centre);
     if (std::fabs(h) < kMinPlaneDistanceM) h = std::copysign(kMinPlaneDistanceM, h);
     FaceTerms& t = terms[face];
-    t.phi_tilde = phi_tilde[face];
     const float scale = t.phi_tilde / h;
     t.plane_x = scale * normal.x;
     t.plane_y = scale * normal.y;

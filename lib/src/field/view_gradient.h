@@ -70,12 +70,13 @@ void AddAreaTerm(const ViewFrame& frame, const std::uint32_t* faces, const std::
                  std::size_t face_count, const FacePixelSums* sums_by_face, int textures,
                  const FaceTerms* const* terms, double* out);
 
-// Fills terms[face] for the listed faces from phi_tilde[face] (face-indexed),
-// unit normals and centres (x, y, z per face) and the eye. An eye within
+// Fills the plane part of terms[face] for the listed faces from
+// terms[face].phi_tilde (already set), unit normals and centres (x, y, z
+// per face) and the eye. An eye within
 // 1 mm of a face's plane sees it edge-on, where it covers no area: the
 // plane part is then taken at 1 mm (finite, and such a face covers a sliver).
-void PrepareFaceTerms(const float* phi_tilde, const float* face_normals, const float* face_centres,
-                      const glm::dvec3& eye, const std::uint32_t* faces, std::size_t face_count, FaceTerms* terms);
+void PrepareFaceTerms(const float* face_normals, const float* face_centres, const glm::dvec3& eye,
+                      const std::uint32_t* faces, std::size_t face_count, FaceTerms* terms);
 
 struct ViewGradientInput {
   const ViewFrame* frame = nullptr;

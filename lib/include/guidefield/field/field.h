@@ -138,6 +138,13 @@ class FieldEvaluator final : public ViewJudge {
   // Runs body(begin, end) over [0, count), on options_.threads threads.
   template <typename Body>
   void ForEach(int count, const Body& body) const;
+  // Runs body(first, count, sums) over fixed chunks of `chunk_size` items of
+  // [0, items) on ForEach's threads, each chunk into its own `stride` sums
+  // (zeroed in `scratch`), then adds the chunks in order to total[0, stride):
+  // the same result, bit for bit, on any number of threads.
+  template <typename Body>
+  void SumInChunks(std::size_t items, std::size_t chunk_size, std::size_t stride, std::vector<double>& scratch,
+                   double* total, const Body& body) const;
 
   FieldEvaluator(const Scene& scene, const FieldOptions& options,
                  std::shared_ptr<const Raycaster> raycaster,

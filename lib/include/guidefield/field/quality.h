@@ -76,9 +76,10 @@ class QualityTable {
   double Quality(std::size_t face, std::size_t camera, const glm::dvec3& viewpoint) const;
 
   // For texture `camera` and each listed face: writes φ − C_invisible (the
-  // kernel's formula in single precision, within 1e−5 of Quality) to phi_tilde[face] (indexed by face, so
-  // FaceCount() entries), and adds Σ_n weights[n] · ∂φ(faces[n])/∂p_x and
-  // ∂/∂p_y (per metre, p the viewpoint) to eye_gradient[0] and [1]: the
+  // kernel's formula in single precision, within 1e−5 of Quality) to
+  // phi_tilde[face · phi_tilde_stride] (indexed by face, so that it can fill
+  // one field of a per-face record), and adds Σ_n weights[n] · ∂φ(faces[n])/∂p_x
+  // and ∂/∂p_y (per metre, p the viewpoint) to eye_gradient[0] and [1]: the
   // quality term of ∇Φ_c. Only v̂_v moves with the eye:
   //   ∂acos(v̂_c·v̂_v)/∂p = (v̂_c − (v̂_c·v̂_v) v̂_v) / (|c_k − p| · |v̂_c × v̂_v|),
   // taken as 0 on the cusp (v̂_v = v̂_c: the eye on a camera ray, where the
@@ -86,7 +87,7 @@ class QualityTable {
   // φ̃ = 0 and no derivative.
   void QualityAndEyeGradient(const glm::dvec3& viewpoint, std::size_t camera, const std::uint32_t* faces,
                              const std::uint32_t* weights, std::size_t face_count, float* phi_tilde,
-                             double eye_gradient[2]) const;
+                             std::size_t phi_tilde_stride, double eye_gradient[2]) const;
 
   // Unit face normals in single precision, x, y, z per face.
   const float* FaceNormalsFloat() const { return face_normals_f_.data(); }
