@@ -224,30 +224,35 @@ void BareCast(benchmark::State& state, bool robust) {
 void BM_BareCast(benchmark::State& state) { BareCast(state, false); }
 void BM_BareCastRobust(benchmark::State& state) { BareCast(state, true); }
 
-void BM_FieldEval(benchmark::State& state) {
+// Walks the fixture's poses through `evaluate(field, pose, workspace, sample)`
+// on an evaluator at the benchmark's size and thread count.
+template <typename Evaluate>
+void EvaluateAlongPoses(benchmark::State& state, const Evaluate& evaluate) {
   Fixture& f = GetFixture();
   const auto field = f.field->WithOptions(Options(f, static_cast<int>(state.range(0)), static_cast<int>(state.range(1))));
   gf::FieldEvaluator::Workspace workspace;
   gf::FieldSample sample;
   std::size_t n = 0;
   for (auto _ : state) {
-    field->Evaluate(f.poses[n++ % f.poses.size()], workspace, &sample);
+    evaluate(*field, f.poses[n++ % f.poses.size()], workspace, &sample);
     benchmark::DoNotOptimize(sample.phi);
+    benchmark::DoNotOptimize(sample.gradient.d_dx);
   }
+}
+
+void BM_FieldEval(benchmark::State& state) {
+  EvaluateAlongPoses(state, [](const gf::FieldEvaluator& field, const gf::Pose& pose,
+                               gf::FieldEvaluator::Workspace& workspace,
+                               gf::FieldSample* sample) { field.Evaluate(pose, workspace, sample); });
 }
 
 // Φ and its exact gradient (the argmin texture's) from the same cast:
 // against BM_FieldEval, the price of ∇Φ.
 void BM_FieldEvalGradient(benchmark::State& state) {
-  Fixture& f = GetFixture();
-  const auto field = f.field->WithOptions(Options(f, static_cast<int>(state.range(0)), static_cast<int>(state.range(1))));
-  gf::FieldEvaluator::Workspace workspace;
-  gf::FieldSample sample;
-  std::size_t n = 0;
-  for (auto _ : state) {
-    field->EvaluateWithGradient(f.poses[n++ % f.poses.size()], gf::GradientRequest{}, workspace, &sample);
-    benchmark::DoNotOptimize(sample.gradient.d_dx);
-  }
+  EvaluateAlongPoses(state, [](const gf::FieldEvaluator& field, const gf::Pose& pose,
+                               gf::FieldEvaluator::Workspace& workspace, gf::FieldSample* sample) {
+    field.EvaluateWithGradient(pose, gf::GradientRequest{}, workspace, sample);
+  });
 }
 
 // Arguments: view width (height = 3/4 of it), threads inside one evaluation.

@@ -2,14 +2,6 @@
 
 namespace gf {
 
-FieldValue AnalyticField::Value(const Pose& pose) const {
-  FieldValue value;
-  value.phi = field_.Evaluate(pose).phi;
-  value.cost.evaluations = 1;
-  value.confidence = Confidence::kExact;
-  return value;
-}
-
 FieldGradient AnalyticField::Gradient(const Pose& pose) const {
   const FieldSample sample = field_.EvaluateWithGradient(pose);
   FieldGradient gradient;

@@ -43,14 +43,26 @@ std::string FieldStore::AnalyticCachePath() const {
 std::string FieldStore::GridPath() const { return directory_ + "/grid-" + FingerprintHex(fingerprint_) + ".bin"; }
 std::string FieldStore::GlobalPath() const { return directory_ + "/global-" + FingerprintHex(fingerprint_) + ".bin"; }
 
+const CachedField& FieldStore::KeptCache::Open(const FieldSource& base, std::uint64_t fingerprint,
+                                               const CacheOptions& options, const std::string& path) {
+  if (!cache) {
+    cache = std::make_unique<CachedField>(base, fingerprint, options);
+    if (fs::exists(path)) cache->Load(path);
+    saved_size = cache->Size();
+  }
+  return *cache;
+}
+
+void FieldStore::KeptCache::SaveIfGrown(const std::string& path) {
+  if (cache && cache->Size() != saved_size) {
+    cache->Save(path);
+    saved_size = cache->Size();
+  }
+}
+
 const CachedField& FieldStore::Cache() {
   std::lock_guard<std::recursive_mutex> lock(mutex_);
-  if (!cache_) {
-    cache_ = std::make_unique<CachedField>(direct_, fingerprint_);
-    if (fs::exists(CachePath())) cache_->Load(CachePath());
-    saved_cache_size_ = cache_->Size();
-  }
-  return *cache_;
+  return cache_.Open(direct_, fingerprint_, CacheOptions{}, CachePath());
 }
 
 namespace {
@@ -63,12 +75,7 @@ CacheOptions GradientCacheOptions() {
 
 const CachedField& FieldStore::AnalyticCache() {
   std::lock_guard<std::recursive_mutex> lock(mutex_);
-  if (!analytic_cache_) {
-    analytic_cache_ = std::make_unique<CachedField>(analytic_, fingerprint_, GradientCacheOptions());
-    if (fs::exists(AnalyticCachePath())) analytic_cache_->Load(AnalyticCachePath());
-    saved_analytic_cache_size_ = analytic_cache_->Size();
-  }
-  return *analytic_cache_;
+  return analytic_cache_.Open(analytic_, fingerprint_, GradientCacheOptions(), AnalyticCachePath());
 }
 
 const SampledGrid& FieldStore::Grid() {
@@ -190,14 +197,8 @@ std::unique_ptr<FieldSource> FieldStore::MakeGradientSource(GradientMethod metho
 
 void FieldStore::Save() {
   std::lock_guard<std::recursive_mutex> lock(mutex_);
-  if (cache_ && cache_->Size() != saved_cache_size_) {
-    cache_->Save(CachePath());
-    saved_cache_size_ = cache_->Size();
-  }
-  if (analytic_cache_ && analytic_cache_->Size() != saved_analytic_cache_size_) {
-    analytic_cache_->Save(AnalyticCachePath());
-    saved_analytic_cache_size_ = analytic_cache_->Size();
-  }
+  cache_.SaveIfGrown(CachePath());
+  analytic_cache_.SaveIfGrown(AnalyticCachePath());
 }
 
 }  // namespace gf

@@ -49,6 +49,19 @@ struct Stack {
   }
 };
 
+// A cache over `field` kept alive by `stack`: of values (over a DirectField:
+// the cached finite-difference methods) or of values and exact gradients
+// (over an AnalyticField: cached-analytic, and what the surrogates fit).
+CachedField* OwnCache(Stack& stack, const FieldEvaluator& field, std::uint64_t fingerprint, bool gradients,
+                      double tolerance_m = CacheOptions{}.tolerance_m) {
+  const FieldSource* base = gradients ? static_cast<const FieldSource*>(stack.Own(std::make_shared<AnalyticField>(field)))
+                                      : stack.Own(std::make_shared<DirectField>(field));
+  CacheOptions options;
+  options.tolerance_m = tolerance_m;
+  options.store_gradients = gradients;
+  return stack.Own(std::make_shared<CachedField>(*base, fingerprint, options));
+}
+
 struct Method {
   std::string name, parameters;
   std::function<Stack()> make;
@@ -128,10 +141,7 @@ std::vector<Method> MakeMethods(const FieldEvaluator& field, const ReferenceSet&
     methods.push_back({GradientMethodName(GradientMethod::kCachedFd), Format("160x120 h=0.02m/2deg tol=%.3gm", tolerance),
                        [e160, tolerance, fingerprint160] {
                          Stack s;
-                         auto* direct = s.Own(std::make_shared<DirectField>(*e160));
-                         CacheOptions co;
-                         co.tolerance_m = tolerance;
-                         s.source = s.Own(std::make_shared<CachedField>(*direct, fingerprint160, co));
+                         s.source = OwnCache(s, *e160, fingerprint160, false, tolerance);
                          return s;
                        },
                        20});
@@ -151,10 +161,7 @@ std::vector<Method> MakeMethods(const FieldEvaluator& field, const ReferenceSet&
   methods.push_back({GradientMethodName(GradientMethod::kCachedAnalytic), "160x120 tol=0.005m",
                      [e160, fingerprint160] {
                        Stack s;
-                       auto* analytic = s.Own(std::make_shared<AnalyticField>(*e160));
-                       CacheOptions co;
-                       co.store_gradients = true;
-                       s.source = s.Own(std::make_shared<CachedField>(*analytic, fingerprint160, co));
+                       s.source = OwnCache(s, *e160, fingerprint160, true);
                        return s;
                      },
                      20});
@@ -181,11 +188,7 @@ std::vector<Method> MakeMethods(const FieldEvaluator& field, const ReferenceSet&
   auto local = [e160, fingerprint160](std::size_t k, double radius, RobustLoss loss, bool gradients = false) {
     return [e160, fingerprint160, k, radius, loss, gradients] {
       Stack s;
-      const FieldSource* base = gradients ? static_cast<const FieldSource*>(s.Own(std::make_shared<AnalyticField>(*e160)))
-                                          : s.Own(std::make_shared<DirectField>(*e160));
-      CacheOptions co;
-      co.store_gradients = gradients;
-      auto* cache = s.Own(std::make_shared<CachedField>(*base, fingerprint160, co));
+      const CachedField* cache = OwnCache(s, *e160, fingerprint160, gradients);
       LocalSurrogateOptions lo;
       lo.neighbours = k;
       lo.radius_m = radius;
@@ -229,11 +232,9 @@ std::vector<Method> MakeMethods(const FieldEvaluator& field, const ReferenceSet&
           });
           if (!near_reference) poses.push_back(pose);
         }
-        AnalyticField analytic(*e160);
-        CacheOptions co;
-        co.store_gradients = true;
-        CachedField cache(analytic, fingerprint160, co);
-        *samples = SampleFieldWithGradients(cache, poses, "global surrogate samples", progress);
+        Stack sampling;
+        *samples = SampleFieldWithGradients(*OwnCache(sampling, *e160, fingerprint160, true), poses,
+                                            "global surrogate samples", progress);
       }
       std::vector<CachedSample> values_only;
       if (!gradients) {

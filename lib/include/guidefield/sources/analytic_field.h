@@ -7,6 +7,7 @@
 
 #include "guidefield/field/field.h"
 #include "guidefield/field/field_source.h"
+#include "guidefield/sources/direct_field.h"
 
 namespace gf {
 
@@ -18,10 +19,10 @@ inline constexpr double kTextureSwitchRelativeMargin = 1e-3;
 class AnalyticField final : public FieldSource {
  public:
   // `field` must outlive this source.
-  explicit AnalyticField(const FieldEvaluator& field) : field_(field) {}
+  explicit AnalyticField(const FieldEvaluator& field) : field_(field), values_(field) {}
   std::string Name() const override { return "analytic"; }
-  // Φ by ray casting (one evaluation, Confidence::kExact).
-  FieldValue Value(const Pose& pose) const override;
+  // Φ by ray casting (one evaluation, Confidence::kExact): DirectField's.
+  FieldValue Value(const Pose& pose) const override { return values_.Value(pose); }
   // Φ and ∇Φ of the argmin texture from the same cast (one evaluation).
   // Confidence kHigh, or kLow at a texture switch (see above); no error
   // estimate of its own (error_estimate 0): docs/gradients.md measures it.
@@ -30,6 +31,7 @@ class AnalyticField final : public FieldSource {
 
  private:
   const FieldEvaluator& field_;
+  DirectField values_;
 };
 
 }  // namespace gf

@@ -76,10 +76,16 @@ class FieldStore {
   std::uint64_t fingerprint_;
   DirectField direct_;
   AnalyticField analytic_;
-  std::unique_ptr<CachedField> cache_;
-  std::size_t saved_cache_size_ = 0;
-  std::unique_ptr<CachedField> analytic_cache_;
-  std::size_t saved_analytic_cache_size_ = 0;
+  // A cache kept in a file: loaded when first opened, written when it grew.
+  struct KeptCache {
+    std::unique_ptr<CachedField> cache;
+    std::size_t saved_size = 0;
+    const CachedField& Open(const FieldSource& base, std::uint64_t fingerprint, const CacheOptions& options,
+                            const std::string& path);
+    void SaveIfGrown(const std::string& path);
+  };
+  KeptCache cache_;           // values (cached-fd, ridders)
+  KeptCache analytic_cache_;  // values and exact gradients (cached-analytic, local, global's samples)
   std::unique_ptr<SampledGrid> grid_;
   std::unique_ptr<GlobalSurrogate> global_;
   // Guards the lazily built models, so that the store may be asked for
