@@ -6,35 +6,37 @@
 #include "internal/progress_reporter.h"
 
 namespace gf {
-std::vector<CachedSample> SampleField(const FieldSource& source, const std::vector<Pose>& poses,
-                                      const std::string& label,
-                                      const ProgressCallback& progress_callback) {
+namespace {
+
+// sample(pose) at every pose on TBB threads, sample n for pose n, with the
+// progress reported under `label`.
+template <typename Sample>
+std::vector<CachedSample> SampleEach(const std::vector<Pose>& poses, const std::string& label,
+                                     const ProgressCallback& progress_callback, const Sample& sample) {
   std::vector<CachedSample> samples(poses.size());
   ProgressReporter progress(progress_callback, label, poses.size());
   tbb::parallel_for(std::size_t(0), poses.size(), [&](std::size_t n) {
-    samples[n] = {poses[n], source.Value(poses[n]).phi};
+    samples[n] = sample(poses[n]);
     progress.Advance();
   });
   progress.Finish();
   return samples;
 }
 
+}  // namespace
+
+std::vector<CachedSample> SampleField(const FieldSource& source, const std::vector<Pose>& poses,
+                                      const std::string& label, const ProgressCallback& progress) {
+  return SampleEach(poses, label, progress,
+                    [&](const Pose& pose) { return CachedSample{pose, source.Value(pose).phi}; });
+}
+
 std::vector<CachedSample> SampleFieldWithGradients(const FieldSource& source, const std::vector<Pose>& poses,
-                                                   const std::string& label,
-                                                   const ProgressCallback& progress_callback) {
-  std::vector<CachedSample> samples(poses.size());
-  ProgressReporter progress(progress_callback, label, poses.size());
-  tbb::parallel_for(std::size_t(0), poses.size(), [&](std::size_t n) {
-    const FieldGradient g = source.Gradient(poses[n]);
-    CachedSample& sample = samples[n];
-    sample.pose = poses[n];
-    sample.phi = g.phi;
-    sample.gradient = g.gradient;
-    sample.has_gradient = true;
-    progress.Advance();
+                                                   const std::string& label, const ProgressCallback& progress) {
+  return SampleEach(poses, label, progress, [&](const Pose& pose) {
+    const FieldGradient g = source.Gradient(pose);
+    return CachedSample{pose, g.phi, g.gradient};
   });
-  progress.Finish();
-  return samples;
 }
 
 }  // namespace gf
