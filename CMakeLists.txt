@@ -68,7 +68,7 @@ if(GF_BUILD_EXAMPLES)
 endif()
 
 # The installed package: find_package(guidefield) gives guidefield::guidefield,
-# guidefield::planners and the optional guidefield::{scenes,viz,study,experiments}.
+# guidefield::planners and the optional guidefield::{scenes,viz,render,study,experiments}.
 include(CMakePackageConfigHelpers)
 set(GF_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/guidefield)
 install(EXPORT guidefieldTargets NAMESPACE guidefield:: DESTINATION ${GF_CMAKE_DIR})

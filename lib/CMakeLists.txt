@@ -2,6 +2,7 @@
 #   guidefield           core, scene, raycast, field, sources, store (+ the private internal/)
 #   guidefield_scenes    the built-in reference scene
 #   guidefield_viz       pictures: PNG images, heatmaps, gnuplot charts
+#   guidefield_render    what the visitor sees: view-dependent texture mapping, true views, image error
 #   guidefield_study     the accuracy reference and the speed-accuracy study
 # The core links none of the others; headers live in include/guidefield/<layer>/,
 # sources mirror them in src/<layer>/.
@@ -42,19 +43,26 @@ target_link_libraries(guidefield
 # OpenMesh's headers want _USE_MATH_DEFINES on some platforms; harmless here.
 target_compile_definitions(guidefield PRIVATE _USE_MATH_DEFINES)
 
-add_library(guidefield_scenes src/scenes/bathhouse.cpp)
-gf_library(guidefield_scenes scenes)
-target_link_libraries(guidefield_scenes PUBLIC guidefield)
-
 file(GLOB GF_VIZ_SOURCES CONFIGURE_DEPENDS src/viz/*.cpp)
 add_library(guidefield_viz ${GF_VIZ_SOURCES})
 gf_library(guidefield_viz viz)
 target_link_libraries(guidefield_viz PUBLIC guidefield PRIVATE $<BUILD_INTERFACE:stb::stb>)
 
+file(GLOB GF_RENDER_SOURCES CONFIGURE_DEPENDS src/render/*.cpp)
+add_library(guidefield_render ${GF_RENDER_SOURCES})
+gf_library(guidefield_render render)
+target_link_libraries(guidefield_render PUBLIC guidefield guidefield_viz PRIVATE TBB::tbb)
+
+file(GLOB GF_SCENES_SOURCES CONFIGURE_DEPENDS src/scenes/*.cpp)
+add_library(guidefield_scenes ${GF_SCENES_SOURCES})
+gf_library(guidefield_scenes scenes)
+target_link_libraries(guidefield_scenes PUBLIC guidefield guidefield_render
+  PRIVATE $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
+
 file(GLOB GF_STUDY_SOURCES CONFIGURE_DEPENDS src/study/*.cpp)
 add_library(guidefield_study ${GF_STUDY_SOURCES})
 gf_library(guidefield_study study)
-target_link_libraries(guidefield_study PUBLIC guidefield PRIVATE guidefield_viz TBB::tbb
+target_link_libraries(guidefield_study PUBLIC guidefield guidefield_render PRIVATE guidefield_viz TBB::tbb
   $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
 
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

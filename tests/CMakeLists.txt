@@ -1,6 +1,6 @@
 include(GoogleTest)
 # One test executable per source tree; tests/<layer>/ mirrors lib/src/<layer>/.
-set(GF_LIB_TEST_LAYERS core internal scene raycast field sources store viz study scenes)
+set(GF_LIB_TEST_LAYERS core internal scene raycast field sources store viz render study scenes)
 set(GF_LIB_TESTS)
 foreach(layer ${GF_LIB_TEST_LAYERS})
   file(GLOB layer_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/*_test.cpp)
@@ -8,7 +8,7 @@ foreach(layer ${GF_LIB_TEST_LAYERS})
 endforeach()
 add_executable(guidefield_lib_tests ${GF_LIB_TESTS} test_util.cpp scene_fixtures.cpp)
 target_include_directories(guidefield_lib_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(guidefield_lib_tests PRIVATE guidefield guidefield_scenes guidefield_viz guidefield_study
+target_link_libraries(guidefield_lib_tests PRIVATE guidefield guidefield_scenes guidefield_viz guidefield_render guidefield_study
   guidefield_internal gf_warnings GTest::gtest_main
   embree TBB::tbb nlohmann_json::nlohmann_json)
 target_compile_definitions(guidefield_lib_tests PRIVATE GF_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")

@@ -175,6 +175,66 @@ TEST(FieldBruteForce, MatchesAnIndependentReferenceInABoxRoomWithAPillar) {
   }
 }
 
+// A general view (pitched, off-centre principal point, lens distortion, not
+// at eye height): Eq. 3 over its rays, against the same brute force run on
+// the rays MakeCameraRays gives (the rays themselves are tested in
+// projection_test.cpp).
+TEST(FieldBruteForce, GeneralCameraViewMatchesTheReference) {
+  Scene scene = test::MakeBoxRoom(5, {Omni(1.0, 1.0, 1.5), Omni(3.4, 1.0, 1.5), Omni(2.0, 2.2, 1.5)},
+                                  test::SmallViewSettings(24, 18, 70));
+  FieldEvaluator field(scene, FieldOptions::FromScene(scene));
+  Camera camera;
+  camera.model = CameraModel::kPinhole;
+  camera.position = {1.2, 1.4, 0.9};
+  // Looking along +x, pitched 25° up: rows right, down, forward.
+  const double pitch = 25.0 * 3.14159265358979 / 180.0;
+  const glm::dvec3 forward(std::cos(pitch), 0.0, std::sin(pitch));
+  const glm::dvec3 right(0.0, -1.0, 0.0);
+  const glm::dvec3 down = glm::cross(forward, right);
+  const glm::dvec3 rows[3] = {right, down, forward};
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c) camera.world_to_camera[c][r] = rows[r][c];
+  }
+  camera.intrinsics = {18.0, 20.0, 13.0, 8.0, 24, 18, {}};
+  camera.intrinsics.distortion = {DistortionModel::kSimpleRadial, 0.05, 0.0, 0.0, 0.0};
+  const CameraRays rays = MakeCameraRays(camera, 24, 18);
+  const FieldSample s = field.EvaluateRays(rays);
+  const Mesh& mesh = scene.GetMesh();
+  const SceneSettings& st = scene.Settings();
+  std::vector<double> reference(scene.Cameras().size(), 0.0);
+  for (std::size_t p = 0; p < 24 * 18; ++p) {
+    const glm::dvec3 d(rays.directions[3 * p], rays.directions[3 * p + 1], rays.directions[3 * p + 2]);
+    const int k = NearestFace(mesh, rays.eye, d);
+    for (std::size_t c = 0; c < reference.size(); ++c) {
+      if (k < 0) {
+        reference[c] += st.c_invisible;
+        continue;
+      }
+      const glm::dvec3 pc = scene.Cameras()[c].position, ck = mesh.FaceCentres()[k];
+      bool visible = glm::dot(mesh.FaceNormals()[k], pc - ck) > 0.0;
+      if (visible) {
+        double distance = 0.0;
+        NearestFace(mesh, pc, glm::normalize(ck - pc), &distance);
+        visible = distance >= glm::length(ck - pc) * (1.0 - 1e-4);
+      }
+      reference[c] += FaceQuality(st.metric, ck, mesh.FaceNormals()[k], pc, rays.eye, visible, st.c_invisible);
+    }
+  }
+  for (std::size_t c = 0; c < reference.size(); ++c) {
+    EXPECT_NEAR(s.per_texture[c], reference[c] / (24 * 18), 1.0 / (24 * 18)) << "camera " << c;
+  }
+  EXPECT_EQ(s.nearest_texture, 0);  // (1.0, 1.0, 1.5) is nearest (1.2, 1.4, 0.9)
+
+  // And the visitor's own view as a general camera is the ordinary Φ.
+  const Pose pose{1.5, 1.5, 45.0};
+  const FieldSample ordinary = field.Evaluate(pose);
+  const FieldSample general =
+      field.EvaluateRays(MakeCameraRays(PoseCamera(pose, st.eye_height_m, st.view), st.view.width, st.view.height));
+  for (std::size_t c = 0; c < reference.size(); ++c) {
+    EXPECT_NEAR(general.per_texture[c], ordinary.per_texture[c], 1.0 / (24 * 18));
+  }
+}
+
 TEST(FieldThreads, BitForBitTheSameOnOneAndTwoThreads) {
   Scene scene = test::MakeBoxRoom(12, {Omni(1.0, 1.0, 1.5), Omni(3.4, 1.0, 1.5), Omni(1.0, 3.4, 1.2)},
                                   test::SmallViewSettings(64, 48, 70));

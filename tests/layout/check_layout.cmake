@@ -55,16 +55,16 @@ endforeach()
 list(APPEND core_files "lib/src/internal/*")
 
 forbid("the core includes no viz, study, scenes, planner or CLI header"
-  "${include}(guidefield/(viz|study|scenes|planners|experiments)/|cli_util|commands|progress_bar)"
+  "${include}(guidefield/(viz|render|study|scenes|planners|experiments)/|cli_util|commands|progress_bar)"
   ${core_files})
 forbid("no public header includes a private one (only guidefield/... in quotes)"
   "#[ \t]*include[ \t]*(\"([^g]|g[^u])|<(guidefield/)?(internal|scene/io|field/quality_kernel|field/fast_acos|field/view_gradient)[/.])"
   "lib/include/*.h" "planners/include/*.h")
 forbid("planners see the field only through FieldSource and ViewJudge (no evaluator, source or store)"
-  "${include}guidefield/(sources|store|study|viz|scenes|experiments)/|${include}guidefield/field/(field|quality|slice)\\.h"
+  "${include}guidefield/(sources|store|study|viz|render|scenes|experiments)/|${include}guidefield/field/(field|quality|slice)\\.h"
   "planners/include/guidefield/planners/*.h" "planners/src/planners/*")
 forbid("outside lib/src, only internal/ of lib's private sources is included"
-  "${include}(core|scene|raycast|field|sources|store|viz|study|scenes)/"
+  "${include}(core|scene|raycast|field|sources|store|viz|render|study|scenes)/"
   "planners/src/*" "apps/*.cpp" "apps/*.h" "bench/*" "examples/*")
 forbid("the libraries name no command-line flag in a message"
   "\"([^\"]*[^-A-Za-z0-9\"])?--[a-z]"

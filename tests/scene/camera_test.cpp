@@ -616,5 +616,105 @@ TEST(Colmap, OtherErrorsNameTheLine) {
                   "no images");
 }
 
+
+// Distortion and photo names: what COLMAP's files say, read back exactly;
+// the writer's output read by the reader gives the same cameras.
+TEST(Colmap, DistortionAndPhotoNamesAreRead) {
+  const std::string dir = test::ScratchDir();
+  test::WriteFile(dir, "cameras.txt",
+                  "1 SIMPLE_RADIAL 200 100 150 100 50 0.01\n"
+                  "2 RADIAL 300 200 250 150 100 0.01 -0.002\n"
+                  "3 OPENCV 400 300 410 420 200 150 0.1 0.2 0.001 0.002\n");
+  test::WriteFile(dir, "images.txt",
+                  "1 1 0 0 0 0 0 0 1 a.png\n\n2 1 0 0 0 0 0 0 2 b.png\n\n3 1 0 0 0 0 0 0 3 sub/c.jpg\n\n");
+  const std::vector<Camera> cameras = LoadColmapText(dir);
+  ASSERT_EQ(cameras.size(), 3u);
+  EXPECT_EQ(cameras[0].photo, "a.png");
+  EXPECT_EQ(cameras[2].photo, "sub/c.jpg");
+  EXPECT_EQ(cameras[0].intrinsics.distortion.model, DistortionModel::kSimpleRadial);
+  EXPECT_EQ(cameras[0].intrinsics.distortion.k1, 0.01);
+  EXPECT_EQ(cameras[1].intrinsics.distortion.model, DistortionModel::kRadial);
+  EXPECT_EQ(cameras[1].intrinsics.distortion.k2, -0.002);
+  const LensDistortion& opencv = cameras[2].intrinsics.distortion;
+  EXPECT_EQ(opencv.model, DistortionModel::kOpenCv);
+  EXPECT_EQ(opencv.k1, 0.1);
+  EXPECT_EQ(opencv.k2, 0.2);
+  EXPECT_EQ(opencv.p1, 0.001);
+  EXPECT_EQ(opencv.p2, 0.002);
+}
+
+TEST(Colmap, WrittenModelReadsBackAsTheSameCameras) {
+  std::vector<Camera> cameras;
+  for (int k = 0; k < 4; ++k) {
+    Camera camera;
+    camera.name = "cam" + std::to_string(k);
+    camera.photo = "view_" + std::to_string(k) + ".png";
+    camera.model = CameraModel::kPinhole;
+    camera.position = {0.3 * k, -1.0 + k, 1.5};
+    // A rotation about z by 40k degrees, then about x by 10 degrees.
+    const double a = 0.698 * k, b = 0.1745;
+    const glm::dmat3 rz(std::cos(a), std::sin(a), 0, -std::sin(a), std::cos(a), 0, 0, 0, 1);
+    const glm::dmat3 rx(1, 0, 0, 0, std::cos(b), std::sin(b), 0, -std::sin(b), std::cos(b));
+    camera.world_to_camera = rx * rz;
+    camera.intrinsics = {500.0, k == 3 ? 510.0 : 500.0, 320.0, 240.0, 640, 480, {}};
+    camera.intrinsics.distortion.model = static_cast<DistortionModel>(k);  // none, simple radial, radial, opencv
+    camera.intrinsics.distortion.k1 = k > 0 ? 0.01 * k : 0.0;
+    camera.intrinsics.distortion.k2 = k > 1 ? -0.003 : 0.0;
+    camera.intrinsics.distortion.p1 = k > 2 ? 0.0004 : 0.0;
+    cameras.push_back(camera);
+  }
+  const std::string dir = test::ScratchDir() + "/model";
+  WriteColmapText(dir, cameras);
+  const std::vector<Camera> read = LoadColmapText(dir);
+  ASSERT_EQ(read.size(), cameras.size());
+  for (std::size_t k = 0; k < cameras.size(); ++k) {
+    EXPECT_EQ(read[k].photo, cameras[k].photo);
+    for (int axis = 0; axis < 3; ++axis) EXPECT_NEAR(read[k].position[axis], cameras[k].position[axis], 1e-12);
+    for (int c = 0; c < 3; ++c) {
+      for (int r = 0; r < 3; ++r) EXPECT_NEAR(read[k].world_to_camera[c][r], cameras[k].world_to_camera[c][r], 1e-12);
+    }
+    EXPECT_EQ(read[k].intrinsics.fy, cameras[k].intrinsics.fy);
+    EXPECT_EQ(read[k].intrinsics.distortion.model, cameras[k].intrinsics.distortion.model);
+    EXPECT_EQ(read[k].intrinsics.distortion.k1, cameras[k].intrinsics.distortion.k1);
+    EXPECT_EQ(read[k].intrinsics.distortion.k2, cameras[k].intrinsics.distortion.k2);
+    EXPECT_EQ(read[k].intrinsics.distortion.p1, cameras[k].intrinsics.distortion.p1);
+  }
+  Camera omni;
+  omni.name = "pano";
+  const std::string message = test::InputErrorMessage(dir, [&] { WriteColmapText(dir + "/omni", {omni}); });
+  EXPECT_NE(message.find("omnidirectional"), std::string::npos) << message;
+}
+
+TEST(CameraJson, DistortionAndPhotoRoundTrip) {
+  const std::string dir = test::ScratchDir();
+  const std::string path = test::WriteFile(dir, "cameras.json", R"({"cameras": [
+    {"name": "a", "position": [1, 2, 3], "photo": "a.png"},
+    {"name": "b", "position": [0, 0, 1], "model": "pinhole", "rotation": [[1, 0, 0], [0, 1, 0], [0, 0, 1]],
+     "intrinsics": {"fx": 100, "fy": 100, "cx": 50, "cy": 40, "width": 100, "height": 80,
+                    "distortion": {"model": "opencv", "k1": 0.1, "k2": -0.01, "p1": 0.001, "p2": 0.002}}}]})");
+  const std::vector<Camera> cameras = LoadCamerasJson(path);
+  EXPECT_EQ(cameras[0].photo, "a.png");
+  EXPECT_EQ(cameras[1].intrinsics.distortion.model, DistortionModel::kOpenCv);
+  EXPECT_EQ(cameras[1].intrinsics.distortion.p2, 0.002);
+  WriteCamerasJson(dir + "/again.json", cameras);
+  const std::vector<Camera> again = LoadCamerasJson(dir + "/again.json");
+  EXPECT_EQ(again[0].photo, "a.png");
+  EXPECT_EQ(again[1].intrinsics.distortion.k2, -0.01);
+  EXPECT_EQ(again[1].intrinsics.distortion.p1, 0.001);
+
+  const std::string bad = test::WriteFile(dir, "bad.json", R"({"cameras": [
+    {"position": [0, 0, 1], "model": "pinhole", "rotation": [[1, 0, 0], [0, 1, 0], [0, 0, 1]],
+     "intrinsics": {"fx": 100, "fy": 100, "cx": 50, "cy": 40, "width": 100, "height": 80,
+                    "distortion": {"model": "fisheye", "k1": 0.1}}}]})");
+  const std::string message = test::InputErrorMessage(bad, [&] { LoadCamerasJson(bad); });
+  EXPECT_NE(message.find("fisheye"), std::string::npos) << message;
+  const std::string extra = test::WriteFile(dir, "extra.json", R"({"cameras": [
+    {"position": [0, 0, 1], "model": "pinhole", "rotation": [[1, 0, 0], [0, 1, 0], [0, 0, 1]],
+     "intrinsics": {"fx": 100, "fy": 100, "cx": 50, "cy": 40, "width": 100, "height": 80,
+                    "distortion": {"model": "simple_radial", "k1": 0.1, "p1": 0.01}}}]})");
+  const std::string extra_message = test::InputErrorMessage(extra, [&] { LoadCamerasJson(extra); });
+  EXPECT_NE(extra_message.find("opencv"), std::string::npos) << extra_message;
+}
+
 }  // namespace
 }  // namespace gf

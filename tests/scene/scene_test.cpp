@@ -313,7 +313,7 @@ TEST(SceneWrite, WriteThenLoadRoundTrip) {
   pinhole.position = {1.1, 2.2, 1.3};
   // glm takes columns: rows [0 −1 0; 1 0 0; 0 0 1], a proper rotation (90° about z).
   pinhole.world_to_camera = glm::dmat3(0, 1, 0, -1, 0, 0, 0, 0, 1);
-  pinhole.intrinsics = {300.0, 310.0, 160.0, 120.5, 320, 240};
+  pinhole.intrinsics = {300.0, 310.0, 160.0, 120.5, 320, 240, {}};
   const Scene original =
       test::MakeBoxRoom(2, {test::Omni(1.0, 1.5, 1.5), pinhole, test::Omni(0.1 + 0.2, 3.3, 1.7)}, settings);
   const std::string dir = test::ScratchDir() + "/written";

@@ -19,7 +19,7 @@ Camera Pinhole(double x, double y, double z) {
   camera.position = {x, y, z};
   camera.model = CameraModel::kPinhole;
   camera.world_to_camera = glm::dmat3(1.0);
-  camera.intrinsics = PinholeIntrinsics{100.0, 100.0, 50.0, 40.0, 100, 80};
+  camera.intrinsics = PinholeIntrinsics{100.0, 100.0, 50.0, 40.0, 100, 80, {}};
   return camera;
 }
 

@@ -169,36 +169,13 @@ FieldSample FieldEvaluator::EvaluateWithGradient(const Pose& pose, const Gradien
   return sample;
 }
 
-void FieldEvaluator::EvaluateImpl(const Pose& pose, const GradientRequest* request, Workspace& workspace,
-                                  FieldSample* sample) const {
-  GF_CHECK(sample != nullptr);
+void FieldEvaluator::ScoreCountedFaces(const glm::dvec3& eye, std::size_t pixels, std::size_t outside,
+                                       Workspace& workspace, FieldSample* sample) const {
   auto& b = *workspace.buffers_;
-  const ViewSettings& view = options_.view;
-  const std::size_t pixels = static_cast<std::size_t>(view.width) * view.height;
   const std::size_t cameras = table_->CameraCount();
-  if (b.face_ids.size() != pixels) b.face_ids.assign(pixels, kNoHit);
-  if (b.pixels_per_face.size() != table_->FaceCount()) {
-    b.pixels_per_face.assign(table_->FaceCount(), 0);
-    b.seen_bits.assign((table_->FaceCount() + 63) / 64, 0);
-  }
   b.sums.assign(table_->PaddedCameraCount(), 0.0);
   b.faces_seen.clear();
   b.weights.clear();
-
-  const ViewFrame frame = MakeViewFrame(pose, scene_.Settings().eye_height_m, view);
-  if (request && b.depths.size() != pixels) b.depths.assign(pixels, 0.0f);
-  CastView(frame, b.face_ids.data(), request ? b.depths.data() : nullptr);
-
-  // Pixels that see the same face share its φ: count them once per face.
-  // The distinct faces are then listed in index order (a bitmap scan), which
-  // is deterministic whatever the casting threads did, and walks the quality
-  // table forwards, as the memory prefetcher likes (measured: 1.3x faster
-  // kernel than pixel order).
-  // With a gradient, the area term's per-face sums in the same pass.
-  if (request && b.face_pixel_sums.size() != table_->FaceCount()) b.face_pixel_sums.assign(table_->FaceCount(), {});
-  const std::size_t outside =
-      detail::CountFacePixels(frame, b.face_ids.data(), request ? b.depths.data() : nullptr, b.pixels_per_face.data(),
-                              b.seen_bits.data(), request ? b.face_pixel_sums.data() : nullptr);
   for (std::size_t word = 0; word < b.seen_bits.size(); ++word) {
     std::uint64_t bits = b.seen_bits[word];
     b.seen_bits[word] = 0;
@@ -214,7 +191,7 @@ void FieldEvaluator::EvaluateImpl(const Pose& pose, const GradientRequest* reque
   // chunk order: the same sums, bit for bit, on any number of threads.
   SumInChunks(b.faces_seen.size(), kFacesPerChunk, table_->PaddedCameraCount(), b.chunk_sums, b.sums.data(),
               [&](std::size_t first, std::size_t count, double* sums) {
-                table_->AccumulateViewQuality(frame.eye, b.faces_seen.data() + first, b.weights.data() + first,
+                table_->AccumulateViewQuality(eye, b.faces_seen.data() + first, b.weights.data() + first,
                                               count, sums);
               });
 
@@ -235,9 +212,73 @@ void FieldEvaluator::EvaluateImpl(const Pose& pose, const GradientRequest* reque
   }
   sample->phi = sample->per_texture[best];
   sample->texture = best;
-  sample->nearest_texture = NearestCamera(frame.eye);
+  sample->nearest_texture = NearestCamera(eye);
   sample->phi_nearest = sample->per_texture[sample->nearest_texture];
   sample->outside_fraction = static_cast<double>(outside) * inverse_pixels;
+}
+
+void FieldEvaluator::EvaluateCast(const glm::dvec3& eye, const std::uint32_t* face_ids, std::size_t pixels,
+                                  Workspace& workspace, FieldSample* sample) const {
+  GF_CHECK(sample != nullptr);
+  GF_CHECK(pixels > 0);
+  auto& b = *workspace.buffers_;
+  if (b.pixels_per_face.size() != table_->FaceCount()) {
+    b.pixels_per_face.assign(table_->FaceCount(), 0);
+    b.seen_bits.assign((table_->FaceCount() + 63) / 64, 0);
+  }
+  std::size_t outside = 0;
+  for (std::size_t p = 0; p < pixels; ++p) {
+    const std::uint32_t face = face_ids[p];
+    if (face == kNoHit) {
+      ++outside;
+      continue;
+    }
+    GF_CHECK_LT(face, table_->FaceCount());
+    ++b.pixels_per_face[face];
+    b.seen_bits[face / 64] |= std::uint64_t{1} << (face % 64);
+  }
+  ScoreCountedFaces(eye, pixels, outside, workspace, sample);
+  sample->has_gradient = false;
+}
+
+FieldSample FieldEvaluator::EvaluateRays(const CameraRays& rays) const {
+  const std::size_t pixels = static_cast<std::size_t>(rays.width) * rays.height;
+  std::vector<std::uint32_t> face_ids(pixels, kNoHit);
+  ForEach(Raycaster::TileRows(rays.height),
+          [&](int begin, int end) { raycaster_->CastRays(rays, begin, end, face_ids.data()); });
+  Workspace workspace;
+  FieldSample sample;
+  EvaluateCast(rays.eye, face_ids.data(), pixels, workspace, &sample);
+  return sample;
+}
+
+void FieldEvaluator::EvaluateImpl(const Pose& pose, const GradientRequest* request, Workspace& workspace,
+                                  FieldSample* sample) const {
+  GF_CHECK(sample != nullptr);
+  auto& b = *workspace.buffers_;
+  const ViewSettings& view = options_.view;
+  const std::size_t pixels = static_cast<std::size_t>(view.width) * view.height;
+  if (b.face_ids.size() != pixels) b.face_ids.assign(pixels, kNoHit);
+  if (b.pixels_per_face.size() != table_->FaceCount()) {
+    b.pixels_per_face.assign(table_->FaceCount(), 0);
+    b.seen_bits.assign((table_->FaceCount() + 63) / 64, 0);
+  }
+
+  const ViewFrame frame = MakeViewFrame(pose, scene_.Settings().eye_height_m, view);
+  if (request && b.depths.size() != pixels) b.depths.assign(pixels, 0.0f);
+  CastView(frame, b.face_ids.data(), request ? b.depths.data() : nullptr);
+
+  // Pixels that see the same face share its φ: count them once per face.
+  // The distinct faces are then listed in index order (a bitmap scan), which
+  // is deterministic whatever the casting threads did, and walks the quality
+  // table forwards, as the memory prefetcher likes (measured: 1.3x faster
+  // kernel than pixel order).
+  // With a gradient, the area term's per-face sums in the same pass.
+  if (request && b.face_pixel_sums.size() != table_->FaceCount()) b.face_pixel_sums.assign(table_->FaceCount(), {});
+  const std::size_t outside =
+      detail::CountFacePixels(frame, b.face_ids.data(), request ? b.depths.data() : nullptr, b.pixels_per_face.data(),
+                              b.seen_bits.data(), request ? b.face_pixel_sums.data() : nullptr);
+  ScoreCountedFaces(frame.eye, pixels, outside, workspace, sample);
   sample->has_gradient = request != nullptr;
   if (request) AddGradients(frame, *request, workspace, sample);
 }

@@ -227,6 +227,57 @@ void Raycaster::CastTileRows(const ViewFrame& frame, int first_tile_row, int end
   }
 }
 
+void Raycaster::CastRays(const CameraRays& rays, int first_tile_row, int end_tile_row, std::uint32_t* face_ids,
+                         float* distances) const {
+  SetTracingFloatMode();
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+  alignas(64) RTCRayHit16 packet;
+  alignas(64) int valid[16];
+  constexpr float kInf = std::numeric_limits<float>::infinity();
+  const int width = rays.width, height = rays.height;
+  for (int lane = 0; lane < 16; ++lane) {
+    packet.ray.org_x[lane] = static_cast<float>(rays.eye.x);
+    packet.ray.org_y[lane] = static_cast<float>(rays.eye.y);
+    packet.ray.org_z[lane] = static_cast<float>(rays.eye.z);
+    packet.ray.tnear[lane] = 0.0f;
+    packet.ray.time[lane] = 0.0f;
+    packet.ray.mask[lane] = kRayMask;
+    packet.ray.id[lane] = static_cast<unsigned>(lane);
+    packet.ray.flags[lane] = 0;
+  }
+  for (int tile_row = first_tile_row; tile_row < end_tile_row; ++tile_row) {
+    const int j0 = tile_row * kTileSize;
+    for (int i0 = 0; i0 < width; i0 += kTileSize) {
+      bool any = false;
+      for (int lane = 0; lane < 16; ++lane) {
+        const int i = i0 + lane % kTileSize, j = j0 + lane / kTileSize;
+        const bool inside = i < width && j < height;
+        const float* d = inside ? &rays.directions[3 * (static_cast<std::size_t>(j) * width + i)] : nullptr;
+        const bool has_ray = inside && (d[0] != 0.0f || d[1] != 0.0f || d[2] != 0.0f);
+        valid[lane] = has_ray ? -1 : 0;
+        any = any || has_ray;
+        packet.ray.dir_x[lane] = has_ray ? d[0] : 1.0f;
+        packet.ray.dir_y[lane] = has_ray ? d[1] : 0.0f;
+        packet.ray.dir_z[lane] = has_ray ? d[2] : 0.0f;
+        packet.ray.tfar[lane] = kInf;
+        packet.hit.geomID[lane] = RTC_INVALID_GEOMETRY_ID;
+        packet.hit.primID[lane] = RTC_INVALID_GEOMETRY_ID;
+      }
+      if (any) rtcIntersect16(valid, impl_->view_scene, &context, &packet);
+      for (int lane = 0; lane < 16; ++lane) {
+        const int i = i0 + lane % kTileSize, j = j0 + lane / kTileSize;
+        if (i >= width || j >= height) continue;
+        const std::size_t p = static_cast<std::size_t>(j) * width + i;
+        const bool hit = valid[lane] && packet.hit.geomID[lane] != RTC_INVALID_GEOMETRY_ID;
+        face_ids[p] = hit ? packet.hit.primID[lane] : kNoHit;
+        if (distances) distances[p] = hit ? packet.ray.tfar[lane] : kInf;
+      }
+    }
+  }
+}
+
 RayHit Raycaster::Intersect(const glm::dvec3& origin, const glm::dvec3& direction, double max_distance) const {
   SetTracingFloatMode();
   const double length = std::sqrt(direction.x * direction.x + direction.y * direction.y +

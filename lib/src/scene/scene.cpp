@@ -4,6 +4,7 @@
 #include <filesystem>
 
 #include "guidefield/core/error.h"
+#include "internal/check.h"
 #include "internal/files.h"
 #include "internal/json_util.h"
 
@@ -43,7 +44,7 @@ Scene::Scene(Mesh mesh, std::vector<Camera> cameras, SceneSettings settings, std
 
 Scene Scene::Load(const std::string& path) {
   const json root = json_util::ParseFile(path);
-  json_util::RequireOnlyKeys(root, {"mesh", "cameras", "eye_height", "bounds", "view", "c_invisible", "metric"},
+  json_util::RequireOnlyKeys(root, {"mesh", "cameras", "eye_height", "bounds", "view", "c_invisible", "metric", "photos", "truth"},
                              path);
   const fs::path base = fs::path(path).parent_path();
   auto resolve = [&](const char* key) {
@@ -54,11 +55,14 @@ Scene Scene::Load(const std::string& path) {
   };
   const std::string mesh_path = resolve("mesh");
   const std::string cameras_path = resolve("cameras");
+  const auto resolve_optional = [&](const char* key) { return root.contains(key) ? resolve(key) : std::string(); };
 
   SceneSettings settings;
   settings.eye_height_m = json_util::FiniteNumberOr(root, "eye_height", settings.eye_height_m, path);
   settings.c_invisible = json_util::FiniteNumberOr(root, "c_invisible", settings.c_invisible, path);
   settings.metric = ParseMetric(json_util::StringOr(root, "metric", "proposed", path), path);
+  settings.photo_directory = resolve_optional("photos");
+  settings.truth_path = resolve_optional("truth");
   if (root.contains("view")) {
     const json& view = root.at("view");
     const std::string where = path + ": view";
@@ -96,6 +100,16 @@ Scene Scene::Load(const std::string& path) {
   return Scene(std::move(mesh), std::move(cameras), settings, path);
 }
 
+std::string Scene::PhotoPath(std::size_t camera) const {
+  GF_CHECK_LT(camera, cameras_.size());
+  if (settings_.photo_directory.empty()) throw InputError(source_ + ": the scene names no photo folder ('photos')");
+  const Camera& c = cameras_[camera];
+  if (c.photo.empty()) {
+    throw InputError(source_ + ": camera " + std::to_string(camera) + " (" + c.name + ") names no photo");
+  }
+  return (fs::path(settings_.photo_directory) / c.photo).lexically_normal().string();
+}
+
 void Scene::Write(const std::string& directory) const {
   MakeDirectories(directory);
   mesh_.WritePly(directory + "/mesh.ply");
@@ -111,6 +125,13 @@ void Scene::Write(const std::string& directory) const {
                   {"fov_axis", settings_.view.fov_axis == FovAxis::kHorizontal ? "horizontal" : "vertical"}};
   root["c_invisible"] = settings_.c_invisible;
   root["metric"] = MetricName(settings_.metric);
+  const auto relative = [&](const std::string& p) {
+    std::error_code ec;
+    const fs::path r = fs::relative(fs::absolute(p, ec), fs::absolute(directory, ec), ec);
+    return ec || r.empty() ? fs::absolute(p).lexically_normal().string() : r.string();
+  };
+  if (!settings_.photo_directory.empty()) root["photos"] = relative(settings_.photo_directory);
+  if (!settings_.truth_path.empty()) root["truth"] = relative(settings_.truth_path);
   WriteFileAtomically(directory + "/scene.json", root.dump(2) + "\n");
 }
 

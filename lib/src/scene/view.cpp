@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include <glm/geometric.hpp>
 #include <glm/trigonometric.hpp>
 
 #include "guidefield/core/error.h"
@@ -40,6 +41,58 @@ ViewFrame MakeViewFrame(const Pose& pose, double eye_height_m, const ViewSetting
     frame.half_extent_x = t * aspect;
   }
   return frame;
+}
+
+Camera PoseCamera(const Pose& pose, double eye_height_m, const ViewSettings& view) {
+  const ViewFrame frame = MakeViewFrame(pose, eye_height_m, view);
+  Camera camera;
+  camera.name = "view";
+  camera.model = CameraModel::kPinhole;
+  camera.position = frame.eye;
+  // Rows of R are the camera axes in world coordinates: right, down, forward
+  // (glm is column-major: m[col][row]).
+  const glm::dvec3 rows[3] = {frame.right, -frame.up, frame.forward};
+  for (int row = 0; row < 3; ++row) {
+    for (int col = 0; col < 3; ++col) camera.world_to_camera[col][row] = rows[row][col];
+  }
+  PinholeIntrinsics& k = camera.intrinsics;
+  k.width = view.width;
+  k.height = view.height;
+  k.fx = view.width / (2.0 * frame.half_extent_x);
+  k.fy = view.height / (2.0 * frame.half_extent_y);
+  k.cx = 0.5 * view.width;
+  k.cy = 0.5 * view.height;
+  return camera;
+}
+
+CameraRays MakeCameraRays(const Camera& camera, int width, int height, const std::string& context) {
+  constexpr int kMaxPixels = 16384;
+  if (width < 1 || width > kMaxPixels || height < 1 || height > kMaxPixels) {
+    throw InputError(context + ": image size must be in [1, 16384] × [1, 16384], got " + std::to_string(width) +
+                     " × " + std::to_string(height));
+  }
+  const glm::dvec3& p = camera.position;
+  // Embree aborts on rays whose origin is beyond ~1.8e18; no site is 1e9 m wide.
+  constexpr double kMaxCoordinate = 1e9;
+  if (!(std::abs(p.x) < kMaxCoordinate && std::abs(p.y) < kMaxCoordinate && std::abs(p.z) < kMaxCoordinate)) {
+    throw InputError(context + ": the camera position is not finite or beyond 1e9 m");
+  }
+  CameraRays rays;
+  rays.eye = camera.position;
+  rays.width = width;
+  rays.height = height;
+  rays.directions.assign(3 * static_cast<std::size_t>(width) * height, 0.0f);
+  for (int j = 0; j < height; ++j) {
+    for (int i = 0; i < width; ++i) {
+      glm::dvec3 d;
+      if (!camera.PixelRay(i + 0.5, j + 0.5, width, height, &d)) continue;
+      float* out = &rays.directions[3 * (static_cast<std::size_t>(j) * width + i)];
+      out[0] = static_cast<float>(d.x);
+      out[1] = static_cast<float>(d.y);
+      out[2] = static_cast<float>(d.z);
+    }
+  }
+  return rays;
 }
 
 }  // namespace gf

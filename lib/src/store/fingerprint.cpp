@@ -65,6 +65,15 @@ std::uint64_t FieldFingerprint(const Scene& scene, const FieldOptions& options) 
       h.Add(k.cy);
       h.Add(static_cast<std::int32_t>(k.width));
       h.Add(static_cast<std::int32_t>(k.height));
+      // Distortion changes which faces project inside the photo. Added only
+      // when present, so fingerprints of undistorted scenes are unchanged.
+      if (k.distortion.model != DistortionModel::kNone) {
+        h.Add(static_cast<std::uint32_t>(k.distortion.model));
+        h.Add(k.distortion.k1);
+        h.Add(k.distortion.k2);
+        h.Add(k.distortion.p1);
+        h.Add(k.distortion.p2);
+      }
     }
   }
 

@@ -28,6 +28,11 @@
 #pragma GCC diagnostic ignored "-Wimplicit-fallthrough"
 #define STB_IMAGE_WRITE_IMPLEMENTATION
 #include <stb_image_write.h>
+#define STB_IMAGE_IMPLEMENTATION
+#define STBI_NO_STDIO
+#define STBI_ONLY_PNG
+#define STBI_ONLY_JPEG
+#include <stb_image.h>
 #include <stb_easy_font.h>
 #pragma GCC diagnostic pop
 
@@ -228,6 +233,26 @@ void RgbImage::WritePng(const std::string& path) const {
     throw RuntimeFailure(path + ": cannot encode PNG");
   }
   WriteFileAtomically(path, png);
+}
+
+RgbImage RgbImage::Load(const std::string& path) {
+  const std::string bytes = ReadTextFile(path);  // names the file if it is missing or unreadable
+  if (bytes.size() > static_cast<std::size_t>(INT_MAX)) throw InputError(path + ": image file too large");
+  int width = 0, height = 0, channels = 0;
+  const auto* data = reinterpret_cast<const stbi_uc*>(bytes.data());
+  if (!stbi_info_from_memory(data, static_cast<int>(bytes.size()), &width, &height, &channels)) {
+    throw InputError(path + ": not a PNG or JPEG image (" + stbi_failure_reason() + ")");
+  }
+  if (width < 1 || height < 1 || width > kMaxSide || height > kMaxSide) {
+    throw InputError(path + ": image size " + std::to_string(width) + " x " + std::to_string(height) +
+                     " is outside [1, 32768]");
+  }
+  stbi_uc* pixels = stbi_load_from_memory(data, static_cast<int>(bytes.size()), &width, &height, &channels, 3);
+  if (pixels == nullptr) throw InputError(path + ": cannot decode image (" + stbi_failure_reason() + ")");
+  RgbImage image(width, height);
+  std::copy(pixels, pixels + 3 * static_cast<std::size_t>(width) * height, image.pixels_.begin());
+  stbi_image_free(pixels);
+  return image;
 }
 
 }  // namespace gf

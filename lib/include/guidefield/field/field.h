@@ -111,6 +111,17 @@ class FieldEvaluator final : public ViewJudge {
   void EvaluateWithGradient(const Pose& pose, const GradientRequest& request, Workspace& workspace,
                             FieldSample* sample) const;
   FieldSample EvaluateWithGradient(const Pose& pose, const GradientRequest& request = {}) const;
+  // Φ_c of every texture for a general view (any camera: a held-out
+  // photograph's position, rotation, intrinsics and lens), Eq. 3 over its
+  // pixels with the viewpoint at rays.eye. The nearest camera is the one
+  // nearest rays.eye. No gradient (has_gradient false).
+  FieldSample EvaluateRays(const CameraRays& rays) const;
+  // The same from a cast the caller made (face_ids[p] for each of `pixels`
+  // pixels, kNoHit where nothing is hit; faces of this scene's mesh), so
+  // that one cast can serve several evaluators and a renderer.
+  void EvaluateCast(const glm::dvec3& eye, const std::uint32_t* face_ids, std::size_t pixels, Workspace& workspace,
+                    FieldSample* sample) const;
+
   // ViewJudge: Φ_c of the argmin (kBest) or the nearest camera's (kNearest)
   // texture at `pose`, from Evaluate.
   ViewScore JudgeView(const Pose& pose, TextureSelection selection) const override;
@@ -133,6 +144,10 @@ class FieldEvaluator final : public ViewJudge {
   // Evaluate and, if `request` is given, EvaluateWithGradient.
   void EvaluateImpl(const Pose& pose, const GradientRequest* request, Workspace& workspace,
                     FieldSample* sample) const;
+  // From per-face pixel counts in the workspace (zeroed again here) and the
+  // count of pixels that hit nothing: per_texture, argmin, nearest, runner-up.
+  void ScoreCountedFaces(const glm::dvec3& eye, std::size_t pixels, std::size_t outside, Workspace& workspace,
+                         FieldSample* sample) const;
   void AddGradients(const ViewFrame& frame, const GradientRequest& request, Workspace& workspace,
                     FieldSample* sample) const;
   // Runs body(begin, end) over [0, count), on options_.threads threads.

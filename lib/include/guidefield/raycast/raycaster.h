@@ -65,6 +65,13 @@ class Raycaster {
   void CastView(const ViewFrame& frame, std::uint32_t* face_ids, float* depths = nullptr) const {
     CastTileRows(frame, 0, TileRows(frame.height), face_ids, depths);
   }
+  // Casts the rays of a general view (MakeCameraRays) in tile rows
+  // [first_tile_row, end_tile_row), 4 × 4 pixels per packet like
+  // CastTileRows; writes the first face hit or kNoHit to face_ids[j·width + i]
+  // and, if `distances` is given, the hit distance in metres along the unit
+  // direction (+inf for a miss). Pixels without a ray are not cast (kNoHit).
+  void CastRays(const CameraRays& rays, int first_tile_row, int end_tile_row, std::uint32_t* face_ids,
+                float* distances = nullptr) const;
   static constexpr int kTileSize = 4;
   static int TileRows(int height) { return (height + kTileSize - 1) / kTileSize; }
 

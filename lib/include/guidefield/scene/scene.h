@@ -5,13 +5,17 @@
 //   {"mesh": "mesh.ply", "cameras": "cameras.json", "eye_height": 1.5,
 //    "bounds": [xmin, ymin, xmax, ymax],
 //    "view": {"width": 160, "height": 120, "fov_deg": 70, "fov_axis": "horizontal"},
-//    "c_invisible": 0.25, "metric": "proposed"}
+//    "c_invisible": 0.25, "metric": "proposed",
+//    "photos": "photos", "truth": "truth.json"}
 // Defaults: eye_height 1.5 m; bounds the x–y extent of the mesh; view as
 // shown (the paper's 4:3 at 70°); c_invisible 0.25 (Sect. 4.1); metric
 // "proposed" (Eq. 2; "ulr" is Eq. 1). "mesh" and "cameras" are required;
 // "cameras" names a cameras JSON file or a directory holding a COLMAP text
-// model (cameras.txt, images.txt). Unknown keys are errors: a typo must not
-// silently change the field.
+// model (cameras.txt, images.txt). "photos" (optional) is the folder holding
+// the cameras' photographs (each camera names its file); "truth" (optional) a
+// truth file (render/truth_scene.h) of a scene whose true geometry and
+// appearance are known. Unknown keys are errors: a typo must not silently
+// change the field.
 #pragma once
 
 #include <memory>
@@ -47,6 +51,11 @@ struct SceneSettings {
   ViewSettings view;
   double c_invisible = 0.25;  // quality of a face no camera textures (Sect. 3.3), radians²
   Metric metric = Metric::kProposed;
+  // Where the photographs are, and the truth file: paths as the program
+  // opens them (a loaded scene resolves them against the scene file's
+  // folder); empty if the scene has none. They do not change Φ.
+  std::string photo_directory;
+  std::string truth_path;
 };
 
 class Scene {
@@ -60,8 +69,14 @@ class Scene {
   // InputError whose message starts with the offending file's path.
   static Scene Load(const std::string& path);
 
-  // Writes `directory`/mesh.ply, cameras.json and scene.json (format above).
+  // Writes `directory`/mesh.ply, cameras.json and scene.json (format above;
+  // "photos" and "truth" relative to `directory` when they are set).
   void Write(const std::string& directory) const;
+
+  // The photograph of camera `camera`: photo_directory / its photo name.
+  // Throws InputError naming the scene if the scene has no photo folder or
+  // the camera no photo name.
+  std::string PhotoPath(std::size_t camera) const;
 
   const Mesh& GetMesh() const { return mesh_; }
   const std::vector<Camera>& Cameras() const { return cameras_; }

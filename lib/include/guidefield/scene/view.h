@@ -11,10 +11,12 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include <glm/vec3.hpp>
 
 #include "guidefield/core/pose.h"
+#include "guidefield/scene/camera.h"
 
 namespace gf {
 
@@ -51,5 +53,29 @@ struct ViewFrame {
 };
 
 ViewFrame MakeViewFrame(const Pose& pose, double eye_height_m, const ViewSettings& view);
+
+// The visitor's view at `pose` as a pinhole camera: x right, y down, z along
+// the view direction, the principal point at the image centre and the focal
+// lengths W/(2·half_extent_x), H/(2·half_extent_y), so that pixel (i, j)'s
+// ray is ViewFrame::PixelDirection(i, j) (to rounding). Its name is "view".
+Camera PoseCamera(const Pose& pose, double eye_height_m, const ViewSettings& view);
+
+// A general view: the ray through the centre of every pixel of a
+// width × height image of `camera` (any position and rotation, pinhole with
+// its lens distortion, or equirectangular), for views that are not a
+// visitor's (x, y, θ) — a held-out photograph, a panorama.
+struct CameraRays {
+  glm::dvec3 eye{0.0};  // metres
+  int width = 0;
+  int height = 0;
+  // Unit direction of pixel (i, j) at 3·(j·width + i), row 0 at the top;
+  // (0, 0, 0) where the lens model has no ray (such a pixel is never cast
+  // and counts as seeing nothing).
+  std::vector<float> directions;
+};
+
+// Throws InputError naming `context` if a size is not in [1, 16384] or the
+// camera position is not finite.
+CameraRays MakeCameraRays(const Camera& camera, int width, int height, const std::string& context = "view");
 
 }  // namespace gf

@@ -1,5 +1,6 @@
 // guidefield — a small RGB raster for the pictures guidefield writes
-// (heatmaps, colour bars, overlays), saved as PNG through stb_image_write.
+// (heatmaps, colour bars, overlays, rendered views), saved as PNG through
+// stb_image_write; photographs are read through stb_image.
 #pragma once
 
 #include <cstdint>
@@ -35,6 +36,11 @@ class RgbImage {
   int DrawText(int x, int y, const std::string& text, Rgb colour, int scale = 1);
   static int TextWidth(const std::string& text, int scale = 1);
   static int TextHeight(int scale = 1);
+
+  // Reads a PNG or JPEG (8 bits per channel; grey and alpha are converted to
+  // RGB). Throws InputError naming the file if it is missing, not an image,
+  // or larger than 32768 pixels a side.
+  static RgbImage Load(const std::string& path);
 
   // Writes a PNG. Throws RuntimeFailure naming the path if it cannot. The
   // file is written to a temporary name and renamed, so a failure never

@@ -135,11 +135,47 @@ glm::dmat3 ParseRotation(const json& value, const std::string& where) {
   return r;
 }
 
+// The distortion models by their JSON names.
+struct DistortionName {
+  DistortionModel model;
+  const char* name;
+};
+constexpr DistortionName kDistortionNames[] = {{DistortionModel::kSimpleRadial, "simple_radial"},
+                                               {DistortionModel::kRadial, "radial"},
+                                               {DistortionModel::kOpenCv, "opencv"}};
+
+LensDistortion ParseDistortion(const json& value, const std::string& where) {
+  const std::string here = where + ": intrinsics.distortion";
+  if (!value.is_object()) throw InputError(here + " must be an object {model, k1, k2, p1, p2}");
+  json_util::RequireOnlyKeys(value, {"model", "k1", "k2", "p1", "p2"}, here);
+  const std::string name = json_util::StringOr(value, "model", "", here);
+  LensDistortion lens;
+  bool known = false;
+  for (const DistortionName& entry : kDistortionNames) {
+    if (name == entry.name) lens.model = entry.model, known = true;
+  }
+  if (!known) {
+    throw InputError(here + ": model must be \"simple_radial\", \"radial\" or \"opencv\", got \"" + OneLine(name) +
+                     "\"");
+  }
+  lens.k1 = json_util::FiniteNumberOr(value, "k1", 0.0, here);
+  lens.k2 = json_util::FiniteNumberOr(value, "k2", 0.0, here);
+  lens.p1 = json_util::FiniteNumberOr(value, "p1", 0.0, here);
+  lens.p2 = json_util::FiniteNumberOr(value, "p2", 0.0, here);
+  const bool uses_k2 = lens.model != DistortionModel::kSimpleRadial;
+  const bool uses_p = lens.model == DistortionModel::kOpenCv;
+  if ((!uses_k2 && lens.k2 != 0.0) || (!uses_p && (lens.p1 != 0.0 || lens.p2 != 0.0))) {
+    throw InputError(here + ": " + name + " has no " + (uses_k2 ? "p1, p2" : "k2, p1, p2") +
+                     " (use \"opencv\" for tangential distortion)");
+  }
+  return lens;
+}
+
 PinholeIntrinsics ParseIntrinsics(const json& value, const std::string& where) {
   if (!value.is_object()) {
     throw InputError(where + ": intrinsics must be an object {fx, fy, cx, cy, width, height}");
   }
-  json_util::RequireOnlyKeys(value, {"fx", "fy", "cx", "cy", "width", "height"}, where + ": intrinsics");
+  json_util::RequireOnlyKeys(value, {"fx", "fy", "cx", "cy", "width", "height", "distortion"}, where + ": intrinsics");
   for (const char* key : {"fx", "fy", "cx", "cy", "width", "height"}) {
     if (!value.contains(key)) throw InputError(where + ": intrinsics." + key + " is missing");
   }
@@ -151,6 +187,7 @@ PinholeIntrinsics ParseIntrinsics(const json& value, const std::string& where) {
   constexpr int kMaxSize = std::numeric_limits<int>::max();
   k.width = json_util::IntegerValue(value.at("width"), "intrinsics.width", 1, kMaxSize, where);
   k.height = json_util::IntegerValue(value.at("height"), "intrinsics.height", 1, kMaxSize, where);
+  if (value.contains("distortion")) k.distortion = ParseDistortion(value.at("distortion"), where);
   ValidateIntrinsics(k, where);
   return k;
 }
@@ -163,7 +200,8 @@ Camera ParseCamera(const json& value, std::size_t index, const std::string& path
   Camera camera;
   camera.name = json_util::StringOr(value, "name", "camera_" + std::to_string(index), bare_where);
   const std::string where = CameraWhere(path, index, OneLine(camera.name));
-  json_util::RequireOnlyKeys(value, {"name", "position", "model", "rotation", "intrinsics"}, where);
+  json_util::RequireOnlyKeys(value, {"name", "position", "model", "rotation", "intrinsics", "photo"}, where);
+  camera.photo = json_util::StringOr(value, "photo", "", where);
 
   if (!value.contains("position")) throw InputError(where + ": position is missing");
   camera.position = ParseVec3(value.at("position"), "position", where);
@@ -262,7 +300,21 @@ void WriteCamerasJson(const std::string& path, const std::vector<Camera>& camera
       const PinholeIntrinsics& k = camera.intrinsics;
       entry["intrinsics"] = {{"fx", k.fx},       {"fy", k.fy},         {"cx", k.cx},
                              {"cy", k.cy},       {"width", k.width},   {"height", k.height}};
+      if (k.distortion.model != DistortionModel::kNone) {
+        ordered_json lens = ordered_json::object();
+        for (const DistortionName& entry_name : kDistortionNames) {
+          if (entry_name.model == k.distortion.model) lens["model"] = entry_name.name;
+        }
+        lens["k1"] = k.distortion.k1;
+        if (k.distortion.model != DistortionModel::kSimpleRadial) lens["k2"] = k.distortion.k2;
+        if (k.distortion.model == DistortionModel::kOpenCv) {
+          lens["p1"] = k.distortion.p1;
+          lens["p2"] = k.distortion.p2;
+        }
+        entry["intrinsics"]["distortion"] = std::move(lens);
+      }
     }
+    if (!camera.photo.empty()) entry["photo"] = camera.photo;
     list.push_back(std::move(entry));
   }
   ordered_json root = ordered_json::object();

@@ -85,14 +85,15 @@ struct ColmapModel {
   int param_count;
   const char* param_names;
   bool single_focal;  // params start "f cx cy" rather than "fx fy cx cy"
+  DistortionModel distortion;
 };
 
 constexpr ColmapModel kColmapModels[] = {
-    {"SIMPLE_PINHOLE", 3, "f cx cy", true},
-    {"PINHOLE", 4, "fx fy cx cy", false},
-    {"SIMPLE_RADIAL", 4, "f cx cy k", true},
-    {"RADIAL", 5, "f cx cy k1 k2", true},
-    {"OPENCV", 8, "fx fy cx cy k1 k2 p1 p2", false},
+    {"SIMPLE_PINHOLE", 3, "f cx cy", true, DistortionModel::kNone},
+    {"PINHOLE", 4, "fx fy cx cy", false, DistortionModel::kNone},
+    {"SIMPLE_RADIAL", 4, "f cx cy k", true, DistortionModel::kSimpleRadial},
+    {"RADIAL", 5, "f cx cy k1 k2", true, DistortionModel::kRadial},
+    {"OPENCV", 8, "fx fy cx cy k1 k2 p1 p2", false, DistortionModel::kOpenCv},
 };
 
 std::map<std::uint64_t, ColmapIntrinsics> ReadColmapCameras(const std::string& path) {
@@ -146,6 +147,7 @@ std::map<std::uint64_t, ColmapIntrinsics> ReadColmapCameras(const std::string& p
     PinholeIntrinsics k;
     k.width = size[0];
     k.height = size[1];
+    const std::size_t first_distortion = model->single_focal ? 3 : 4;
     if (model->single_focal) {
       k.fx = k.fy = params[0];
       k.cx = params[1];
@@ -156,6 +158,9 @@ std::map<std::uint64_t, ColmapIntrinsics> ReadColmapCameras(const std::string& p
       k.cx = params[2];
       k.cy = params[3];
     }
+    k.distortion.model = model->distortion;
+    double* const coefficients[4] = {&k.distortion.k1, &k.distortion.k2, &k.distortion.p1, &k.distortion.p2};
+    for (std::size_t i = first_distortion; i < param_count; ++i) *coefficients[i - first_distortion] = params[i];
     if (!(k.fx > 0.0) || !(k.fy > 0.0)) {
       throw InputError(where + ": focal length must be > 0");
     }
@@ -183,7 +188,98 @@ glm::dmat3 QuaternionToMatrix(double w, double x, double y, double z) {
   return m;
 }
 
+// The quaternion (w, x, y, z) of a rotation matrix (Shepperd's method, the
+// branch on the largest diagonal term for accuracy), w ≥ 0.
+void MatrixToQuaternion(const glm::dmat3& m, double q[4]) {
+  const auto r = [&](int row, int col) { return m[col][row]; };
+  const double trace = r(0, 0) + r(1, 1) + r(2, 2);
+  double w, x, y, z;
+  if (trace > 0.0) {
+    const double s = 2.0 * std::sqrt(1.0 + trace);
+    w = 0.25 * s;
+    x = (r(2, 1) - r(1, 2)) / s;
+    y = (r(0, 2) - r(2, 0)) / s;
+    z = (r(1, 0) - r(0, 1)) / s;
+  } else if (r(0, 0) > r(1, 1) && r(0, 0) > r(2, 2)) {
+    const double s = 2.0 * std::sqrt(1.0 + r(0, 0) - r(1, 1) - r(2, 2));
+    w = (r(2, 1) - r(1, 2)) / s;
+    x = 0.25 * s;
+    y = (r(0, 1) + r(1, 0)) / s;
+    z = (r(0, 2) + r(2, 0)) / s;
+  } else if (r(1, 1) > r(2, 2)) {
+    const double s = 2.0 * std::sqrt(1.0 + r(1, 1) - r(0, 0) - r(2, 2));
+    w = (r(0, 2) - r(2, 0)) / s;
+    x = (r(0, 1) + r(1, 0)) / s;
+    y = 0.25 * s;
+    z = (r(1, 2) + r(2, 1)) / s;
+  } else {
+    const double s = 2.0 * std::sqrt(1.0 + r(2, 2) - r(0, 0) - r(1, 1));
+    w = (r(1, 0) - r(0, 1)) / s;
+    x = (r(0, 2) + r(2, 0)) / s;
+    y = (r(1, 2) + r(2, 1)) / s;
+    z = 0.25 * s;
+  }
+  const double sign = w < 0.0 ? -1.0 : 1.0;
+  q[0] = sign * w, q[1] = sign * x, q[2] = sign * y, q[3] = sign * z;
+}
+
+// One COLMAP camera line's model and parameters for a pinhole camera.
+std::string ColmapCameraParameters(const PinholeIntrinsics& k) {
+  char buffer[512];
+  const LensDistortion& d = k.distortion;
+  const bool single = k.fx == k.fy;
+  if (d.model == DistortionModel::kNone) {
+    std::snprintf(buffer, sizeof buffer, "PINHOLE %d %d %.17g %.17g %.17g %.17g", k.width, k.height, k.fx, k.fy,
+                  k.cx, k.cy);
+  } else if (d.model == DistortionModel::kSimpleRadial && single) {
+    std::snprintf(buffer, sizeof buffer, "SIMPLE_RADIAL %d %d %.17g %.17g %.17g %.17g", k.width, k.height, k.fx,
+                  k.cx, k.cy, d.k1);
+  } else if (d.model == DistortionModel::kRadial && single) {
+    std::snprintf(buffer, sizeof buffer, "RADIAL %d %d %.17g %.17g %.17g %.17g %.17g", k.width, k.height, k.fx,
+                  k.cx, k.cy, d.k1, d.k2);
+  } else {  // OPENCV holds every model here (k2, p1, p2 zero where unused)
+    std::snprintf(buffer, sizeof buffer, "OPENCV %d %d %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g", k.width,
+                  k.height, k.fx, k.fy, k.cx, k.cy, d.k1, d.k2, d.p1, d.p2);
+  }
+  return buffer;
+}
+
 }  // namespace
+
+void WriteColmapText(const std::string& directory, const std::vector<Camera>& cameras) {
+  if (cameras.empty()) throw InputError(directory + ": no cameras to write");
+  std::string cameras_text = "# Camera list with one line of data per camera:\n"
+                             "#   CAMERA_ID, MODEL, WIDTH, HEIGHT, PARAMS[]\n";
+  std::string images_text = "# Image list with two lines of data per image:\n"
+                            "#   IMAGE_ID, QW, QX, QY, QZ, TX, TY, TZ, CAMERA_ID, NAME\n"
+                            "#   POINTS2D[] as (X, Y, POINT3D_ID)\n";
+  for (std::size_t i = 0; i < cameras.size(); ++i) {
+    const Camera& camera = cameras[i];
+    if (camera.model != CameraModel::kPinhole) {
+      throw InputError(directory + ": camera " + std::to_string(i) + " (" + camera.name +
+                       ") is omnidirectional; a COLMAP model holds pinhole cameras only");
+    }
+    const std::string name = camera.photo.empty() ? camera.name : camera.photo;
+    if (name.empty() || name.find_first_of(" \t\r\n") != std::string::npos) {
+      throw InputError(directory + ": camera " + std::to_string(i) +
+                       ": a COLMAP image NAME must be non-empty with no white space");
+    }
+    const std::size_t id = i + 1;
+    cameras_text += std::to_string(id) + " " + ColmapCameraParameters(camera.intrinsics) + "\n";
+    double q[4];
+    MatrixToQuaternion(camera.world_to_camera, q);
+    const glm::dvec3 t = -(camera.world_to_camera * camera.position);  // t = −R C
+    char line[512];
+    std::snprintf(line, sizeof line, "%zu %.17g %.17g %.17g %.17g %.17g %.17g %.17g %zu ", id, q[0], q[1], q[2],
+                  q[3], t.x, t.y, t.z, id);
+    images_text += line + name + "\n\n";
+  }
+  MakeDirectories(directory);
+  const std::filesystem::path dir(directory);
+  WriteFileAtomically((dir / "cameras.txt").string(), cameras_text);
+  WriteFileAtomically((dir / "images.txt").string(), images_text);
+  WriteFileAtomically((dir / "points3D.txt").string(), "# 3D point list (empty)\n");
+}
 
 std::vector<Camera> LoadColmapText(const std::string& directory) {
   const std::string cameras_path = (std::filesystem::path(directory) / "cameras.txt").string();
@@ -250,6 +346,7 @@ std::vector<Camera> LoadColmapText(const std::string& directory) {
 
     Camera camera;
     camera.name = fields[9];
+    camera.photo = fields[9];
     camera.model = CameraModel::kPinhole;
     camera.world_to_camera = QuaternionToMatrix(qw, qx, qy, qz);
     const glm::dvec3 t(numbers[4], numbers[5], numbers[6]);
