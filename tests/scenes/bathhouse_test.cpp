@@ -22,6 +22,7 @@
 #include <gtest/gtest.h>
 
 #include "guidefield/core/error.h"
+#include "guidefield/render/surface_texture.h"
 
 namespace gf {
 namespace {
@@ -485,6 +486,258 @@ TEST(Bathhouse, RejectsBadOptions) {
   EXPECT_THROW(MakeBathhouse(with([](auto& o) { o.target_edge_m = std::nan(""); })), InputError);
   EXPECT_THROW(MakeBathhouse(with([](auto& o) { o.vertex_noise_m = -0.001; })), InputError);
   EXPECT_THROW(MakeBathhouse(with([](auto& o) { o.wall_warp_m = 1.0; })), InputError);
+}
+
+// ---- the ground truth: MakeBathhouseTrueMesh and BathhouseAlbedo -----------
+
+// The contract's flat surfaces: an axis-aligned rectangle, the plane
+// coordinate[axis] = value over the other two coordinates' ranges, metres.
+struct Rectangle {
+  int axis;
+  double value;
+  double lo[3], hi[3];  // extent along the other axes (entry `axis` unused)
+};
+
+// The room (floor, ceiling, walls, each reaching 2 cm past the ones it meets)
+// and five sides of every piece of furniture: the footprints above, floor to
+// the contract's heights (pillars to the ceiling, bath 0.6 m, lockers 1.8 m,
+// bench 0.45 m).
+std::vector<Rectangle> TrueSurfaces() {
+  std::vector<Rectangle> surfaces;
+  const double lo = -0.02, hi = 6.02, zlo = -0.02, zhi = 3.02;
+  surfaces.push_back({2, 0.0, {lo, lo, 0}, {hi, hi, 0}});
+  surfaces.push_back({2, 3.0, {lo, lo, 0}, {hi, hi, 0}});
+  for (double x : {0.0, 6.0}) surfaces.push_back({0, x, {0, lo, zlo}, {0, hi, zhi}});
+  for (double y : {0.0, 6.0}) surfaces.push_back({1, y, {lo, 0, zlo}, {hi, 0, zhi}});
+  const double heights[] = {3.0, 3.0, 0.6, 1.8, 0.45};
+  for (int k = 0; k < 5; ++k) {
+    const Footprint& f = kFurniture[k];
+    const double h = heights[k];
+    surfaces.push_back({2, h, {f.x0, f.y0, 0}, {f.x1, f.y1, 0}});  // top
+    for (double x : {f.x0, f.x1}) surfaces.push_back({0, x, {0, f.y0, 0.0}, {0, f.y1, h}});
+    for (double y : {f.y0, f.y1}) surfaces.push_back({1, y, {f.x0, 0, 0.0}, {f.x1, 0, h}});
+  }
+  return surfaces;
+}
+
+bool OnRectangle(const Rectangle& r, const glm::dvec3& p, double tolerance) {
+  if (std::abs(p[r.axis] - r.value) > tolerance) return false;
+  for (int other = 0; other < 3; ++other) {
+    if (other == r.axis) continue;
+    if (p[other] < r.lo[other] - tolerance || p[other] > r.hi[other] + tolerance) return false;
+  }
+  return true;
+}
+
+TEST(BathhouseTruth, DefaultReconstructionKeepsItsDocumentedFaceCount) {
+  EXPECT_EQ(DefaultScene().GetMesh().FaceCount(), 59722u);
+}
+
+TEST(BathhouseTruth, EveryVertexLiesOnAFlatSurfaceOfTheRoomOrFurniture) {
+  const Mesh mesh = MakeBathhouseTrueMesh();
+  const auto surfaces = TrueSurfaces();
+  std::size_t off = 0;
+  for (const auto& v : mesh.Vertices()) {
+    const glm::dvec3 p(v);
+    const bool on = std::any_of(surfaces.begin(), surfaces.end(),
+                                [&](const Rectangle& r) { return OnRectangle(r, p, 1e-5); });
+    if (!on && ++off <= 5) {
+      ADD_FAILURE() << "vertex off every surface: " << p.x << ", " << p.y << ", " << p.z;
+    }
+  }
+  EXPECT_EQ(off, 0u);
+  // Every face lies in one plane too: its normal is along an axis.
+  for (std::size_t k = 0; k < mesh.FaceCount(); ++k) {
+    const glm::dvec3 n = glm::abs(mesh.FaceNormals()[k]);
+    ASSERT_NEAR(std::max({n.x, n.y, n.z}), 1.0, 1e-6) << "face " << k;
+  }
+  EXPECT_EQ(mesh.DroppedFaceCount(), 0u);
+}
+
+TEST(BathhouseTruth, HasNoBlob) {
+  const Mesh mesh = MakeBathhouseTrueMesh();
+  const glm::dvec3 centre{5.75, 3.0, 1.4};
+  std::size_t near_wall = 0;
+  for (const auto& v : mesh.Vertices()) {
+    const glm::dvec3 p(v);
+    if (glm::distance(p, centre) >= 0.3) continue;
+    EXPECT_NEAR(p.x, 6.0, 1e-5) << "vertex near the blob's centre: " << p.y << ", " << p.z;
+    ++near_wall;
+  }
+  EXPECT_GT(near_wall, 0u);  // the wall x = 6 is there, behind where the blob was
+  // The same tessellation as the reconstruction, without the blob's 1,280 faces.
+  EXPECT_EQ(mesh.FaceCount(), 59722u - 1280u);
+}
+
+TEST(BathhouseTruth, IsTheReconstructionWithoutItsErrors) {
+  // Same grids, same order: the reconstruction with no noise, no warp and no
+  // blob, bit for bit; and it does not depend on the seed.
+  BathhouseOptions flat;
+  flat.seed = 5;
+  flat.vertex_noise_m = 0.0;
+  flat.wall_warp_m = 0.0;
+  flat.glass_blob = false;
+  const Scene reconstruction = MakeBathhouse(flat);
+  BathhouseOptions other_seed;
+  other_seed.seed = 99;
+  for (const Mesh& truth : {MakeBathhouseTrueMesh(), MakeBathhouseTrueMesh(other_seed)}) {
+    const Mesh& a = reconstruction.GetMesh();
+    ASSERT_EQ(truth.VertexCount(), a.VertexCount());
+    ASSERT_EQ(truth.FaceCount(), a.FaceCount());
+    std::size_t differing = 0;
+    for (std::size_t k = 0; k < a.VertexCount(); ++k) {
+      if (truth.Vertices()[k] != a.Vertices()[k]) ++differing;
+    }
+    for (std::size_t k = 0; k < a.FaceCount(); ++k) {
+      if (truth.Triangles()[k] != a.Triangles()[k]) ++differing;
+    }
+    EXPECT_EQ(differing, 0u);
+  }
+}
+
+TEST(BathhouseTruth, FollowsTheTargetEdgeAndRejectsWhatMakeBathhouseRejects) {
+  BathhouseOptions coarse;
+  coarse.target_edge_m = 0.3;
+  const Mesh truth = MakeBathhouseTrueMesh(coarse);
+  coarse.glass_blob = false;
+  EXPECT_EQ(truth.FaceCount(), MakeBathhouse(coarse).GetMesh().FaceCount());
+  EXPECT_LT(truth.FaceCount(), 10000u);
+  BathhouseOptions bad;
+  bad.target_edge_m = 0.0;
+  EXPECT_THROW(MakeBathhouseTrueMesh(bad), InputError);
+  bad.target_edge_m = std::nan("");
+  EXPECT_THROW(MakeBathhouseTrueMesh(bad), InputError);
+}
+
+TEST(BathhouseTruth, TrueRoomIsClosed) {
+  BathhouseOptions options;
+  options.target_edge_m = 0.3;
+  const Mesh truth = MakeBathhouseTrueMesh(options);
+  // The same check as for the reconstruction, on a scene holding the truth.
+  const Scene scene(truth, DefaultScene().Cameras(), DefaultScene().Settings(), "truth");
+  ExpectClosed(scene,
+               {{3.7, 4.2, 1.5}, {2.9, 0.5, 1.5}, {1.2, 2.8, 1.5}, {5.6, 3.0, 1.4},
+                {0.3, 0.3, 0.1}, {5.7, 5.7, 2.9}},
+               2000);
+}
+
+TEST(BathhouseTruth, WithoutTheBlobTheReconstructionIsOtherwiseUnchanged) {
+  BathhouseOptions no_blob;
+  no_blob.glass_blob = false;
+  const Mesh& with = DefaultScene().GetMesh();
+  const Mesh without = MakeBathhouse(no_blob).GetMesh();
+  ASSERT_EQ(without.FaceCount(), 59722u - 1280u);
+  ASSERT_LT(without.VertexCount(), with.VertexCount());
+  std::size_t differing = 0;
+  for (std::size_t k = 0; k < without.VertexCount(); ++k) {
+    if (without.Vertices()[k] != with.Vertices()[k]) ++differing;
+  }
+  for (std::size_t k = 0; k < without.FaceCount(); ++k) {
+    if (without.Triangles()[k] != with.Triangles()[k]) ++differing;
+  }
+  EXPECT_EQ(differing, 0u);
+}
+
+// BathhouseAlbedo at p facing n must be `material` at plane coordinates (u, v).
+void ExpectMaterial(const glm::dvec3& p, const glm::dvec3& n, SurfaceMaterial material, double u,
+                    double v, const char* what) {
+  EXPECT_EQ(BathhouseAlbedo(p, n), MaterialAlbedo(material, u, v))
+      << what << ": expected " << MaterialName(material);
+}
+
+TEST(BathhouseTruth, AlbedoPutsEachMaterialWhereTheContractSays) {
+  using M = SurfaceMaterial;
+  ExpectMaterial({3, 1, 0}, {0, 0, 1}, M::kTiles, 3, 1, "floor");
+  ExpectMaterial({0, 3, 2}, {1, 0, 0}, M::kPlaster, 3, 2, "wall x = 0, upper");
+  ExpectMaterial({0, 3, 0.5}, {1, 0, 0}, M::kTiles, 3, 0.5, "wall x = 0, wainscot");
+  ExpectMaterial({3, 3, 3}, {0, 0, -1}, M::kWood, 3, 3, "ceiling");
+  ExpectMaterial({0.5, 3, 1}, {1, 0, 0}, M::kWood, 3, 1, "lockers' front");
+  ExpectMaterial({0.3, 3, 1.8}, {0, 0, 1}, M::kWood, 0.3, 3, "lockers' top");
+  ExpectMaterial({5, 5, 0.6}, {0, 0, 1}, M::kTiles, 5, 5, "bath top");
+  ExpectMaterial({4.3, 5, 0.3}, {-1, 0, 0}, M::kTiles, 5, 0.3, "bath west side");
+  ExpectMaterial({5.75, 1.3, 0.45}, {0, 0, 1}, M::kWood, 5.75, 1.3, "bench top");
+  ExpectMaterial({2.85, 2.0, 1.0}, {-1, 0, 0}, M::kWood, 2.0, 1.0, "pillar A, west side");
+  ExpectMaterial({2.3, 3.9, 2.5}, {0, 1, 0}, M::kWood, 2.3, 2.5, "pillar B, north side");
+  ExpectMaterial({3, 6, 2.5}, {0, -1, 0}, M::kPlaster, 3, 2.5, "wall y = 6, upper");
+  ExpectMaterial({3, 0, 1.1}, {0, 1, 0}, M::kTiles, 3, 1.1, "wall y = 0, wainscot");
+  ExpectMaterial({3, 0, kBathhouseWainscotHeightM + 0.01}, {0, 1, 0}, M::kPlaster, 3,
+                 kBathhouseWainscotHeightM + 0.01, "wall y = 0, just above the wainscot");
+  // Behind where the blob is: the truth is clear glass, so the wall shows.
+  ExpectMaterial({6, 3, 1.4}, {-1, 0, 0}, M::kPlaster, 3, 1.4, "wall x = 6 behind the glass");
+  ExpectMaterial({6, 3, 1.1}, {-1, 0, 0}, M::kTiles, 3, 1.1, "wall x = 6 behind the glass, low");
+  // The floor next to furniture is still floor.
+  ExpectMaterial({0.55, 3, 0}, {0, 0, 1}, M::kTiles, 0.55, 3, "floor by the lockers");
+  EXPECT_DOUBLE_EQ(kBathhouseWainscotHeightM, 1.2);
+}
+
+TEST(BathhouseTruth, AlbedoGivesNoisyReconstructedPointsTheirTrueSurface) {
+  using M = SurfaceMaterial;
+  // Off the true surface by up to a few centimetres (vertex noise, wall
+  // warp) and with a tilted normal: the same material, at the same (u, v).
+  ExpectMaterial({3, 1, 0.012}, {0.05, -0.1, 0.99}, M::kTiles, 3, 1, "floor, raised");
+  ExpectMaterial({0.03, 3, 2}, {0.97, 0.2, -0.1}, M::kPlaster, 3, 2, "wall x = 0, warped");
+  ExpectMaterial({-0.025, 1, 0.5}, {0.9, -0.3, 0.2}, M::kTiles, 1, 0.5, "wall x = 0, warped out");
+  ExpectMaterial({0.52, 3, 1}, {0.95, 0.1, 0.2}, M::kWood, 3, 1, "lockers' front, noisy");
+  ExpectMaterial({0.48, 3, 1}, {0.95, -0.1, 0.2}, M::kWood, 3, 1, "lockers' front, noisy in");
+  ExpectMaterial({3, 3, 2.985}, {0.1, 0.1, -0.98}, M::kWood, 3, 3, "ceiling, lowered");
+  ExpectMaterial({5, 5, 0.62}, {0.0, 0.1, 0.99}, M::kTiles, 5, 5, "bath top, noisy");
+}
+
+// Which material BathhouseAlbedo gives at p facing n, found by comparing it
+// with each material at the contract's plane coordinates (the two world
+// coordinates across the normal's dominant axis); -1 if none matches.
+int MaterialAt(const glm::dvec3& p, const glm::dvec3& n) {
+  const glm::dvec3 a = glm::abs(n);
+  double u = p.x, v = p.y;  // facing ±z
+  if (a.z < std::max(a.x, a.y)) {
+    if (a.x >= a.y) {
+      u = p.y, v = p.z;  // facing ±x
+    } else {
+      u = p.x, v = p.z;  // facing ±y
+    }
+  }
+  const glm::vec3 colour = BathhouseAlbedo(p, n);
+  int found = -1;
+  for (SurfaceMaterial m : {SurfaceMaterial::kPlaster, SurfaceMaterial::kTiles,
+                            SurfaceMaterial::kWood}) {
+    if (colour == MaterialAlbedo(m, u, v)) found = static_cast<int>(m);
+  }
+  return found;
+}
+
+TEST(BathhouseTruth, AlbedoOfTheReconstructionMatchesTheTruthFaceByFace) {
+  // The reconstruction's faces have the truth's tessellation and order (the
+  // blob's come last), so face k of each is the same piece of surface: its
+  // noisy, warped centre and tilted normal must get the material of its true
+  // face, but for a few faces straddling a material boundary (the wainscot's
+  // top, the edges of furniture).
+  const Mesh& reconstructed = DefaultScene().GetMesh();
+  const Mesh truth = MakeBathhouseTrueMesh();
+  ASSERT_LT(truth.FaceCount(), reconstructed.FaceCount());
+  std::size_t unknown = 0, differing = 0, per_material[3] = {0, 0, 0};
+  for (std::size_t k = 0; k < truth.FaceCount(); ++k) {
+    const int expected = MaterialAt(truth.FaceCentres()[k], truth.FaceNormals()[k]);
+    const int got = MaterialAt(reconstructed.FaceCentres()[k], reconstructed.FaceNormals()[k]);
+    if (expected < 0 || got < 0) {
+      ++unknown;
+      continue;
+    }
+    ++per_material[expected];
+    if (got != expected) ++differing;
+  }
+  EXPECT_EQ(unknown, 0u);  // (u, v) are the coordinates the contract says
+  EXPECT_LT(differing, truth.FaceCount() / 200) << differing << " of " << truth.FaceCount();
+  // All three materials are in the scene.
+  for (std::size_t count : per_material) EXPECT_GT(count, 1000u);
+}
+
+TEST(BathhouseTruth, AlbedoRejectsBadInput) {
+  const double nan = std::nan("");
+  EXPECT_THROW(BathhouseAlbedo({nan, 1, 0}, {0, 0, 1}), InputError);
+  EXPECT_THROW(BathhouseAlbedo({1, 1, 0}, {0, 0, 0}), InputError);
+  EXPECT_THROW(BathhouseAlbedo({1, 1, 0}, {0, nan, 1}), InputError);
+  EXPECT_THROW(BathhouseAlbedo({1, 1, std::numeric_limits<double>::infinity()}, {0, 0, 1}),
+               InputError);
 }
 
 }  // namespace

@@ -7,6 +7,12 @@
 // evaluated once per grid vertex, in a fixed order, from one seeded stream.
 // One lumpy closed blob (AddBlob) stands for the badly reconstructed glass.
 //
+// The reconstruction (MakeBathhouse) and the truth (MakeBathhouseTrueMesh)
+// are built by one function, AddRoomAndFurniture, which takes the
+// displacements: seeded noise and warp for the one, none for the other. The
+// reconstruction makes its draws in the same order as it always has (the
+// blob last), and the truth makes none, so it cannot disturb them.
+//
 // Determinism: the only randomness is std::mt19937_64's raw 64-bit output
 // (fully specified by the standard), turned into uniforms and Gaussians here
 // (Box–Muller) rather than by std::*_distribution, whose output is
@@ -19,7 +25,11 @@
 // edge is at most target_edge_m. With the default 0.0775 m that is 59,722
 // faces (the paper's model has 59,987): floor and ceiling 78 × 78 cells each,
 // walls 78 × 40 each (49,296 room faces), furniture 9,146, blob 1,280
-// (icosahedron subdivided three times).
+// (icosahedron subdivided three times). The truth has the same grids, so
+// 58,442 faces.
+//
+// Materials (BathhouseAlbedo) are decided from the same furniture table the
+// geometry is built from (kFurniture), so the two cannot drift apart.
 
 #include "guidefield/scenes/bathhouse.h"
 
@@ -27,6 +37,7 @@
 #include <cmath>
 #include <cstdio>
 #include <functional>
+#include <iterator>
 #include <limits>
 #include <map>
 #include <random>
@@ -34,17 +45,18 @@
 #include <utility>
 #include <vector>
 
+#include <glm/common.hpp>
 #include <glm/geometric.hpp>
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 
 #include "guidefield/core/error.h"
 #include "guidefield/core/units.h"
+#include "guidefield/render/surface_texture.h"
 #include "internal/check.h"
 
 namespace gf {
 namespace {
-
 
 // Room interior: x, y ∈ [0, kRoomSide], z ∈ [0, kRoomHeight], metres.
 constexpr double kRoomSide = 6.0;
@@ -63,6 +75,45 @@ const glm::dvec3 kBlobCentre{5.75, 3.0, 1.4};
 constexpr double kBlobNoise = 0.08;
 constexpr int kBlobBumps = 5;        // smooth lumps added to the sphere
 constexpr int kBlobMaxSubdivision = 6;
+
+// A piece of furniture: an axis-aligned box [lo, hi], metres, standing on the
+// floor (a top and four sides, no bottom), and the true material of its faces.
+struct Furniture {
+  glm::dvec3 lo, hi;
+  SurfaceMaterial material;
+};
+
+// A box centred on (x, y) in plan, floor to `height`.
+Furniture Column(double x, double y, double side, double height, SurfaceMaterial material) {
+  return {{x - side / 2, y - side / 2, 0.0}, {x + side / 2, y + side / 2, height}, material};
+}
+
+// The furniture, in the order it is built (the order of the random draws).
+// The pillars run floor to ceiling; their tops lie against the ceiling, out
+// of sight, and are kept so that every box is built the same way.
+const Furniture kFurniture[] = {
+    Column(3.0, 2.0, 0.3, kRoomHeight, SurfaceMaterial::kWood),     // pillar A
+    Column(2.3, 3.75, 0.3, kRoomHeight, SurfaceMaterial::kWood),    // pillar B
+    {{4.3, 4.3, 0.0}, {5.9, 5.9, 0.6}, SurfaceMaterial::kTiles},    // bath
+    {{0.02, 2.0, 0.0}, {0.5, 4.0, 1.8}, SurfaceMaterial::kWood},    // lockers, against x = 0
+    {{5.55, 0.6, 0.0}, {5.95, 2.0, 0.45}, SurfaceMaterial::kWood},  // bench, along x = 6
+};
+
+// How far from a furniture face (and beyond its edges) a point still counts
+// as lying on it, metres: well above the reconstruction's vertex noise
+// (4 mm standard deviation, tapered to zero at the edges), well below the
+// gaps between furniture and the room surfaces facing the same way.
+constexpr double kOnFurnitureM = 0.04;
+
+// Room surface materials: the floor and the lower walls tiled, plaster above,
+// a wooden ceiling.
+constexpr SurfaceMaterial kFloorMaterial = SurfaceMaterial::kTiles;
+constexpr SurfaceMaterial kCeilingMaterial = SurfaceMaterial::kWood;
+constexpr SurfaceMaterial kLowerWallMaterial = SurfaceMaterial::kTiles;
+constexpr SurfaceMaterial kUpperWallMaterial = SurfaceMaterial::kPlaster;
+
+// Largest coordinate BathhouseAlbedo accepts, metres (MaterialAlbedo's limit).
+constexpr double kMaxCoordinateM = 1e6;
 
 // Uniforms and Gaussians from mt19937_64's raw output, identical everywhere.
 class Random {
@@ -193,11 +244,33 @@ void AddBox(MeshBuilder& mesh, const glm::dvec3& lo, const glm::dvec3& hi, doubl
   AddGrid(mesh, {lo.x, top.y, lo.z}, ez, ex, nz, nx, displace);  // y = hi.y, +y
 }
 
-// A box centred on (x, y) in plan, floor to `height`.
-void AddColumn(MeshBuilder& mesh, double x, double y, double side, double height,
-               double target_edge_m, const Displacement& displace) {
-  AddBox(mesh, {x - side / 2, y - side / 2, 0.0}, {x + side / 2, y + side / 2, height},
-         target_edge_m, displace);
+// The room, every surface facing inward, then the furniture (kFurniture),
+// facing outward. Every grid is displaced by `surface`, except the four walls,
+// each displaced by what one call of `wall` returns (made just before that
+// wall is built: the reconstruction draws each wall's warp phases there).
+void AddRoomAndFurniture(MeshBuilder& mesh, double target_edge_m, const Displacement& surface,
+                         const std::function<Displacement()>& wall) {
+  const double e = target_edge_m;
+  // Floor and ceiling reach kOverlap past the walls; walls reach kOverlap past
+  // the floor, ceiling and each other.
+  const double lo = -kOverlap, side = kRoomSide + 2 * kOverlap;
+  const double height = kRoomHeight + 2 * kOverlap;
+  const glm::dvec3 x_side{side, 0, 0}, y_side{0, side, 0}, z_height{0, 0, height};
+  AddGrid(mesh, {lo, lo, 0.0}, x_side, y_side, e, surface);            // floor, +z
+  AddGrid(mesh, {lo, lo, kRoomHeight}, y_side, x_side, e, surface);    // ceiling, −z
+  AddGrid(mesh, {0.0, lo, lo}, y_side, z_height, e, wall());           // x = 0, +x
+  AddGrid(mesh, {kRoomSide, lo, lo}, z_height, y_side, e, wall());     // x = 6, −x
+  AddGrid(mesh, {lo, 0.0, lo}, z_height, x_side, e, wall());           // y = 0, +y
+  AddGrid(mesh, {lo, kRoomSide, lo}, x_side, z_height, e, wall());     // y = 6, −y
+  for (const Furniture& box : kFurniture) AddBox(mesh, box.lo, box.hi, e, surface);
+}
+
+// The built vertices, rounded once to float (to nearest), as a Mesh.
+Mesh ToMesh(MeshBuilder&& mesh, const std::string& source) {
+  std::vector<glm::vec3> vertices;
+  vertices.reserve(mesh.vertices.size());
+  for (const auto& v : mesh.vertices) vertices.emplace_back(v);
+  return Mesh::FromTriangles(std::move(vertices), std::move(mesh.triangles), source);
 }
 
 // Icosphere of unit radius, subdivided `levels` times; faces outward.
@@ -364,35 +437,13 @@ Scene MakeBathhouse(const BathhouseOptions& options) {
     };
   };
 
-  // The room, every surface facing inward. Floor and ceiling reach kOverlap
-  // past the walls; walls reach kOverlap past the floor, ceiling and each
-  // other.
-  const double lo = -kOverlap, side = kRoomSide + 2 * kOverlap;
-  const double height = kRoomHeight + 2 * kOverlap;
-  const glm::dvec3 x_side{side, 0, 0}, y_side{0, side, 0}, z_height{0, 0, height};
-  AddGrid(mesh, {lo, lo, 0.0}, x_side, y_side, e, noise);                  // floor, +z
-  AddGrid(mesh, {lo, lo, kRoomHeight}, y_side, x_side, e, noise);          // ceiling, −z
-  AddGrid(mesh, {0.0, lo, lo}, y_side, z_height, e, warped_wall());        // x = 0, +x
-  AddGrid(mesh, {kRoomSide, lo, lo}, z_height, y_side, e, warped_wall());  // x = 6, −x
-  AddGrid(mesh, {lo, 0.0, lo}, z_height, x_side, e, warped_wall());        // y = 0, +y
-  AddGrid(mesh, {lo, kRoomSide, lo}, x_side, z_height, e, warped_wall());  // y = 6, −y
-
-  // Furniture that occludes, facing outward. The pillars run floor to
-  // ceiling; their tops lie against the ceiling, out of sight, and are kept
-  // so that every box is built the same way.
-  AddColumn(mesh, 3.0, 2.0, 0.3, kRoomHeight, e, noise);        // pillar A
-  AddColumn(mesh, 2.3, 3.75, 0.3, kRoomHeight, e, noise);       // pillar B
-  AddBox(mesh, {4.3, 4.3, 0.0}, {5.9, 5.9, 0.6}, e, noise);     // bath
-  AddBox(mesh, {0.02, 2.0, 0.0}, {0.5, 4.0, 1.8}, e, noise);    // lockers, against x = 0
-  AddBox(mesh, {5.55, 0.6, 0.0}, {5.95, 2.0, 0.45}, e, noise);  // bench, along x = 6
+  // The room and the furniture that occludes.
+  AddRoomAndFurniture(mesh, e, noise, warped_wall);
 
   // Where glass would be: a lump sticking out of the wall x = 6 (its far half
-  // is behind the wall, out of sight).
-  AddBlob(mesh, kBlobCentre, kBlobRadius, e, random);
-
-  std::vector<glm::vec3> vertices;
-  vertices.reserve(mesh.vertices.size());
-  for (const auto& v : mesh.vertices) vertices.emplace_back(v);  // rounded once, to nearest
+  // is behind the wall, out of sight). Last, so that leaving it out changes
+  // nothing else.
+  if (options.glass_blob) AddBlob(mesh, kBlobCentre, kBlobRadius, e, random);
 
   SceneSettings settings;
   settings.eye_height_m = 1.5;
@@ -401,8 +452,72 @@ Scene MakeBathhouse(const BathhouseOptions& options) {
   settings.c_invisible = 0.25;
   settings.metric = Metric::kProposed;
 
-  return Scene(Mesh::FromTriangles(std::move(vertices), std::move(mesh.triangles), "bathhouse"),
-               MakeCameras(settings.eye_height_m), settings, "bathhouse");
+  return Scene(ToMesh(std::move(mesh), "bathhouse"), MakeCameras(settings.eye_height_m), settings,
+               "bathhouse");
+}
+
+Mesh MakeBathhouseTrueMesh(const BathhouseOptions& options) {
+  ValidateOptions(options);
+  MeshBuilder mesh;
+  // No displacement at all (and no random draws): the truth is flat.
+  const Displacement flat = [](const GridPoint&) { return glm::dvec3{0.0}; };
+  AddRoomAndFurniture(mesh, options.target_edge_m, flat, [&flat] { return flat; });
+  return ToMesh(std::move(mesh), "bathhouse_true");
+}
+
+glm::vec3 BathhouseAlbedo(const glm::dvec3& point_m, const glm::dvec3& unit_normal) {
+  const auto finite = [](const glm::dvec3& v, double limit) {
+    // Written so that NaN fails too.
+    return std::abs(v.x) <= limit && std::abs(v.y) <= limit && std::abs(v.z) <= limit;
+  };
+  if (!finite(point_m, kMaxCoordinateM)) {
+    char message[160];
+    std::snprintf(message, sizeof message,
+                  "bathhouse albedo: point (%g, %g, %g) m must be finite and within ±%g m",
+                  point_m.x, point_m.y, point_m.z, kMaxCoordinateM);
+    throw InputError(message);
+  }
+  const glm::dvec3 a = glm::abs(unit_normal);
+  const bool zero = a.x == 0.0 && a.y == 0.0 && a.z == 0.0;
+  if (!finite(unit_normal, std::numeric_limits<double>::max()) || zero) {
+    char message[160];
+    std::snprintf(message, sizeof message,
+                  "bathhouse albedo: normal (%g, %g, %g) must be finite and non-zero",
+                  unit_normal.x, unit_normal.y, unit_normal.z);
+    throw InputError(message);
+  }
+
+  // The dominant axis (ties go to z, then to x) and the side the surface faces.
+  const int axis = (a.z >= a.x && a.z >= a.y) ? 2 : (a.x >= a.y ? 0 : 1);
+  const bool facing_up = unit_normal[axis] > 0.0;  // towards +axis
+  // The plane coordinates: the other two world coordinates, in order.
+  const int u_axis = axis == 0 ? 1 : 0;
+  const int v_axis = axis == 2 ? 1 : 2;
+
+  // On a piece of furniture: near one of its five faces (no bottom) that
+  // faces the same way, and inside that face's extent, both by kOnFurnitureM.
+  const auto on = [&](const Furniture& box) {
+    if (axis == 2 && !facing_up) return false;  // no box has a bottom
+    const double plane = facing_up ? box.hi[axis] : box.lo[axis];
+    if (std::abs(point_m[axis] - plane) > kOnFurnitureM) return false;
+    for (const int other : {u_axis, v_axis}) {
+      if (point_m[other] < box.lo[other] - kOnFurnitureM ||
+          point_m[other] > box.hi[other] + kOnFurnitureM) {
+        return false;
+      }
+    }
+    return true;
+  };
+  SurfaceMaterial material;
+  const auto box = std::find_if(std::begin(kFurniture), std::end(kFurniture), on);
+  if (box != std::end(kFurniture)) {
+    material = box->material;
+  } else if (axis == 2) {
+    material = facing_up ? kFloorMaterial : kCeilingMaterial;
+  } else {
+    material = point_m.z < kBathhouseWainscotHeightM ? kLowerWallMaterial : kUpperWallMaterial;
+  }
+  return MaterialAlbedo(material, point_m[u_axis], point_m[v_axis]);
 }
 
 }  // namespace gf
