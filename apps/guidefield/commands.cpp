@@ -1,4 +1,5 @@
 #include "commands.h"
+#include "command_support.h"
 
 #include <algorithm>
 #include <chrono>
@@ -28,6 +29,7 @@
 #include "guidefield/planners/scenario.h"
 #include "guidefield/raycast/walkable.h"
 #include "guidefield/scenes/bathhouse.h"
+#include "guidefield/scenes/truth.h"
 #include "guidefield/store/field_store.h"
 #include "guidefield/store/fingerprint.h"
 #include "guidefield/study/gradient_study.h"
@@ -64,14 +66,6 @@ FieldOptions OneThreadPerPose(const Scene& scene) {
   return options;
 }
 
-// Keeps TBB to `threads` workers for the whole command (0 = all cores).
-std::unique_ptr<tbb::global_control> LimitThreads(int threads) {
-  if (threads < 0) throw InputError("--threads: must be >= 0");
-  if (threads == 0) return nullptr;
-  return std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
-                                               static_cast<std::size_t>(threads));
-}
-
 nlohmann::json SampleJson(const Scene& scene, const FieldEvaluator& field, const Pose& pose,
                           const FieldSample& sample) {
   nlohmann::json out;
@@ -89,43 +83,6 @@ nlohmann::json SampleJson(const Scene& scene, const FieldEvaluator& field, const
   out["outside_fraction"] = sample.outside_fraction;
   out["walkable"] = IsWalkable(scene, field.GetRaycaster(), pose.x_m, pose.y_m);
   return out;
-}
-
-int ChooseTexture(const std::string& texture, const FieldSample& sample, std::size_t cameras) {
-  if (texture == "best") return sample.texture;
-  if (texture == "nearest") return sample.nearest_texture;
-  const std::optional<int> index = ParseIndex(texture, cameras);
-  if (!index) {
-    throw InputError("--texture: '" + texture + "' is not 'best', 'nearest' or a camera index in [0, " +
-                     std::to_string(cameras - 1) + "]");
-  }
-  return *index;
-}
-
-void RequireExtension(const std::string& path, const std::string& ext, const std::string& argument) {
-  if (std::filesystem::path(path).extension() != ext) {
-    throw InputError(argument + ": '" + path + "' must end in " + ext);
-  }
-}
-
-void MakeParentDirectory(const std::string& path) {
-  const auto parent = std::filesystem::path(path).parent_path();
-  if (!parent.empty()) MakeDirectories(parent.string());
-}
-
-// Fails early (before long work) if `path` cannot be written.
-void RequireWritable(const std::string& path, const std::string& argument) {
-  MakeParentDirectory(path);
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) throw InputError(argument + ": '" + path + "' is a folder");
-  // A probe written the way the output will be (internal/files.h), then removed.
-  const std::string probe = path + ".probe";
-  try {
-    WriteFileAtomically(probe, "");
-  } catch (const Error&) {
-    throw InputError(argument + ": cannot write '" + path + "'");
-  }
-  std::filesystem::remove(probe, ec);
 }
 
 // The gradient method named by a --gradient value.
@@ -149,16 +106,6 @@ std::function<std::unique_ptr<Planner>()> PrivatePlanners(FieldStore& store, Gra
   };
 }
 
-// Loads a scene file and says on stderr what was dropped on the way in.
-Scene LoadScene(const std::string& path) {
-  Scene scene = Scene::Load(path);
-  if (scene.GetMesh().DroppedFaceCount() > 0) {
-    std::cerr << "guidefield: warning: " << path << ": dropped " << scene.GetMesh().DroppedFaceCount()
-              << " zero-area faces\n";
-  }
-  return scene;
-}
-
 // A scene file and its field, evaluated on one thread per pose (commands
 // that evaluate many poses parallelise over poses instead).
 struct SceneField {
@@ -179,6 +126,20 @@ int RunScene(const SceneArgs& args) {
   if (args.kind != "bathhouse") throw InputError("scene: unknown scene '" + args.kind + "' (known: bathhouse)");
   BathhouseOptions options;
   options.seed = args.seed;
+  if (args.truth) {
+    TruthSceneOptions truth;
+    truth.photo_width = args.photo_width;
+    truth.photo_height = args.photo_height;
+    truth.supersample = args.supersample;
+    ForFlag("--photo-width/--photo-height/--supersample", [&] { truth.Validate("scene"); });
+    truth.progress = TerminalProgress();
+    const Scene scene = WriteBathhouseWithTruth(args.out_dir, options, truth);
+    std::cout << "wrote " << args.out_dir << "/scene.json: " << scene.GetMesh().FaceCount()
+              << " faces (the reconstruction), " << scene.Cameras().size() << " cameras with " << args.photo_width
+              << " x " << args.photo_height << " photos in photos/, the truth in truth.json (seed " << args.seed
+              << ")\n";
+    return 0;
+  }
   const Scene scene = MakeBathhouse(options);
   scene.Write(args.out_dir);
   std::cout << "wrote " << args.out_dir << "/scene.json: " << scene.GetMesh().FaceCount() << " faces, "

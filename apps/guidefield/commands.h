@@ -27,6 +27,10 @@ struct SceneArgs {
   std::string kind = "bathhouse";
   std::string out_dir;
   std::uint64_t seed = 1;
+  bool truth = false;        // also the true scene and the photographs
+  int photo_width = 2048;    // equirectangular photos, pixels
+  int photo_height = 1024;
+  int supersample = 2;
 };
 int RunScene(const SceneArgs& args);
 
@@ -139,5 +143,43 @@ struct DemoArgs {
   int threads = 0;
 };
 int RunDemo(const DemoArgs& args);
+
+// guidefield render: one view of a scene, textured from one photograph.
+struct RenderArgs {
+  std::string scene_path;
+  std::string pose;          // X,Y,THETA, or empty with camera_path
+  std::string camera_path;   // a cameras JSON: its first camera is the view
+  std::string texture = "best";
+  int width = 0, height = 0; // 0: the scene's view (or the camera's image)
+  std::string out_path;
+  bool with_truth = false;   // also the true view and the error heatmap
+  int threads = 0;
+};
+int RunRender(const RenderArgs& args);
+
+// guidefield truth: Φ_c against the true image error on a scene with a truth.
+struct TruthArgs {
+  std::string scene_path, truth_path;  // truth: default the scene's "truth"
+  int poses = 200;
+  std::uint64_t seed = 1;
+  std::string trajectory_path;         // a trajectory.csv instead of random poses
+  int stride = 0;                      // trajectory rows between judged views (0: ≤ 200 views)
+  int width = 320, height = 240, supersample = 3;
+  double min_coverage = 0.5;
+  std::string out_dir;
+  int threads = 0;
+};
+int RunTruth(const TruthArgs& args);
+
+// guidefield rephoto: leave-one-out rephotography on a COLMAP reconstruction.
+struct RephotoArgs {
+  std::string colmap_dir, images_dir, mesh_path;
+  double scale = 1.0;
+  int max_width = 640;       // held-out views at most this wide (photos downsampled)
+  double min_coverage = 0.5;
+  std::string out_dir;
+  int threads = 0;
+};
+int RunRephoto(const RephotoArgs& args);
 
 }  // namespace gf::cli

@@ -101,6 +101,50 @@ int main(int argc, char** argv) {
   scene->add_option("kind", scene_args.kind, "which scene (bathhouse)")->required();
   scene->add_option("--out", scene_args.out_dir, "folder for mesh.ply, cameras.json, scene.json")->required();
   scene->add_option("--seed", scene_args.seed, "seed of the reconstruction-error model");
+  scene->add_flag("--truth", scene_args.truth,
+                  "also write the true scene (truth.json, truth_mesh.ply) and each camera's photo of it (photos/)");
+  scene->add_option("--photo-width", scene_args.photo_width, "equirectangular photo width, pixels")->capture_default_str();
+  scene->add_option("--photo-height", scene_args.photo_height, "equirectangular photo height, pixels")->capture_default_str();
+  scene->add_option("--supersample", scene_args.supersample, "rays per photo pixel along each axis")->capture_default_str();
+
+  gf::cli::RenderArgs render_args;
+  CLI::App* render = app.add_subcommand(
+      "render", "what the visitor sees: the view textured from one photograph (view-dependent texture mapping)");
+  render->add_option("--scene", render_args.scene_path, "scene.json (with \"photos\")")->required();
+  render->add_option("--pose", render_args.pose, "X,Y,THETA in metres, metres, degrees (the visitor's view)");
+  render->add_option("--camera", render_args.camera_path, "a cameras JSON file: its first camera is the view (any position, rotation, intrinsics)");
+  render->add_option("--texture", render_args.texture, "best (argmin Phi_c), nearest, or a camera index")->capture_default_str();
+  render->add_option("--width", render_args.width, "image width in pixels (default: the scene's view, or the camera's)");
+  render->add_option("--height", render_args.height, "image height in pixels");
+  render->add_option("--out", render_args.out_path, "PNG to write (unseen pixels magenta)")->required();
+  render->add_flag("--with-truth", render_args.with_truth, "also the true view (_truth.png) and the error heatmap (_error.png)");
+  render->add_option("--threads", render_args.threads, "worker threads (0 = all cores)")->check(CLI::Range(0, 1024));
+
+  gf::cli::TruthArgs truth_args;
+  CLI::App* truth = app.add_subcommand("truth", "Phi_c against the true image error of each texture's view, on a scene with a truth");
+  truth->add_option("--scene", truth_args.scene_path, "scene.json (with \"photos\")")->required();
+  truth->add_option("--truth", truth_args.truth_path, "truth.json (default: the scene's \"truth\")");
+  truth->add_option("--poses", truth_args.poses, "random walkable poses")->capture_default_str();
+  truth->add_option("--seed", truth_args.seed, "seed of the random poses")->capture_default_str();
+  truth->add_option("--trajectory", truth_args.trajectory_path, "a trajectory.csv (t,x,y,theta columns) instead of random poses");
+  truth->add_option("--stride", truth_args.stride, "judge every N-th trajectory row (default: at most 200 views)");
+  truth->add_option("--width", truth_args.width, "image width in pixels")->capture_default_str();
+  truth->add_option("--height", truth_args.height, "image height in pixels")->capture_default_str();
+  truth->add_option("--supersample", truth_args.supersample, "rays per true-view pixel along each axis")->capture_default_str();
+  truth->add_option("--min-coverage", truth_args.min_coverage, "share of the view a texture must cover to be judged")->capture_default_str();
+  truth->add_option("--out", truth_args.out_dir, "output folder (truth.csv, summary.json, charts)")->required();
+  truth->add_option("--threads", truth_args.threads, "worker threads (0 = all cores)")->check(CLI::Range(0, 1024));
+
+  gf::cli::RephotoArgs rephoto_args;
+  CLI::App* rephoto = app.add_subcommand("rephoto", "leave-one-out rephotography on a COLMAP reconstruction: Phi_c against each held-out photo");
+  rephoto->add_option("--colmap", rephoto_args.colmap_dir, "COLMAP text model folder (cameras.txt, images.txt)")->required();
+  rephoto->add_option("--images", rephoto_args.images_dir, "folder of the photos (images.txt NAMEs are relative to it)")->required();
+  rephoto->add_option("--mesh", rephoto_args.mesh_path, "the reconstruction's mesh (PLY, OBJ, OFF, STL)")->required();
+  rephoto->add_option("--scale", rephoto_args.scale, "metres per model unit")->capture_default_str();
+  rephoto->add_option("--max-width", rephoto_args.max_width, "held-out views at most this many pixels wide")->capture_default_str();
+  rephoto->add_option("--min-coverage", rephoto_args.min_coverage, "share of the covered pixels a texture must cover to be judged")->capture_default_str();
+  rephoto->add_option("--out", rephoto_args.out_dir, "output folder (truth.csv, summary.json, charts)")->required();
+  rephoto->add_option("--threads", rephoto_args.threads, "worker threads (0 = all cores)")->check(CLI::Range(0, 1024));
 
   gf::cli::EvalArgs eval_args;
   CLI::App* eval = app.add_subcommand("eval", "evaluate the field Phi at one pose");
@@ -226,6 +270,9 @@ int main(int argc, char** argv) {
 
   try {
     if (*scene) return gf::cli::RunScene(scene_args);
+    if (*render) return gf::cli::RunRender(render_args);
+    if (*truth) return gf::cli::RunTruth(truth_args);
+    if (*rephoto) return gf::cli::RunRephoto(rephoto_args);
     if (*eval) return gf::cli::RunEval(eval_args);
     if (*view) return gf::cli::RunView(view_args);
     if (*slice) {

@@ -1,0 +1,69 @@
+// guidefield — helpers shared by the subcommands: threads, scene loading,
+// output paths, texture choice.
+#include "command_support.h"
+
+#include <filesystem>
+#include <iostream>
+
+#include "cli_util.h"
+#include "guidefield/core/error.h"
+#include "internal/files.h"
+
+namespace gf::cli {
+
+// Keeps TBB to `threads` workers for the whole command (0 = all cores).
+std::unique_ptr<tbb::global_control> LimitThreads(int threads) {
+  if (threads < 0) throw InputError("--threads: must be >= 0");
+  if (threads == 0) return nullptr;
+  return std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
+                                               static_cast<std::size_t>(threads));
+}
+
+int ChooseTexture(const std::string& texture, const FieldSample& sample, std::size_t cameras) {
+  if (texture == "best") return sample.texture;
+  if (texture == "nearest") return sample.nearest_texture;
+  const std::optional<int> index = ParseIndex(texture, cameras);
+  if (!index) {
+    throw InputError("--texture: '" + texture + "' is not 'best', 'nearest' or a camera index in [0, " +
+                     std::to_string(cameras - 1) + "]");
+  }
+  return *index;
+}
+
+void RequireExtension(const std::string& path, const std::string& ext, const std::string& argument) {
+  if (std::filesystem::path(path).extension() != ext) {
+    throw InputError(argument + ": '" + path + "' must end in " + ext);
+  }
+}
+
+void MakeParentDirectory(const std::string& path) {
+  const auto parent = std::filesystem::path(path).parent_path();
+  if (!parent.empty()) MakeDirectories(parent.string());
+}
+
+// Fails early (before long work) if `path` cannot be written.
+void RequireWritable(const std::string& path, const std::string& argument) {
+  MakeParentDirectory(path);
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw InputError(argument + ": '" + path + "' is a folder");
+  // A probe written the way the output will be (internal/files.h), then removed.
+  const std::string probe = path + ".probe";
+  try {
+    WriteFileAtomically(probe, "");
+  } catch (const Error&) {
+    throw InputError(argument + ": cannot write '" + path + "'");
+  }
+  std::filesystem::remove(probe, ec);
+}
+
+// Loads a scene file and says on stderr what was dropped on the way in.
+Scene LoadScene(const std::string& path) {
+  Scene scene = Scene::Load(path);
+  if (scene.GetMesh().DroppedFaceCount() > 0) {
+    std::cerr << "guidefield: warning: " << path << ": dropped " << scene.GetMesh().DroppedFaceCount()
+              << " zero-area faces\n";
+  }
+  return scene;
+}
+
+}  // namespace gf::cli
