@@ -164,6 +164,7 @@ struct TruthArgs {
   std::uint64_t seed = 1;
   std::string trajectory_path;         // a trajectory.csv instead of random poses
   int stride = 0;                      // trajectory rows between judged views (0: ≤ 200 views)
+  bool leave_one_out = false;          // a pose on a camera is judged without that camera
   int width = 320, height = 240, supersample = 3;
   double min_coverage = 0.5;
   std::string out_dir;
@@ -177,6 +178,7 @@ struct RephotoArgs {
   double scale = 1.0;
   int max_width = 640;       // held-out views at most this wide (photos downsampled)
   double min_coverage = 0.5;
+  bool rescaled_photos = false;  // photos resized after reconstruction (same aspect ratio)
   std::string out_dir;
   int threads = 0;
 };

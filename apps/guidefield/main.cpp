@@ -128,6 +128,8 @@ int main(int argc, char** argv) {
   truth->add_option("--seed", truth_args.seed, "seed of the random poses")->capture_default_str();
   truth->add_option("--trajectory", truth_args.trajectory_path, "a trajectory.csv (t,x,y,theta columns) instead of random poses");
   truth->add_option("--stride", truth_args.stride, "judge every N-th trajectory row (default: at most 200 views)");
+  truth->add_flag("--leave-one-out", truth_args.leave_one_out,
+                  "judge a pose on a camera's centre (within 1 cm) without that camera's texture, as rephoto does");
   truth->add_option("--width", truth_args.width, "image width in pixels")->capture_default_str();
   truth->add_option("--height", truth_args.height, "image height in pixels")->capture_default_str();
   truth->add_option("--supersample", truth_args.supersample, "rays per true-view pixel along each axis")->capture_default_str();
@@ -143,6 +145,8 @@ int main(int argc, char** argv) {
   rephoto->add_option("--scale", rephoto_args.scale, "metres per model unit")->capture_default_str();
   rephoto->add_option("--max-width", rephoto_args.max_width, "held-out views at most this many pixels wide")->capture_default_str();
   rephoto->add_option("--min-coverage", rephoto_args.min_coverage, "share of the covered pixels a texture must cover to be judged")->capture_default_str();
+  rephoto->add_flag("--rescaled-photos", rephoto_args.rescaled_photos,
+                    "the photos were resized after reconstruction: accept any size of the cameras' aspect ratio (within 1 %)");
   rephoto->add_option("--out", rephoto_args.out_dir, "output folder (truth.csv, summary.json, charts)")->required();
   rephoto->add_option("--threads", rephoto_args.threads, "worker threads (0 = all cores)")->check(CLI::Range(0, 1024));
 

@@ -161,7 +161,7 @@ int RunTruth(const TruthArgs& args) {
     poses = RandomWalkablePoses(scene, judge.GetRaycaster(), static_cast<std::size_t>(args.poses), args.seed);
     if (poses.empty()) throw InputError(args.scene_path + ": no walkable pose found in the bounds");
   }
-  std::vector<TruthRow> rows = RunTruthStudy(judge, poses, times);
+  std::vector<TruthRow> rows = RunTruthStudy(judge, poses, times, args.leave_one_out);
   const TruthSummary summary = SummarizeTruth(rows, options);
   nlohmann::json extra;
   extra["scene"] = args.scene_path;
@@ -197,10 +197,21 @@ int RunRephoto(const RephotoArgs& args) {
   }
   settings.photo_directory = args.images_dir;
   const Scene scene(std::move(mesh), std::move(cameras), settings, args.colmap_dir);
-  std::vector<Photo> photos = LoadScenePhotos(scene);  // names a missing photo, a size that disagrees
+  const PhotoSize photo_size = args.rescaled_photos ? PhotoSize::kRescaled : PhotoSize::kExact;
+  std::vector<Photo> photos;
+  try {
+    photos = LoadScenePhotos(scene, photo_size);  // names a missing photo, a size that disagrees
+  } catch (const InputError& e) {
+    const std::string message = e.what();
+    if (!args.rescaled_photos && message.find(" pixels but camera ") != std::string::npos) {
+      throw InputError(message + " (if the photos were resized after reconstruction, give --rescaled-photos)");
+    }
+    throw;
+  }
 
   TruthOptions options;
   options.min_coverage = args.min_coverage;
+  options.photo_size = photo_size;
   ForFlag("--min-coverage", [&] { options.Validate("rephoto"); });
   const TruthJudge judge(scene, std::move(photos), nullptr, options);
   const std::size_t count = scene.Cameras().size();

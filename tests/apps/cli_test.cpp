@@ -15,6 +15,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "cli_runner.h"
 #include "test_util.h"
 
 namespace gf {
@@ -22,39 +23,6 @@ namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
-
-struct Result {
-  int code = -1;    // exit status (−1 if it did not exit normally)
-  std::string out;  // stdout
-  std::string err;  // stderr
-};
-
-std::string Quote(const std::string& text) {
-  std::string quoted = "'";
-  for (char c : text) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return quoted + "'";
-}
-
-// Runs `guidefield ARGS` (ARGS already quoted as needed), capturing its output
-// in files under `dir`.
-Result RunCli(const std::string& dir, const std::string& args) {
-  static int counter = 0;
-  const std::string stem = dir + "/run" + std::to_string(counter++);
-  const std::string command =
-      Quote(GF_CLI_PATH) + " " + args + " >" + Quote(stem + ".out") + " 2>" + Quote(stem + ".err") + " </dev/null";
-  const int status = std::system(command.c_str());
-  Result result;
-  result.code = (status != -1 && WIFEXITED(status)) ? WEXITSTATUS(status) : -1;
-  result.out = test::ReadFile(stem + ".out");
-  result.err = test::ReadFile(stem + ".err");
-  fs::remove(stem + ".out");
-  fs::remove(stem + ".err");
-  return result;
-}
-
-bool IsOneLine(const std::string& text) {
-  return !text.empty() && text.back() == '\n' && text.find('\n') == text.size() - 1;
-}
 
 std::vector<std::string> Lines(const std::string& text) {
   std::vector<std::string> lines;
@@ -81,15 +49,6 @@ bool HasPngSignature(const std::string& path) {
 }
 
 
-// A failure as the tool promises it: non-zero exit, one line on stderr,
-// nothing on stdout.
-#define EXPECT_CLEAN_FAILURE(result)                                   \
-  do {                                                                 \
-    const Result& r_ = (result);                                       \
-    EXPECT_NE(r_.code, 0);                                             \
-    EXPECT_TRUE(IsOneLine(r_.err)) << "stderr: [" << r_.err << "]";    \
-    EXPECT_EQ(r_.out, "") << "stdout: [" << r_.out << "]";             \
-  } while (0)
 
 TEST(CliHelp, TopLevelHelp) {
   const std::string dir = test::ScratchDir();

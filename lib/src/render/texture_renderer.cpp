@@ -21,10 +21,20 @@ namespace {
 constexpr double kOcclusionShortfall = 1e-3;
 constexpr double kMinGap_m = 1e-4;
 
-void CheckPhotoSize(const Scene& scene, std::size_t c, const Photo& photo, const std::string& photo_name) {
+void CheckPhotoSize(const Scene& scene, std::size_t c, const Photo& photo, const std::string& photo_name,
+                    PhotoSize size) {
   const Camera& camera = scene.Cameras()[c];
   if (camera.model != CameraModel::kPinhole) return;
   const PinholeIntrinsics& k = camera.intrinsics;
+  if (size == PhotoSize::kRescaled) {
+    const double photo_aspect = static_cast<double>(photo.Width()) / photo.Height();
+    const double camera_aspect = static_cast<double>(k.width) / k.height;
+    if (std::abs(photo_aspect / camera_aspect - 1.0) <= 0.01) return;
+    throw InputError(photo_name + ": image is " + std::to_string(photo.Width()) + " x " +
+                     std::to_string(photo.Height()) + " pixels, not the aspect ratio of camera " + std::to_string(c) +
+                     " (" + camera.name + ") of " + scene.Source() + ", " + std::to_string(k.width) + " x " +
+                     std::to_string(k.height) + " (more than 1 % apart)");
+  }
   if (photo.Width() != k.width || photo.Height() != k.height) {
     throw InputError(photo_name + ": image is " + std::to_string(photo.Width()) + " x " +
                      std::to_string(photo.Height()) + " pixels but camera " + std::to_string(c) + " (" + camera.name +
@@ -56,24 +66,25 @@ RgbImage RenderedView::ToImage() const {
   return image;
 }
 
-std::vector<Photo> LoadScenePhotos(const Scene& scene) {
+std::vector<Photo> LoadScenePhotos(const Scene& scene, PhotoSize size) {
   std::vector<Photo> photos;
   photos.reserve(scene.Cameras().size());
   for (std::size_t c = 0; c < scene.Cameras().size(); ++c) {
     const std::string path = scene.PhotoPath(c);
     photos.push_back(Photo::Load(path));
-    CheckPhotoSize(scene, c, photos.back(), path);
+    CheckPhotoSize(scene, c, photos.back(), path, size);
   }
   return photos;
 }
 
-TextureRenderer::TextureRenderer(const Scene& scene, const Raycaster& raycaster, std::vector<Photo> photos)
+TextureRenderer::TextureRenderer(const Scene& scene, const Raycaster& raycaster, std::vector<Photo> photos,
+                                 PhotoSize size)
     : scene_(scene), raycaster_(raycaster), photos_(std::move(photos)) {
   if (photos_.size() != scene_.Cameras().size()) {
     throw InputError(scene_.Source() + ": " + std::to_string(photos_.size()) + " photos for " +
                      std::to_string(scene_.Cameras().size()) + " cameras");
   }
-  for (std::size_t c = 0; c < photos_.size(); ++c) CheckPhotoSize(scene_, c, photos_[c], "photo " + std::to_string(c));
+  for (std::size_t c = 0; c < photos_.size(); ++c) CheckPhotoSize(scene_, c, photos_[c], "photo " + std::to_string(c), size);
 }
 
 RenderedView TextureRenderer::Render(const CameraRays& rays, int texture) const {

@@ -168,7 +168,7 @@ TruthJudge::TruthJudge(const Scene& scene, std::vector<Photo> photos, const Trut
   field.metric = Metric::kProposed;
   eq2_ = eq1_->WithOptions(field);
   if (truth_) truth_raycaster_ = std::make_unique<Raycaster>(truth_->mesh);
-  renderer_ = std::make_unique<TextureRenderer>(scene, eq1_->GetRaycaster(), std::move(photos));
+  renderer_ = std::make_unique<TextureRenderer>(scene, eq1_->GetRaycaster(), std::move(photos), options_.photo_size);
 }
 
 TruthJudge::~TruthJudge() = default;
@@ -265,7 +265,7 @@ std::optional<double> TruthJudge::WalkError(const Pose& pose, int texture, int w
 }
 
 std::vector<TruthRow> RunTruthStudy(const TruthJudge& judge, const std::vector<Pose>& poses,
-                                    const std::vector<double>& times_s) {
+                                    const std::vector<double>& times_s, bool leave_one_out) {
   if (!times_s.empty() && times_s.size() != poses.size()) {
     throw InputError("truth study: " + std::to_string(times_s.size()) + " times for " + std::to_string(poses.size()) +
                      " poses");
@@ -279,7 +279,13 @@ std::vector<TruthRow> RunTruthStudy(const TruthJudge& judge, const std::vector<P
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, poses.size(), 1), [&](const tbb::blocked_range<std::size_t>& r) {
     for (std::size_t v = r.begin(); v < r.end(); ++v) {
       const Camera camera = PoseCamera(poses[v], scene.Settings().eye_height_m, view);
-      per_view[v] = judge.JudgeView(camera, nullptr, -1);
+      int held_out = -1;
+      if (leave_one_out) {
+        for (std::size_t c = 0; c < scene.Cameras().size(); ++c) {
+          if (glm::length(scene.Cameras()[c].position - camera.position) < 0.01) held_out = static_cast<int>(c);
+        }
+      }
+      per_view[v] = judge.JudgeView(camera, nullptr, held_out);
       for (TruthRow& row : per_view[v]) {
         row.view = static_cast<int>(v);
         row.pose = poses[v];

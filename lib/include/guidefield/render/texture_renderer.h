@@ -40,11 +40,18 @@ struct RenderedView {
   RgbImage ToImage() const;
 };
 
-// Reads the photograph of every camera of `scene` (Scene::PhotoPath). A
-// pinhole camera's photo must be exactly its intrinsics' size. Throws
-// InputError naming the photo file if it is missing or unreadable, or the
-// size that disagrees and the camera file it disagrees with.
-std::vector<Photo> LoadScenePhotos(const Scene& scene);
+// How a pinhole camera's photo size must relate to its intrinsics' size.
+enum class PhotoSize {
+  kExact,     // the same size (the photos the model was made from)
+  kRescaled,  // any size of the same aspect ratio (within 1 %): the photos
+              // were resized after reconstruction, and the intrinsics scale
+              // with them (Camera::Project)
+};
+
+// Reads the photograph of every camera of `scene` (Scene::PhotoPath). Throws
+// InputError naming the photo file if it is missing or unreadable, or its
+// size and the camera's if they disagree (per `size`).
+std::vector<Photo> LoadScenePhotos(const Scene& scene, PhotoSize size = PhotoSize::kExact);
 
 class TextureRenderer {
  public:
@@ -52,7 +59,8 @@ class TextureRenderer {
   // mesh) and nothing else is kept by reference. Throws InputError if the
   // photo count differs from the camera count, or a pinhole camera's photo
   // is not its intrinsics' size.
-  TextureRenderer(const Scene& scene, const Raycaster& raycaster, std::vector<Photo> photos);
+  TextureRenderer(const Scene& scene, const Raycaster& raycaster, std::vector<Photo> photos,
+                  PhotoSize size = PhotoSize::kExact);
 
   // Casts the view and textures it from camera `texture`'s photo. Throws
   // InputError if `texture` is not a camera index. Deterministic; uses TBB

@@ -41,6 +41,7 @@ struct TruthOptions {
   // however well that 5 % matches).
   double min_coverage = 0.5;
   int sparsification_steps = 20;
+  PhotoSize photo_size = PhotoSize::kExact;  // how photos may differ from their cameras' size
   ProgressCallback progress;  // one item per view
 
   // Throws InputError naming `context` for a value out of range.
@@ -127,10 +128,12 @@ class TruthJudge {
 };
 
 // The truth study on the visitor's views at `poses` (times t_s if given, one
-// per pose, else −1): rows for every pose and texture. Views in parallel;
-// the rows do not depend on the thread count.
+// per pose, else −1): rows for every pose and texture. With
+// `leave_one_out`, a view whose eye is within 1 cm of a camera centre is
+// judged without that camera's texture (as rephotography holds out each
+// photo). Views in parallel; the rows do not depend on the thread count.
 std::vector<TruthRow> RunTruthStudy(const TruthJudge& judge, const std::vector<Pose>& poses,
-                                    const std::vector<double>& times_s = {});
+                                    const std::vector<double>& times_s = {}, bool leave_one_out = false);
 
 // Poses and times read from a trajectory CSV (guidefield simulate's
 // trajectory.csv, or any CSV whose header names t, x, y and theta columns;
