@@ -7,6 +7,8 @@
 
 #include "cli_util.h"
 #include "guidefield/core/error.h"
+#include "guidefield/render/texture_renderer.h"
+#include "guidefield/scenes/truth.h"
 #include "internal/files.h"
 
 namespace gf::cli {
@@ -64,6 +66,32 @@ Scene LoadScene(const std::string& path) {
               << " zero-area faces\n";
   }
   return scene;
+}
+
+std::unique_ptr<SceneTruth> LoadSceneTruth(const Scene& scene) {
+  if (scene.Settings().truth_path.empty()) return nullptr;
+  auto truth = std::make_unique<SceneTruth>();
+  truth->truth = LoadTruth(scene.Settings().truth_path);
+  truth->judge = std::make_unique<TruthJudge>(scene, LoadScenePhotos(scene), &truth->truth, TruthOptions{});
+  return truth;
+}
+
+std::optional<double> MeanWalkTrueError(const TruthJudge& judge, const Trajectory& walk) {
+  constexpr double kIntervalS = 0.2;
+  double sum = 0.0;
+  int frames = 0;
+  double next_t = 0.0;
+  for (std::size_t k = 0; k < walk.rows.size(); ++k) {
+    const TrajectoryRow& row = walk.rows[k];
+    if (row.t_s + 1e-9 < next_t && k + 1 != walk.rows.size()) continue;
+    next_t = row.t_s + kIntervalS;
+    const std::optional<double> e = judge.WalkError(row.pose, row.texture, 320, 240, 3);
+    if (!e) continue;
+    sum += *e;
+    ++frames;
+  }
+  if (frames == 0) return std::nullopt;
+  return sum / frames;
 }
 
 }  // namespace gf::cli

@@ -10,7 +10,10 @@
 #include <tbb/global_control.h>
 
 #include "guidefield/field/field.h"
+#include "guidefield/planners/simulation.h"
+#include "guidefield/render/truth_view.h"
 #include "guidefield/scene/scene.h"
+#include "guidefield/study/truth_study.h"
 
 namespace gf::cli {
 
@@ -31,5 +34,20 @@ void RequireWritable(const std::string& path, const std::string& argument);
 
 // Loads a scene file and says on stderr what was dropped on the way in.
 Scene LoadScene(const std::string& path);
+
+// A scene's truth and the judge of views against it, for measuring walks in
+// pixels.
+struct SceneTruth {
+  TruthScene truth;
+  std::unique_ptr<TruthJudge> judge;  // refers to `truth`
+};
+// The scene's truth (its "truth" file, its photos), or null if it has none.
+std::unique_ptr<SceneTruth> LoadSceneTruth(const Scene& scene);
+
+// The mean true error (MAE, linear RGB) of a walk's views, judged at 5 Hz
+// (every row 0.2 s apart, and the last) at 320 × 240 with the texture the
+// walk showed; frames a texture covers less than half of are skipped;
+// nullopt if none is left.
+std::optional<double> MeanWalkTrueError(const TruthJudge& judge, const Trajectory& walk);
 
 }  // namespace gf::cli

@@ -457,6 +457,11 @@ int RunCompare(const CompareArgs& args) {
   comparison.progress = TerminalProgress();
   comparison.walks = args.walks;
   comparison.seed = args.seed;
+  // On a scene with a truth, every walk is also judged in pixels.
+  const std::unique_ptr<SceneTruth> truth = LoadSceneTruth(scene);
+  if (truth) {
+    comparison.true_error = [judge = truth->judge.get()](const Trajectory& walk) { return MeanWalkTrueError(*judge, walk); };
+  }
   const ComparisonResult result = RunComparison(methods, store.Direct(), motion, field, comparison);
   WriteComparison(args.out_dir, result, field, TerminalProgress());
   std::printf("%-8s %-17s %9s %8s %9s %10s %9s %9s\n", "scenario", "method", "mean_phi", "reversal", "mean_dev",
@@ -511,9 +516,11 @@ int RunDemo(const DemoArgs& args) {
     const auto t = Clock::now();
     BathhouseOptions options;
     options.seed = args.seed;
-    MakeBathhouse(options).Write(scene_dir);
+    TruthSceneOptions truth_options;  // the truth too, so that guidance is judged in pixels
+    truth_options.progress = TerminalProgress();
+    WriteBathhouseWithTruth(scene_dir, options, truth_options);
     make_seconds = SecondsSince(t);
-    std::cerr << "made the reference scene in " << scene_dir << "\n";
+    std::cerr << "made the reference scene (with its truth and photos) in " << scene_dir << "\n";
   }
   auto t = Clock::now();
   const Scene scene = LoadScene(scene_path);
@@ -597,11 +604,13 @@ int RunDemo(const DemoArgs& args) {
   }
   FieldStore store(field, FieldStore::DefaultDirectory(scene_path));
   const MotionModel motion(scene, field.GetRaycaster());
+  const std::unique_ptr<SceneTruth> truth = LoadSceneTruth(scene);  // null for a scene made before truths
   std::ostringstream table;
   table.precision(4);
-  table << "| run | gradient | alpha | mean Phi without | mean Phi with | paper (without -> with) | mean deviation m | "
-           "final deviation m | final heading diff deg | chatter flips/s | largest step correction m | step ms (median) |\n"
-        << "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  table << "| run | gradient | alpha | mean Phi without | mean Phi with | paper (without -> with) | true error without | "
+           "true error with | mean deviation m | final deviation m | final heading diff deg | chatter flips/s | "
+           "largest step correction m | step ms (median) |\n"
+        << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   t = Clock::now();
   for (const DemoRun& run : runs) {
     GuidanceOptions guidance;
@@ -611,8 +620,21 @@ int RunDemo(const DemoArgs& args) {
     const ExperimentResult result = RunExperiment(*run.scenario, greedy, store.Direct(), motion, field, 1.0 / 90.0);
     WriteExperiment(args.out_dir + "/" + run.name, result, field, true, {});
     const WalkComparison& c = result.comparison;
+    // In pixels: the mean true error of the views shown (scene with a truth).
+    double error_unguided = -1.0, error_guided = -1.0;  // −1: not measured
+    if (truth) {
+      error_unguided = MeanWalkTrueError(*truth->judge, result.unguided).value_or(-1.0);
+      error_guided = MeanWalkTrueError(*truth->judge, result.guided).value_or(-1.0);
+    }
+    const auto cell = [](double e) {
+      std::ostringstream o;
+      o.precision(4);
+      if (e >= 0.0) o << e; else o << "-";
+      return o.str();
+    };
     table << "| " << run.name << " | " << GradientMethodName(run.gradient) << " | " << run.alpha << " | " << c.mean_phi_unguided << " | " << c.mean_phi << " | "
-          << run.paper_without << " -> " << run.paper_with << " | " << c.mean_deviation_m << " | "
+          << run.paper_without << " -> " << run.paper_with << " | " << cell(error_unguided) << " | "
+          << cell(error_guided) << " | " << c.mean_deviation_m << " | "
           << c.final_deviation_m << " | " << c.final_heading_difference_deg << " | " << c.chatter_per_s << " | "
           << c.max_step_correction_m << " | " << c.step_ms_median << " |\n";
     summary["guidance"][run.name] = {{"gradient", GradientMethodName(run.gradient)},
@@ -627,6 +649,8 @@ int RunDemo(const DemoArgs& args) {
                                      {"chatter_per_s", c.chatter_per_s},
                                      {"max_step_correction_m", c.max_step_correction_m},
                                      {"step_ms_median", c.step_ms_median}};
+    if (error_guided >= 0.0) summary["guidance"][run.name]["mean_true_error"] = error_guided;
+    if (error_unguided >= 0.0) summary["guidance"][run.name]["mean_true_error_unguided"] = error_unguided;
   }
   const double guidance_seconds = SecondsSince(t);
   WriteFileAtomically(args.out_dir + "/guidance_table.md", table.str());

@@ -18,6 +18,7 @@
 #include "guidefield/render/truth_view.h"
 #include "guidefield/render/view_pictures.h"
 #include "guidefield/scenes/truth.h"
+#include "guidefield/study/rank_statistics.h"
 #include "guidefield/study/truth_study.h"
 #include "internal/files.h"
 #include "progress_bar.h"
@@ -54,6 +55,55 @@ void PrintStatistics(const TruthSummary& summary) {
                 s.argmin_beats_nearest, s.mean_error_argmin, s.mean_error_nearest, s.mean_error_best);
   }
   std::printf("(E = mean absolute error in linear RGB; NCC statistics in summary.json)\n");
+}
+
+// The views worth looking at: the two whose textures Φ ranks worst against
+// the true error (lowest Spearman ρ of Eq. 2 within the view, MAE) and the
+// one it ranks best. View indices, worst first.
+std::vector<int> ViewsToShow(const std::vector<TruthRow>& rows) {
+  std::vector<std::pair<double, int>> rho;  // (ρ, view)
+  for (std::size_t first = 0; first < rows.size();) {
+    std::size_t end = first;
+    std::vector<double> phi, error;
+    while (end < rows.size() && rows[end].view == rows[first].view) {
+      if (rows[end].used) {
+        phi.push_back(rows[end].phi_eq2);
+        error.push_back(rows[end].error.mean_absolute_error);
+      }
+      ++end;
+    }
+    if (phi.size() >= 3) {
+      if (const std::optional<double> r = SpearmanRho(phi, error)) rho.emplace_back(*r, rows[first].view);
+    }
+    first = end;
+  }
+  std::sort(rho.begin(), rho.end());
+  std::vector<int> views;
+  for (std::size_t k = 0; k < rho.size() && k < 2; ++k) views.push_back(rho[k].second);
+  if (rho.size() > 2) views.push_back(rho.back().second);
+  return views;
+}
+
+// views/NAME_{truth,argmin,nearest,error_argmin,error_nearest}.png for one view.
+void WriteViewPictures(const std::string& directory, const std::string& name, const TruthJudge& judge,
+                       const Camera& camera, const RenderedView& truth, const std::vector<TruthRow>& rows, int view) {
+  const TruthRow *argmin = nullptr, *nearest = nullptr;
+  for (const TruthRow& row : rows) {
+    if (row.view != view) continue;
+    if (row.argmin_eq2) argmin = &row;
+    if (row.nearest) nearest = &row;
+  }
+  if (!argmin || !nearest) return;
+  MakeDirectories(directory);
+  truth.ToImage().WritePng(directory + "/" + name + "_truth.png");
+  for (const auto& [suffix, row] : {std::pair<const char*, const TruthRow*>{"argmin", argmin}, {"nearest", nearest}}) {
+    const RenderedView rendered = judge.RenderTexture(camera, row->texture, truth.width, truth.height);
+    rendered.ToImage().WritePng(directory + "/" + name + "_" + suffix + ".png");
+    char title[200];
+    std::snprintf(title, sizeof title, "%s texture %d: Phi_c %.3f, MAE %.4f", suffix, row->texture, row->phi_eq2,
+                  row->error.mean_absolute_error);
+    ErrorHeatmap(rendered, truth, title, 0.3).WritePng(directory + "/" + name + "_error_" + suffix + ".png");
+  }
 }
 
 }  // namespace
@@ -168,8 +218,17 @@ int RunTruth(const TruthArgs& args) {
   extra["seed"] = args.seed;
   if (!args.trajectory_path.empty()) extra["trajectory"] = args.trajectory_path;
   WriteTruthStudy(args.out_dir, rows, summary, options, extra.dump());
+  ViewSettings view = scene.Settings().view;
+  view.width = options.width;
+  view.height = options.height;
+  for (int v : ViewsToShow(rows)) {
+    const Camera camera = PoseCamera(poses[static_cast<std::size_t>(v)], scene.Settings().eye_height_m, view);
+    const RenderedView true_view = judge.RenderTruth(camera, options.width, options.height, options.supersample);
+    WriteViewPictures(args.out_dir + "/views", "view" + std::to_string(v), judge, camera, true_view, rows, v);
+  }
   PrintStatistics(summary);
-  std::printf("wrote %s/truth.csv, summary.json and charts\n", args.out_dir.c_str());
+  std::printf("wrote %s/truth.csv, summary.json, charts, and views/ (the worst- and best-ranked views)\n",
+              args.out_dir.c_str());
   return 0;
 }
 
@@ -242,8 +301,17 @@ int RunRephoto(const RephotoArgs& args) {
   extra["scale"] = args.scale;
   extra["held_out_photos"] = count;
   WriteTruthStudy(args.out_dir, rows, summary, options, extra.dump());
+  for (int v : ViewsToShow(rows)) {
+    const std::size_t k = static_cast<std::size_t>(v);
+    const Photo& photo = judge.Renderer().Photos()[k];
+    const int width = std::min(args.max_width, photo.Width());
+    const int height = std::max(1, static_cast<int>(std::lround(static_cast<double>(photo.Height()) * width / photo.Width())));
+    WriteViewPictures(args.out_dir + "/views", "view" + std::to_string(v), judge, scene.Cameras()[k],
+                      ResamplePhoto(photo, width, height), rows, v);
+  }
   PrintStatistics(summary);
-  std::printf("wrote %s/truth.csv, summary.json and charts\n", args.out_dir.c_str());
+  std::printf("wrote %s/truth.csv, summary.json, charts, and views/ (the worst- and best-ranked views)\n",
+              args.out_dir.c_str());
   return 0;
 }
 

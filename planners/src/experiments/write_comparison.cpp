@@ -28,6 +28,11 @@ void WriteComparison(const std::string& directory, const ComparisonResult& resul
                                    {"chatter_per_s", c.chatter_per_s},
                                    {"step_ms_median", c.step_ms_median},
                                    {"step_ms_p99", c.step_ms_p99}};
+      // In pixels, on a scene with a truth (guidefield truth, docs/validation.md).
+      if (c.mean_true_error) summary[scenario][method]["mean_true_error"] = *c.mean_true_error;
+      if (c.mean_true_error_unguided) {
+        summary[scenario][method]["mean_true_error_unguided"] = *c.mean_true_error_unguided;
+      }
     }
   }
   WriteFileAtomically(directory + "/summary.json", summary.dump(2) + "\n");

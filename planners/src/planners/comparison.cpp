@@ -16,6 +16,11 @@ namespace {
 // The comparison of the unguided walk with itself: deviation 0, no reversal.
 WalkComparison Baseline(const Trajectory& unguided) { return CompareWalks(unguided, unguided); }
 
+// The walk's mean true error, if the caller measures it.
+std::optional<double> TrueError(const ComparisonOptions& options, const Trajectory& walk) {
+  return options.true_error ? options.true_error(walk) : std::nullopt;
+}
+
 WalkComparison MeanOf(const std::vector<WalkComparison>& runs, const std::vector<double>& pooled_step_ms) {
   WalkComparison m;
   const double n = static_cast<double>(runs.size());
@@ -34,6 +39,17 @@ WalkComparison MeanOf(const std::vector<WalkComparison>& runs, const std::vector
     m.blocked_fraction += c.blocked_fraction / n;
     m.capped_fraction += c.capped_fraction / n;
   }
+  // The true error's mean only if every walk has one.
+  bool all_true = !runs.empty(), all_true_unguided = !runs.empty();
+  double sum_true = 0.0, sum_true_unguided = 0.0;
+  for (const WalkComparison& c : runs) {
+    all_true = all_true && c.mean_true_error.has_value();
+    all_true_unguided = all_true_unguided && c.mean_true_error_unguided.has_value();
+    sum_true += c.mean_true_error.value_or(0.0) / n;
+    sum_true_unguided += c.mean_true_error_unguided.value_or(0.0) / n;
+  }
+  if (all_true) m.mean_true_error = sum_true;
+  if (all_true_unguided) m.mean_true_error_unguided = sum_true_unguided;
   std::vector<double> steps = pooled_step_ms;
   std::sort(steps.begin(), steps.end());
   if (!steps.empty()) {
@@ -62,12 +78,17 @@ ComparisonResult RunComparison(const std::vector<GuidanceMethod>& methods, const
     NoGuidance none(values);
     const Trajectory unguided = Simulate(*scenario, none, motion, judge, unguided_options);
     result.walks[name][kUnguidedMethod] = unguided;
+    const std::optional<double> unguided_error = TrueError(options, unguided);
     result.table[name][kUnguidedMethod] = Baseline(unguided);
+    result.table[name][kUnguidedMethod].mean_true_error = unguided_error;
+    result.table[name][kUnguidedMethod].mean_true_error_unguided = unguided_error;
     for (const GuidanceMethod& method : methods) {
       const auto planner = method.make(*scenario);
       const Trajectory guided = Simulate(*scenario, *planner, motion, judge, guided_options);
       result.walks[name][method.name] = guided;
       result.table[name][method.name] = CompareWalks(guided, unguided);
+      result.table[name][method.name].mean_true_error = TrueError(options, guided);
+      result.table[name][method.name].mean_true_error_unguided = unguided_error;
     }
   }
   // The batch: walk n from RandomWalkablePoses(seed)[n] with inputs seeded seed + n.
@@ -82,11 +103,15 @@ ComparisonResult RunComparison(const std::vector<GuidanceMethod>& methods, const
     NoGuidance none(values);
     const Trajectory unguided = Simulate(*scenario, none, motion, judge, unguided_options);
     per_walk[w][0] = Baseline(unguided);
+    const std::optional<double> unguided_error = TrueError(options, unguided);
+    per_walk[w][0].mean_true_error = per_walk[w][0].mean_true_error_unguided = unguided_error;
     for (const TrajectoryRow& r : unguided.rows) step_ms[w][0].push_back(r.step_us * 1e-3);
     for (std::size_t m = 0; m < methods.size(); ++m) {
       const auto planner = methods[m].make(*scenario);
       const Trajectory guided = Simulate(*scenario, *planner, motion, judge, guided_options);
       per_walk[w][m + 1] = CompareWalks(guided, unguided);
+      per_walk[w][m + 1].mean_true_error = TrueError(options, guided);
+      per_walk[w][m + 1].mean_true_error_unguided = unguided_error;
       for (const TrajectoryRow& r : guided.rows) step_ms[w][m + 1].push_back(r.step_us * 1e-3);
     }
     progress.Advance();

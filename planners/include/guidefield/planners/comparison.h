@@ -9,6 +9,7 @@
 #include <functional>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -30,6 +31,10 @@ struct ComparisonOptions {
   std::uint64_t seed = 1;
   double dt_s = 1.0 / 90.0;
   ProgressCallback progress;  // how far the work got (core/progress.h); empty: silent
+  // The mean true image error of a walk's views (on a scene with a truth:
+  // guidefield::study's TruthJudge), or nullopt; empty: not measured. Called
+  // from the batch's threads: must be thread-safe.
+  std::function<std::optional<double>(const Trajectory&)> true_error;
 };
 
 // Per scenario ("scene1", "scene2", "batch"), per method: how its walk

@@ -2,6 +2,7 @@
 // step, and what the walk looked like (the paper's Sect. 4.2–4.3).
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -60,6 +61,9 @@ struct WalkComparison {
   double step_ms_median = 0.0, step_ms_p99 = 0.0;
   double blocked_fraction = 0.0;
   double capped_fraction = 0.0;
+  // Mean true image error along the guided and the unguided walk, where it
+  // was measured (a scene with a truth: ComparisonOptions::true_error).
+  std::optional<double> mean_true_error, mean_true_error_unguided;
 };
 WalkComparison CompareWalks(const Trajectory& guided, const Trajectory& unguided);
 
