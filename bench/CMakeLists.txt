@@ -9,3 +9,8 @@ target_link_libraries(guidefield_gradient_bench PRIVATE guidefield guidefield_sc
 add_executable(guidefield_planner_bench planner_bench.cpp)
 set_target_properties(guidefield_planner_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 target_link_libraries(guidefield_planner_bench PRIVATE guidefield_planners guidefield guidefield_scenes gf_warnings benchmark::benchmark)
+
+add_executable(guidefield_render_bench render_bench.cpp)
+set_target_properties(guidefield_render_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+target_link_libraries(guidefield_render_bench PRIVATE guidefield guidefield_render guidefield_scenes gf_warnings
+  benchmark::benchmark TBB::tbb)

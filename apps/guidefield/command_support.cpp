@@ -76,22 +76,28 @@ std::unique_ptr<SceneTruth> LoadSceneTruth(const Scene& scene) {
   return truth;
 }
 
-std::optional<double> MeanWalkTrueError(const TruthJudge& judge, const Trajectory& walk) {
+std::optional<WalkTrueError> MeanWalkTrueError(const TruthJudge& judge, const Trajectory& walk) {
   constexpr double kIntervalS = 0.2;
-  double sum = 0.0;
-  int frames = 0;
+  WalkTrueError result;
+  int ncc_frames = 0;
   double next_t = 0.0;
   for (std::size_t k = 0; k < walk.rows.size(); ++k) {
     const TrajectoryRow& row = walk.rows[k];
     if (row.t_s + 1e-9 < next_t && k + 1 != walk.rows.size()) continue;
     next_t = row.t_s + kIntervalS;
-    const std::optional<double> e = judge.WalkError(row.pose, row.texture, 320, 240, 3);
+    const std::optional<ImageError> e = judge.WalkError(row.pose, row.texture, 320, 240, 3);
     if (!e) continue;
-    sum += *e;
-    ++frames;
+    result.mae += e->mean_absolute_error;
+    ++result.frames;
+    if (e->ncc_error) {
+      result.ncc += *e->ncc_error;
+      ++ncc_frames;
+    }
   }
-  if (frames == 0) return std::nullopt;
-  return sum / frames;
+  if (result.frames == 0) return std::nullopt;
+  result.mae /= result.frames;
+  if (ncc_frames > 0) result.ncc /= ncc_frames;
+  return result;
 }
 
 }  // namespace gf::cli

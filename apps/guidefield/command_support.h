@@ -44,10 +44,16 @@ struct SceneTruth {
 // The scene's truth (its "truth" file, its photos), or null if it has none.
 std::unique_ptr<SceneTruth> LoadSceneTruth(const Scene& scene);
 
-// The mean true error (MAE, linear RGB) of a walk's views, judged at 5 Hz
-// (every row 0.2 s apart, and the last) at 320 × 240 with the texture the
-// walk showed; frames a texture covers less than half of are skipped;
-// nullopt if none is left.
-std::optional<double> MeanWalkTrueError(const TruthJudge& judge, const Trajectory& walk);
+// The mean true error of a walk's views, judged at 5 Hz (every row 0.2 s
+// apart, and the last) at 320 × 240 with the texture the walk showed: MAE in
+// linear RGB, and 1 − NCC over 8 × 8 patches (contrast-normalised, so less
+// swayed by what the view happens to show). Frames a texture covers less
+// than half of are skipped; nullopt if none is left.
+struct WalkTrueError {
+  double mae = 0.0;
+  double ncc = 0.0;  // over the frames with a complete patch
+  int frames = 0;
+};
+std::optional<WalkTrueError> MeanWalkTrueError(const TruthJudge& judge, const Trajectory& walk);
 
 }  // namespace gf::cli

@@ -460,7 +460,11 @@ int RunCompare(const CompareArgs& args) {
   // On a scene with a truth, every walk is also judged in pixels.
   const std::unique_ptr<SceneTruth> truth = LoadSceneTruth(scene);
   if (truth) {
-    comparison.true_error = [judge = truth->judge.get()](const Trajectory& walk) { return MeanWalkTrueError(*judge, walk); };
+    comparison.true_error = [judge = truth->judge.get()](const Trajectory& walk) -> std::optional<double> {
+      const std::optional<WalkTrueError> e = MeanWalkTrueError(*judge, walk);
+      if (!e) return std::nullopt;
+      return e->mae;
+    };
   }
   const ComparisonResult result = RunComparison(methods, store.Direct(), motion, field, comparison);
   WriteComparison(args.out_dir, result, field, TerminalProgress());
@@ -610,7 +614,7 @@ int RunDemo(const DemoArgs& args) {
   table << "| run | gradient | alpha | mean Phi without | mean Phi with | paper (without -> with) | true error without | "
            "true error with | mean deviation m | final deviation m | final heading diff deg | chatter flips/s | "
            "largest step correction m | step ms (median) |\n"
-        << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+        << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   t = Clock::now();
   for (const DemoRun& run : runs) {
     GuidanceOptions guidance;
@@ -621,10 +625,15 @@ int RunDemo(const DemoArgs& args) {
     WriteExperiment(args.out_dir + "/" + run.name, result, field, true, {});
     const WalkComparison& c = result.comparison;
     // In pixels: the mean true error of the views shown (scene with a truth).
-    double error_unguided = -1.0, error_guided = -1.0;  // −1: not measured
+    double error_unguided = -1.0, error_guided = -1.0;  // MAE; −1: not measured
+    double ncc_unguided = -1.0, ncc_guided = -1.0;      // 1 − NCC
     if (truth) {
-      error_unguided = MeanWalkTrueError(*truth->judge, result.unguided).value_or(-1.0);
-      error_guided = MeanWalkTrueError(*truth->judge, result.guided).value_or(-1.0);
+      if (const std::optional<WalkTrueError> e = MeanWalkTrueError(*truth->judge, result.unguided)) {
+        error_unguided = e->mae, ncc_unguided = e->ncc;
+      }
+      if (const std::optional<WalkTrueError> e = MeanWalkTrueError(*truth->judge, result.guided)) {
+        error_guided = e->mae, ncc_guided = e->ncc;
+      }
     }
     const auto cell = [](double e) {
       std::ostringstream o;
@@ -634,7 +643,8 @@ int RunDemo(const DemoArgs& args) {
     };
     table << "| " << run.name << " | " << GradientMethodName(run.gradient) << " | " << run.alpha << " | " << c.mean_phi_unguided << " | " << c.mean_phi << " | "
           << run.paper_without << " -> " << run.paper_with << " | " << cell(error_unguided) << " | "
-          << cell(error_guided) << " | " << c.mean_deviation_m << " | "
+          << cell(error_guided) << " | " << cell(ncc_unguided) << " | " << cell(ncc_guided) << " | "
+          << c.mean_deviation_m << " | "
           << c.final_deviation_m << " | " << c.final_heading_difference_deg << " | " << c.chatter_per_s << " | "
           << c.max_step_correction_m << " | " << c.step_ms_median << " |\n";
     summary["guidance"][run.name] = {{"gradient", GradientMethodName(run.gradient)},
@@ -649,8 +659,14 @@ int RunDemo(const DemoArgs& args) {
                                      {"chatter_per_s", c.chatter_per_s},
                                      {"max_step_correction_m", c.max_step_correction_m},
                                      {"step_ms_median", c.step_ms_median}};
-    if (error_guided >= 0.0) summary["guidance"][run.name]["mean_true_error"] = error_guided;
-    if (error_unguided >= 0.0) summary["guidance"][run.name]["mean_true_error_unguided"] = error_unguided;
+    if (error_guided >= 0.0) {
+      summary["guidance"][run.name]["mean_true_error"] = error_guided;
+      summary["guidance"][run.name]["mean_true_error_ncc"] = ncc_guided;
+    }
+    if (error_unguided >= 0.0) {
+      summary["guidance"][run.name]["mean_true_error_unguided"] = error_unguided;
+      summary["guidance"][run.name]["mean_true_error_ncc_unguided"] = ncc_unguided;
+    }
   }
   const double guidance_seconds = SecondsSince(t);
   WriteFileAtomically(args.out_dir + "/guidance_table.md", table.str());

@@ -248,7 +248,7 @@ std::vector<TruthRow> TruthJudge::JudgeView(const Camera& camera, const Rendered
   return rows;
 }
 
-std::optional<double> TruthJudge::WalkError(const Pose& pose, int texture, int width, int height,
+std::optional<ImageError> TruthJudge::WalkError(const Pose& pose, int texture, int width, int height,
                                             int supersample) const {
   const SceneSettings& st = scene_.Settings();
   ViewSettings view = st.view;
@@ -261,7 +261,7 @@ std::optional<double> TruthJudge::WalkError(const Pose& pose, int texture, int w
   const ImageError e = CompareImages(rendered.rgb.data(), truth.rgb.data(), valid.data(), width, height,
                                      std::min({options_.patch_size, width, height}));
   if (e.pixels == 0 || e.coverage < options_.min_coverage) return std::nullopt;
-  return e.mean_absolute_error;
+  return e;
 }
 
 std::vector<TruthRow> RunTruthStudy(const TruthJudge& judge, const std::vector<Pose>& poses,

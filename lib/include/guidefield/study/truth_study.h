@@ -105,10 +105,11 @@ class TruthJudge {
   std::vector<TruthRow> JudgeView(const Camera& camera, const RenderedView* true_view, int excluded_texture,
                                   bool truth_where_mesh = false) const;
 
-  // E (MAE, linear RGB) of the visitor's view at `pose`, rendered with
-  // `texture`, against the truth, at the size given; nullopt if the texture
-  // covers less than min_coverage of it. For judging walks in pixels.
-  std::optional<double> WalkError(const Pose& pose, int texture, int width, int height, int supersample) const;
+  // E (MAE in linear RGB, and 1 − NCC) of the visitor's view at `pose`,
+  // rendered with `texture`, against the truth, at the size given; nullopt
+  // if the texture covers less than min_coverage of it. For judging walks in
+  // pixels.
+  std::optional<ImageError> WalkError(const Pose& pose, int texture, int width, int height, int supersample) const;
 
   const Scene& GetScene() const { return scene_; }
   const TruthOptions& Options() const { return options_; }
