@@ -123,6 +123,27 @@ TEST(FieldByHand, OutsideFractionOfAnOpenScene) {
   for (int j = 0; j < 6; ++j) EXPECT_EQ(outside[j * 8], j < 3 ? 1 : 0);
 }
 
+// Adds one pixel's φ for every camera to phi[c]: face k (−1: nothing hit)
+// seen from `eye`, visibility by brute-force occlusion.
+void AddPixelPhi(const Scene& scene, const glm::dvec3& eye, int k, std::vector<double>* phi) {
+  const Mesh& mesh = scene.GetMesh();
+  const SceneSettings& st = scene.Settings();
+  for (std::size_t c = 0; c < phi->size(); ++c) {
+    if (k < 0) {
+      (*phi)[c] += st.c_invisible;
+      continue;
+    }
+    const glm::dvec3 pc = scene.Cameras()[c].position, ck = mesh.FaceCentres()[k];
+    bool visible = glm::dot(mesh.FaceNormals()[k], pc - ck) > 0.0;
+    if (visible) {
+      double distance = 0.0;
+      NearestFace(mesh, pc, glm::normalize(ck - pc), &distance);
+      visible = distance >= glm::length(ck - pc) * (1.0 - 1e-4);
+    }
+    (*phi)[c] += FaceQuality(st.metric, ck, mesh.FaceNormals()[k], pc, eye, visible, st.c_invisible);
+  }
+}
+
 // Φ_c for every camera by brute force: every pixel's nearest face by
 // Möller–Trumbore in double, visibility by brute-force occlusion, φ from the
 // double reference. Independent of Embree, the table and the kernel.
@@ -135,20 +156,7 @@ std::vector<double> BruteForcePhi(const Scene& scene, const Pose& pose, std::vec
     for (int i = 0; i < st.view.width; ++i) {
       const int k = NearestFace(mesh, frame.eye, frame.PixelDirection(i, j));
       pixel_faces->push_back(k);
-      for (std::size_t c = 0; c < phi.size(); ++c) {
-        if (k < 0) {
-          phi[c] += st.c_invisible;
-          continue;
-        }
-        const glm::dvec3 pc = scene.Cameras()[c].position, ck = mesh.FaceCentres()[k];
-        bool visible = glm::dot(mesh.FaceNormals()[k], pc - ck) > 0.0;
-        if (visible) {
-          double distance = 0.0;
-          NearestFace(mesh, pc, glm::normalize(ck - pc), &distance);
-          visible = distance >= glm::length(ck - pc) * (1.0 - 1e-4);
-        }
-        phi[c] += FaceQuality(st.metric, ck, mesh.FaceNormals()[k], pc, frame.eye, visible, st.c_invisible);
-      }
+      AddPixelPhi(scene, frame.eye, k, &phi);
     }
   }
   for (double& p : phi) p /= st.view.width * st.view.height;
@@ -204,21 +212,7 @@ TEST(FieldBruteForce, GeneralCameraViewMatchesTheReference) {
   std::vector<double> reference(scene.Cameras().size(), 0.0);
   for (std::size_t p = 0; p < 24 * 18; ++p) {
     const glm::dvec3 d(rays.directions[3 * p], rays.directions[3 * p + 1], rays.directions[3 * p + 2]);
-    const int k = NearestFace(mesh, rays.eye, d);
-    for (std::size_t c = 0; c < reference.size(); ++c) {
-      if (k < 0) {
-        reference[c] += st.c_invisible;
-        continue;
-      }
-      const glm::dvec3 pc = scene.Cameras()[c].position, ck = mesh.FaceCentres()[k];
-      bool visible = glm::dot(mesh.FaceNormals()[k], pc - ck) > 0.0;
-      if (visible) {
-        double distance = 0.0;
-        NearestFace(mesh, pc, glm::normalize(ck - pc), &distance);
-        visible = distance >= glm::length(ck - pc) * (1.0 - 1e-4);
-      }
-      reference[c] += FaceQuality(st.metric, ck, mesh.FaceNormals()[k], pc, rays.eye, visible, st.c_invisible);
-    }
+    AddPixelPhi(scene, rays.eye, NearestFace(mesh, rays.eye, d), &reference);
   }
   for (std::size_t c = 0; c < reference.size(); ++c) {
     EXPECT_NEAR(s.per_texture[c], reference[c] / (24 * 18), 1.0 / (24 * 18)) << "camera " << c;

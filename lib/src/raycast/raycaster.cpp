@@ -8,6 +8,8 @@
 #include <vector>
 
 #include <embree3/rtcore.h>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
 #include <pmmintrin.h>
 #include <xmmintrin.h>
 
@@ -44,6 +46,33 @@ void SetTracingFloatMode() {
 // Debian builds Embree with ray masks enabled: a ray must carry a mask that
 // shares a bit with the geometry's (default 0xFFFFFFFF).
 constexpr unsigned kRayMask = 0xFFFFFFFFu;
+
+// An intersect context for a view's primary rays: neighbouring lanes travel
+// together (Embree's coherent mode).
+RTCIntersectContext CoherentContext() {
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+  return context;
+}
+
+// The fields of a packet's rays that stay the same for every tile of a view
+// (Embree writes only tfar and the hit): one origin, no near clip.
+void SetPacketOrigin(RTCRayHit16& packet, const glm::dvec3& eye) {
+  const float ox = static_cast<float>(eye.x);
+  const float oy = static_cast<float>(eye.y);
+  const float oz = static_cast<float>(eye.z);
+  for (int lane = 0; lane < 16; ++lane) {
+    packet.ray.org_x[lane] = ox;
+    packet.ray.org_y[lane] = oy;
+    packet.ray.org_z[lane] = oz;
+    packet.ray.tnear[lane] = 0.0f;
+    packet.ray.time[lane] = 0.0f;
+    packet.ray.mask[lane] = kRayMask;
+    packet.ray.id[lane] = static_cast<unsigned>(lane);
+    packet.ray.flags[lane] = 0;
+  }
+}
 
 }  // namespace
 
@@ -133,9 +162,7 @@ void Raycaster::CastTileRows(const ViewFrame& frame, int first_tile_row, int end
   static_assert(kTileSize == 4, "the packet is 4 × 4 rays");
   static_assert(kNoHit == RTC_INVALID_GEOMETRY_ID, "a lane Embree does not hit keeps primID = kNoHit");
   SetTracingFloatMode();
-  RTCIntersectContext context;
-  rtcInitIntersectContext(&context);
-  context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+  RTCIntersectContext context = CoherentContext();
   // rtcIntersect16 needs the packet and its valid mask 64-byte aligned.
   alignas(64) RTCRayHit16 packet;
   alignas(64) int valid[16];
@@ -143,21 +170,7 @@ void Raycaster::CastTileRows(const ViewFrame& frame, int first_tile_row, int end
   constexpr float kInf = std::numeric_limits<float>::infinity();
   // Embree writes only ray.tfar and the hit fields, and only for lanes that
   // hit something: the rest of the ray is set once for all tiles.
-  {
-    const float ox = static_cast<float>(frame.eye.x);
-    const float oy = static_cast<float>(frame.eye.y);
-    const float oz = static_cast<float>(frame.eye.z);
-    for (int lane = 0; lane < 16; ++lane) {
-      packet.ray.org_x[lane] = ox;
-      packet.ray.org_y[lane] = oy;
-      packet.ray.org_z[lane] = oz;
-      packet.ray.tnear[lane] = 0.0f;
-      packet.ray.time[lane] = 0.0f;
-      packet.ray.mask[lane] = kRayMask;
-      packet.ray.id[lane] = static_cast<unsigned>(lane);
-      packet.ray.flags[lane] = 0;
-    }
-  }
+  SetPacketOrigin(packet, frame.eye);
   // The pixel direction forward + a_i·right + b_j·up of ViewFrame::PixelDirection,
   // evaluated in the same order in double (so the same floats as calling it
   // per pixel): the column terms forward + a_i·right once per call, the row
@@ -230,23 +243,12 @@ void Raycaster::CastTileRows(const ViewFrame& frame, int first_tile_row, int end
 void Raycaster::CastRays(const CameraRays& rays, int first_tile_row, int end_tile_row, std::uint32_t* face_ids,
                          float* distances) const {
   SetTracingFloatMode();
-  RTCIntersectContext context;
-  rtcInitIntersectContext(&context);
-  context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+  RTCIntersectContext context = CoherentContext();
   alignas(64) RTCRayHit16 packet;
   alignas(64) int valid[16];
   constexpr float kInf = std::numeric_limits<float>::infinity();
   const int width = rays.width, height = rays.height;
-  for (int lane = 0; lane < 16; ++lane) {
-    packet.ray.org_x[lane] = static_cast<float>(rays.eye.x);
-    packet.ray.org_y[lane] = static_cast<float>(rays.eye.y);
-    packet.ray.org_z[lane] = static_cast<float>(rays.eye.z);
-    packet.ray.tnear[lane] = 0.0f;
-    packet.ray.time[lane] = 0.0f;
-    packet.ray.mask[lane] = kRayMask;
-    packet.ray.id[lane] = static_cast<unsigned>(lane);
-    packet.ray.flags[lane] = 0;
-  }
+  SetPacketOrigin(packet, rays.eye);
   for (int tile_row = first_tile_row; tile_row < end_tile_row; ++tile_row) {
     const int j0 = tile_row * kTileSize;
     for (int i0 = 0; i0 < width; i0 += kTileSize) {
@@ -276,6 +278,12 @@ void Raycaster::CastRays(const CameraRays& rays, int first_tile_row, int end_til
       }
     }
   }
+}
+
+void Raycaster::CastRaysInParallel(const CameraRays& rays, std::uint32_t* face_ids, float* distances) const {
+  tbb::parallel_for(tbb::blocked_range<int>(0, TileRows(rays.height)), [&](const tbb::blocked_range<int>& r) {
+    CastRays(rays, r.begin(), r.end(), face_ids, distances);
+  });
 }
 
 RayHit Raycaster::Intersect(const glm::dvec3& origin, const glm::dvec3& direction, double max_distance) const {

@@ -91,9 +91,7 @@ RenderedView TextureRenderer::Render(const CameraRays& rays, int texture) const 
   const std::size_t pixels = static_cast<std::size_t>(rays.width) * rays.height;
   std::vector<std::uint32_t> face_ids(pixels, kNoHit);
   std::vector<float> distances(pixels, 0.0f);
-  tbb::parallel_for(tbb::blocked_range<int>(0, Raycaster::TileRows(rays.height)), [&](const tbb::blocked_range<int>& r) {
-    raycaster_.CastRays(rays, r.begin(), r.end(), face_ids.data(), distances.data());
-  });
+  raycaster_.CastRaysInParallel(rays, face_ids.data(), distances.data());
   RenderedView view;
   Texture(rays, face_ids.data(), distances.data(), texture, &view);
   return view;

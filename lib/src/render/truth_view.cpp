@@ -30,9 +30,7 @@ RenderedView RenderTrueView(const Raycaster& raycaster, const Mesh& mesh, const 
   const std::size_t fine = static_cast<std::size_t>(rays.width) * rays.height;
   std::vector<std::uint32_t> face_ids(fine, kNoHit);
   std::vector<float> distances(fine, 0.0f);
-  tbb::parallel_for(tbb::blocked_range<int>(0, Raycaster::TileRows(rays.height)), [&](const tbb::blocked_range<int>& r) {
-    raycaster.CastRays(rays, r.begin(), r.end(), face_ids.data(), distances.data());
-  });
+  raycaster.CastRaysInParallel(rays, face_ids.data(), distances.data());
   RenderedView view;
   view.width = width;
   view.height = height;

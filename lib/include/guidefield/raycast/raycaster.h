@@ -72,6 +72,9 @@ class Raycaster {
   // direction (+inf for a miss). Pixels without a ray are not cast (kNoHit).
   void CastRays(const CameraRays& rays, int first_tile_row, int end_tile_row, std::uint32_t* face_ids,
                 float* distances = nullptr) const;
+  // All tile rows of `rays`, on TBB's threads (the result does not depend on
+  // how many).
+  void CastRaysInParallel(const CameraRays& rays, std::uint32_t* face_ids, float* distances = nullptr) const;
   static constexpr int kTileSize = 4;
   static int TileRows(int height) { return (height + kTileSize - 1) / kTileSize; }
 
