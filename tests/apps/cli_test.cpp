@@ -55,13 +55,16 @@ TEST(CliHelp, TopLevelHelp) {
   const Result r = RunCli(dir, "--help");
   EXPECT_EQ(r.code, 0);
   EXPECT_CONTAINS(r.out, "Usage: guidefield");
-  for (const char* command : {"scene", "eval", "view", "slice", "demo"}) EXPECT_CONTAINS(r.out, command);
+  for (const char* command : {"scene", "eval", "view", "slice", "demo", "render", "truth", "rephoto"}) {
+    EXPECT_CONTAINS(r.out, command);
+  }
 }
 
 TEST(CliHelp, EverySubcommandHasHelp) {
   const std::string dir = test::ScratchDir();
   const std::pair<const char*, const char*> commands[] = {
-      {"scene", "--out"}, {"eval", "--pose"}, {"view", "--texture"}, {"slice", "--min-theta"}, {"demo", "--out"}};
+      {"scene", "--out"}, {"eval", "--pose"}, {"view", "--texture"}, {"slice", "--min-theta"}, {"demo", "--out"},
+      {"render", "--with-truth"}, {"truth", "--leave-one-out"}, {"rephoto", "--rescaled-photos"}};
   for (const auto& [command, option] : commands) {
     SCOPED_TRACE(command);
     const Result r = RunCli(dir, std::string(command) + " --help");

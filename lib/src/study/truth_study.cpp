@@ -471,7 +471,7 @@ void WriteTruthStudy(const std::string& directory, const std::vector<TruthRow>& 
     WriteFileAtomically(directory + "/error_t.csv", et.str());
     std::ostringstream gp_t;
     gp_t << "# Re-plot with: gnuplot error_t.gp (reads error_t.csv)\n"
-         << "set datafile separator ','\nset key outside right top\nset grid\n"
+         << "set datafile separator ','\nset key top right box opaque\nset grid\n"
          << "set title 'True error E(t) and Phi(t) along the trajectory'\nset xlabel 't (s)'\n"
          << "set ylabel 'true error (MAE, linear RGB)'\nset y2label 'Phi_c (Eq. 2)'\nset y2tics\nset ytics nomirror\n";
     const std::string plot =
