@@ -143,7 +143,7 @@ int RunRender(const RenderArgs& args) {
   FieldOptions options = FieldOptions::FromScene(scene);
   options.view = view;
   const FieldEvaluator field(scene, options);
-  const CameraRays rays = MakeCameraRays(camera, view.width, view.height, "--camera");
+  const CameraRays rays = MakeCameraRays(camera, view.width, view.height, pose ? "--pose" : "--camera");
   const FieldSample sample = field.EvaluateRays(rays);
   const int texture = ChooseTexture(args.texture, sample, scene.Cameras().size());
   const TextureRenderer renderer(scene, field.GetRaycaster(), std::move(photos));
