@@ -716,5 +716,90 @@ TEST(CameraJson, DistortionAndPhotoRoundTrip) {
   EXPECT_NE(extra_message.find("opencv"), std::string::npos) << extra_message;
 }
 
+
+// A COLMAP binary model written here byte by byte from COLMAP's layout
+// (ReadCamerasBinary / ReadImagesBinary), against the same model as text.
+class ColmapBinaryWriter {
+ public:
+  template <typename T>
+  void Put(T value) {
+    const char* bytes = reinterpret_cast<const char*>(&value);
+    data_.append(bytes, sizeof(T));
+  }
+  void PutString(const std::string& text) { data_.append(text.c_str(), text.size() + 1); }
+  const std::string& Data() const { return data_; }
+
+ private:
+  std::string data_;
+};
+
+TEST(Colmap, BinaryModelReadsAsTheSameCamerasAsText) {
+  const std::string dir = test::ScratchDir();
+  const std::string text_dir = dir + "/text", binary_dir = dir + "/binary";
+  fs::create_directories(text_dir);
+  fs::create_directories(binary_dir);
+  test::WriteFile(text_dir, "cameras.txt", "3 SIMPLE_RADIAL 200 100 150 100 50 0.01\n7 OPENCV 400 300 410 420 200 150 0.1 0.2 0.001 0.002\n");
+  test::WriteFile(text_dir, "images.txt",
+                  "9 0.9 0.1 -0.3 0.2 1 2 3 7 b.png\n0 0 0\n"
+                  "4 1 0 0 0 -1 0.5 2 3 a.png\n\n");
+  ColmapBinaryWriter cameras;
+  cameras.Put<std::uint64_t>(2);
+  cameras.Put<std::uint32_t>(3);
+  cameras.Put<std::int32_t>(2);  // SIMPLE_RADIAL
+  cameras.Put<std::uint64_t>(200);
+  cameras.Put<std::uint64_t>(100);
+  for (double p : {150.0, 100.0, 50.0, 0.01}) cameras.Put(p);
+  cameras.Put<std::uint32_t>(7);
+  cameras.Put<std::int32_t>(4);  // OPENCV
+  cameras.Put<std::uint64_t>(400);
+  cameras.Put<std::uint64_t>(300);
+  for (double p : {410.0, 420.0, 200.0, 150.0, 0.1, 0.2, 0.001, 0.002}) cameras.Put(p);
+  test::WriteFile(binary_dir, "cameras.bin", cameras.Data());
+  ColmapBinaryWriter images;
+  images.Put<std::uint64_t>(2);
+  images.Put<std::uint32_t>(9);
+  for (double v : {0.9, 0.1, -0.3, 0.2, 1.0, 2.0, 3.0}) images.Put(v);
+  images.Put<std::uint32_t>(7);
+  images.PutString("b.png");
+  images.Put<std::uint64_t>(1);
+  images.Put(0.0), images.Put(0.0), images.Put<std::int64_t>(0);
+  images.Put<std::uint32_t>(4);
+  for (double v : {1.0, 0.0, 0.0, 0.0, -1.0, 0.5, 2.0}) images.Put(v);
+  images.Put<std::uint32_t>(3);
+  images.PutString("a.png");
+  images.Put<std::uint64_t>(0);
+  test::WriteFile(binary_dir, "images.bin", images.Data());
+
+  const std::vector<Camera> text = LoadColmapModel(text_dir);
+  const std::vector<Camera> binary = LoadColmapModel(binary_dir);
+  ASSERT_EQ(binary.size(), 2u);
+  ASSERT_EQ(text.size(), 2u);
+  EXPECT_EQ(binary[0].photo, "a.png");  // IMAGE_ID order: 4 before 9
+  EXPECT_EQ(binary[1].photo, "b.png");
+  // Identity rotation, t = (−1, 0.5, 2): C = −t.
+  EXPECT_EQ(binary[0].position, glm::dvec3(1.0, -0.5, -2.0));
+  for (std::size_t k = 0; k < 2; ++k) {
+    EXPECT_EQ(binary[k].position, text[k].position);
+    EXPECT_EQ(binary[k].world_to_camera, text[k].world_to_camera);
+    EXPECT_EQ(binary[k].intrinsics.fx, text[k].intrinsics.fx);
+    EXPECT_EQ(binary[k].intrinsics.cy, text[k].intrinsics.cy);
+    EXPECT_EQ(binary[k].intrinsics.distortion.model, text[k].intrinsics.distortion.model);
+    EXPECT_EQ(binary[k].intrinsics.distortion.p2, text[k].intrinsics.distortion.p2);
+  }
+
+  // Truncated, an unsupported model, a file given for the folder.
+  test::WriteFile(binary_dir, "images.bin", images.Data().substr(0, images.Data().size() - 5));
+  EXPECT_NE(test::InputErrorMessage(binary_dir + "/images.bin", [&] { LoadColmapModel(binary_dir); }).find("truncated"),
+            std::string::npos);
+  std::string fisheye = cameras.Data();
+  fisheye[8 + 4] = 5;  // the first camera's MODEL_ID: OPENCV_FISHEYE
+  test::WriteFile(binary_dir, "cameras.bin", fisheye);
+  const std::string model = test::InputErrorMessage(binary_dir + "/cameras.bin", [&] { LoadColmapModel(binary_dir); });
+  EXPECT_NE(model.find("unsupported camera model OPENCV_FISHEYE (supported: SIMPLE_PINHOLE"), std::string::npos) << model;
+  const std::string file = test::InputErrorMessage(text_dir + "/images.txt", [&] { LoadColmapModel(text_dir + "/images.txt"); });
+  EXPECT_NE(file.find("give the folder"), std::string::npos) << file;
+  EXPECT_NE(test::InputErrorMessage(dir, [&] { LoadColmapModel(dir); }).find("no COLMAP model here"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace gf

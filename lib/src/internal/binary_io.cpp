@@ -102,4 +102,17 @@ void Reader::ExpectEnd() const {
   }
 }
 
+std::string ByteCursor::GetCString(const char* what) {
+  const std::size_t end = bytes_.find('\0', position_);
+  if (end == std::string::npos) Need(Remaining() + 1, what);
+  if (end - position_ > 4096) throw InputError(path_ + ": " + what + " is longer than 4096 bytes (corrupt)");
+  std::string text = bytes_.substr(position_, end - position_);
+  position_ = end + 1;
+  return text;
+}
+
+void ByteCursor::Need(std::size_t bytes, const char* what) const {
+  if (bytes > Remaining()) throw InputError(path_ + ": truncated (" + what + " ends early)");
+}
+
 }  // namespace gf::binary

@@ -13,6 +13,7 @@
 #include <cstring>
 #include <string>
 #include <type_traits>
+#include <utility>
 #include <vector>
 
 namespace gf::binary {
@@ -73,6 +74,37 @@ class Reader {
   std::vector<unsigned char> data_;
   std::size_t position_ = 0;
   std::size_t payload_end_ = 0;
+};
+
+// Reads the little-endian numbers and strings of another program's binary
+// file (a COLMAP model) held in memory. Every read past the end is an
+// InputError "<path>: truncated (<what> ends early)".
+class ByteCursor {
+ public:
+  ByteCursor(std::string bytes, std::string path) : bytes_(std::move(bytes)), path_(std::move(path)) {}
+  template <typename T>
+  T Get(const char* what) {
+    static_assert(std::is_arithmetic_v<T>, "numbers only");
+    Need(sizeof(T), what);
+    T value;
+    std::memcpy(&value, bytes_.data() + position_, sizeof(T));
+    position_ += sizeof(T);
+    return value;
+  }
+  // A NUL-terminated string (at most 4096 bytes: a file name).
+  std::string GetCString(const char* what);
+  std::size_t Remaining() const { return bytes_.size() - position_; }
+  void Skip(std::size_t bytes, const char* what) {
+    Need(bytes, what);
+    position_ += bytes;
+  }
+  const std::string& Path() const { return path_; }
+
+ private:
+  void Need(std::size_t bytes, const char* what) const;
+  std::string bytes_;
+  std::string path_;
+  std::size_t position_ = 0;
 };
 
 }  // namespace gf::binary

@@ -92,8 +92,11 @@ Scene Scene::Load(const std::string& path) {
 
   Mesh mesh = Mesh::Load(mesh_path);
   std::error_code ec;
-  std::vector<Camera> cameras = fs::is_directory(cameras_path, ec) ? LoadColmapText(cameras_path)
-                                                                   : LoadCamerasJson(cameras_path);
+  const std::string cameras_file = fs::path(cameras_path).filename().string();
+  const bool colmap_file = cameras_file == "cameras.txt" || cameras_file == "images.txt" ||
+                           cameras_file == "cameras.bin" || cameras_file == "images.bin";
+  std::vector<Camera> cameras = fs::is_directory(cameras_path, ec) || colmap_file ? LoadColmapModel(cameras_path)
+                                                                                  : LoadCamerasJson(cameras_path);
   if (!have_bounds) {
     settings.bounds = {mesh.BoundsMin().x, mesh.BoundsMin().y, mesh.BoundsMax().x, mesh.BoundsMax().y};
   }

@@ -122,6 +122,16 @@ void WriteCamerasJson(const std::string& path, const std::vector<Camera>& camera
 // InputErrors naming the file and line number.
 std::vector<Camera> LoadColmapText(const std::string& directory);
 
+// Imports a COLMAP binary model: `directory`/cameras.bin and images.bin
+// (COLMAP's own layout), with the same cameras, order and checks as the text
+// reader; a truncated or corrupt file is an InputError naming it.
+std::vector<Camera> LoadColmapBinary(const std::string& directory);
+
+// A COLMAP model folder, text (cameras.txt, images.txt; preferred when both
+// are there) or binary (cameras.bin, images.bin). Throws InputError if
+// `directory` is one of those files rather than their folder, or holds none.
+std::vector<Camera> LoadColmapModel(const std::string& directory);
+
 // Writes a COLMAP text model (cameras.txt, images.txt with empty POINTS2D
 // lines, an empty points3D.txt) of pinhole cameras: one COLMAP camera per
 // image (PINHOLE, or SIMPLE_RADIAL / RADIAL / OPENCV with their distortion),

@@ -19,11 +19,15 @@
 #include <glm/vec3.hpp>
 
 #include "guidefield/core/error.h"
-#include "internal/number.h"
+#include "internal/binary_io.h"
 #include "internal/files.h"
+#include "internal/json_util.h"
+#include "internal/number.h"
 
 namespace gf {
 namespace {
+
+using json_util::OneLine;
 
 // ---------------------------------------------------------------------------
 // COLMAP text reading.
@@ -81,6 +85,7 @@ struct ColmapIntrinsics {
 };
 
 struct ColmapModel {
+  int id;  // MODEL_ID in the binary format
   const char* name;
   int param_count;
   const char* param_names;
@@ -89,12 +94,45 @@ struct ColmapModel {
 };
 
 constexpr ColmapModel kColmapModels[] = {
-    {"SIMPLE_PINHOLE", 3, "f cx cy", true, DistortionModel::kNone},
-    {"PINHOLE", 4, "fx fy cx cy", false, DistortionModel::kNone},
-    {"SIMPLE_RADIAL", 4, "f cx cy k", true, DistortionModel::kSimpleRadial},
-    {"RADIAL", 5, "f cx cy k1 k2", true, DistortionModel::kRadial},
-    {"OPENCV", 8, "fx fy cx cy k1 k2 p1 p2", false, DistortionModel::kOpenCv},
+    {0, "SIMPLE_PINHOLE", 3, "f cx cy", true, DistortionModel::kNone},
+    {1, "PINHOLE", 4, "fx fy cx cy", false, DistortionModel::kNone},
+    {2, "SIMPLE_RADIAL", 4, "f cx cy k", true, DistortionModel::kSimpleRadial},
+    {3, "RADIAL", 5, "f cx cy k1 k2", true, DistortionModel::kRadial},
+    {4, "OPENCV", 8, "fx fy cx cy k1 k2 p1 p2", false, DistortionModel::kOpenCv},
 };
+constexpr const char* kSupportedModels = "SIMPLE_PINHOLE, PINHOLE, SIMPLE_RADIAL, RADIAL, OPENCV";
+// COLMAP's other models by MODEL_ID, for messages.
+constexpr const char* kOtherModels[] = {"OPENCV_FISHEYE", "FULL_OPENCV", "FOV", "SIMPLE_RADIAL_FISHEYE",
+                                        "RADIAL_FISHEYE", "THIN_PRISM_FISHEYE"};
+
+// A camera's intrinsics from its model's parameters (in the model's order);
+// `where` names the file and line or record.
+PinholeIntrinsics IntrinsicsFromParams(const ColmapModel& model, int width, int height,
+                                       const std::vector<double>& params, const std::string& where) {
+  PinholeIntrinsics k;
+  k.width = width;
+  k.height = height;
+  const std::size_t first_distortion = model.single_focal ? 3 : 4;
+  if (model.single_focal) {
+    k.fx = k.fy = params[0];
+    k.cx = params[1];
+    k.cy = params[2];
+  } else {
+    k.fx = params[0];
+    k.fy = params[1];
+    k.cx = params[2];
+    k.cy = params[3];
+  }
+  k.distortion.model = model.distortion;
+  double* const coefficients[4] = {&k.distortion.k1, &k.distortion.k2, &k.distortion.p1, &k.distortion.p2};
+  for (std::size_t i = first_distortion; i < params.size(); ++i) *coefficients[i - first_distortion] = params[i];
+  if (!(k.fx > 0.0) || !(k.fy > 0.0)) throw InputError(where + ": focal length must be > 0");
+  return k;
+}
+
+// An image's camera: C = −Rᵀ t, R from the world-to-camera quaternion.
+Camera ImageCamera(double qw, double qx, double qy, double qz, const glm::dvec3& t, const PinholeIntrinsics& k,
+                   const std::string& name, const std::string& where);
 
 std::map<std::uint64_t, ColmapIntrinsics> ReadColmapCameras(const std::string& path) {
   const std::string text = ReadTextFile(path);
@@ -117,8 +155,8 @@ std::map<std::uint64_t, ColmapIntrinsics> ReadColmapCameras(const std::string& p
       if (fields[1] == candidate.name) model = &candidate;
     }
     if (model == nullptr) {
-      throw InputError(where + ": unsupported camera model " + Quoted(fields[1]) +
-                       " (supported: SIMPLE_PINHOLE, PINHOLE, SIMPLE_RADIAL, RADIAL, OPENCV)");
+      throw InputError(where + ": unsupported camera model " + Quoted(fields[1]) + " (supported: " +
+                       kSupportedModels + ")");
     }
     int size[2] = {0, 0};
     const char* size_names[2] = {"WIDTH", "HEIGHT"};
@@ -144,26 +182,7 @@ std::map<std::uint64_t, ColmapIntrinsics> ReadColmapCameras(const std::string& p
                          " is not a finite number: " + Quoted(fields[4 + i]));
       }
     }
-    PinholeIntrinsics k;
-    k.width = size[0];
-    k.height = size[1];
-    const std::size_t first_distortion = model->single_focal ? 3 : 4;
-    if (model->single_focal) {
-      k.fx = k.fy = params[0];
-      k.cx = params[1];
-      k.cy = params[2];
-    } else {
-      k.fx = params[0];
-      k.fy = params[1];
-      k.cx = params[2];
-      k.cy = params[3];
-    }
-    k.distortion.model = model->distortion;
-    double* const coefficients[4] = {&k.distortion.k1, &k.distortion.k2, &k.distortion.p1, &k.distortion.p2};
-    for (std::size_t i = first_distortion; i < param_count; ++i) *coefficients[i - first_distortion] = params[i];
-    if (!(k.fx > 0.0) || !(k.fy > 0.0)) {
-      throw InputError(where + ": focal length must be > 0");
-    }
+    const PinholeIntrinsics k = IntrinsicsFromParams(*model, size[0], size[1], params, where);
     const auto [it, inserted] = cameras.emplace(id, ColmapIntrinsics{k, line.number});
     if (!inserted) {
       throw InputError(where + ": duplicate CAMERA_ID " + std::to_string(id) +
@@ -186,6 +205,109 @@ glm::dmat3 QuaternionToMatrix(double w, double x, double y, double z) {
     for (int col = 0; col < 3; ++col) m[col][row] = rows[row][col];
   }
   return m;
+}
+
+Camera ImageCamera(double qw, double qx, double qy, double qz, const glm::dvec3& t, const PinholeIntrinsics& k,
+                   const std::string& name, const std::string& where) {
+  const double norm = std::sqrt(qw * qw + qx * qx + qy * qy + qz * qz);
+  if (!(norm > 0.0) || !std::isfinite(norm)) throw InputError(where + ": quaternion (QW QX QY QZ) has zero length");
+  Camera camera;
+  camera.name = name;
+  camera.photo = name;
+  camera.model = CameraModel::kPinhole;
+  camera.world_to_camera = QuaternionToMatrix(qw / norm, qx / norm, qy / norm, qz / norm);
+  camera.position = -(glm::transpose(camera.world_to_camera) * t);
+  camera.intrinsics = k;
+  return camera;
+}
+
+// ---------------------------------------------------------------------------
+// COLMAP binary reading (src/colmap/base/reconstruction.cc, ReadCamerasBinary
+// and ReadImagesBinary): little-endian; cameras.bin is u64 count, then per
+// camera u32 CAMERA_ID, i32 MODEL_ID, u64 WIDTH, u64 HEIGHT, f64 PARAMS[];
+// images.bin is u64 count, then per image u32 IMAGE_ID, f64 QW QX QY QZ,
+// f64 TX TY TZ, u32 CAMERA_ID, NAME (NUL-terminated), u64 POINTS2D count and
+// that many (f64 X, f64 Y, i64 POINT3D_ID).
+
+std::map<std::uint64_t, ColmapIntrinsics> ReadColmapCamerasBinary(const std::string& path) {
+  binary::ByteCursor in(ReadTextFile(path), path);
+  const std::uint64_t count = in.Get<std::uint64_t>("the camera count");
+  if (count > in.Remaining() / 24) throw InputError(path + ": corrupt (" + std::to_string(count) + " cameras in " +
+                                                    std::to_string(in.Remaining()) + " bytes)");
+  std::map<std::uint64_t, ColmapIntrinsics> cameras;
+  for (std::uint64_t n = 0; n < count; ++n) {
+    const std::string where = path + ": camera record " + std::to_string(n + 1);
+    const std::uint32_t id = in.Get<std::uint32_t>("a CAMERA_ID");
+    const std::int32_t model_id = in.Get<std::int32_t>("a MODEL_ID");
+    const std::uint64_t width = in.Get<std::uint64_t>("a WIDTH");
+    const std::uint64_t height = in.Get<std::uint64_t>("a HEIGHT");
+    const ColmapModel* model = nullptr;
+    for (const ColmapModel& candidate : kColmapModels) {
+      if (candidate.id == model_id) model = &candidate;
+    }
+    if (model == nullptr) {
+      const bool known = model_id >= 5 && model_id < 5 + static_cast<int>(std::size(kOtherModels));
+      throw InputError(where + " (CAMERA_ID " + std::to_string(id) + "): unsupported camera model " +
+                       (known ? std::string(kOtherModels[model_id - 5]) : "MODEL_ID " + std::to_string(model_id)) +
+                       " (supported: " + kSupportedModels + ")");
+    }
+    if (width < 1 || height < 1 || width > 1000000 || height > 1000000) {
+      throw InputError(where + ": image size " + std::to_string(width) + " x " + std::to_string(height) +
+                       " is not in [1, 1000000]");
+    }
+    std::vector<double> params(static_cast<std::size_t>(model->param_count));
+    for (double& p : params) {
+      p = in.Get<double>("a camera parameter");
+      if (!std::isfinite(p)) throw InputError(where + ": a parameter of " + model->name + " is not finite");
+    }
+    const PinholeIntrinsics k =
+        IntrinsicsFromParams(*model, static_cast<int>(width), static_cast<int>(height), params, where);
+    if (!cameras.emplace(id, ColmapIntrinsics{k, static_cast<int>(n + 1)}).second) {
+      throw InputError(where + ": duplicate CAMERA_ID " + std::to_string(id));
+    }
+  }
+  if (in.Remaining() != 0) throw InputError(path + ": corrupt (" + std::to_string(in.Remaining()) + " bytes after the last camera)");
+  return cameras;
+}
+
+std::vector<Camera> LoadColmapBinaryImages(const std::string& path,
+                                           const std::map<std::uint64_t, ColmapIntrinsics>& intrinsics,
+                                           const std::string& cameras_path) {
+  binary::ByteCursor in(ReadTextFile(path), path);
+  const std::uint64_t count = in.Get<std::uint64_t>("the image count");
+  if (count > in.Remaining() / 77) throw InputError(path + ": corrupt (" + std::to_string(count) + " images in " +
+                                                    std::to_string(in.Remaining()) + " bytes)");
+  std::vector<std::pair<std::uint64_t, Camera>> images;
+  std::map<std::uint64_t, std::uint64_t> record_of_id;
+  for (std::uint64_t n = 0; n < count; ++n) {
+    const std::string where = path + ": image record " + std::to_string(n + 1);
+    const std::uint32_t image_id = in.Get<std::uint32_t>("an IMAGE_ID");
+    double numbers[7];
+    for (double& v : numbers) {
+      v = in.Get<double>("a pose");
+      if (!std::isfinite(v)) throw InputError(where + " (IMAGE_ID " + std::to_string(image_id) + "): a pose value is not finite");
+    }
+    const std::uint32_t camera_id = in.Get<std::uint32_t>("a CAMERA_ID");
+    const std::string name = in.GetCString("an image NAME");
+    const std::uint64_t points = in.Get<std::uint64_t>("a POINTS2D count");
+    if (points > in.Remaining() / 24) throw InputError(where + ": corrupt (POINTS2D count " + std::to_string(points) + ")");
+    in.Skip(points * 24, "the POINTS2D");
+    const auto found = intrinsics.find(camera_id);
+    if (found == intrinsics.end()) {
+      throw InputError(where + ": unknown CAMERA_ID " + std::to_string(camera_id) + " (not in " + cameras_path + ")");
+    }
+    if (!record_of_id.emplace(image_id, n + 1).second) {
+      throw InputError(where + ": duplicate IMAGE_ID " + std::to_string(image_id));
+    }
+    images.emplace_back(image_id, ImageCamera(numbers[0], numbers[1], numbers[2], numbers[3],
+                                              glm::dvec3(numbers[4], numbers[5], numbers[6]), found->second.pinhole,
+                                              OneLine(name), where));
+  }
+  if (images.empty()) throw InputError(path + ": no images");
+  std::sort(images.begin(), images.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::vector<Camera> result;
+  for (auto& image : images) result.push_back(std::move(image.second));
+  return result;
 }
 
 // The quaternion (w, x, y, z) of a rotation matrix (Shepperd's method, the
@@ -334,24 +456,9 @@ std::vector<Camera> LoadColmapText(const std::string& directory) {
                        " (first used on line " + std::to_string(previous->second) + ")");
     }
 
-    double qw = numbers[0], qx = numbers[1], qy = numbers[2], qz = numbers[3];
-    const double norm = std::sqrt(qw * qw + qx * qx + qy * qy + qz * qz);
-    if (!(norm > 0.0) || !std::isfinite(norm)) {
-      throw InputError(where + ": quaternion (QW QX QY QZ) has zero length");
-    }
-    qw /= norm;
-    qx /= norm;
-    qy /= norm;
-    qz /= norm;
-
-    Camera camera;
-    camera.name = fields[9];
-    camera.photo = fields[9];
-    camera.model = CameraModel::kPinhole;
-    camera.world_to_camera = QuaternionToMatrix(qw, qx, qy, qz);
-    const glm::dvec3 t(numbers[4], numbers[5], numbers[6]);
-    camera.position = -(glm::transpose(camera.world_to_camera) * t);
-    camera.intrinsics = found->second.pinhole;
+    Camera camera = ImageCamera(numbers[0], numbers[1], numbers[2], numbers[3],
+                                glm::dvec3(numbers[4], numbers[5], numbers[6]), found->second.pinhole, fields[9],
+                                where);
     images.push_back({image_id, std::move(camera)});
 
     // The POINTS2D line follows unconditionally: it may be empty (an image
@@ -375,6 +482,31 @@ std::vector<Camera> LoadColmapText(const std::string& directory) {
   result.reserve(images.size());
   for (Image& image : images) result.push_back(std::move(image.camera));
   return result;
+}
+
+std::vector<Camera> LoadColmapBinary(const std::string& directory) {
+  const std::string cameras_path = (std::filesystem::path(directory) / "cameras.bin").string();
+  const std::string images_path = (std::filesystem::path(directory) / "images.bin").string();
+  return LoadColmapBinaryImages(images_path, ReadColmapCamerasBinary(cameras_path), cameras_path);
+}
+
+std::vector<Camera> LoadColmapModel(const std::string& directory) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::path dir(directory);
+  if (!fs::is_directory(dir, ec)) {
+    const std::string file = dir.filename().string();
+    if (file == "cameras.txt" || file == "images.txt" || file == "cameras.bin" || file == "images.bin") {
+      throw InputError(directory + ": this is one file of a COLMAP model; give the folder that holds it");
+    }
+    throw InputError(directory + ": not a folder holding a COLMAP model");
+  }
+  const bool text = fs::exists(dir / "cameras.txt", ec) || fs::exists(dir / "images.txt", ec);
+  const bool binary = fs::exists(dir / "cameras.bin", ec) || fs::exists(dir / "images.bin", ec);
+  if (text) return LoadColmapText(directory);
+  if (binary) return LoadColmapBinary(directory);
+  throw InputError(directory + ": no COLMAP model here (expected cameras.txt and images.txt, or cameras.bin and "
+                   "images.bin)");
 }
 
 }  // namespace gf
