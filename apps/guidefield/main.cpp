@@ -107,6 +107,18 @@ int main(int argc, char** argv) {
   scene->add_option("--photo-height", scene_args.photo_height, "equirectangular photo height, pixels")->capture_default_str();
   scene->add_option("--supersample", scene_args.supersample, "rays per photo pixel along each axis")->capture_default_str();
 
+  gf::cli::ImportArgs import_args;
+  CLI::App* import = app.add_subcommand(
+      "import", "a COLMAP reconstruction (text or binary) and its mesh as a scene: metres, z up, floor at z = 0");
+  import->add_option("--colmap", import_args.colmap_dir, "COLMAP model folder (cameras, images; .txt or .bin)")->required();
+  import->add_option("--mesh", import_args.mesh_path, "the reconstruction's mesh, in the model's frame")->required();
+  import->add_option("--images", import_args.images_dir, "folder of the photos (the scene's \"photos\")");
+  import->add_option("--up", import_args.up, "the model's up axis: +x, -y, ... or X,Y,Z (default: from the cameras)");
+  import->add_option("--scale", import_args.scale, "metres per model unit");
+  import->add_option("--camera-height", import_args.camera_height_m, "the photos were taken this many metres above the floor (sets the scale)");
+  import->add_option("--eye-height", import_args.eye_height_m, "the visitor's eye height, metres (default: the cameras')");
+  import->add_option("--out", import_args.out_dir, "folder for scene.json, mesh.ply, cameras.json")->required();
+
   gf::cli::RenderArgs render_args;
   CLI::App* render = app.add_subcommand(
       "render", "what the visitor sees: the view textured from one photograph (view-dependent texture mapping)");
@@ -274,6 +286,7 @@ int main(int argc, char** argv) {
 
   try {
     if (*scene) return gf::cli::RunScene(scene_args);
+    if (*import) return gf::cli::RunImport(import_args);
     if (*render) return gf::cli::RunRender(render_args);
     if (*truth) return gf::cli::RunTruth(truth_args);
     if (*rephoto) return gf::cli::RunRephoto(rephoto_args);

@@ -44,7 +44,7 @@ Scene::Scene(Mesh mesh, std::vector<Camera> cameras, SceneSettings settings, std
 
 Scene Scene::Load(const std::string& path) {
   const json root = json_util::ParseFile(path);
-  json_util::RequireOnlyKeys(root, {"mesh", "cameras", "eye_height", "bounds", "view", "c_invisible", "metric", "photos", "truth"},
+  json_util::RequireOnlyKeys(root, {"mesh", "cameras", "eye_height", "bounds", "view", "c_invisible", "metric", "photos", "truth", "import"},
                              path);
   const fs::path base = fs::path(path).parent_path();
   auto resolve = [&](const char* key) {
@@ -63,6 +63,10 @@ Scene Scene::Load(const std::string& path) {
   settings.metric = ParseMetric(json_util::StringOr(root, "metric", "proposed", path), path);
   settings.photo_directory = resolve_optional("photos");
   settings.truth_path = resolve_optional("truth");
+  if (root.contains("import")) {
+    if (!root.at("import").is_object()) throw InputError(path + ": 'import' must be an object (how the scene was imported)");
+    settings.import_json = root.at("import").dump();
+  }
   if (root.contains("view")) {
     const json& view = root.at("view");
     const std::string where = path + ": view";
@@ -135,6 +139,7 @@ void Scene::Write(const std::string& directory) const {
   };
   if (!settings_.photo_directory.empty()) root["photos"] = relative(settings_.photo_directory);
   if (!settings_.truth_path.empty()) root["truth"] = relative(settings_.truth_path);
+  if (!settings_.import_json.empty()) root["import"] = json::parse(settings_.import_json);
   WriteFileAtomically(directory + "/scene.json", root.dump(2) + "\n");
 }
 

@@ -56,6 +56,9 @@ struct SceneSettings {
   // folder); empty if the scene has none. They do not change Φ.
   std::string photo_directory;
   std::string truth_path;
+  // How the scene was imported (scene/import.h): a JSON object, kept as
+  // scene.json's "import"; empty if it was not. It does not change Φ.
+  std::string import_json;
 };
 
 class Scene {
