@@ -335,6 +335,23 @@ std::unique_ptr<Scenario> MakeScenario(const std::string& name, const std::strin
   return LoadScriptedScenario(name, ParsePose(start, "--start"));
 }
 
+// The paper's scenes start where the paper's bathhouse lets them; another
+// scene must say where its walk starts.
+void RequireWalkableStart(const Scene& scene, const Raycaster& raycaster, const Scenario& scenario,
+                          const std::string& scenario_arg, const std::string& scene_path) {
+  const Pose start = scenario.Start();
+  if (IsWalkable(scene, raycaster, start.x_m, start.y_m)) return;
+  char where[96];
+  std::snprintf(where, sizeof where, "(%.2f m, %.2f m)", start.x_m, start.y_m);
+  if (scenario_arg == "scene1" || scenario_arg == "scene2") {
+    throw InputError("--scenario " + scenario_arg + ": its start " + where +
+                     " is the paper's, for the reference scene, and is not walkable in " + scene_path +
+                     "; walk a CSV scenario from a --start X,Y,THETA of this scene instead");
+  }
+  throw InputError("--start: " + std::string(where) + " is not walkable in " + scene_path +
+                   " (outside the bounds, on an object or inside one)");
+}
+
 template <typename Args>
 GuidanceOptions MakeGuidanceOptions(const Args& args) {
   GuidanceOptions options = args.guidance_config.empty() ? GuidanceOptions{} : GuidanceOptions::LoadJson(args.guidance_config);
@@ -358,6 +375,7 @@ int RunSimulate(const SimulateArgs& args) {
   const auto threads = LimitThreads(args.threads);
   const SceneField loaded(args.scene_path);
   const Scene& scene = loaded.scene;
+  RequireWalkableStart(scene, loaded.field.GetRaycaster(), *scenario, args.scenario, args.scene_path);
   const FieldEvaluator& field = loaded.field;
   FieldStore store = OpenStore(field, args.scene_path, args.cache_dir);
   // A private cache: the walk must not depend on what earlier runs cached.
@@ -457,6 +475,13 @@ int RunCompare(const CompareArgs& args) {
   comparison.progress = TerminalProgress();
   comparison.walks = args.walks;
   comparison.seed = args.seed;
+  // The paper's Scene 1 and Scene 2 start where the reference scene lets them.
+  comparison.paper_scenes = IsWalkable(scene, field.GetRaycaster(), kScene1Start.x_m, kScene1Start.y_m) &&
+                            IsWalkable(scene, field.GetRaycaster(), kScene2Start.x_m, kScene2Start.y_m);
+  if (!comparison.paper_scenes) {
+    std::cerr << "guidefield: note: the paper's Scene 1 and Scene 2 start outside " << args.scene_path
+              << "'s walkable area: comparing on the random walks only\n";
+  }
   // On a scene with a truth, every walk is also judged in pixels.
   const std::unique_ptr<SceneTruth> truth = LoadSceneTruth(scene);
   if (truth) {
@@ -485,6 +510,7 @@ int RunOptimize(const OptimizeArgs& args) {
   const auto threads = LimitThreads(args.threads);
   const SceneField loaded(args.scene_path);
   const Scene& scene = loaded.scene;
+  RequireWalkableStart(scene, loaded.field.GetRaycaster(), *scenario, args.scenario, args.scene_path);
   const FieldEvaluator& field = loaded.field;
   FieldStore store = OpenStore(field, args.scene_path, args.cache_dir);
   const auto source = store.MakePrivateGradientSource(GradientArg(args.gradient));

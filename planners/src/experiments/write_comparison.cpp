@@ -18,6 +18,7 @@ void WriteComparison(const std::string& directory, const ComparisonResult& resul
   MakeDirectories(directory);
   nlohmann::ordered_json summary;
   for (const std::string scenario : {"scene1", "scene2", "batch"}) {
+    if (!result.table.count(scenario)) continue;  // the paper's scenes only on the reference scene
     for (const auto& [method, c] : result.table.at(scenario)) {
       summary[scenario][method] = {{"mean_phi", c.mean_phi},
                                    {"max_phi", c.max_phi},

@@ -72,9 +72,9 @@ ComparisonResult RunComparison(const std::vector<GuidanceMethod>& methods, const
   SimulationOptions guided_options = unguided_options;
   guided_options.texture = TextureSelection::kBest;
   // The paper's two scenes, one method at a time (timings undisturbed).
-  for (const auto& [name, scenario] :
-       {std::pair<std::string, std::shared_ptr<Scenario>>{"scene1", MakeScene1Scenario()},
-        std::pair<std::string, std::shared_ptr<Scenario>>{"scene2", MakeScene2Scenario()}}) {
+  std::vector<std::pair<std::string, std::shared_ptr<Scenario>>> paper;
+  if (options.paper_scenes) paper = {{"scene1", MakeScene1Scenario()}, {"scene2", MakeScene2Scenario()}};
+  for (const auto& [name, scenario] : paper) {
     NoGuidance none(values);
     const Trajectory unguided = Simulate(*scenario, none, motion, judge, unguided_options);
     result.walks[name][kUnguidedMethod] = unguided;

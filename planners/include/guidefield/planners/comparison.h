@@ -28,6 +28,10 @@ struct GuidanceMethod {
 
 struct ComparisonOptions {
   int walks = 20;            // the batch's random walks
+  // Also the paper's Scene 1 and Scene 2 (their starts are the reference
+  // scene's poses; on another scene they are left out and the table has the
+  // batch only).
+  bool paper_scenes = true;
   std::uint64_t seed = 1;
   double dt_s = 1.0 / 90.0;
   ProgressCallback progress;  // how far the work got (core/progress.h); empty: silent
