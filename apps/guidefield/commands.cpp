@@ -354,12 +354,34 @@ void RequireWalkableStart(const Scene& scene, const Raycaster& raycaster, const 
 
 template <typename Args>
 GuidanceOptions MakeGuidanceOptions(const Args& args) {
-  GuidanceOptions options = args.guidance_config.empty() ? GuidanceOptions{} : GuidanceOptions::LoadJson(args.guidance_config);
+  if (args.preset != "default" && args.preset != "paper") {
+    throw InputError("--preset: '" + args.preset + "' is not default or paper");
+  }
+  GuidanceOptions options = args.preset == "paper" ? GuidanceOptions::Paper() : GuidanceOptions{};
+  if (!args.guidance_config.empty()) options = GuidanceOptions::LoadJson(args.guidance_config);
   if (args.alpha) options.alpha = *args.alpha;
   if (args.cap_mps) options.max_correction_mps = *args.cap_mps;
   if (args.cap_dps) options.max_correction_dps = *args.cap_dps;
   options.Validate("guidance options");
   return options;
+}
+
+// The default preset scales α to the field (docs/guidance.md, "Stable by
+// default") unless α was given: the median correction over 64 seeded
+// walkable poses is 0.1 m/s before the caps.
+constexpr double kTypicalCorrectionMps = 0.1;
+template <typename Args>
+void ScaleAlphaToField(const Args& args, const Scene& scene, const Raycaster& raycaster, const FieldSource& source,
+                       GuidanceOptions* options) {
+  if (args.preset != "default" || args.alpha || !args.guidance_config.empty()) return;
+  const std::vector<Pose> poses = RandomWalkablePoses(scene, raycaster, 64, 7);
+  if (poses.empty()) return;
+  options->alpha = FieldScaledAlpha(source, poses, *options, kTypicalCorrectionMps);
+  std::fprintf(stderr,
+               "guidefield: alpha %.4g, scaled to this field (median correction %.2f m/s over %zu poses, capped at "
+               "%.2f m/s and %.0f deg/s); --preset paper for the paper's constants\n",
+               options->alpha, kTypicalCorrectionMps, poses.size(), options->max_correction_mps,
+               options->max_correction_dps);
 }
 }  // namespace
 
@@ -368,7 +390,7 @@ int RunSimulate(const SimulateArgs& args) {
     throw InputError("--guidance: '" + args.guidance + "' is not off or greedy");
   }
   const std::unique_ptr<Scenario> scenario = MakeScenario(args.scenario, args.start);
-  const GuidanceOptions guidance_options = MakeGuidanceOptions(args);
+  GuidanceOptions guidance_options = MakeGuidanceOptions(args);
   SimulationOptions sim;
   sim.dt_s = args.dt_s;
   sim.Validate("--dt");
@@ -381,6 +403,7 @@ int RunSimulate(const SimulateArgs& args) {
   // A private cache: the walk must not depend on what earlier runs cached.
   const auto source = store.MakePrivateGradientSource(GradientArg(args.gradient));
   const MotionModel motion(scene, field.GetRaycaster());
+  ScaleAlphaToField(args, scene, field.GetRaycaster(), *source, &guidance_options);
   GreedyGuidance greedy(*source, guidance_options);
   const ExperimentResult result = RunExperiment(*scenario, greedy, store.Direct(), motion, field, sim.dt_s);
   store.Save();
@@ -399,7 +422,7 @@ int RunSimulate(const SimulateArgs& args) {
 }
 
 int RunBatch(const BatchArgs& args) {
-  const GuidanceOptions guidance_options = MakeGuidanceOptions(args);
+  GuidanceOptions guidance_options = MakeGuidanceOptions(args);
   BatchOptions batch;
   batch.progress = TerminalProgress();
   batch.walks = args.walks;
@@ -414,6 +437,7 @@ int RunBatch(const BatchArgs& args) {
   const GradientMethod method = GradientArg(args.gradient);
   store.MakeGradientSource(method);  // builds or loads a shared model (grid, global) once, up front
   const MotionModel motion(scene, field.GetRaycaster());
+  ScaleAlphaToField(args, scene, field.GetRaycaster(), *store.MakePrivateGradientSource(method), &guidance_options);
   const std::vector<BatchWalk> walks = gf::RunBatch(
       PrivatePlanners(store, method,
                       [&](const FieldSource& source) { return std::make_unique<GreedyGuidance>(source, guidance_options); }),
@@ -440,9 +464,7 @@ int RunBatch(const BatchArgs& args) {
 int RunCompare(const CompareArgs& args) {
   // Bad settings fail before any model is built.
   args.planning.Validate("--horizon/--lambda-*/--phi-reference/--plan-cap-*");
-  GuidanceOptions greedy_options;
-  greedy_options.alpha = args.alpha;
-  greedy_options.Validate("--alpha");
+  GuidanceOptions greedy_options = MakeGuidanceOptions(args);
   const auto threads = LimitThreads(args.threads);
   const SceneField loaded(args.scene_path);
   const Scene& scene = loaded.scene;
@@ -451,6 +473,7 @@ int RunCompare(const CompareArgs& args) {
   const GradientMethod method = GradientArg(args.gradient);
   store.MakeGradientSource(method);  // build or load a shared model once
   const MotionModel motion(scene, field.GetRaycaster());
+  ScaleAlphaToField(args, scene, field.GetRaycaster(), *store.MakePrivateGradientSource(method), &greedy_options);
   auto per_walk = [&](PlannerBuilder build) {
     return [make = PrivatePlanners(store, method, std::move(build))](const Scenario&) { return make(); };
   };
@@ -625,6 +648,10 @@ int RunDemo(const DemoArgs& args) {
     GradientMethod gradient;
   };
   std::vector<DemoRun> runs;
+  // The tools' default (α scaled to the field, capped; alpha 0 marks it),
+  // then the paper's constants uncapped, at its α and at α = 20.
+  runs.push_back({"scene1_default", MakeScene1Scenario(), 0.0, 0.015, 0.012, GradientMethod::kAnalytic});
+  runs.push_back({"scene2_default", MakeScene2Scenario(), 0.0, 0.021, 0.0078, GradientMethod::kAnalytic});
   for (GradientMethod gradient : {GradientMethod::kAnalytic, GradientMethod::kLocal}) {
     const std::string suffix = gradient == GradientMethod::kAnalytic ? "" : std::string("_") + GradientMethodName(gradient);
     runs.push_back({"scene1" + suffix, MakeScene1Scenario(), 4.8e3, 0.015, 0.012, gradient});
@@ -643,9 +670,14 @@ int RunDemo(const DemoArgs& args) {
         << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   t = Clock::now();
   for (const DemoRun& run : runs) {
-    GuidanceOptions guidance;
-    guidance.alpha = run.alpha;
     const auto source = store.MakePrivateGradientSource(run.gradient);
+    GuidanceOptions guidance = GuidanceOptions::Paper();
+    guidance.alpha = run.alpha;
+    if (run.alpha == 0.0) {
+      guidance = GuidanceOptions{};
+      guidance.alpha = FieldScaledAlpha(*source, RandomWalkablePoses(scene, field.GetRaycaster(), 64, 7), guidance,
+                                        kTypicalCorrectionMps);
+    }
     GreedyGuidance greedy(*source, guidance);
     const ExperimentResult result = RunExperiment(*run.scenario, greedy, store.Direct(), motion, field, 1.0 / 90.0);
     WriteExperiment(args.out_dir + "/" + run.name, result, field, true, {});
@@ -667,14 +699,15 @@ int RunDemo(const DemoArgs& args) {
       if (e >= 0.0) o << e; else o << "-";
       return o.str();
     };
-    table << "| " << run.name << " | " << GradientMethodName(run.gradient) << " | " << run.alpha << " | " << c.mean_phi_unguided << " | " << c.mean_phi << " | "
+    table << "| " << run.name << " | " << GradientMethodName(run.gradient) << " | " << guidance.alpha << " | " << c.mean_phi_unguided << " | " << c.mean_phi << " | "
           << run.paper_without << " -> " << run.paper_with << " | " << cell(error_unguided) << " | "
           << cell(error_guided) << " | " << cell(ncc_unguided) << " | " << cell(ncc_guided) << " | "
           << c.mean_deviation_m << " | "
           << c.final_deviation_m << " | " << c.final_heading_difference_deg << " | " << c.chatter_per_s << " | "
           << c.max_step_correction_m << " | " << c.step_ms_median << " |\n";
     summary["guidance"][run.name] = {{"gradient", GradientMethodName(run.gradient)},
-                                     {"alpha", run.alpha},
+                                     {"alpha", guidance.alpha},
+                                     {"capped", guidance.max_correction_mps > 0.0},
                                      {"mean_phi_unguided", c.mean_phi_unguided},
                                      {"mean_phi_guided", c.mean_phi},
                                      {"paper_mean_phi_unguided", run.paper_without},

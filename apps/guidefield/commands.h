@@ -89,6 +89,7 @@ struct SimulateArgs {
   std::string gradient = GradientMethodName(GradientMethod::kAnalytic);
   double dt_s = 1.0 / 90.0;
   std::string guidance_config;      // JSON with the Eq. 5 constants
+  std::string preset = "default";   // default (field-scaled α, capped) or paper
   std::optional<double> alpha, cap_mps, cap_dps;
   std::string cache_dir;
   std::string out_dir;
@@ -103,6 +104,7 @@ struct BatchArgs {
   std::string gradient = GradientMethodName(GradientMethod::kAnalytic);
   double dt_s = 1.0 / 90.0;
   std::string guidance_config;
+  std::string preset = "default";   // default (field-scaled α, capped) or paper
   std::optional<double> alpha, cap_mps, cap_dps;
   std::string cache_dir;
   std::string out_dir;
@@ -115,7 +117,10 @@ struct CompareArgs {
   int walks = 20;
   std::uint64_t seed = 1;
   std::string gradient = GradientMethodName(GradientMethod::kGlobal);
-  double alpha = 20.0;
+  // Greedy guidance's constants, as for simulate and batch.
+  std::string preset = "default";
+  std::string guidance_config;
+  std::optional<double> alpha, cap_mps, cap_dps;
   // The planners' horizon, weights and bounds (the solver is set per method);
   // the offline optimum shares the weights and bounds.
   gf::LookaheadOptions planning;

@@ -74,7 +74,11 @@ void AddGuidanceOptions(CLI::App* command, Args* args, GuidanceFlags* flags) {
   command->add_option("--dt", args->dt_s, "time step in seconds (default 1/90)");
   command->add_option("--guidance-config", args->guidance_config,
                       "JSON with alpha, gain_x, gain_y, gain_theta, max_correction_mps, max_correction_dps");
-  flags->alpha_option = command->add_option("--alpha", flags->alpha, "g(Phi) = alpha*|Phi| (default 4.8e3)");
+  command->add_option("--preset", args->preset,
+                      "default (alpha scaled to the field, correction capped at 0.2 m/s and 15 deg/s) or paper "
+                      "(alpha 4.8e3, G = diag(1, 1, 25), no cap)")
+      ->capture_default_str();
+  flags->alpha_option = command->add_option("--alpha", flags->alpha, "g(Phi) = alpha*|Phi| (default: scaled to the field)");
   flags->cap_mps_option = command->add_option("--cap-mps", flags->cap_mps, "cap on the correction's translation, m/s");
   flags->cap_dps_option = command->add_option("--cap-dps", flags->cap_dps, "cap on the correction's rotation, deg/s");
   command->add_option("--cache", args->cache_dir, "folder for the kept models (default: beside the scene)");
@@ -237,7 +241,10 @@ int main(int argc, char** argv) {
   compare->add_option("--gradient", compare_args.gradient, "field source of every planner")
       ->capture_default_str()
       ->check(CLI::IsMember(gf::cli::GradientMethodChoices()));
-  compare->add_option("--alpha", compare_args.alpha, "greedy guidance's alpha (default 20, see docs/guidance.md)");
+  double compare_alpha = 0.0;
+  CLI::Option* compare_alpha_option =
+      compare->add_option("--alpha", compare_alpha, "greedy guidance's alpha (default: scaled to the field)");
+  compare->add_option("--preset", compare_args.preset, "greedy guidance's constants: default or paper")->capture_default_str();
   gf::LookaheadOptions& planning = compare_args.planning;
   compare->add_option("--horizon", planning.horizon_s, "look-ahead horizon, seconds");
   compare->add_option("--lambda-dev", planning.lambda_dev, "weight of the deviation from the visitor's own path (per m^2)");
@@ -298,7 +305,10 @@ int main(int argc, char** argv) {
     }
     if (*demo) return gf::cli::RunDemo(demo_args);
     if (*reference) return gf::cli::RunReference(reference_args);
-    if (*compare) return gf::cli::RunCompare(compare_args);
+    if (*compare) {
+      if (*compare_alpha_option) compare_args.alpha = compare_alpha;
+      return gf::cli::RunCompare(compare_args);
+    }
     if (*optimize) return gf::cli::RunOptimize(optimize_args);
     if (*batch) {
       ApplyGuidanceOverrides(batch_flags, &batch_args);

@@ -20,7 +20,7 @@ FormulaField Plane() {
 
 TEST(GreedyGuidance, Eq5ByHandWithThePapersConstants) {
   const FormulaField field = Plane();
-  GreedyGuidance guidance(field);  // α = 4.8e3, G = diag(1, 1, 25)
+  GreedyGuidance guidance(field, GuidanceOptions::Paper());  // α = 4.8e3, G = diag(1, 1, 25), no cap
   const Pose pose{1.0, 0.5, 10.0};
   // Φ = 0.02 + 0.01 − 0.015 + 0.004 = 0.019; g(Φ) = 4.8e3 · 0.019 = 91.2.
   const PlannerOutput out = guidance.Step({pose, 0.0}, {0.5, -0.2, 3.0});
@@ -91,6 +91,37 @@ TEST(GuidanceOptions, RejectsBadConstantsAndReadsJson) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("alpah"), std::string::npos);
   }
+}
+
+TEST(GuidanceOptions, DefaultsAreCappedAndThePaperPresetIsNot) {
+  const GuidanceOptions defaults;
+  EXPECT_EQ(defaults.alpha, 4.8e3);
+  EXPECT_EQ(defaults.max_correction_mps, 0.2);
+  EXPECT_EQ(defaults.max_correction_dps, 15.0);
+  const GuidanceOptions paper = GuidanceOptions::Paper();
+  EXPECT_EQ(paper.alpha, 4.8e3);
+  EXPECT_EQ(paper.gain_theta, 25.0);
+  EXPECT_EQ(paper.max_correction_mps, 0.0);
+  EXPECT_EQ(paper.max_correction_dps, 0.0);
+}
+
+TEST(FieldScaledAlpha, MedianCorrectionIsTheTypicalOneByHand) {
+  const FormulaField field = Plane();  // ∇Φ = (0.01, −0.03, 0.0004): |∇_xy| = √0.001
+  // Φ at the three poses: 0.02 + 0.01x − 0.03y (θ = 0): 0.03, 0.01, 0.05; median 0.03.
+  const std::vector<Pose> poses = {{1.0, 0.0, 0.0}, {2.0, 1.0, 0.0}, {3.0, 0.0, 0.0}};
+  GuidanceOptions options;
+  const double alpha = FieldScaledAlpha(field, poses, options, 0.1);
+  EXPECT_NEAR(alpha, 0.1 / (0.03 * std::sqrt(0.001)), 1e-9);
+  // With that α the median pose's correction is exactly 0.1 m/s.
+  options.alpha = alpha;
+  options.max_correction_mps = 0.0;
+  GreedyGuidance guidance(field, options);
+  const PlannerOutput out = guidance.Step({poses[0], 0.0}, {});
+  EXPECT_NEAR(std::hypot(out.correction.vx_mps, out.correction.vy_mps), 0.1, 1e-12);
+  // A flat field keeps the α it was given.
+  const FormulaField flat("flat", [](const Pose&) { return 0.05; }, [](const Pose&) { return PoseGradient{}; });
+  EXPECT_EQ(FieldScaledAlpha(flat, poses, GuidanceOptions{}, 0.1), 4.8e3);
+  EXPECT_THROW(FieldScaledAlpha(field, {}, GuidanceOptions{}, 0.1), InputError);
 }
 
 }  // namespace

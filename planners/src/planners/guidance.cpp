@@ -1,5 +1,7 @@
 #include "guidefield/planners/guidance.h"
 
+#include <algorithm>
+
 #include <cmath>
 
 #include "guidefield/core/error.h"
@@ -40,6 +42,35 @@ GuidanceOptions GuidanceOptions::LoadJson(const std::string& path) {
   o.max_correction_dps = json_util::FiniteNumberOr(root, "max_correction_dps", o.max_correction_dps, path);
   o.Validate(path);
   return o;
+}
+
+GuidanceOptions GuidanceOptions::Paper() {
+  GuidanceOptions o;
+  o.alpha = 4.8e3;
+  o.gain_x = o.gain_y = 1.0;
+  o.gain_theta = 25.0;
+  o.max_correction_mps = 0.0;
+  o.max_correction_dps = 0.0;
+  return o;
+}
+
+double FieldScaledAlpha(const FieldSource& field, const std::vector<Pose>& poses, const GuidanceOptions& options,
+                        double typical_correction_mps) {
+  if (poses.empty()) throw InputError("field-scaled alpha: no poses to sample the field at");
+  if (!(typical_correction_mps > 0.0) || !std::isfinite(typical_correction_mps)) {
+    throw InputError("field-scaled alpha: the typical correction must be a finite number > 0");
+  }
+  std::vector<double> strength;  // |Φ|·|G ∇Φ| per pose: the correction for α = 1
+  strength.reserve(poses.size());
+  for (const Pose& pose : poses) {
+    const FieldGradient g = field.Gradient(pose);
+    strength.push_back(std::fabs(g.phi) *
+                       std::hypot(options.gain_x * g.gradient.d_dx, options.gain_y * g.gradient.d_dy));
+  }
+  std::sort(strength.begin(), strength.end());
+  const double median = strength[strength.size() / 2];
+  if (!(median > 0.0)) return options.alpha;
+  return typical_correction_mps / median;
 }
 
 GreedyGuidance::GreedyGuidance(const FieldSource& field, const GuidanceOptions& options)

@@ -3,10 +3,14 @@
 //   v_output = v_input + g(Φ) · G · v_guide                 (Eq. 5)
 // with g(Φ) = α·|Φ| and G = diag(G_x, G_y, G_θ); the state is (x, y, θ) in
 // metres and degrees, velocities in m/s and °/s, ∇Φ per metre and per
-// degree. Defaults are the paper's (Sect. 4.2): α = 4.8×10³, G = diag(1, 1, 25).
+// degree. The paper's constants (Sect. 4.2) are α = 4.8×10³, G = diag(1, 1, 25)
+// with no cap (GuidanceOptions::Paper()); the defaults keep its α and G and
+// cap the correction at perceptual limits, so that no step throws the
+// visitor (docs/guidance.md, "Stable by default").
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "guidefield/planners/planner.h"
 
@@ -17,11 +21,17 @@ struct GuidanceOptions {
   double gain_x = 1.0;    // G = diag(gain_x, gain_y, gain_theta)
   double gain_y = 1.0;
   double gain_theta = 25.0;
-  // Optional cap on the correction (off by default, as in the paper): its
-  // translation is at most max_correction_mps and its rotation at most
-  // max_correction_dps (each scaled down as a whole vector); ≤ 0 = no cap.
-  double max_correction_mps = 0.0;
-  double max_correction_dps = 0.0;
+  // Cap on the correction: its translation is at most max_correction_mps and
+  // its rotation at most max_correction_dps (each scaled down as a whole
+  // vector); ≤ 0 = no cap. The defaults are perceptual limits from the
+  // redirected-walking literature: Steinicke et al. (IEEE TVCG 16(1), 2010)
+  // found translation gains between 0.86 and 1.26 go unnoticed, so a
+  // correction of 0.2 m/s stays within 14 % of a 1.4 m/s walk; and 15 °/s,
+  // the low end of the rotation the issue asks for (~15–30 °/s), for turning.
+  double max_correction_mps = 0.2;
+  double max_correction_dps = 15.0;
+  // The paper's constants exactly: α = 4.8×10³, G = diag(1, 1, 25), no cap.
+  static GuidanceOptions Paper();
   // Throws InputError naming `context` for a non-finite value or a negative gain.
   void Validate(const std::string& context) const;
   // Reads {"alpha": ..., "gain_x": ..., "gain_y": ..., "gain_theta": ...,
@@ -29,6 +39,16 @@ struct GuidanceOptions {
   // unknown keys are errors) over the defaults.
   static GuidanceOptions LoadJson(const std::string& path);
 };
+
+// The α for which the median over `poses` of the translation of g(Φ)·G·v_guide
+// (before any cap) is `typical_correction_mps`: α = typical / median(|Φ|·
+// |(G_x ∂Φ/∂x, G_y ∂Φ/∂y)|). A gain scaled to the field, so that the same
+// default suits a scene whose Φ is near 0 on the cameras (omnidirectional)
+// and one where it never is (pinhole: pixels outside every photo count
+// C_invisible). Returns `options.alpha` if that median is 0 (a flat field).
+// Throws InputError for no poses or a typical correction that is not > 0.
+double FieldScaledAlpha(const FieldSource& field, const std::vector<Pose>& poses, const GuidanceOptions& options,
+                        double typical_correction_mps);
 
 class GreedyGuidance final : public Planner {
  public:
