@@ -665,7 +665,7 @@ int RunDemo(const DemoArgs& args) {
   std::ostringstream table;
   table.precision(4);
   table << "| run | gradient | alpha | mean Phi without | mean Phi with | paper (without -> with) | true error without | "
-           "true error with | mean deviation m | final deviation m | final heading diff deg | chatter flips/s | "
+           "true error with | 1 - NCC without | 1 - NCC with | mean deviation m | final deviation m | final heading diff deg | chatter flips/s | "
            "largest step correction m | step ms (median) |\n"
         << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   t = Clock::now();
