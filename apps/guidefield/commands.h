@@ -191,7 +191,7 @@ int RunRephoto(const RephotoArgs& args);
 
 // guidefield import: a COLMAP reconstruction aligned into a scene folder.
 struct ImportArgs {
-  std::string colmap_dir, mesh_path, images_dir;
+  std::string colmap_dir, metashape_path, mesh_path, images_dir;
   std::string up;                // "+z", "-y", or "X,Y,Z"; empty: from the cameras
   double scale = 0.0;            // metres per unit; 0: from the camera height, else 1
   double camera_height_m = 0.0;  // the photos were taken this high above the floor

@@ -1,4 +1,5 @@
-// guidefield import: a reconstruction (COLMAP text or binary, and its mesh)
+// guidefield import: a reconstruction (COLMAP text or binary, or a Metashape
+// cameras.xml, and its mesh)
 // made into a scene folder in metres, z up, the floor at z = 0.
 #include <cstdio>
 #include <filesystem>
@@ -34,7 +35,9 @@ glm::dvec3 ParseUp(const std::string& text) {
 }  // namespace
 
 int RunImport(const ImportArgs& args) {
-  if (args.colmap_dir.empty()) throw InputError("import: give --colmap DIR (a COLMAP text or binary model)");
+  if (args.colmap_dir.empty() == args.metashape_path.empty()) {
+    throw InputError("import: give one of --colmap DIR (a COLMAP text or binary model) and --metashape FILE (cameras.xml)");
+  }
   ImportOptions options;
   if (!args.up.empty()) options.up = ParseUp(args.up);
   options.scale = args.scale;
@@ -43,13 +46,17 @@ int RunImport(const ImportArgs& args) {
   ForFlag("--up/--scale/--camera-height/--eye-height", [&] { options.Validate("import"); });
   RequireWritable(args.out_dir + "/scene.json", "--out");
 
-  std::vector<Camera> cameras = LoadColmapModel(args.colmap_dir);
+  // Metashape's cameras come in the chunk's world frame (georeferenced when
+  // the chunk is), the frame its model exports are in.
+  const std::string source = args.colmap_dir.empty() ? args.metashape_path : args.colmap_dir;
+  std::vector<Camera> cameras =
+      args.colmap_dir.empty() ? LoadMetashapeXml(args.metashape_path) : LoadColmapModel(args.colmap_dir);
   Mesh mesh = Mesh::Load(args.mesh_path);
   SceneSettings settings;
   if (!args.images_dir.empty()) settings.photo_directory = std::filesystem::absolute(args.images_dir).string();
   ImportReport report;
   const Scene scene =
-      ImportReconstruction(std::move(mesh), std::move(cameras), options, settings, args.colmap_dir, &report);
+      ImportReconstruction(std::move(mesh), std::move(cameras), options, settings, source, &report);
   scene.Write(args.out_dir);
   std::printf("up axis     (%.4f, %.4f, %.4f) in the model: %s\n", report.up.x, report.up.y, report.up.z,
               report.up_reason.c_str());

@@ -113,8 +113,9 @@ int main(int argc, char** argv) {
 
   gf::cli::ImportArgs import_args;
   CLI::App* import = app.add_subcommand(
-      "import", "a COLMAP reconstruction (text or binary) and its mesh as a scene: metres, z up, floor at z = 0");
-  import->add_option("--colmap", import_args.colmap_dir, "COLMAP model folder (cameras, images; .txt or .bin)")->required();
+      "import", "a COLMAP or Metashape reconstruction and its mesh as a scene: metres, z up, floor at z = 0");
+  import->add_option("--colmap", import_args.colmap_dir, "COLMAP model folder (cameras, images; .txt or .bin)");
+  import->add_option("--metashape", import_args.metashape_path, "Metashape cameras.xml (frame and spherical sensors)");
   import->add_option("--mesh", import_args.mesh_path, "the reconstruction's mesh, in the model's frame")->required();
   import->add_option("--images", import_args.images_dir, "folder of the photos (the scene's \"photos\")");
   import->add_option("--up", import_args.up, "the model's up axis: +x, -y, ... or X,Y,Z (default: from the cameras)");

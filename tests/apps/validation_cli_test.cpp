@@ -18,7 +18,10 @@
 #include <nlohmann/json.hpp>
 
 #include "cli_runner.h"
+#include <glm/matrix.hpp>
+
 #include "guidefield/scene/camera.h"
+#include "guidefield/scene/mesh.h"
 #include "guidefield/scene/view.h"
 #include "test_util.h"
 
@@ -239,6 +242,65 @@ TEST_F(ValidationCli, RephotoOnARenderedColmapModelAgreesWithTruthOnTheSamePoses
                                         Quote(dir_ + "/bathhouse/mesh.ply") + " --out " + Quote(dir_ + "/r_model"));
   EXPECT_CLEAN_FAILURE(model);
   EXPECT_CONTAINS(model.err, fisheye + "/cameras.txt:3: unsupported camera model 'FISHEYE'");
+}
+
+}  // namespace
+}  // namespace gf
+
+namespace gf {
+namespace {
+
+// A reconstruction as COLMAP leaves it: the bathhouse's mesh and eight pinhole
+// cameras moved into a frame with +y down, 5 units per metre and an offset.
+// `guidefield import --camera-height 1.5` must bring it back to a scene the
+// other commands take as it is.
+TEST_F(ValidationCli, ImportedColmapModelWorksWithSliceAndSimulate) {
+  const glm::dmat3 to_model(1, 0, 0, 0, 0, 1, 0, -1, 0);  // columns: x→x, y→z, z→−y
+  const auto model_point = [&](const glm::dvec3& p) { return 5.0 * (to_model * p) + glm::dvec3(2.0, 9.0, -4.0); };
+  ViewSettings view;
+  view.width = 64;
+  view.height = 48;
+  std::vector<Camera> cameras;
+  for (const Pose& pose : {Pose{1.5, 1.2, 0}, Pose{3.0, 1.0, 45}, Pose{4.5, 1.5, 90}, Pose{4.6, 3.0, 160},
+                           Pose{4.0, 4.6, 200}, Pose{2.5, 4.6, 250}, Pose{1.2, 3.5, 300}, Pose{2.0, 2.5, 20}}) {
+    Camera camera = PoseCamera(pose, 1.5, view);
+    camera.position = model_point(camera.position);
+    camera.world_to_camera = camera.world_to_camera * glm::transpose(to_model);
+    camera.photo = "p" + std::to_string(cameras.size()) + ".png";
+    cameras.push_back(camera);
+  }
+  const std::string model = dir_ + "/import_model";
+  WriteColmapText(model, cameras);
+  // The mesh in the model's frame, as PLY.
+  const Mesh mesh = Mesh::Load(dir_ + "/bathhouse/mesh.ply");
+  std::vector<glm::vec3> vertices;
+  for (const glm::vec3& v : mesh.Vertices()) vertices.emplace_back(model_point(glm::dvec3(v)));
+  std::vector<glm::uvec3> triangles = mesh.Triangles();
+  Mesh::FromTriangles(std::move(vertices), std::move(triangles)).WritePly(model + "/mesh.ply");
+
+  const std::string out = dir_ + "/imported";
+  const Result import = RunCli(dir_, "import --colmap " + Quote(model) + " --mesh " + Quote(model + "/mesh.ply") +
+                                         " --camera-height 1.5 --out " + Quote(out));
+  ASSERT_EQ(import.code, 0) << import.err;
+  EXPECT_CONTAINS(import.out, "up axis     (0.0000, -1.0000, 0.0000)");
+  const json scene = ReadJson(out + "/scene.json");
+  EXPECT_NEAR(scene.at("import").at("metres_per_unit").get<double>(), 0.2, 0.001);
+  EXPECT_NEAR(scene.at("eye_height").get<double>(), 1.5, 1e-6);
+
+  const Result slice = RunCli(dir_, "slice --scene " + Quote(out + "/scene.json") + " --theta 0 --out " +
+                                        Quote(out + "/slice.png"));
+  EXPECT_EQ(slice.code, 0) << slice.err;
+  // The paper's Scene 1 starts outside this scene's frame: refused, with the way out.
+  const Result scene1 = RunCli(dir_, "simulate --scene " + Quote(out + "/scene.json") + " --scenario scene1 --out " +
+                                         Quote(out + "/s1"));
+  EXPECT_CLEAN_FAILURE(scene1);
+  EXPECT_CONTAINS(scene1.err, "--start");
+  const std::string walk = test::WriteFile(dir_, "walk.csv", "t,vx,vy,omega\n0,0.4,0,0\n1,0.4,0.1,5\n2,0,0.4,0\n");
+  const Result simulate = RunCli(dir_, "simulate --scene " + Quote(out + "/scene.json") + " --scenario " +
+                                           Quote(walk) + " --start 0,0,0 --out " + Quote(out + "/walk"));
+  ASSERT_EQ(simulate.code, 0) << simulate.err;
+  EXPECT_TRUE(fs::is_regular_file(out + "/walk/trajectory.csv"));
+  EXPECT_CONTAINS(simulate.err, "scaled to this field");  // the default preset says what alpha it chose
 }
 
 }  // namespace

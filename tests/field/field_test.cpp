@@ -204,7 +204,7 @@ TEST(FieldBruteForce, GeneralCameraViewMatchesTheReference) {
     for (int c = 0; c < 3; ++c) camera.world_to_camera[c][r] = rows[r][c];
   }
   camera.intrinsics = {18.0, 20.0, 13.0, 8.0, 24, 18, {}};
-  camera.intrinsics.distortion = {DistortionModel::kSimpleRadial, 0.05, 0.0, 0.0, 0.0};
+  camera.intrinsics.distortion = {DistortionModel::kSimpleRadial, 0.05, 0.0, 0.0, 0.0, 0.0};
   const CameraRays rays = MakeCameraRays(camera, 24, 18);
   const FieldSample s = field.EvaluateRays(rays);
   const Mesh& mesh = scene.GetMesh();

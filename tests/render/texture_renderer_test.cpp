@@ -91,7 +91,7 @@ TEST(TextureRenderer, DistortedPinholePhotoToo) {
   for (DistortionModel model : {DistortionModel::kSimpleRadial, DistortionModel::kOpenCv}) {
     Camera camera = LookingAlongX({0, 0, 0}, 64, 48, 50.0);
     camera.intrinsics.distortion = {model, 0.08, model == DistortionModel::kOpenCv ? -0.02 : 0.0,
-                                    model == DistortionModel::kOpenCv ? 0.003 : 0.0, 0.0};
+                                    model == DistortionModel::kOpenCv ? 0.003 : 0.0, 0.0, 0.0};
     const Scene scene(FarWall(), {camera}, test::SmallViewSettings(8, 6, 60), "wall");
     ExpectReproducesPhoto(scene, PatternPhoto(64, 48), 1e-3);
   }

@@ -90,7 +90,7 @@ TEST(CameraProjection, BehindOutsideAndFoldedAreNotInTheImage) {
   // k1 = −0.5: r(1 − 0.5 r²) turns back at r² = 1/1.5; a point at r = 1.5
   // maps to r_d = 1.5·(1 − 1.125) < 0, "inside" by the polynomial, but folded.
   Camera folded = camera;
-  folded.intrinsics.distortion = {DistortionModel::kSimpleRadial, -0.5, 0.0, 0.0, 0.0};
+  folded.intrinsics.distortion = {DistortionModel::kSimpleRadial, -0.5, 0.0, 0.0, 0.0, 0.0};
   folded.intrinsics.cx = 50.0;
   EXPECT_TRUE(folded.intrinsics.distortion.Monotonic(0.5));
   EXPECT_FALSE(folded.intrinsics.distortion.Monotonic(1.0));

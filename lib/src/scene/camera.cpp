@@ -17,7 +17,7 @@ namespace gf {
 glm::dvec2 LensDistortion::Distort(const glm::dvec2& p) const {
   if (model == DistortionModel::kNone) return p;
   const double x2 = p.x * p.x, y2 = p.y * p.y, xy = p.x * p.y, r2 = x2 + y2;
-  const double radial = k1 * r2 + k2 * r2 * r2;
+  const double radial = k1 * r2 + k2 * r2 * r2 + k3 * r2 * r2 * r2;
   return {p.x + p.x * radial + 2.0 * p1 * xy + p2 * (r2 + 2.0 * x2),
           p.y + p.y * radial + 2.0 * p2 * xy + p1 * (r2 + 2.0 * y2)};
 }
@@ -51,8 +51,8 @@ bool LensDistortion::Undistort(const glm::dvec2& distorted, glm::dvec2* undistor
 
 bool LensDistortion::Monotonic(double r2) const {
   if (model == DistortionModel::kNone) return true;
-  // d/dr [r (1 + k1 r² + k2 r⁴)] = 1 + 3 k1 r² + 5 k2 r⁴.
-  return 1.0 + 3.0 * k1 * r2 + 5.0 * k2 * r2 * r2 > 0.0;
+  // d/dr [r (1 + k1 r² + k2 r⁴ + k3 r⁶)] = 1 + 3 k1 r² + 5 k2 r⁴ + 7 k3 r⁶.
+  return 1.0 + 3.0 * k1 * r2 + 5.0 * k2 * r2 * r2 + 7.0 * k3 * r2 * r2 * r2 > 0.0;
 }
 
 glm::dvec2 EquirectangularPixel(const glm::dvec3& d, int width, int height) {

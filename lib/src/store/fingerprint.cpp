@@ -73,6 +73,7 @@ std::uint64_t FieldFingerprint(const Scene& scene, const FieldOptions& options) 
         h.Add(k.distortion.k2);
         h.Add(k.distortion.p1);
         h.Add(k.distortion.p2);
+        if (k.distortion.k3 != 0.0) h.Add(k.distortion.k3);
       }
     }
   }

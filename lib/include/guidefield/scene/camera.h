@@ -20,16 +20,18 @@ enum class CameraModel { kOmnidirectional, kPinhole };
 // Lens distortion of a pinhole camera, in COLMAP's conventions (its
 // SIMPLE_RADIAL, RADIAL and OPENCV models), on normalised image coordinates
 // (x, y) = (X/Z, Y/Z) of the camera frame:
-//   r² = x² + y²,  radial = k1·r² + k2·r⁴
+//   r² = x² + y²,  radial = k1·r² + k2·r⁴ + k3·r⁶
 //   x_d = x + x·radial + 2·p1·x·y + p2·(r² + 2x²)
 //   y_d = y + y·radial + 2·p2·x·y + p1·(r² + 2y²)
-// SIMPLE_RADIAL is k1 alone (COLMAP's k), RADIAL k1 and k2, OPENCV all four.
+// SIMPLE_RADIAL is k1 alone (COLMAP's k), RADIAL k1 and k2, OPENCV k1, k2,
+// p1, p2 and, from Metashape's Brown model, k3 (COLMAP's OPENCV has none).
 enum class DistortionModel { kNone, kSimpleRadial, kRadial, kOpenCv };
 
 struct LensDistortion {
   DistortionModel model = DistortionModel::kNone;
   double k1 = 0.0, k2 = 0.0;  // radial coefficients (unitless)
   double p1 = 0.0, p2 = 0.0;  // tangential coefficients (OPENCV only)
+  double k3 = 0.0;            // sixth-order radial (OPENCV only; 0 in COLMAP models)
 
   // (x, y) → (x_d, y_d) by the formula above.
   glm::dvec2 Distort(const glm::dvec2& undistorted) const;
@@ -37,7 +39,7 @@ struct LensDistortion {
   // IterativeUndistortion). Returns false if it does not converge to 1e−10
   // within 100 steps (far outside the lens's valid field).
   bool Undistort(const glm::dvec2& distorted, glm::dvec2* undistorted) const;
-  // True where the radial mapping r → r·(1 + k1 r² + k2 r⁴) still increases,
+  // True where the radial mapping r → r·(1 + k1 r² + k2 r⁴ + k3 r⁶) still increases,
   // i.e. the lens model is one-to-one out to radius² = r2. A polynomial lens
   // folds back beyond that radius, so points there are not in the photo even
   // if the polynomial maps them inside it.
@@ -131,6 +133,17 @@ std::vector<Camera> LoadColmapBinary(const std::string& directory);
 // are there) or binary (cameras.bin, images.bin). Throws InputError if
 // `directory` is one of those files rather than their folder, or holds none.
 std::vector<Camera> LoadColmapModel(const std::string& directory);
+
+// Imports an Agisoft Metashape cameras.xml (File > Export > Cameras): its
+// one chunk's aligned cameras (those with a <transform>, in file order), in
+// the chunk's world frame (its <transform>: rotation, translation, scale).
+// Frame sensors become pinhole cameras (f or fx, fy; cx, cy offsets from the
+// image centre; k1, k2, k3, p1, p2), spherical sensors omnidirectional ones
+// (their position only: omnidirectional cameras here are world-aligned).
+// Each camera's name and photo are its label. Other sensor types, other
+// calibration terms (k4, p3, p4, b1, b2), malformed XML and non-rotations
+// are InputErrors naming the file and line.
+std::vector<Camera> LoadMetashapeXml(const std::string& path);
 
 // Writes a COLMAP text model (cameras.txt, images.txt with empty POINTS2D
 // lines, an empty points3D.txt) of pinhole cameras: one COLMAP camera per

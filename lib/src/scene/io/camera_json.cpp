@@ -147,7 +147,7 @@ constexpr DistortionName kDistortionNames[] = {{DistortionModel::kSimpleRadial, 
 LensDistortion ParseDistortion(const json& value, const std::string& where) {
   const std::string here = where + ": intrinsics.distortion";
   if (!value.is_object()) throw InputError(here + " must be an object {model, k1, k2, p1, p2}");
-  json_util::RequireOnlyKeys(value, {"model", "k1", "k2", "p1", "p2"}, here);
+  json_util::RequireOnlyKeys(value, {"model", "k1", "k2", "k3", "p1", "p2"}, here);
   const std::string name = json_util::StringOr(value, "model", "", here);
   LensDistortion lens;
   bool known = false;
@@ -160,12 +160,13 @@ LensDistortion ParseDistortion(const json& value, const std::string& where) {
   }
   lens.k1 = json_util::FiniteNumberOr(value, "k1", 0.0, here);
   lens.k2 = json_util::FiniteNumberOr(value, "k2", 0.0, here);
+  lens.k3 = json_util::FiniteNumberOr(value, "k3", 0.0, here);
   lens.p1 = json_util::FiniteNumberOr(value, "p1", 0.0, here);
   lens.p2 = json_util::FiniteNumberOr(value, "p2", 0.0, here);
   const bool uses_k2 = lens.model != DistortionModel::kSimpleRadial;
   const bool uses_p = lens.model == DistortionModel::kOpenCv;
-  if ((!uses_k2 && lens.k2 != 0.0) || (!uses_p && (lens.p1 != 0.0 || lens.p2 != 0.0))) {
-    throw InputError(here + ": " + name + " has no " + (uses_k2 ? "p1, p2" : "k2, p1, p2") +
+  if ((!uses_k2 && lens.k2 != 0.0) || (!uses_p && (lens.k3 != 0.0 || lens.p1 != 0.0 || lens.p2 != 0.0))) {
+    throw InputError(here + ": " + name + " has no " + (uses_k2 ? "k3, p1, p2" : "k2, k3, p1, p2") +
                      " (use \"opencv\" for tangential distortion)");
   }
   return lens;
@@ -308,6 +309,7 @@ void WriteCamerasJson(const std::string& path, const std::vector<Camera>& camera
         lens["k1"] = k.distortion.k1;
         if (k.distortion.model != DistortionModel::kSimpleRadial) lens["k2"] = k.distortion.k2;
         if (k.distortion.model == DistortionModel::kOpenCv) {
+          if (k.distortion.k3 != 0.0) lens["k3"] = k.distortion.k3;
           lens["p1"] = k.distortion.p1;
           lens["p2"] = k.distortion.p2;
         }

@@ -381,6 +381,10 @@ void WriteColmapText(const std::string& directory, const std::vector<Camera>& ca
       throw InputError(directory + ": camera " + std::to_string(i) + " (" + camera.name +
                        ") is omnidirectional; a COLMAP model holds pinhole cameras only");
     }
+    if (camera.intrinsics.distortion.k3 != 0.0) {
+      throw InputError(directory + ": camera " + std::to_string(i) + " (" + camera.name +
+                       ") has k3, which COLMAP's OPENCV model does not");
+    }
     const std::string name = camera.photo.empty() ? camera.name : camera.photo;
     if (name.empty() || name.find_first_of(" \t\r\n") != std::string::npos) {
       throw InputError(directory + ": camera " + std::to_string(i) +
