@@ -409,8 +409,15 @@ int RunSimulate(const SimulateArgs& args) {
   store.Save();
   WriteExperiment(args.out_dir, result, field, args.guidance == "greedy", TerminalProgress());
   const WalkComparison& c = result.comparison;
-  std::printf("%s, %s guidance by %s, dt %.4g s, %zu steps\n", scenario->Name().c_str(), args.guidance.c_str(),
-              args.gradient.c_str(), sim.dt_s, result.guided.rows.size());
+  if (args.guidance == "off") {
+    // The walk as the visitor makes it, with the nearest camera's texture.
+    std::printf("%s without guidance, dt %.4g s, %zu steps: mean phi %.4f (nearest camera's texture)\n",
+                scenario->Name().c_str(), sim.dt_s, result.unguided.rows.size(), c.mean_phi_unguided);
+    std::cout << "wrote " << args.out_dir << "/trajectory.csv, phi_t.*, paths.png, views_*.png, comparison.json\n";
+    return 0;
+  }
+  std::printf("%s, greedy guidance by %s, dt %.4g s, %zu steps\n", scenario->Name().c_str(), args.gradient.c_str(),
+              sim.dt_s, result.guided.rows.size());
   std::printf("mean phi: %.4f with guidance, %.4f without; reversal fraction %.2f\n", c.mean_phi,
               c.mean_phi_unguided, c.reversal_fraction);
   std::printf("deviation from the unguided path: mean %.3f m, final %.3f m, final heading %.1f deg\n",

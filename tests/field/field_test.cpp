@@ -92,6 +92,16 @@ TEST(FieldByHand, OccluderMakesTheFaceInvisibleAndTheMinimumPicksTheOtherTexture
   EXPECT_EQ(nearest.texture, 0);
   EXPECT_EQ(nearest.phi, 0.25);
   EXPECT_EQ(nearest.phi_min, best.phi);
+  // Per pixel: with camera 0's texture every pixel sees the wall the box
+  // hides from it (flagged 2, "not seen"); with camera 1's, none is flagged.
+  std::vector<std::uint8_t> flags;
+  const std::vector<double> hidden = field.PixelQuality({0.0, 0.0, 0.0}, 0, &flags);
+  for (std::size_t p = 0; p < flags.size(); ++p) {
+    EXPECT_EQ(flags[p], 2) << p;
+    EXPECT_EQ(hidden[p], 0.25);
+  }
+  field.PixelQuality({0.0, 0.0, 0.0}, 1, &flags);
+  for (std::uint8_t f : flags) EXPECT_EQ(f, 0);
 }
 
 TEST(FieldByHand, ThetaIsPeriodic) {

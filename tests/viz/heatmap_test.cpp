@@ -97,6 +97,23 @@ TEST(HeatmapTest, MaskedAndNonFiniteCellsUseMaskedColour) {
   EXPECT_EQ(CountColour(image, options.masked_colour), 3 * 16);
 }
 
+TEST(HeatmapTest, KindsOfMaskHaveTheirOwnColoursAndALegend) {
+  HeatmapOptions options = Options(0.0, 1.0);
+  options.masked_colour = Rgb{128, 128, 128};
+  options.extra_mask_colours = {Rgb{255, 0, 255}};
+  HeatmapLayout layout;
+  const RgbImage plain = RenderHeatmap({0.0, 0.5, 0.7, 1.0}, {0, 1, 2, 3}, 4, 1, options, &layout);
+  ExpectCell(plain, layout, 0, 0, Viridis(0.0));
+  ExpectCell(plain, layout, 1, 0, options.masked_colour);
+  ExpectCell(plain, layout, 2, 0, Rgb{255, 0, 255});  // mask 2: the first extra colour
+  ExpectCell(plain, layout, 3, 0, options.masked_colour);  // mask 3: no entry, the masked colour
+  // A legend adds a swatch and a line of text per entry, below the map.
+  options.legend = {{Rgb{255, 0, 255}, "not seen"}};
+  const RgbImage with_legend = RenderHeatmap({0.0, 0.5, 0.7, 1.0}, {0, 1, 2, 3}, 4, 1, options, &layout);
+  EXPECT_GT(with_legend.Height(), plain.Height());
+  EXPECT_GT(CountColour(with_legend, Rgb{255, 0, 255}), CountColour(plain, Rgb{255, 0, 255}));
+}
+
 TEST(HeatmapTest, AutomaticRangeComesFromFiniteUnmaskedValues) {
   HeatmapLayout layout;
   // The masked 100 and the NaN must not stretch the range [2, 4].

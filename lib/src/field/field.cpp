@@ -384,6 +384,7 @@ std::vector<double> FieldEvaluator::PixelQuality(const Pose& pose, int camera,
       continue;
     }
     quality[p] = table_->Quality(face_ids[p], static_cast<std::size_t>(camera), frame.eye);
+    if (outside && !visibility_->Visible(face_ids[p], static_cast<std::size_t>(camera))) (*outside)[p] = 2;
   }
   return quality;
 }

@@ -140,11 +140,16 @@ RgbImage RenderHeatmap(const std::vector<double>& values, const std::vector<std:
   const int bar_x = map_x + map_w + 2 * kGap;
   const int tick_label_x = bar_x + bar_w + 1 + kTickLength * text_scale + 3 * text_scale;
 
+  const int legend_y = content_y + std::max(map_h, bar_h) + text_h / 2 + kGap;
+  const int legend_h = static_cast<int>(options.legend.size()) * (text_h + kGap);
   int width = tick_label_x + label_w + kMargin;
+  for (const auto& entry : options.legend) {
+    width = std::max(width, map_x + text_h + kGap + RgbImage::TextWidth(entry.second, text_scale) + kMargin);
+  }
   width = std::max(width, bar_x + RgbImage::TextWidth(options.colorbar_label, text_scale) + kMargin);
   width = std::max(width, map_x + RgbImage::TextWidth(options.title, title_scale) + kMargin);
   // Tick labels are centred on their ticks, so half a label may stick out.
-  const int height = content_y + std::max(map_h, bar_h) + text_h / 2 + kMargin;
+  const int height = content_y + std::max(map_h, bar_h) + text_h / 2 + kMargin + (legend_h > 0 ? legend_h + kGap : 0);
   if (width > kMaxSide || height > kMaxSide) {
     throw InputError("heatmap: the picture would be " + std::to_string(width) + " x " +
                      std::to_string(height) + " pixels, too large");
@@ -161,8 +166,12 @@ RgbImage RenderHeatmap(const std::vector<double>& values, const std::vector<std:
       const std::size_t i = static_cast<std::size_t>(r) * static_cast<std::size_t>(columns) +
                             static_cast<std::size_t>(c);
       const double v = values[i];
-      const bool masked = (!mask.empty() && mask[i] != 0) || !std::isfinite(v);
-      const Rgb colour = masked ? options.masked_colour : Viridis((v - range.lo) / span);
+      const std::uint8_t m = mask.empty() ? 0 : mask[i];
+      const bool masked = m != 0 || !std::isfinite(v);
+      Rgb colour = masked ? options.masked_colour : Viridis((v - range.lo) / span);
+      if (m >= 2 && static_cast<std::size_t>(m - 2) < options.extra_mask_colours.size()) {
+        colour = options.extra_mask_colours[static_cast<std::size_t>(m - 2)];
+      }
       const int px = map_x + c * ppc, py = content_y + r * ppc;
       image.FillRect(px, py, px + ppc, py + ppc, colour);
     }
@@ -185,6 +194,13 @@ RgbImage RenderHeatmap(const std::vector<double>& values, const std::vector<std:
     image.FillRect(tick_x, tick_y, tick_x + kTickLength * text_scale, tick_y + text_scale, kBlack);
     image.DrawText(tick_label_x, tick_y - (text_h - text_scale) / 2, labels[static_cast<std::size_t>(k)],
                    kBlack, text_scale);
+  }
+
+  for (std::size_t k = 0; k < options.legend.size(); ++k) {
+    const int ly = legend_y + static_cast<int>(k) * (text_h + kGap);
+    image.FillRect(map_x, ly, map_x + text_h, ly + text_h, options.legend[k].first);
+    image.DrawRect(map_x - 1, ly - 1, map_x + text_h + 1, ly + text_h + 1, kBlack);
+    image.DrawText(map_x + text_h + kGap, ly, options.legend[k].second, kBlack, text_scale);
   }
 
   if (layout != nullptr) {

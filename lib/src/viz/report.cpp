@@ -22,6 +22,12 @@ void WriteViewPng(const std::string& path, const std::vector<double>& pixel_qual
   options.title = title;
   options.colorbar_label = MetricUnit(metric);
   options.pixels_per_cell = std::max(1, 640 / width);
+  // Neither "no value" is a value on the scale: C_invisible (what an unseen
+  // pixel counts) would otherwise be drawn as the colour of 0.25.
+  options.masked_colour = {128, 128, 128};
+  options.extra_mask_colours = {{255, 0, 255}};
+  options.legend = {{{128, 128, 128}, "nothing hit (outside the model): counts C_invisible"},
+                    {{255, 0, 255}, "not seen by this texture's camera: counts C_invisible"}};
   RenderHeatmap(pixel_quality, outside, width, height, options).WritePng(path);
 }
 
@@ -89,9 +95,10 @@ void WriteLineChart(const std::string& directory, const std::string& name, const
     plot << (k ? ", " : "") << "'" << csv_name << "' using 1:" << series[k].column << " every ::1 with lines lw 2 title '"
          << series[k].title << "'";
   }
-  gp << "set terminal svg size 900,500 dynamic font 'Helvetica,13'\nset output '" << name << ".svg'\n"
+  // noenhanced: titles are shown as written (gnuplot would make "_t" a subscript).
+  gp << "set terminal svg size 900,500 dynamic noenhanced font 'Helvetica,13'\nset output '" << name << ".svg'\n"
      << plot.str() << "\n"
-     << "set terminal pngcairo size 900,500 font 'Helvetica,12'\nset output '" << name << ".png'\nreplot\n";
+     << "set terminal pngcairo size 900,500 noenhanced font 'Helvetica,12'\nset output '" << name << ".png'\nreplot\n";
   RunGnuplot(directory, name, gp.str());
 }
 

@@ -127,8 +127,9 @@ class FieldEvaluator final : public ViewJudge {
   ViewScore JudgeView(const Pose& pose, TextureSelection selection) const override;
 
   // Per-pixel φ of the view at `pose` with texture `camera` (row-major, row 0
-  // at the top); pixels that hit nothing get C_invisible and are flagged in
-  // `outside` if it is given. The paper's Fig. 3(c).
+  // at the top). Pixels that hit nothing, and pixels whose face the camera
+  // does not see, get C_invisible; if `outside` is given it says which: 1 for
+  // nothing hit, 2 for not seen, 0 otherwise. The paper's Fig. 3(c).
   std::vector<double> PixelQuality(const Pose& pose, int camera,
                                    std::vector<std::uint8_t>* outside = nullptr) const;
 

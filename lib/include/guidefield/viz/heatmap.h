@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "guidefield/viz/image.h"
@@ -19,6 +20,12 @@ struct HeatmapOptions {
   double vmax = 0.0;
   int pixels_per_cell = 4;     // each value becomes a square of this size
   Rgb masked_colour{128, 128, 128};  // masked cells (e.g. obstacles)
+  // Cells whose mask value is m ≥ 2 are drawn in extra_mask_colours[m − 2]
+  // (masked_colour if there is no such entry): kinds of "no value" told apart,
+  // in colours that are not on the scale.
+  std::vector<Rgb> extra_mask_colours;
+  // One line under the map per entry: a swatch of the colour and its meaning.
+  std::vector<std::pair<Rgb, std::string>> legend;
 };
 
 // Where the map sits in the image, so that callers can overlay markers and

@@ -13,7 +13,9 @@
 namespace gf {
 
 // The paper's Fig. 3(c): per-pixel φ of a view (FieldEvaluator::PixelQuality)
-// as a heatmap with a colour bar; pixels that see nothing are grey.
+// as a heatmap with a colour bar; pixels that see nothing (outside = 1) are
+// grey, pixels the texture's camera does not see (outside = 2) magenta, with
+// a legend.
 void WriteViewPng(const std::string& path, const std::vector<double>& pixel_quality,
                   const std::vector<std::uint8_t>& outside, int width, int height, const std::string& title,
                   Metric metric, double vmin = 0.0, double vmax = 0.0);
