@@ -57,7 +57,7 @@ struct SliceArgs {
   std::string scene_path;
   std::optional<double> theta_deg;
   bool min_theta = false;
-  double step_m = 0.15;
+  double step_m = 0.0;  // 0: chosen from the bounds (SliceStepFor)
   std::string out_path;
   FieldOverrides field;
 };

@@ -195,7 +195,9 @@ int main(int argc, char** argv) {
   CLI::Option* theta_option = slice->add_option("--theta", theta, "heading in degrees");
   CLI::Option* min_option = slice->add_flag("--min-theta", slice_args.min_theta, "minimum over 36 headings");
   theta_option->excludes(min_option);
-  slice->add_option("--step", slice_args.step_m, "grid spacing in metres")->check(CLI::PositiveNumber);
+  slice->add_option("--step", slice_args.step_m,
+                    "grid spacing in metres (default: 0.15, coarser on sites too large for 10,000 points)")
+      ->check(CLI::PositiveNumber);
   slice->add_option("--out", slice_args.out_path, "PNG to write (the CSV goes beside it)")->required();
   AddFieldOverrides(slice, &slice_args.field);
 

@@ -180,7 +180,7 @@ TEST(ComputeSlice, SameResultOnOneThread) {
 
 TEST(SliceOptionsValidate, RejectsBadStepsNamingTheContext) {
   const Bounds bounds{0.2, 0.2, 3.8, 3.8};
-  for (double step : {0.0, -0.15, std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity(),
+  for (double step : {-0.15, std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity(),
                       -std::numeric_limits<double>::infinity()}) {
     SCOPED_TRACE(step);
     try {
@@ -210,14 +210,28 @@ TEST(SliceOptionsValidate, RejectsTooFineAGridTooFewDirectionsAndABadTheta) {
 TEST(ComputeSlice, ValidatesItsOptions) {
   const Scene scene = SmallRoom();
   const FieldEvaluator field(scene, FieldOptions::FromScene(scene));
-  EXPECT_THROW(ComputeSlice(field, Options(0.0, 0.0)), InputError);
   EXPECT_THROW(ComputeSlice(field, Options(-1.0, std::nullopt)), InputError);
   EXPECT_THROW(ComputeSlice(field, Options(std::numeric_limits<double>::quiet_NaN(), 0.0)), InputError);
 }
 
+TEST(SliceOptions, TheDefaultStepIsChosenFromTheBounds) {
+  // The paper's 0.15 m where it fits in 10,000 points: 3.6 m → 25² = 625.
+  EXPECT_EQ(SliceStepFor(Bounds{0.0, 0.0, 3.6, 3.6}), 0.15);
+  // A 200 × 200 m site: 0.15 m would be 1,334² points; the step that keeps
+  // it within 10,000 is 2.0 m (101² = 10,201 is over, so 2.05 m: 98² = 9,604).
+  const double step = SliceStepFor(Bounds{0.0, 0.0, 200.0, 200.0});
+  const double side = std::floor(200.0 / step + 1e-9) + 1.0;
+  EXPECT_LE(side * side, 10000.0);
+  EXPECT_NEAR(step, 2.05, 1e-9);
+  // The default (step 0) is accepted on a 2 km site, where 0.15 m would be 178 million points.
+  EXPECT_NO_THROW(Options(0.0, 0.0).Validate("ctx", Bounds{0.0, 0.0, 200.0, 200.0}));
+  EXPECT_THROW(Options(0.15, 0.0).Validate("ctx", Bounds{0.0, 0.0, 2000.0, 2000.0}), InputError);
+  EXPECT_NO_THROW(Options(0.0, 0.0).Validate("ctx", Bounds{0.0, 0.0, 2000.0, 2000.0}));
+}
+
 TEST(SliceOptions, Defaults) {
   const SliceOptions options;
-  EXPECT_EQ(options.step_m, 0.15);
+  EXPECT_EQ(options.step_m, 0.0);  // chosen from the bounds
   EXPECT_FALSE(options.theta_deg.has_value());
   EXPECT_EQ(options.directions, 36);
   EXPECT_EQ(options.walkable.max_step_m, 0.3);

@@ -11,10 +11,23 @@
 
 namespace gf {
 
+double SliceStepFor(const Bounds& bounds, std::size_t max_points) {
+  const double width = bounds.xmax - bounds.xmin, depth = bounds.ymax - bounds.ymin;
+  const auto points = [&](double step) {
+    return (std::floor(width / step + 1e-9) + 1.0) * (std::floor(depth / step + 1e-9) + 1.0);
+  };
+  double step = 0.15;
+  while (points(step) > static_cast<double>(std::max<std::size_t>(max_points, 1)) && step < 1e7) {
+    step = std::max(step + 0.05, std::ceil(std::sqrt(width * depth / static_cast<double>(max_points)) / 0.05) * 0.05);
+  }
+  return step;
+}
+
 void SliceOptions::Validate(const std::string& context, const Bounds& bounds) const {
-  if (!std::isfinite(step_m) || step_m <= 0.0) throw InputError(context + ": step must be a positive number of metres");
-  const double columns = std::floor((bounds.xmax - bounds.xmin) / step_m + 1e-9) + 1.0;
-  const double rows = std::floor((bounds.ymax - bounds.ymin) / step_m + 1e-9) + 1.0;
+  if (!std::isfinite(step_m) || step_m < 0.0) throw InputError(context + ": step must be a positive number of metres");
+  const double step = step_m > 0.0 ? step_m : SliceStepFor(bounds);
+  const double columns = std::floor((bounds.xmax - bounds.xmin) / step + 1e-9) + 1.0;
+  const double rows = std::floor((bounds.ymax - bounds.ymin) / step + 1e-9) + 1.0;
   if (columns * rows > 1e6) throw InputError(context + ": step is too small (more than 1,000,000 grid points)");
   if (theta_deg && !std::isfinite(*theta_deg)) throw InputError(context + ": theta must be a finite number of degrees");
   if (directions < 1 || directions > 3600) throw InputError(context + ": directions must be in [1, 3600]");
@@ -27,9 +40,9 @@ FieldSlice ComputeSlice(const FieldEvaluator& field, const SliceOptions& options
   FieldSlice slice;
   slice.x0_m = bounds.xmin;
   slice.y0_m = bounds.ymin;
-  slice.step_m = options.step_m;
-  slice.columns = static_cast<int>(std::floor((bounds.xmax - bounds.xmin) / options.step_m + 1e-9)) + 1;
-  slice.rows = static_cast<int>(std::floor((bounds.ymax - bounds.ymin) / options.step_m + 1e-9)) + 1;
+  slice.step_m = options.step_m > 0.0 ? options.step_m : SliceStepFor(bounds);
+  slice.columns = static_cast<int>(std::floor((bounds.xmax - bounds.xmin) / slice.step_m + 1e-9)) + 1;
+  slice.rows = static_cast<int>(std::floor((bounds.ymax - bounds.ymin) / slice.step_m + 1e-9)) + 1;
   const std::size_t points = static_cast<std::size_t>(slice.columns) * slice.rows;
   slice.phi.assign(points, std::numeric_limits<double>::quiet_NaN());
   slice.best_theta_deg.assign(points, 0.0);

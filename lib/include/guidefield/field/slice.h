@@ -14,16 +14,24 @@
 namespace gf {
 
 struct SliceOptions {
-  double step_m = 0.15;               // grid spacing, metres (the paper's ~15 cm)
+  // Grid spacing, metres; 0 (the default): SliceStepFor the scene's bounds,
+  // the paper's ~15 cm where the site is small enough.
+  double step_m = 0.0;
   std::optional<double> theta_deg;    // heading in degrees; unset: minimum over `directions`
   int directions = 36;                // headings for the minimum, every 360/directions degrees
   ProgressCallback progress;  // how far the work got (core/progress.h); empty: silent
   WalkableOptions walkable;
 
-  // Throws InputError naming `context` for a non-positive or non-finite step,
-  // a grid over 1,000,000 points, or fewer than 1 direction.
+  // Throws InputError naming `context` for a negative or non-finite step, a
+  // grid over 1,000,000 points, or fewer than 1 direction.
   void Validate(const std::string& context, const Bounds& bounds) const;
 };
+
+// The grid spacing a floor map of `bounds` gets by default: the paper's
+// 0.15 m, or coarser (in steps of 5 cm) so that the grid has at most
+// `max_points` points (10,000 by default: a 100 × 100 map, seconds per
+// heading; the reference room's 5.5 m square has 1,369 at 0.15 m).
+double SliceStepFor(const Bounds& bounds, std::size_t max_points = 10000);
 
 // Grid point (i, j) is at (x0_m + i·step_m, y0_m + j·step_m), j = 0 the
 // lowest y; arrays are indexed [j * columns + i].
