@@ -114,6 +114,25 @@ TEST(HeatmapTest, KindsOfMaskHaveTheirOwnColoursAndALegend) {
   EXPECT_GT(CountColour(with_legend, Rgb{255, 0, 255}), CountColour(plain, Rgb{255, 0, 255}));
 }
 
+TEST(HeatmapTest, AxesHaveTicksAtRoundValuesWhereTheyBelong) {
+  // Ten 1 m cells from x = 0 to 10 m (centres at 0.5 … 9.5), 20 pixels each:
+  // ticks at least 60 px apart are 5 m apart, at x = 0, 5, 10 m, that is
+  // 0, 100 and 200 pixels right of the map's left edge.
+  HeatmapOptions options = Options(0.0, 1.0);
+  options.pixels_per_cell = 20;
+  options.axes = HeatmapOptions::Axes{0.5, 0.5, 1.0, "m"};
+  std::vector<double> values(10, 0.5);
+  HeatmapLayout layout;
+  const RgbImage image = RenderHeatmap(values, {}, 10, 1, options, &layout);
+  const int tick_y = layout.origin_y + 20 + 2;  // just under the map's frame
+  for (int x_m : {0, 5, 10}) {
+    const Rgb p = image.Get(layout.origin_x + 20 * x_m, tick_y);
+    EXPECT_EQ(p.r + p.g + p.b, 0) << "no tick at x = " << x_m << " m";
+  }
+  const Rgb between = image.Get(layout.origin_x + 20 * 3, tick_y);
+  EXPECT_EQ(between.r + between.g + between.b, 3 * 255) << "a tick at x = 3 m";
+}
+
 TEST(HeatmapTest, AutomaticRangeComesFromFiniteUnmaskedValues) {
   HeatmapLayout layout;
   // The masked 100 and the NaN must not stretch the range [2, 4].

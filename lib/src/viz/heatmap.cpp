@@ -72,6 +72,21 @@ std::vector<std::string> TickLabels(const std::vector<double>& ticks) {
   return labels;
 }
 
+// A round tick spacing (1, 2 or 5 × 10^k) of at least `minimum`.
+double RoundStep(double minimum) {
+  const double p = std::pow(10.0, std::floor(std::log10(minimum)));
+  for (double m : {1.0, 2.0, 5.0, 10.0}) {
+    if (m * p >= minimum) return m * p;
+  }
+  return 10.0 * p;
+}
+
+std::string AxisLabel(double value) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%g", std::fabs(value) < 1e-9 ? 0.0 : value);
+  return text;
+}
+
 }  // namespace
 
 RgbImage RenderHeatmap(const std::vector<double>& values, const std::vector<std::uint8_t>& mask,
@@ -136,11 +151,24 @@ RgbImage RenderHeatmap(const std::vector<double>& values, const std::vector<std:
     y += text_h + kGap;
   }
   const int content_y = y;
-  const int map_x = kMargin;
+  // Axes: tick labels left of the map (y) and under it (x), one unit label.
+  double axis_step = 0.0;
+  int axis_left_w = 0, axis_bottom_h = 0;
+  if (options.axes) {
+    const HeatmapOptions::Axes& a = *options.axes;
+    axis_step = RoundStep(60.0 / ppc * a.cell);  // at least ~60 pixels apart
+    const double y_bottom = a.y_centre_top - (rows - 1) * a.cell;
+    for (double v = std::ceil(y_bottom / axis_step) * axis_step; v <= a.y_centre_top + 1e-9; v += axis_step) {
+      axis_left_w = std::max(axis_left_w, RgbImage::TextWidth(AxisLabel(v), text_scale));
+    }
+    axis_left_w += kTickLength * text_scale + 2 * kGap;
+    axis_bottom_h = kTickLength * text_scale + kGap + 2 * text_h + kGap;
+  }
+  const int map_x = kMargin + axis_left_w;
   const int bar_x = map_x + map_w + 2 * kGap;
   const int tick_label_x = bar_x + bar_w + 1 + kTickLength * text_scale + 3 * text_scale;
 
-  const int legend_y = content_y + std::max(map_h, bar_h) + text_h / 2 + kGap;
+  const int legend_y = content_y + std::max(map_h + axis_bottom_h, bar_h) + text_h / 2 + kGap;
   const int legend_h = static_cast<int>(options.legend.size()) * (text_h + kGap);
   int width = tick_label_x + label_w + kMargin;
   for (const auto& entry : options.legend) {
@@ -149,7 +177,8 @@ RgbImage RenderHeatmap(const std::vector<double>& values, const std::vector<std:
   width = std::max(width, bar_x + RgbImage::TextWidth(options.colorbar_label, text_scale) + kMargin);
   width = std::max(width, map_x + RgbImage::TextWidth(options.title, title_scale) + kMargin);
   // Tick labels are centred on their ticks, so half a label may stick out.
-  const int height = content_y + std::max(map_h, bar_h) + text_h / 2 + kMargin + (legend_h > 0 ? legend_h + kGap : 0);
+  const int height =
+      content_y + std::max(map_h + axis_bottom_h, bar_h) + text_h / 2 + kMargin + (legend_h > 0 ? legend_h + kGap : 0);
   if (width > kMaxSide || height > kMaxSide) {
     throw InputError("heatmap: the picture would be " + std::to_string(width) + " x " +
                      std::to_string(height) + " pixels, too large");
@@ -196,6 +225,34 @@ RgbImage RenderHeatmap(const std::vector<double>& values, const std::vector<std:
                    kBlack, text_scale);
   }
 
+  if (options.axes) {
+    const HeatmapOptions::Axes& a = *options.axes;
+    const int tick = kTickLength * text_scale;
+    // x along the bottom: value v sits at column (v − x_centre_first)/cell + ½.
+    const double x_last = a.x_centre_first + (columns - 1) * a.cell;
+    for (double v = std::ceil((a.x_centre_first - 0.5 * a.cell) / axis_step) * axis_step;
+         v <= x_last + 0.5 * a.cell + 1e-9; v += axis_step) {
+      const int px = map_x + static_cast<int>(std::lround(((v - a.x_centre_first) / a.cell + 0.5) * ppc));
+      image.FillRect(px, content_y + map_h + 1, px + text_scale, content_y + map_h + 1 + tick, kBlack);
+      const std::string label = AxisLabel(v);
+      image.DrawText(px - RgbImage::TextWidth(label, text_scale) / 2, content_y + map_h + 2 + tick, label, kBlack,
+                     text_scale);
+    }
+    const std::string x_name = "x (" + a.unit + ")";
+    image.DrawText(map_x + map_w / 2 - RgbImage::TextWidth(x_name, text_scale) / 2,
+                   content_y + map_h + 2 + tick + text_h + kGap / 2, x_name, kBlack, text_scale);
+    // y along the left: value v sits at row (y_centre_top − v)/cell + ½.
+    const double y_bottom = a.y_centre_top - (rows - 1) * a.cell;
+    for (double v = std::ceil((y_bottom - 0.5 * a.cell) / axis_step) * axis_step; v <= a.y_centre_top + 0.5 * a.cell + 1e-9;
+         v += axis_step) {
+      const int py = content_y + static_cast<int>(std::lround(((a.y_centre_top - v) / a.cell + 0.5) * ppc));
+      image.FillRect(map_x - 1 - tick, py, map_x - 1, py + text_scale, kBlack);
+      const std::string label = AxisLabel(v);
+      image.DrawText(map_x - 2 - tick - kGap / 2 - RgbImage::TextWidth(label, text_scale), py - (text_h - text_scale) / 2,
+                     label, kBlack, text_scale);
+    }
+    image.DrawText(kMargin, content_y + map_h + 2 + tick + text_h + kGap / 2, "y (" + a.unit + ")", kBlack, text_scale);
+  }
   for (std::size_t k = 0; k < options.legend.size(); ++k) {
     const int ly = legend_y + static_cast<int>(k) * (text_h + kGap);
     image.FillRect(map_x, ly, map_x + text_h, ly + text_h, options.legend[k].first);

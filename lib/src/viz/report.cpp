@@ -51,6 +51,12 @@ void WriteSliceWithPathsPng(const std::string& path, const FieldSlice& slice, co
   options.title = title;
   options.colorbar_label = MetricUnit(scene.Settings().metric);
   options.pixels_per_cell = std::max(2, 640 / std::max(slice.columns, slice.rows));
+  options.axes = HeatmapOptions::Axes{slice.x0_m, slice.y0_m + (slice.rows - 1) * slice.step_m, slice.step_m, "m"};
+  options.masked_colour = {128, 128, 128};
+  const double eye = scene.Settings().eye_height_m;
+  options.legend = {{{128, 128, 128}, "not walkable (an object, or outside the model)"},
+                    {{255, 255, 255}, "camera within 0.5 m of the eye height"},
+                    {{170, 170, 170}, "camera at another height (small)"}};
   HeatmapLayout layout;
   RgbImage image = RenderHeatmap(values, mask, slice.columns, slice.rows, options, &layout);
   const double radius = std::max(2.0, 0.25 * layout.pixels_per_cell);
@@ -58,8 +64,13 @@ void WriteSliceWithPathsPng(const std::string& path, const FieldSlice& slice, co
     const double column = (camera.position.x - slice.x0_m) / slice.step_m + 0.5;
     const double row = (slice.rows - 1) - (camera.position.y - slice.y0_m) / slice.step_m + 0.5;
     if (column < 0 || row < 0 || column > slice.columns || row > slice.rows) continue;
-    image.FillDisc(layout.CellToImageX(column), layout.CellToImageY(row), radius + 1.0, {0, 0, 0});
-    image.FillDisc(layout.CellToImageX(column), layout.CellToImageY(row), radius, {255, 255, 255});
+    // Cameras near the eye height are what the visitor's views resemble; the
+    // others (a drone's, a tripod's on a gallery) are drawn faint.
+    const bool near_eye = std::fabs(camera.position.z - eye) <= 0.5;
+    const double r = near_eye ? radius : 0.6 * radius;
+    image.FillDisc(layout.CellToImageX(column), layout.CellToImageY(row), r + 1.0, {0, 0, 0});
+    image.FillDisc(layout.CellToImageX(column), layout.CellToImageY(row), r,
+                   near_eye ? Rgb{255, 255, 255} : Rgb{170, 170, 170});
   }
   auto to_image = [&](const Pose& p, double* x, double* y) {
     *x = layout.CellToImageX((p.x_m - slice.x0_m) / slice.step_m + 0.5);

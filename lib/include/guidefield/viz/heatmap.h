@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -26,6 +27,16 @@ struct HeatmapOptions {
   std::vector<Rgb> extra_mask_colours;
   // One line under the map per entry: a swatch of the colour and its meaning.
   std::vector<std::pair<Rgb, std::string>> legend;
+  // Axes in world units along the bottom and the left of the map, ticks at
+  // round values: the centre of cell column c is at x = x_centre_first +
+  // c·cell, of row r (row 0 at the top) at y = y_centre_top − r·cell.
+  struct Axes {
+    double x_centre_first = 0.0;
+    double y_centre_top = 0.0;
+    double cell = 1.0;
+    std::string unit = "m";
+  };
+  std::optional<Axes> axes;
 };
 
 // Where the map sits in the image, so that callers can overlay markers and
