@@ -62,8 +62,17 @@ TEST(Metashape, CamerasThroughAChunkTransformComeBackAsTheyWere) {
     for (int row = 0; row < 3; ++row) xml << r[0][row] << ' ' << r[1][row] << ' ' << r[2][row] << ' ' << c[row] << ' ';
     xml << "0 0 0 1</transform></camera>\n";
   }
-  xml << "      <camera id=\"7\" sensor_id=\"0\" label=\"not aligned\"/>\n"
-      << "      <camera id=\"8\" sensor_id=\"1\" label=\"pano &amp; co\"><transform>1 0 0 4 0 1 0 8 0 0 1 12 0 0 0 1</transform></camera>\n"
+  // A world-aligned panorama: its rotation in the chunk undoes the chunk's. In a
+  // <group> folder, as Metashape writes cameras in folders.
+  const glm::dmat3 pano_in_chunk = glm::transpose(chunk_rotation);
+  xml << "      <camera id=\"7\" sensor_id=\"0\" label=\"not aligned\"/>\n      <group label=\"folder\">\n"
+      << "      <camera id=\"8\" sensor_id=\"1\" label=\"pano &amp; co\"><transform>";
+  const double pano_centre[3] = {4, 8, 12};
+  for (int row = 0; row < 3; ++row) {
+    xml << pano_in_chunk[0][row] << ' ' << pano_in_chunk[1][row] << ' ' << pano_in_chunk[2][row] << ' '
+        << pano_centre[row] << ' ';
+  }
+  xml << "0 0 0 1</transform></camera>\n      </group>\n"
       << "    </cameras>\n    <!-- the chunk's georeference -->\n    <transform><rotation>" << Rows(chunk_rotation)
       << "</rotation><translation>" << chunk_translation.x << ' ' << chunk_translation.y << ' ' << chunk_translation.z
       << "</translation><scale>" << chunk_scale << "</scale></transform>\n  </chunk>\n</document>\n";
@@ -93,6 +102,17 @@ TEST(Metashape, CamerasThroughAChunkTransformComeBackAsTheyWere) {
   EXPECT_EQ(cameras[2].name, "pano & co");
   const glm::dvec3 pano = chunk_scale * (chunk_rotation * glm::dvec3(4, 8, 12)) + chunk_translation;
   for (int i = 0; i < 3; ++i) EXPECT_NEAR(cameras[2].position[i], pano[i], 1e-9);
+}
+
+TEST(Metashape, ATurnedPanoramaIsRefused) {
+  const std::string dir = test::ScratchDir();
+  const std::string path = test::WriteFile(
+      dir, "turned.xml",
+      "<document><chunk><sensors><sensor id=\"1\" type=\"spherical\"/></sensors><cameras>"
+      "<camera id=\"0\" sensor_id=\"1\" label=\"pano\"><transform>0 -1 0 0 1 0 0 0 0 0 1 0 0 0 0 1</transform>"
+      "</camera></cameras></chunk></document>");
+  const std::string message = test::InputErrorMessage(path, [&] { LoadMetashapeXml(path); });
+  EXPECT_NE(message.find("spherical camera 'pano' is turned"), std::string::npos) << message;
 }
 
 TEST(Metashape, WhatItCannotReadIsNamed) {

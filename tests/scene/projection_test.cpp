@@ -97,6 +97,17 @@ TEST(CameraProjection, BehindOutsideAndFoldedAreNotInTheImage) {
   EXPECT_FALSE(folded.Project({3.0, 2.0 - 3.0, 3.0}, 100, 80, &pixel));  // x_cam = (3, 0, 2), r = 1.5
 }
 
+TEST(CameraProjection, ALensThatFoldsAndUnfoldsIsNotOneToOneBeyondTheFold) {
+  // k1 = −0.4, k2 = 0.05: f(s) = 1 − 1.2 s + 0.25 s² has roots s ≈ 1.07 and
+  // 3.73; the lens folds back between them and turns forward again after,
+  // so f(5) = 1.25 > 0 but r² = 5 is past a fold.
+  const LensDistortion lens{DistortionModel::kRadial, -0.4, 0.05, 0.0, 0.0, 0.0};
+  EXPECT_TRUE(lens.Monotonic(1.0));
+  EXPECT_FALSE(lens.Monotonic(2.0));  // between the roots
+  EXPECT_FALSE(lens.Monotonic(5.0));  // beyond both: still folded on the way
+  EXPECT_GT(1.0 - 1.2 * 5.0 + 0.25 * 25.0, 0.0);  // f(5) itself is positive
+}
+
 TEST(CameraProjection, PixelRayInvertsProjection) {
   for (DistortionModel model : {DistortionModel::kNone, DistortionModel::kSimpleRadial, DistortionModel::kRadial,
                                 DistortionModel::kOpenCv}) {

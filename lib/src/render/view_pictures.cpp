@@ -47,10 +47,10 @@ RenderedView ResamplePhoto(const Photo& photo, int width, int height) {
   const RgbImage& image = photo.Image();
   for (int j = 0; j < height; ++j) {
     // Photo rows whose centres lie in [j·sy, (j + 1)·sy).
-    const int r0 = std::max(0, static_cast<int>(std::ceil(j * sy - 0.5)));
+    const int r0 = std::min(photo.Height() - 1, std::max(0, static_cast<int>(std::ceil(j * sy - 0.5))));
     const int r1 = std::max(r0 + 1, std::min(photo.Height(), static_cast<int>(std::ceil((j + 1) * sy - 0.5))));
     for (int i = 0; i < width; ++i) {
-      const int c0 = std::max(0, static_cast<int>(std::ceil(i * sx - 0.5)));
+      const int c0 = std::min(photo.Width() - 1, std::max(0, static_cast<int>(std::ceil(i * sx - 0.5))));
       const int c1 = std::max(c0 + 1, std::min(photo.Width(), static_cast<int>(std::ceil((i + 1) * sx - 0.5))));
       double sum[3] = {0.0, 0.0, 0.0};
       int count = 0;

@@ -2,7 +2,9 @@
 // through a pixel (files: scene/io/camera_json.cpp, colmap.cpp).
 #include "guidefield/scene/camera.h"
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include <glm/geometric.hpp>
 #include <glm/mat3x3.hpp>
@@ -51,8 +53,30 @@ bool LensDistortion::Undistort(const glm::dvec2& distorted, glm::dvec2* undistor
 
 bool LensDistortion::Monotonic(double r2) const {
   if (model == DistortionModel::kNone) return true;
-  // d/dr [r (1 + k1 r² + k2 r⁴ + k3 r⁶)] = 1 + 3 k1 r² + 5 k2 r⁴ + 7 k3 r⁶.
-  return 1.0 + 3.0 * k1 * r2 + 5.0 * k2 * r2 * r2 + 7.0 * k3 * r2 * r2 * r2 > 0.0;
+  if (!(r2 >= 0.0) || !std::isfinite(r2)) return false;
+  // d/dr [r (1 + k1 r² + k2 r⁴ + k3 r⁶)] = f(s) = 1 + 3 k1 s + 5 k2 s² + 7 k3 s³
+  // with s = r². The mapping is one-to-one out to r² only if f > 0 on all of
+  // [0, r²] (a lens with k1 < 0 < k2 folds back and unfolds again): f(0) = 1,
+  // so check f at r² and at its interior extrema, the roots of
+  // f'(s) = 3 k1 + 10 k2 s + 21 k3 s².
+  const auto f = [&](double s) { return 1.0 + 3.0 * k1 * s + 5.0 * k2 * s * s + 7.0 * k3 * s * s * s; };
+  if (!(f(r2) > 0.0)) return false;
+  const double a = 21.0 * k3, b = 10.0 * k2, c = 3.0 * k1;
+  std::vector<double> extrema;
+  if (std::abs(a) < 1e-300) {
+    if (std::abs(b) > 1e-300) extrema.push_back(-c / b);
+  } else {
+    const double disc = b * b - 4.0 * a * c;
+    if (disc >= 0.0) {
+      const double q = std::sqrt(disc);
+      extrema.push_back((-b + q) / (2.0 * a));
+      extrema.push_back((-b - q) / (2.0 * a));
+    }
+  }
+  for (double s : extrema) {
+    if (s > 0.0 && s < r2 && !(f(s) > 0.0)) return false;
+  }
+  return true;
 }
 
 glm::dvec2 EquirectangularPixel(const glm::dvec3& d, int width, int height) {
@@ -60,7 +84,8 @@ glm::dvec2 EquirectangularPixel(const glm::dvec3& d, int width, int height) {
   const double elevation = std::atan2(d.z, std::hypot(d.x, d.y));      // [−π/2, π/2]
   double u = (kPi - azimuth) / (2.0 * kPi) * width;
   if (u >= width) u -= width;  // azimuth −π: the seam, column 0
-  const double v = (0.5 * kPi - elevation) / kPi * height;
+  // Straight down is v = H, the bottom edge: kept inside [0, H).
+  const double v = std::min((0.5 * kPi - elevation) / kPi * height, std::nextafter(static_cast<double>(height), 0.0));
   return {u, v};
 }
 

@@ -150,6 +150,14 @@ Scene ImportReconstruction(Mesh mesh, std::vector<Camera> cameras, const ImportO
   // 90°: rooms are mostly at right angles), origin on the floor below the
   // cameras' centroid.
   r.rotation = RotationToZ(r.up);
+  // Omnidirectional cameras are world-aligned here (their panoramas are read
+  // in the world's axes), so their frame must not turn.
+  bool omnidirectional = false;
+  for (const Camera& c : cameras) omnidirectional = omnidirectional || c.model == CameraModel::kOmnidirectional;
+  if (omnidirectional && glm::length(r.up - glm::dvec3(0.0, 0.0, 1.0)) > 1e-9) {
+    throw InputError(source + ": the model's up axis is not +z, but its omnidirectional cameras are read in the "
+                     "model's own axes and cannot be turned; give +z as the up axis if it is");
+  }
   double sin4 = 0.0, cos4 = 0.0;
   for (std::size_t f = 0; f < mesh.FaceCount(); ++f) {
     const glm::dvec3 n = r.rotation * mesh.FaceNormals()[f];
@@ -160,7 +168,9 @@ Scene ImportReconstruction(Mesh mesh, std::vector<Camera> cameras, const ImportO
   }
   r.heading_deg = 0.0;
   r.heading_reason = "no walls found: the model's own heading";
-  if (std::hypot(sin4, cos4) > 1e-12) {
+  if (omnidirectional) {
+    r.heading_reason = "omnidirectional cameras keep the model's heading";
+  } else if (std::hypot(sin4, cos4) > 1e-12) {
     const double turn = -std::atan2(sin4, cos4) / 4.0;  // radians
     const glm::dmat3 about_z(std::cos(turn), std::sin(turn), 0, -std::sin(turn), std::cos(turn), 0, 0, 0, 1);
     r.rotation = about_z * r.rotation;

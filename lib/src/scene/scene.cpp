@@ -26,8 +26,9 @@ Scene::Scene(Mesh mesh, std::vector<Camera> cameras, SceneSettings settings, std
   if (cameras_.empty()) throw InputError(source_ + ": no cameras");
   for (std::size_t c = 0; c < cameras_.size(); ++c) {
     const glm::dvec3& p = cameras_[c].position;
-    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) {
-      throw InputError(source_ + ": camera " + std::to_string(c) + " has a non-finite position");
+    // Embree aborts on rays from beyond ~1.8e18 m; no site is 1e9 m across.
+    if (!(std::abs(p.x) < 1e9 && std::abs(p.y) < 1e9 && std::abs(p.z) < 1e9)) {
+      throw InputError(source_ + ": camera " + std::to_string(c) + " has a non-finite position or one beyond 1e9 m");
     }
   }
   if (!std::isfinite(settings_.eye_height_m)) throw InputError(source_ + ": eye_height is not finite");

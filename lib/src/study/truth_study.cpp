@@ -146,6 +146,9 @@ void TruthOptions::Validate(const std::string& context) const {
                      std::to_string(height));
   }
   if (supersample < 1 || supersample > 8) throw InputError(context + ": supersample must be in [1, 8]");
+  if (width * supersample > 16384 || height * supersample > 16384) {
+    throw InputError(context + ": image size times supersample must be at most 16384 a side");
+  }
   if (patch_size < 2 || patch_size > std::min(width, height)) {
     throw InputError(context + ": patch size must be in [2, " + std::to_string(std::min(width, height)) + "]");
   }
@@ -290,6 +293,7 @@ std::vector<TruthRow> RunTruthStudy(const TruthJudge& judge, const std::vector<P
         row.view = static_cast<int>(v);
         row.pose = poses[v];
         row.t_s = times_s.empty() ? -1.0 : times_s[v];
+        row.timed = !times_s.empty();
       }
       progress.Advance();
     }
@@ -377,7 +381,9 @@ void WriteTruthStudy(const std::string& directory, const std::vector<TruthRow>& 
   csv.precision(9);
   csv << "view,label,t,x,y,theta,texture,phi_eq1,phi_eq2,mae,ncc_error,coverage,argmin_eq1,argmin_eq2,nearest,used\n";
   for (const TruthRow& r : rows) {
-    csv << r.view << ',' << r.label << ',' << r.t_s << ',' << r.pose.x_m << ',' << r.pose.y_m << ','
+    std::string label = r.label;  // a CSV field: commas would shift the columns the charts read
+    for (char& c : label) c = c == ',' ? ';' : c;
+    csv << r.view << ',' << label << ',' << r.t_s << ',' << r.pose.x_m << ',' << r.pose.y_m << ','
         << r.pose.theta_deg << ',' << r.texture << ',' << r.phi_eq1 << ',' << r.phi_eq2 << ','
         << r.error.mean_absolute_error << ',';
     if (r.error.ncc_error) csv << *r.error.ncc_error;
@@ -449,7 +455,7 @@ void WriteTruthStudy(const std::string& directory, const std::vector<TruthRow>& 
   }
 
   // E(t) beside Φ(t) for a trajectory.
-  const bool timed = !rows.empty() && rows.front().t_s >= 0.0;
+  const bool timed = !rows.empty() && rows.front().timed;
   if (timed) {
     std::ostringstream et;
     et.precision(9);

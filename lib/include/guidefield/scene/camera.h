@@ -139,7 +139,8 @@ std::vector<Camera> LoadColmapModel(const std::string& directory);
 // the chunk's world frame (its <transform>: rotation, translation, scale).
 // Frame sensors become pinhole cameras (f or fx, fy; cx, cy offsets from the
 // image centre; k1, k2, k3, p1, p2), spherical sensors omnidirectional ones
-// (their position only: omnidirectional cameras here are world-aligned).
+// (omnidirectional cameras here are world-aligned: a spherical camera turned
+// in the world is an error). Cameras in <group> folders are read too.
 // Each camera's name and photo are its label. Other sensor types, other
 // calibration terms (k4, p3, p4, b1, b2), malformed XML and non-rotations
 // are InputErrors naming the file and line.

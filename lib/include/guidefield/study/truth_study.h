@@ -53,7 +53,8 @@ struct TruthRow {
   int view = 0;                 // index of the view (pose, trajectory row or held-out photo)
   std::string label;            // the held-out photo's name, or empty
   Pose pose;                    // the pose (for a general camera: its x, y and heading)
-  double t_s = -1.0;            // trajectory time, seconds; −1 if not a trajectory
+  double t_s = -1.0;            // trajectory time, seconds (if `timed`)
+  bool timed = false;           // the view is a trajectory's row
   int texture = 0;              // camera index
   double phi_eq1 = 0.0;         // Φ_c by Eq. 1 (radians)
   double phi_eq2 = 0.0;         // Φ_c by Eq. 2 (radians²)

@@ -275,7 +275,7 @@ std::vector<Camera> LoadColmapBinaryImages(const std::string& path,
                                            const std::string& cameras_path) {
   binary::ByteCursor in(ReadTextFile(path), path);
   const std::uint64_t count = in.Get<std::uint64_t>("the image count");
-  if (count > in.Remaining() / 77) throw InputError(path + ": corrupt (" + std::to_string(count) + " images in " +
+  if (count > in.Remaining() / 73) throw InputError(path + ": corrupt (" + std::to_string(count) + " images in " +
                                                     std::to_string(in.Remaining()) + " bytes)");
   std::vector<std::pair<std::uint64_t, Camera>> images;
   std::map<std::uint64_t, std::uint64_t> record_of_id;

@@ -178,7 +178,15 @@ std::vector<Camera> LoadMetashapeXml(const std::string& path) {
   std::vector<Camera> cameras;
   const XmlElement* list = chunk.Child("cameras");
   if (!list) throw InputError(path + ": the chunk has no <cameras>");
-  for (const XmlElement* e : list->Children("camera")) {
+  // Cameras sit directly in <cameras> or in its <group> folders, in file order.
+  std::vector<const XmlElement*> entries;
+  for (const auto& child : list->children) {
+    if (child->name == "camera") entries.push_back(child.get());
+    if (child->name == "group") {
+      for (const XmlElement* e : child->Children("camera")) entries.push_back(e);
+    }
+  }
+  for (const XmlElement* e : entries) {
     const XmlElement* transform = e->Child("transform");
     if (!transform) continue;  // not aligned: Metashape leaves it without a pose
     const std::string where = At(path, *e);
@@ -197,6 +205,18 @@ std::vector<Camera> LoadMetashapeXml(const std::string& path) {
     if (camera.model == CameraModel::kPinhole) {
       camera.world_to_camera = glm::transpose(chunk_rotation * camera_to_chunk);
       camera.intrinsics = sensor->second.intrinsics;
+    } else {
+      // Omnidirectional cameras here are world-aligned: a turned panorama
+      // would be sampled in the wrong directions.
+      const glm::dmat3 world = chunk_rotation * camera_to_chunk;
+      double off = 0.0;
+      for (int c = 0; c < 3; ++c) {
+        for (int k = 0; k < 3; ++k) off = std::fmax(off, std::fabs(world[c][k] - (c == k ? 1.0 : 0.0)));
+      }
+      if (off > 1e-6) {
+        throw InputError(where + ": spherical camera '" + camera.name +
+                         "' is turned in the world; only world-aligned panoramas are supported");
+      }
     }
     cameras.push_back(camera);
   }
