@@ -1,6 +1,7 @@
 #include "guidefield/experiments/write_experiment.h"
 
 #include <cmath>
+#include <algorithm>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
@@ -104,20 +105,23 @@ void WriteBatch(const std::string& directory, const std::vector<BatchWalk>& walk
         << '\n';
   }
   WriteFileAtomically(directory + "/batch.csv", csv.str());
+  // Counts of walks: whole-number ticks, about eight of them at most.
+  const std::size_t tick = std::max<std::size_t>(1, (walks.size() + 7) / 8);
   const std::string gp =
       "# Re-plot with: gnuplot batch.gp (reads batch.csv)\n"
       "set datafile separator ','\nset grid\nset style fill solid 0.6 border -1\n"
+      "set ytics " + std::to_string(tick) + "\nset yrange [0:*]\nset format y '%.0f'\n"
       "bin(x, w) = w * floor(x / w + 0.5)\n"
       "stats 'batch.csv' using 7 nooutput name 'R'\nstats 'batch.csv' using 9 nooutput name 'D'\n"
       "rw = (R_max - R_min) / 20.0 + 1e-12\ndw = (D_max - D_min) / 20.0 + 1e-12\n"
-      "set terminal svg size 1000,450 dynamic font 'Helvetica,13'\nset output 'batch.svg'\n"
+      "set terminal svg size 1000,450 dynamic noenhanced font 'Helvetica,13'\nset output 'batch.svg'\n"
       "set multiplot layout 1,2 title 'Random walks: with against without guidance'\n"
       "set xlabel 'mean Phi reduction (unguided - guided)'\nset ylabel 'walks'\n"
       "plot 'batch.csv' using (bin($7, rw)):(1.0) smooth frequency with boxes notitle\n"
       "set xlabel 'mean deviation from the unguided path (m)'\n"
       "plot 'batch.csv' using (bin($9, dw)):(1.0) smooth frequency with boxes notitle\n"
       "unset multiplot\n"
-      "set terminal pngcairo size 1000,450 font 'Helvetica,12'\nset output 'batch.png'\n"
+      "set terminal pngcairo size 1000,450 noenhanced font 'Helvetica,12'\nset output 'batch.png'\n"
       "set multiplot layout 1,2 title 'Random walks: with against without guidance'\n"
       "set xlabel 'mean Phi reduction (unguided - guided)'\n"
       "plot 'batch.csv' using (bin($7, rw)):(1.0) smooth frequency with boxes notitle\n"
