@@ -647,5 +647,14 @@ TEST(GlobalSurrogate, InvalidOptionsAndInputsAreInputErrors) {
   EXPECT_THROW(GlobalSurrogate::Fit(bad, kBowlBox, Single({0.5, 60.0}, 1e-3), 7), InputError);
 }
 
+TEST(GlobalCoarseSpacing, SizedToTheSiteByHand) {
+  // The reference room, 5.5 m square, 12,000 samples, 60° in θ (6 knots):
+  // at 0.6 m, (10 + 3)² · 6 = 1,014 control values: the default stands.
+  EXPECT_DOUBLE_EQ(GlobalCoarseSpacingFor(Bounds{0.25, 0.25, 5.75, 5.75}, 12000, 60.0), 0.6);
+  // 70 × 60 m: at most 2,000 knots in x–y. 1.5 m gives (47 + 3)(40 + 3) =
+  // 2,150, too many; 1.6 m gives (44 + 3)(38 + 3) = 1,927.
+  EXPECT_NEAR(GlobalCoarseSpacingFor(Bounds{0.0, 0.0, 70.0, 60.0}, 12000, 60.0), 1.6, 1e-9);
+}
+
 }  // namespace
 }  // namespace gf

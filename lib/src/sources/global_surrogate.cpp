@@ -1100,4 +1100,17 @@ GlobalSurrogate GlobalSurrogate::Load(const std::string& path, std::uint64_t fin
   return surrogate;
 }
 
+double GlobalCoarseSpacingFor(const Bounds& bounds, std::size_t samples, double spacing_deg) {
+  const double headings = 360.0 / spacing_deg;
+  const double width = bounds.xmax - bounds.xmin, depth = bounds.ymax - bounds.ymin;
+  // A cubic B-spline level has (extent / spacing + 3) knots a side (and
+  // `headings` in θ): grow the spacing until they are at most `samples`.
+  double spacing = 0.6;
+  const auto controls = [&](double s) {
+    return (std::ceil(width / s - 1e-9) + 3.0) * (std::ceil(depth / s - 1e-9) + 3.0) * headings;
+  };
+  while (controls(spacing) > static_cast<double>(std::max<std::size_t>(samples, 1)) && spacing < 1e6) spacing += 0.1;
+  return spacing;
+}
+
 }  // namespace gf

@@ -118,8 +118,13 @@ const GlobalSurrogate& FieldStore::Global(int samples) {
       const std::vector<CachedSample> values = SampleFieldWithGradients(
           cache, RandomWalkablePoses(scene, field_.GetRaycaster(), samples, /*seed=*/1), "global surrogate samples",
           progress_);
+      // The coarse level sized to the site (0.6 m on a room; coarser on a
+      // square of streets), so that a large site is fitted, not refused.
+      GlobalSurrogateOptions options;
+      options.coarse.spacing_m = GlobalCoarseSpacingFor(scene.Settings().bounds, static_cast<std::size_t>(samples),
+                                                        options.coarse.spacing_deg);
       global_ = std::make_unique<GlobalSurrogate>(
-          GlobalSurrogate::Fit(values, scene.Settings().bounds, GlobalSurrogateOptions{}, fingerprint_));
+          GlobalSurrogate::Fit(values, scene.Settings().bounds, options, fingerprint_));
     });
     global_->Save(GlobalPath());
   }

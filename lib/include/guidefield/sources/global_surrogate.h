@@ -100,6 +100,14 @@ struct GlobalFitReport {
 // interval, and their derivatives with respect to t (exposed for tests).
 void CubicBSplineBasis(double t, double weights[4], double derivatives[4]);
 
+// The coarse level's knot spacing that suits `bounds` and `samples`
+// samples (x–y, metres): the default 0.6 m where the box is small, and
+// coarser (in 0.1 m steps) so that the coarse level has at most one control
+// value per sample — a fifth of the four equations a sample with a gradient
+// gives — so that a 70 × 60 m site is fitted, not refused. `spacing_deg` is
+// the coarse level's θ spacing.
+double GlobalCoarseSpacingFor(const Bounds& bounds, std::size_t samples, double spacing_deg);
+
 class GlobalSurrogate final : public FieldSource {
  public:
   // Fits to `samples` (poses with Φ, and ∇Φ where has_gradient) over
