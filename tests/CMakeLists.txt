@@ -18,7 +18,7 @@ gtest_discover_tests(guidefield_lib_tests DISCOVERY_TIMEOUT 60
 # The command-line tool, run as a user would.
 file(GLOB GF_APP_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/apps/*_test.cpp)
 if(GF_APP_TESTS AND TARGET guidefield_cli)
-  add_executable(guidefield_app_tests ${GF_APP_TESTS} test_util.cpp)
+  add_executable(guidefield_app_tests ${GF_APP_TESTS} test_util.cpp scene_fixtures.cpp)
   target_include_directories(guidefield_app_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(guidefield_app_tests PRIVATE guidefield guidefield_cli_support guidefield_internal gf_warnings GTest::gtest_main
     nlohmann_json::nlohmann_json)

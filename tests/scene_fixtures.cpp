@@ -1,5 +1,7 @@
 #include "scene_fixtures.h"
 
+#include "guidefield/scene/view.h"
+
 #include <string>
 
 namespace gf::test {
@@ -65,6 +67,18 @@ SceneSettings SmallViewSettings(int width, int height, double fov_deg) {
   settings.view.fov_deg = fov_deg;
   settings.bounds = {-100, -100, 100, 100};
   return settings;
+}
+
+std::vector<Camera> PinholeBathhouseCameras(double eye_height_m, int width, int height) {
+  ViewSettings view;
+  view.width = width;
+  view.height = height;
+  std::vector<Camera> cameras;
+  for (const Pose& pose : {Pose{1.5, 1.2, 0}, Pose{3.0, 1.0, 45}, Pose{4.5, 1.5, 90}, Pose{4.6, 3.0, 160},
+                           Pose{4.0, 4.6, 200}, Pose{2.5, 4.6, 250}, Pose{1.2, 3.5, 300}, Pose{2.0, 2.5, 20}}) {
+    cameras.push_back(PoseCamera(pose, eye_height_m, view));
+  }
+  return cameras;
 }
 
 }  // namespace gf::test

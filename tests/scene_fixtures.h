@@ -26,4 +26,9 @@ Camera Omni(double x, double y, double z);
 
 SceneSettings SmallViewSettings(int width, int height, double fov_deg);
 
+// Eight pinhole cameras (PoseCamera, width × height, 70°) at eye_height_m
+// along the reference bathhouse's walkable area, each looking its own way:
+// a reconstruction from ordinary photos of that room.
+std::vector<Camera> PinholeBathhouseCameras(double eye_height_m, int width, int height);
+
 }  // namespace gf::test

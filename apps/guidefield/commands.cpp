@@ -370,18 +370,24 @@ GuidanceOptions MakeGuidanceOptions(const Args& args) {
 // default") unless α was given: the median correction over 64 seeded
 // walkable poses is 0.1 m/s before the caps.
 constexpr double kTypicalCorrectionMps = 0.1;
+// The field-scaled α at 64 seeded walkable poses (options->alpha kept if the
+// scene has none); false if there were none.
+bool SetFieldScaledAlpha(const Scene& scene, const Raycaster& raycaster, const FieldSource& source,
+                         GuidanceOptions* options) {
+  const std::vector<Pose> poses = RandomWalkablePoses(scene, raycaster, 64, 7);
+  if (poses.empty()) return false;
+  options->alpha = FieldScaledAlpha(source, poses, *options, kTypicalCorrectionMps);
+  return true;
+}
 template <typename Args>
 void ScaleAlphaToField(const Args& args, const Scene& scene, const Raycaster& raycaster, const FieldSource& source,
                        GuidanceOptions* options) {
   if (args.preset != "default" || args.alpha || !args.guidance_config.empty()) return;
-  const std::vector<Pose> poses = RandomWalkablePoses(scene, raycaster, 64, 7);
-  if (poses.empty()) return;
-  options->alpha = FieldScaledAlpha(source, poses, *options, kTypicalCorrectionMps);
+  if (!SetFieldScaledAlpha(scene, raycaster, source, options)) return;
   std::fprintf(stderr,
-               "guidefield: alpha %.4g, scaled to this field (median correction %.2f m/s over %zu poses, capped at "
+               "guidefield: alpha %.4g, scaled to this field (median correction %.2f m/s over 64 poses, capped at "
                "%.2f m/s and %.0f deg/s); --preset paper for the paper's constants\n",
-               options->alpha, kTypicalCorrectionMps, poses.size(), options->max_correction_mps,
-               options->max_correction_dps);
+               options->alpha, kTypicalCorrectionMps, options->max_correction_mps, options->max_correction_dps);
 }
 }  // namespace
 
@@ -682,8 +688,7 @@ int RunDemo(const DemoArgs& args) {
     guidance.alpha = run.alpha;
     if (run.alpha == 0.0) {
       guidance = GuidanceOptions{};
-      guidance.alpha = FieldScaledAlpha(*source, RandomWalkablePoses(scene, field.GetRaycaster(), 64, 7), guidance,
-                                        kTypicalCorrectionMps);
+      SetFieldScaledAlpha(scene, field.GetRaycaster(), *source, &guidance);
     }
     GreedyGuidance greedy(*source, guidance);
     const ExperimentResult result = RunExperiment(*run.scenario, greedy, store.Direct(), motion, field, 1.0 / 90.0);

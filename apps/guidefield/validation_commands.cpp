@@ -158,12 +158,7 @@ int RunRender(const RenderArgs& args) {
     const RenderedView true_view = RenderTrueView(truth_raycaster, truth->mesh, truth->albedo, camera, view.width,
                                                   view.height, 3);
     true_view.ToImage().WritePng(WithSuffix(args.out_path, "_truth"));
-    std::vector<std::uint8_t> valid(true_view.state.size());
-    for (std::size_t p = 0; p < valid.size(); ++p) {
-      valid[p] = rendered.state[p] == PixelState::kTextured && true_view.state[p] == PixelState::kTextured;
-    }
-    const ImageError e = CompareImages(rendered.rgb.data(), true_view.rgb.data(), valid.data(), view.width,
-                                       view.height, std::min({8, view.width, view.height}));
+    const ImageError e = CompareViews(rendered, true_view);
     char title[200];
     std::snprintf(title, sizeof title, "texture %d: mean |error| %.4f, 1 - NCC %.3f, coverage %.2f", texture,
                   e.mean_absolute_error, e.ncc_error.value_or(0.0), e.coverage);

@@ -18,6 +18,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli_runner.h"
+#include "scene_fixtures.h"
 #include <glm/matrix.hpp>
 
 #include "guidefield/scene/camera.h"
@@ -257,17 +258,12 @@ namespace {
 TEST_F(ValidationCli, ImportedColmapModelWorksWithSliceAndSimulate) {
   const glm::dmat3 to_model(1, 0, 0, 0, 0, 1, 0, -1, 0);  // columns: x→x, y→z, z→−y
   const auto model_point = [&](const glm::dvec3& p) { return 5.0 * (to_model * p) + glm::dvec3(2.0, 9.0, -4.0); };
-  ViewSettings view;
-  view.width = 64;
-  view.height = 48;
-  std::vector<Camera> cameras;
-  for (const Pose& pose : {Pose{1.5, 1.2, 0}, Pose{3.0, 1.0, 45}, Pose{4.5, 1.5, 90}, Pose{4.6, 3.0, 160},
-                           Pose{4.0, 4.6, 200}, Pose{2.5, 4.6, 250}, Pose{1.2, 3.5, 300}, Pose{2.0, 2.5, 20}}) {
-    Camera camera = PoseCamera(pose, 1.5, view);
+  std::vector<Camera> cameras = test::PinholeBathhouseCameras(1.5, 64, 48);
+  for (std::size_t k = 0; k < cameras.size(); ++k) {
+    Camera& camera = cameras[k];
     camera.position = model_point(camera.position);
     camera.world_to_camera = camera.world_to_camera * glm::transpose(to_model);
-    camera.photo = "p" + std::to_string(cameras.size()) + ".png";
-    cameras.push_back(camera);
+    camera.photo = "p" + std::to_string(k) + ".png";
   }
   const std::string model = dir_ + "/import_model";
   WriteColmapText(model, cameras);

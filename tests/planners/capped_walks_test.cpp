@@ -21,20 +21,14 @@
 #include "guidefield/scene/import.h"
 #include "guidefield/scenes/bathhouse.h"
 #include "guidefield/sources/analytic_field.h"
+#include "scene_fixtures.h"
 
 namespace gf {
 namespace {
 
 Scene PinholeImportedBathhouse() {
   const Scene bathhouse = MakeBathhouse();
-  ViewSettings photo;
-  photo.width = 64;
-  photo.height = 48;
-  std::vector<Camera> cameras;
-  for (const Pose& pose : {Pose{1.5, 1.2, 0}, Pose{3.0, 1.0, 45}, Pose{4.5, 1.5, 90}, Pose{4.6, 3.0, 160},
-                           Pose{4.0, 4.6, 200}, Pose{2.5, 4.6, 250}, Pose{1.2, 3.5, 300}, Pose{2.0, 2.5, 20}}) {
-    cameras.push_back(PoseCamera(pose, 1.6, photo));
-  }
+  const std::vector<Camera> cameras = test::PinholeBathhouseCameras(1.6, 64, 48);
   ImportOptions options;
   options.camera_height_m = 1.6;
   ImportReport report;

@@ -17,6 +17,7 @@
 #include "guidefield/core/error.h"
 #include "guidefield/field/field.h"
 #include "guidefield/scenes/bathhouse.h"
+#include "scene_fixtures.h"
 #include "test_util.h"
 
 namespace gf {
@@ -45,10 +46,7 @@ Known MakeKnown() {
   ViewSettings view;
   view.width = 40;
   view.height = 30;
-  std::vector<Camera> cameras;
-  const Pose poses[] = {{1.5, 1.2, 0}, {3.0, 1.0, 45}, {4.5, 1.5, 90}, {4.6, 3.0, 160},
-                        {4.0, 4.6, 200}, {2.5, 4.6, 250}, {1.2, 3.5, 300}, {2.0, 2.5, 20}};
-  for (const Pose& pose : poses) cameras.push_back(PoseCamera(pose, 1.5, view));
+  const std::vector<Camera> cameras = test::PinholeBathhouseCameras(1.5, 40, 30);
   SceneSettings settings = bathhouse.Settings();
   settings.view = view;
   Scene scene(bathhouse.GetMesh(), cameras, settings, "known");

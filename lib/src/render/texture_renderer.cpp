@@ -1,6 +1,7 @@
 // guidefield — view-dependent texture mapping from the photographs.
 #include "guidefield/render/texture_renderer.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -64,6 +65,16 @@ RgbImage RenderedView::ToImage() const {
     }
   }
   return image;
+}
+
+ImageError CompareViews(const RenderedView& rendered, const RenderedView& truth, int patch_size) {
+  GF_CHECK(rendered.width == truth.width && rendered.height == truth.height);
+  std::vector<std::uint8_t> valid(rendered.state.size(), 0);
+  for (std::size_t p = 0; p < valid.size(); ++p) {
+    valid[p] = rendered.state[p] == PixelState::kTextured && truth.state[p] == PixelState::kTextured;
+  }
+  return CompareImages(rendered.rgb.data(), truth.rgb.data(), valid.data(), rendered.width, rendered.height,
+                       std::min({patch_size, rendered.width, rendered.height}));
 }
 
 std::vector<Photo> LoadScenePhotos(const Scene& scene, PhotoSize size) {

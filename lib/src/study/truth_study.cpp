@@ -22,15 +22,6 @@
 namespace gf {
 namespace {
 
-// The pixels both views cover, as CompareImages wants them.
-std::vector<std::uint8_t> BothCover(const RenderedView& a, const RenderedView& b) {
-  std::vector<std::uint8_t> valid(a.state.size(), 0);
-  for (std::size_t p = 0; p < valid.size(); ++p) {
-    valid[p] = a.state[p] == PixelState::kTextured && b.state[p] == PixelState::kTextured;
-  }
-  return valid;
-}
-
 // The heading of a general camera's view direction in the floor plane, degrees.
 Pose CameraPose(const Camera& camera) {
   glm::dvec3 forward(1.0, 0.0, 0.0);
@@ -234,13 +225,12 @@ std::vector<TruthRow> TruthJudge::JudgeView(const Camera& camera, const Rendered
     const int ci = static_cast<int>(c);
     if (ci == excluded_texture) continue;
     renderer_->Texture(rays, face_ids.data(), distances.data(), ci, &view);
-    const std::vector<std::uint8_t> valid = BothCover(view, *true_view);
     TruthRow row;
     row.pose = CameraPose(camera);
     row.texture = ci;
     row.phi_eq1 = eq1.per_texture[c];
     row.phi_eq2 = eq2.per_texture[c];
-    row.error = CompareImages(view.rgb.data(), true_view->rgb.data(), valid.data(), w, h, options_.patch_size);
+    row.error = CompareViews(view, *true_view, options_.patch_size);
     row.argmin_eq1 = ci == argmin1;
     row.argmin_eq2 = ci == argmin2;
     row.nearest = ci == nearest;
@@ -260,9 +250,7 @@ std::optional<ImageError> TruthJudge::WalkError(const Pose& pose, int texture, i
   const Camera camera = PoseCamera(pose, st.eye_height_m, view);
   const RenderedView rendered = renderer_->Render(MakeCameraRays(camera, width, height), texture);
   const RenderedView truth = RenderTruth(camera, width, height, supersample);
-  const std::vector<std::uint8_t> valid = BothCover(rendered, truth);
-  const ImageError e = CompareImages(rendered.rgb.data(), truth.rgb.data(), valid.data(), width, height,
-                                     std::min({options_.patch_size, width, height}));
+  const ImageError e = CompareViews(rendered, truth, options_.patch_size);
   if (e.pixels == 0 || e.coverage < options_.min_coverage) return std::nullopt;
   return e;
 }

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "guidefield/raycast/raycaster.h"
+#include "guidefield/render/image_error.h"
 #include "guidefield/render/photo.h"
 #include "guidefield/scene/scene.h"
 #include "guidefield/scene/view.h"
@@ -52,6 +53,11 @@ enum class PhotoSize {
 // InputError naming the photo file if it is missing or unreadable, or its
 // size and the camera's if they disagree (per `size`).
 std::vector<Photo> LoadScenePhotos(const Scene& scene, PhotoSize size = PhotoSize::kExact);
+
+// E of a rendered view against the true view (render/image_error.h) on the
+// pixels both have textured; the views must be the same size. NCC patches
+// are patch_size pixels, at most the view's smaller side.
+ImageError CompareViews(const RenderedView& rendered, const RenderedView& truth, int patch_size = 8);
 
 class TextureRenderer {
  public:
