@@ -137,5 +137,62 @@ TEST_P(QualityKernel, AgreesWithTheReferenceDefinition) {
   }
 }
 
+TEST_P(QualityKernel, BlocksNoCameraSeesAreNotStoredAndScoreCInvisible) {
+  using test::Omni;
+  // Cameras 16–31 (one whole block of lanes) stand outside the room, where
+  // they see only the backs of its walls: nothing is visible from them, so
+  // no face stores their block, and each of them scores C_invisible on every
+  // pixel. Cameras 0–15 and 32–34 stand inside.
+  std::vector<Camera> cameras;
+  for (int c = 0; c < 35; ++c) {
+    const bool outside = c >= 16 && c < 32;
+    cameras.push_back(outside ? Omni(10.0 + c, 2.0, 1.5) : Omni(0.5 + 0.08 * c, 0.4 + 0.09 * c, 1.0 + 0.02 * c));
+  }
+  Scene scene = test::MakeBoxRoom(3, cameras, test::SmallViewSettings(8, 6, 70.0));
+  Raycaster raycaster(scene.GetMesh());
+  VisibilityTable visibility(scene, raycaster);
+  const auto& mesh = scene.GetMesh();
+  std::size_t inside_pairs = 0;
+  for (std::size_t k = 0; k < mesh.FaceCount(); ++k) {
+    const std::uint32_t* seen = visibility.VisibleCameras(k);
+    for (std::size_t i = 0; i < visibility.VisibleCameraCount(k); ++i) {
+      EXPECT_TRUE(seen[i] < 16 || seen[i] >= 32) << "face " << k << " camera " << seen[i];
+      if (i > 0) {
+        EXPECT_LT(seen[i - 1], seen[i]);
+      }
+      EXPECT_TRUE(visibility.Visible(k, seen[i]));
+    }
+    inside_pairs += visibility.VisibleCameraCount(k);
+  }
+  ASSERT_GT(inside_pairs, 0u);
+  EXPECT_EQ(visibility.VisiblePairCount(), inside_pairs);
+  QualityTable table(scene, visibility, Metric::kProposed, 0.25);
+  EXPECT_LE(table.StoredBlockCount(), 2 * mesh.FaceCount());
+  const glm::dvec3 viewer(2.0, 1.7, 1.5);
+  std::vector<std::uint32_t> faces, weights;
+  std::vector<double> expected(table.PaddedCameraCount(), 0.0);
+  double pixels = 0.0;
+  for (std::size_t k = 0; k < mesh.FaceCount(); k += 2) {
+    faces.push_back(static_cast<std::uint32_t>(k));
+    weights.push_back(static_cast<std::uint32_t>(k % 3 + 1));
+    pixels += weights.back();
+    for (std::size_t c = 0; c < cameras.size(); ++c) {
+      expected[c] += weights.back() * FaceQuality(Metric::kProposed, mesh.FaceCentres()[k], mesh.FaceNormals()[k],
+                                                  cameras[c].position, viewer, visibility.Visible(k, c), 0.25);
+      if (c >= 16 && c < 32) {
+        EXPECT_EQ(table.Quality(k, c, viewer), 0.25);
+      }
+    }
+  }
+  std::vector<double> sums(table.PaddedCameraCount(), 0.0);
+  table.AccumulateViewQuality(viewer, faces.data(), weights.data(), faces.size(), sums.data());
+  for (std::size_t c = 0; c < cameras.size(); ++c) {
+    EXPECT_NEAR(sums[c], expected[c], 2e-6 * pixels) << "camera " << c;
+    if (c >= 16 && c < 32) {
+      EXPECT_NEAR(sums[c], 0.25 * pixels, 1e-9 * pixels);
+    }
+  }
+}
+
 }  // namespace
 }  // namespace gf

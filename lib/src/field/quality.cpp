@@ -71,7 +71,7 @@ QualityTable::QualityTable(const Scene& scene, const VisibilityTable& visibility
       camera_x_(padded_cameras_, 0.0f),
       camera_y_(padded_cameras_, 0.0f),
       camera_z_(padded_cameras_, 0.0f),
-      weights_(face_count_ * padded_cameras_, kInvisibleWeight) {
+      block_begin_(face_count_ + 1, 0) {
   GF_CHECK_EQ(visibility.FaceCount(), face_count_);
   GF_CHECK_EQ(visibility.CameraCount(), camera_count_);
   const auto& cameras = scene.Cameras();
@@ -80,19 +80,55 @@ QualityTable::QualityTable(const Scene& scene, const VisibilityTable& visibility
     camera_y_[c] = static_cast<float>(cameras[c].position.y);
     camera_z_[c] = static_cast<float>(cameras[c].position.z);
   }
+  // Which blocks each face needs: those holding a camera that sees it.
+  for (std::size_t k = 0; k < face_count_; ++k) {
+    const std::uint32_t* seen = visibility.VisibleCameras(k);
+    std::size_t blocks = 0;
+    std::uint32_t last = ~0u;
+    for (std::size_t i = 0; i < visibility.VisibleCameraCount(k); ++i) {
+      const std::uint32_t block = seen[i] / kLanes;
+      if (block != last) ++blocks, last = block;
+    }
+    block_begin_[k + 1] = block_begin_[k] + blocks;
+  }
+  block_camera_.resize(block_begin_[face_count_]);
+  dense_ = block_camera_.size() == face_count_ * (padded_cameras_ / kLanes);
+  weights_.assign(block_camera_.size() * kLanes, kInvisibleWeight);
   tbb::parallel_for(std::size_t(0), face_count_, [&](std::size_t k) {
     face_centres_f_[3 * k + 0] = static_cast<float>(face_centres_[k].x);
     face_centres_f_[3 * k + 1] = static_cast<float>(face_centres_[k].y);
     face_centres_f_[3 * k + 2] = static_cast<float>(face_centres_[k].z);
     for (int axis = 0; axis < 3; ++axis) face_normals_f_[3 * k + axis] = static_cast<float>(face_normals_[k][axis]);
-    float* w = weights_.data() + k * padded_cameras_;
-    for (std::size_t c = 0; c < camera_count_; ++c) {
-      if (!visibility.Visible(k, c)) continue;  // stays kInvisibleWeight
+    const std::uint32_t* seen = visibility.VisibleCameras(k);
+    std::size_t j = block_begin_[k];
+    for (std::size_t i = 0; i < visibility.VisibleCameraCount(k); ++i) {
+      const std::uint32_t c = seen[i];
+      const std::uint32_t camera0 = c / kLanes * kLanes;
+      if (j == block_begin_[k] || block_camera_[j - 1] != camera0) block_camera_[j++] = camera0;
       // The second factor of Eq. 2 does not depend on the viewpoint.
       const glm::dvec3 v_c = glm::normalize(face_centres_[k] - cameras[c].position);
-      w[c] = metric == Metric::kUlr ? 1.0f : static_cast<float>(AngleBetween(-face_normals_[k], v_c));
+      weights_[(j - 1) * kLanes + (c - camera0)] =
+          metric == Metric::kUlr ? 1.0f : static_cast<float>(AngleBetween(-face_normals_[k], v_c));
     }
+    GF_CHECK_EQ(j, block_begin_[k + 1]);
   });
+}
+
+std::size_t QualityTable::MemoryBytes() const {
+  return block_begin_.capacity() * sizeof(std::uint64_t) + block_camera_.capacity() * sizeof(std::uint32_t) +
+         weights_.capacity() * sizeof(float) + (face_centres_f_.capacity() + face_normals_f_.capacity()) * sizeof(float);
+}
+
+float QualityTable::Weight(std::size_t face, std::size_t camera) const {
+  const std::size_t begin = block_begin_[face], end = block_begin_[face + 1];
+  const std::uint32_t camera0 = static_cast<std::uint32_t>(camera / kLanes * kLanes);
+  // Every block stored (a camera of each sees the face): block b is entry b.
+  if (dense_ || end - begin == padded_cameras_ / kLanes) return weights_[(begin + camera0 / kLanes) * kLanes + camera % kLanes];
+  const std::uint32_t* first = block_camera_.data() + begin;
+  const std::uint32_t* last = block_camera_.data() + end;
+  const std::uint32_t* found = std::lower_bound(first, last, camera0);
+  if (found == last || *found != camera0) return kInvisibleWeight;
+  return weights_[static_cast<std::size_t>(found - block_camera_.data()) * kLanes + camera % kLanes];
 }
 
 glm::dvec3 QualityTable::ViewDirection(std::size_t face, const glm::dvec3& viewpoint) const {
@@ -104,7 +140,7 @@ glm::dvec3 QualityTable::ViewDirection(std::size_t face, const glm::dvec3& viewp
 double QualityTable::Quality(std::size_t face, std::size_t camera, const glm::dvec3& viewpoint) const {
   GF_CHECK_LT(face, face_count_);
   GF_CHECK_LT(camera, camera_count_);
-  const float w = weights_[face * padded_cameras_ + camera];
+  const float w = Weight(face, camera);
   if (w < 0.0f) return c_invisible_;
   const glm::dvec3 v = ViewDirection(face, viewpoint);
   const glm::vec3 b(v);
@@ -124,20 +160,20 @@ void QualityTable::QualityAndEyeGradient(const glm::dvec3& viewpoint, std::size_
   const float c_invisible = static_cast<float>(c_invisible_);
   double gx = 0.0, gy = 0.0;
   const glm::vec3 eye(viewpoint);
-  // The faces come in index order but sparse: fetch their table entries and
-  // centres a few faces ahead, as the value kernel does (the table is
-  // faces × cameras floats, far beyond the caches).
+  // The faces come in index order but sparse: fetch their block lists and
+  // centres a few faces ahead, as the value kernel does (the table is far
+  // beyond the caches).
   constexpr std::size_t kPrefetchDistance = 8;
   for (std::size_t n = 0; n < face_count; ++n) {
     if (n + kPrefetchDistance < face_count) {
       const std::size_t ahead = faces[n + kPrefetchDistance];
-      _mm_prefetch(reinterpret_cast<const char*>(weights_.data() + ahead * padded_cameras_ + camera), _MM_HINT_T0);
+      _mm_prefetch(reinterpret_cast<const char*>(block_begin_.data() + ahead), _MM_HINT_T0);
       _mm_prefetch(reinterpret_cast<const char*>(face_centres_f_.data() + 3 * ahead), _MM_HINT_T0);
     }
     // Branch-free but for the degenerate eye-on-centre case: whether the
     // camera sees the face follows no pattern the predictor could learn.
     const std::uint32_t face = faces[n];
-    const float w = weights_[face * padded_cameras_ + camera];
+    const float w = Weight(face, camera);
     const bool visible = w >= 0.0f;
     const glm::vec3 centre(face_centres_f_[3 * face], face_centres_f_[3 * face + 1], face_centres_f_[3 * face + 2]);
     const glm::vec3 to_face_v = centre - eye;

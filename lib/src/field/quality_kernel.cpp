@@ -14,6 +14,7 @@
 
 #include <atomic>
 #include <cmath>
+#include <vector>
 
 #include <glm/geometric.hpp>
 
@@ -27,16 +28,46 @@ namespace {
 
 constexpr int kLanes = QualityTable::kLanes;
 
-// What the kernels read: per-face centres and weights, camera centres.
+// What the kernels read: per-face centres and stored blocks, camera centres.
 struct KernelInput {
-  const float* centres;   // x, y, z per face
-  const float* weights;   // [face][padded camera]
-  const float* camera_x;  // padded
+  const float* centres;               // x, y, z per face
+  const std::uint64_t* block_begin;   // face k's blocks: [block_begin[k], block_begin[k + 1])
+  const std::uint32_t* block_camera;  // first camera of each stored block
+  const float* weights;               // kLanes per stored block
+  const float* camera_x;              // padded
   const float* camera_y;
   const float* camera_z;
   std::size_t padded_cameras;
   float c_invisible;
+  bool dense;  // every face stores every block: face k's blocks start at k · blocks
 };
+
+// The stored blocks of `face`: [*first, *end). Dense tables need no lookup.
+inline void FaceBlocks(const KernelInput& in, std::size_t face, std::size_t* first, std::size_t* end) {
+  const std::size_t blocks = in.padded_cameras / kLanes;
+  *first = in.dense ? face * blocks : in.block_begin[face];
+  *end = in.dense ? *first + blocks : in.block_begin[face + 1];
+}
+
+// Faces arrive in pixel order, scattered over the table: fetch their block
+// lists and weights a few faces ahead, or the kernel waits on memory
+// (measured: 2x).
+inline void PrefetchFace(const KernelInput& in, const std::uint32_t* faces, std::size_t n, std::size_t count) {
+  constexpr std::size_t kWeightsAhead = 8, kListAhead = 16;
+  if (!in.dense && n + kListAhead < count) {
+    _mm_prefetch(reinterpret_cast<const char*>(in.block_begin + faces[n + kListAhead]), _MM_HINT_T0);
+  }
+  if (n + kWeightsAhead < count) {
+    const std::size_t ahead = faces[n + kWeightsAhead];
+    std::size_t begin, end;
+    FaceBlocks(in, ahead, &begin, &end);
+    const char* first = reinterpret_cast<const char*>(in.weights + begin * kLanes);
+    const char* last = reinterpret_cast<const char*>(in.weights + end * kLanes);
+    for (const char* line = first; line < last; line += 64) _mm_prefetch(line, _MM_HINT_T0);
+    _mm_prefetch(reinterpret_cast<const char*>(in.block_camera + begin), _MM_HINT_T0);
+    _mm_prefetch(reinterpret_cast<const char*>(in.centres + 3 * ahead), _MM_HINT_T0);
+  }
+}
 
 __attribute__((target("avx2,fma"))) void AccumulateAvx2(const KernelInput& in, const float* view_dirs,
                                                          const std::uint32_t* faces,
@@ -52,19 +83,8 @@ __attribute__((target("avx2,fma"))) void AccumulateAvx2(const KernelInput& in, c
   __m256 p[8];
   for (int i = 0; i < 8; ++i) p[i] = _mm256_set1_ps(detail::kAcosP[i]);
   constexpr std::size_t kWide = 8;
-  const std::size_t blocks = in.padded_cameras / kWide;
-  // Faces arrive in pixel order, scattered over the table: fetch the rows a
-  // few faces ahead, or the kernel waits on memory (measured: 2x).
-  constexpr std::size_t kPrefetchDistance = 8;
-  const std::size_t row_bytes = in.padded_cameras * sizeof(float);
   for (std::size_t n = 0; n < count; ++n) {
-    if (n + kPrefetchDistance < count) {
-      const std::size_t ahead = faces[n + kPrefetchDistance];
-      const char* row = reinterpret_cast<const char*>(in.weights + ahead * in.padded_cameras);
-      for (std::size_t offset = 0; offset < row_bytes; offset += 64) _mm_prefetch(row + offset, _MM_HINT_T0);
-      _mm_prefetch(reinterpret_cast<const char*>(in.weights + ahead * in.padded_cameras) + row_bytes - 1, _MM_HINT_T0);
-      _mm_prefetch(reinterpret_cast<const char*>(in.centres + 3 * ahead), _MM_HINT_T0);
-    }
+    PrefetchFace(in, faces, n, count);
     const std::size_t face = faces[n];
     const __m256 fx = _mm256_set1_ps(in.centres[3 * face + 0]);
     const __m256 fy = _mm256_set1_ps(in.centres[3 * face + 1]);
@@ -73,9 +93,12 @@ __attribute__((target("avx2,fma"))) void AccumulateAvx2(const KernelInput& in, c
     const __m256 vy = _mm256_set1_ps(view_dirs[3 * n + 1]);
     const __m256 vz = _mm256_set1_ps(view_dirs[3 * n + 2]);
     const __m256d pixel_count = _mm256_set1_pd(static_cast<double>(weights[n]));
-    const float* face_weights = in.weights + face * in.padded_cameras;
-    for (std::size_t b = 0; b < blocks; ++b) {
-      const std::size_t c0 = b * kWide;
+    std::size_t first, end;
+    FaceBlocks(in, face, &first, &end);
+    for (std::size_t half_block = 2 * first; half_block < 2 * end; ++half_block) {
+      const std::size_t c0 = (in.dense ? (half_block / 2 - first) * kLanes : in.block_camera[half_block / 2]) +
+                             kWide * (half_block % 2);
+      const float* block_weights = in.weights + half_block * kWide;
       // v̂_c = normalize(c_k − p_c); rsqrt refined by one Newton step
       // (relative error ~1e−7, far below the float rounding of the inputs).
       const __m256 dx = _mm256_sub_ps(fx, _mm256_loadu_ps(in.camera_x + c0));
@@ -86,7 +109,7 @@ __attribute__((target("avx2,fma"))) void AccumulateAvx2(const KernelInput& in, c
       const __m256 inv = _mm256_mul_ps(_mm256_mul_ps(half, r0),
                                        _mm256_fnmadd_ps(_mm256_mul_ps(len2, r0), r0, three));
       const __m256 cx = _mm256_mul_ps(dx, inv), cy = _mm256_mul_ps(dy, inv), cz = _mm256_mul_ps(dz, inv);
-      const __m256 w = _mm256_loadu_ps(face_weights + c0);
+      const __m256 w = _mm256_loadu_ps(block_weights);
       const __m256 d = _mm256_fmadd_ps(cz, vz, _mm256_fmadd_ps(cy, vy, _mm256_mul_ps(cx, vx)));
       const __m256 mx = _mm256_sub_ps(cx, vx), my = _mm256_sub_ps(cy, vy), mz = _mm256_sub_ps(cz, vz);
       const __m256 hm = _mm256_fmadd_ps(mz, mz, _mm256_fmadd_ps(my, my, _mm256_mul_ps(mx, mx)));
@@ -132,18 +155,8 @@ __attribute__((target("avx512f,avx512dq,fma"))) void AccumulateAvx512(const Kern
   const __m512 c_inv = _mm512_set1_ps(in.c_invisible);
   __m512 p[8];
   for (int i = 0; i < 8; ++i) p[i] = _mm512_set1_ps(detail::kAcosP[i]);
-  constexpr std::size_t kWide = 16;
-  const std::size_t blocks = in.padded_cameras / kWide;
-  constexpr std::size_t kPrefetchDistance = 8;
-  const std::size_t row_bytes = in.padded_cameras * sizeof(float);
   for (std::size_t n = 0; n < count; ++n) {
-    if (n + kPrefetchDistance < count) {
-      const std::size_t ahead = faces[n + kPrefetchDistance];
-      const char* row = reinterpret_cast<const char*>(in.weights + ahead * in.padded_cameras);
-      for (std::size_t offset = 0; offset < row_bytes; offset += 64) _mm_prefetch(row + offset, _MM_HINT_T0);
-      _mm_prefetch(row + row_bytes - 1, _MM_HINT_T0);
-      _mm_prefetch(reinterpret_cast<const char*>(in.centres + 3 * ahead), _MM_HINT_T0);
-    }
+    PrefetchFace(in, faces, n, count);
     const std::size_t face = faces[n];
     const __m512 fx = _mm512_set1_ps(in.centres[3 * face + 0]);
     const __m512 fy = _mm512_set1_ps(in.centres[3 * face + 1]);
@@ -152,9 +165,11 @@ __attribute__((target("avx512f,avx512dq,fma"))) void AccumulateAvx512(const Kern
     const __m512 vy = _mm512_set1_ps(view_dirs[3 * n + 1]);
     const __m512 vz = _mm512_set1_ps(view_dirs[3 * n + 2]);
     const __m512d pixel_count = _mm512_set1_pd(static_cast<double>(weights[n]));
-    const float* face_weights = in.weights + face * in.padded_cameras;
-    for (std::size_t b = 0; b < blocks; ++b) {
-      const std::size_t c0 = b * kWide;
+    std::size_t first, end;
+    FaceBlocks(in, face, &first, &end);
+    for (std::size_t block = first; block < end; ++block) {
+      const std::size_t c0 = in.dense ? (block - first) * kLanes : in.block_camera[block];
+      const float* block_weights = in.weights + block * kLanes;
       const __m512 dx = _mm512_sub_ps(fx, _mm512_loadu_ps(in.camera_x + c0));
       const __m512 dy = _mm512_sub_ps(fy, _mm512_loadu_ps(in.camera_y + c0));
       const __m512 dz = _mm512_sub_ps(fz, _mm512_loadu_ps(in.camera_z + c0));
@@ -162,7 +177,7 @@ __attribute__((target("avx512f,avx512dq,fma"))) void AccumulateAvx512(const Kern
       const __m512 r0 = _mm512_rsqrt14_ps(len2);
       const __m512 inv = _mm512_mul_ps(_mm512_mul_ps(half, r0), _mm512_fnmadd_ps(_mm512_mul_ps(len2, r0), r0, three));
       const __m512 cx = _mm512_mul_ps(dx, inv), cy = _mm512_mul_ps(dy, inv), cz = _mm512_mul_ps(dz, inv);
-      const __m512 w = _mm512_loadu_ps(face_weights + c0);
+      const __m512 w = _mm512_loadu_ps(block_weights);
       const __m512 d = _mm512_fmadd_ps(cz, vz, _mm512_fmadd_ps(cy, vy, _mm512_mul_ps(cx, vx)));
       const __m512 mx = _mm512_sub_ps(cx, vx), my = _mm512_sub_ps(cy, vy), mz = _mm512_sub_ps(cz, vz);
       const __m512 hm = _mm512_fmadd_ps(mz, mz, _mm512_fmadd_ps(my, my, _mm512_mul_ps(mx, mx)));
@@ -193,22 +208,26 @@ void AccumulateScalar(const KernelInput& in, const float* view_dirs, const std::
     const std::size_t face = faces[n];
     const float vx = view_dirs[3 * n + 0], vy = view_dirs[3 * n + 1], vz = view_dirs[3 * n + 2];
     const double pixel_count = static_cast<double>(weights[n]);
-    const float* face_weights = in.weights + face * in.padded_cameras;
-    for (std::size_t c = 0; c < in.padded_cameras; ++c) {
-      const float w = face_weights[c];
-      if (w < 0.0f) {
-        sums[c] += in.c_invisible * pixel_count;
-        continue;
+    std::size_t first, end;
+    FaceBlocks(in, face, &first, &end);
+    for (std::size_t block = first; block < end; ++block) {
+      for (std::size_t lane = 0; lane < kLanes; ++lane) {
+        const std::size_t c = in.block_camera[block] + lane;
+        const float w = in.weights[block * kLanes + lane];
+        if (w < 0.0f) {
+          sums[c] += in.c_invisible * pixel_count;
+          continue;
+        }
+        const float dx = in.centres[3 * face] - in.camera_x[c], dy = in.centres[3 * face + 1] - in.camera_y[c],
+                    dz = in.centres[3 * face + 2] - in.camera_z[c];
+        const float inv = 1.0f / std::sqrt(dx * dx + dy * dy + dz * dz);
+        const float cx = dx * inv, cy = dy * inv, cz = dz * inv;
+        const float d = cx * vx + cy * vy + cz * vz;
+        const float mx = cx - vx, my = cy - vy, mz = cz - vz;
+        const float px = cx + vx, py = cy + vy, pz = cz + vz;
+        const float angle = detail::AngleBetweenUnit(d, mx * mx + my * my + mz * mz, px * px + py * py + pz * pz);
+        sums[c] += static_cast<double>(angle * w) * pixel_count;
       }
-      const float dx = in.centres[3 * face] - in.camera_x[c], dy = in.centres[3 * face + 1] - in.camera_y[c],
-                  dz = in.centres[3 * face + 2] - in.camera_z[c];
-      const float inv = 1.0f / std::sqrt(dx * dx + dy * dy + dz * dz);
-      const float cx = dx * inv, cy = dy * inv, cz = dz * inv;
-      const float d = cx * vx + cy * vy + cz * vz;
-      const float mx = cx - vx, my = cy - vy, mz = cz - vz;
-      const float px = cx + vx, py = cy + vy, pz = cz + vz;
-      const float angle = detail::AngleBetweenUnit(d, mx * mx + my * my + mz * mz, px * px + py * py + pz * pz);
-      sums[c] += static_cast<double>(angle * w) * pixel_count;
     }
   }
 }
@@ -236,8 +255,25 @@ void QualityTable::AccumulateViewQuality(const glm::dvec3& viewpoint, const std:
   float view_dirs[3 * kChunk];
   static_assert(kLanes % 16 == 0, "the AVX-512 path takes 16 cameras at a time");
   const detail::KernelIsa isa = detail::ActiveKernelIsa();
-  const KernelInput input{face_centres_f_.data(), weights_.data(), camera_x_.data(),  camera_y_.data(),
-                          camera_z_.data(),      padded_cameras_, static_cast<float>(c_invisible_)};
+  const KernelInput input{face_centres_f_.data(), block_begin_.data(), block_camera_.data(),
+                          weights_.data(),        camera_x_.data(),    camera_y_.data(),
+                          camera_z_.data(),       padded_cameras_,     static_cast<float>(c_invisible_),
+                          dense_};
+  // A face's cameras in the blocks it does not store all score C_invisible:
+  // count, per block, the pixels of the faces that store it, and give the
+  // rest C_invisible at the end. With every block stored the difference is
+  // exactly 0 and the sums are those of the dense table, bit for bit.
+  const std::size_t blocks = padded_cameras_ / kLanes;
+  thread_local std::vector<double> stored_pixels;
+  if (!dense_) stored_pixels.assign(blocks, 0.0);
+  double all_pixels = 0.0;
+  for (std::size_t n = 0; n < face_count && !dense_; ++n) {
+    const double pixels = static_cast<double>(weights[n]);
+    all_pixels += pixels;
+    for (std::size_t j = block_begin_[faces[n]]; j < block_begin_[faces[n] + 1]; ++j) {
+      stored_pixels[block_camera_[j] / kLanes] += pixels;
+    }
+  }
   for (std::size_t start = 0; start < face_count; start += kChunk) {
     const std::size_t n = std::min(kChunk, face_count - start);
     for (std::size_t i = 0; i < n; ++i) {
@@ -258,6 +294,11 @@ void QualityTable::AccumulateViewQuality(const glm::dvec3& viewpoint, const std:
       default:
         AccumulateScalar(input, view_dirs, faces + start, weights + start, n, sums);
     }
+  }
+  for (std::size_t b = 0; b < blocks && !dense_; ++b) {
+    const double unstored = all_pixels - stored_pixels[b];
+    if (unstored == 0.0) continue;
+    for (std::size_t c = b * kLanes; c < (b + 1) * kLanes; ++c) sums[c] += c_invisible_ * unstored;
   }
 }
 

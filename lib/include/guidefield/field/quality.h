@@ -47,13 +47,20 @@ double FaceQuality(Metric metric, const glm::dvec3& face_centre, const glm::dvec
 // quality is C_invisible). v̂_c itself is recomputed in the kernel from the
 // face centre and the camera centres (which stay in L1): a view touches
 // thousands of faces, and 4 bytes per pair instead of 16 is what keeps the
-// kernel from waiting on memory. Cameras are padded to a multiple of kLanes
-// with invisible entries that are never read back.
+// kernel from waiting on memory.
+//
+// Cameras are taken in blocks of kLanes (the AVX-512 width); a face stores
+// the blocks in which some camera sees it and nothing for the others, whose
+// cameras all score C_invisible. On a room whose cameras see most of it that
+// is the dense faces × cameras table; on a large site, where a face is seen by
+// a few cameras taken one after another, it is a small part of it.
 class QualityTable {
  public:
   // Cameras are padded to a multiple of this (the AVX-512 width).
   static constexpr int kLanes = 16;
 
+  // `scene` must outlive the table (its face centres and normals are read,
+  // not copied).
   QualityTable(const Scene& scene, const VisibilityTable& visibility, Metric metric, double c_invisible);
 
   std::size_t FaceCount() const { return face_count_; }
@@ -63,7 +70,7 @@ class QualityTable {
   Metric GetMetric() const { return metric_; }
 
   // Accumulates, for every camera c, sums[c] += weights[n] · φ(faces[n], c)
-  // over the listed faces, with v̂_v computed from `viewpoint`. `weights` is
+  // over the listed faces (pairs not stored: C_invisible), with v̂_v computed from `viewpoint`. `weights` is
   // the number of pixels that see each face; `sums` has PaddedCameraCount()
   // entries. Uses AVX-512, else AVX2 + FMA, when the processor has them
   // (checked once), else a scalar loop with the same formula. Accumulates in double, face by
@@ -89,6 +96,11 @@ class QualityTable {
                              const std::uint32_t* weights, std::size_t face_count, float* phi_tilde,
                              std::size_t phi_tilde_stride, double eye_gradient[2]) const;
 
+  // Blocks of kLanes cameras stored (summed over faces), and the bytes the
+  // table holds.
+  std::size_t StoredBlockCount() const { return block_camera_.size(); }
+  std::size_t MemoryBytes() const;
+
   // Unit face normals in single precision, x, y, z per face.
   const float* FaceNormalsFloat() const { return face_normals_f_.data(); }
   // Face centres in single precision, x, y, z per face.
@@ -97,16 +109,24 @@ class QualityTable {
  private:
   // v̂_v = normalize(c_k − viewpoint); −n_k if the viewpoint is on the centre.
   glm::dvec3 ViewDirection(std::size_t face, const glm::dvec3& viewpoint) const;
+  // The weight of (face, camera): −1 if the camera does not see the face.
+  float Weight(std::size_t face, std::size_t camera) const;
 
   std::size_t face_count_, camera_count_, padded_cameras_;
   Metric metric_;
   double c_invisible_;
-  std::vector<glm::dvec3> face_centres_;
-  std::vector<glm::dvec3> face_normals_;
+  const std::vector<glm::dvec3>& face_centres_;  // the scene's mesh's
+  const std::vector<glm::dvec3>& face_normals_;
   std::vector<float> face_centres_f_;  // x, y, z per face
   std::vector<float> face_normals_f_;  // x, y, z per face
   std::vector<float> camera_x_, camera_y_, camera_z_;  // padded to PaddedCameraCount()
-  std::vector<float> weights_;         // [face][padded camera]
+  // Face k's blocks are [block_begin_[k], block_begin_[k + 1]); block j
+  // covers cameras block_camera_[j] … + kLanes − 1 with weights
+  // weights_[kLanes · j …].
+  std::vector<std::uint64_t> block_begin_;
+  bool dense_ = false;  // every face stores every block
+  std::vector<std::uint32_t> block_camera_;
+  std::vector<float> weights_;
 };
 
 }  // namespace gf
