@@ -14,3 +14,8 @@ add_executable(guidefield_render_bench render_bench.cpp)
 set_target_properties(guidefield_render_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 target_link_libraries(guidefield_render_bench PRIVATE guidefield guidefield_render guidefield_scenes gf_warnings
   benchmark::benchmark TBB::tbb)
+
+# Not a benchmark: writes the synthetic town bench/large_scene.sh measures.
+add_executable(guidefield_large_scene large_scene.cpp)
+set_target_properties(guidefield_large_scene PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+target_link_libraries(guidefield_large_scene PRIVATE guidefield gf_warnings)

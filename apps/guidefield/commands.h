@@ -200,4 +200,17 @@ struct ImportArgs {
 };
 int RunImport(const ImportArgs& args);
 
+// guidefield simplify: the scene's mesh no finer than its view resolves from
+// the walkable area, and how much Φ changed.
+struct SimplifyArgs {
+  std::string scene_path;
+  double pixels = 0.5;             // error bound, in pixel footprints
+  double normal_deviation_deg = 10.0;
+  int check_poses = 32;            // seeded walkable poses compared (0: none)
+  std::uint64_t seed = 1;
+  std::string out_dir;
+  int threads = 0;
+};
+int RunSimplify(const SimplifyArgs& args);
+
 }  // namespace gf::cli

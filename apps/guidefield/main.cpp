@@ -124,6 +124,17 @@ int main(int argc, char** argv) {
   import->add_option("--eye-height", import_args.eye_height_m, "the visitor's eye height, metres (default: the cameras')");
   import->add_option("--out", import_args.out_dir, "folder for scene.json, mesh.ply, cameras.json")->required();
 
+  gf::cli::SimplifyArgs simplify_args;
+  CLI::App* simplify = app.add_subcommand(
+      "simplify", "the mesh no finer than the view resolves from the walkable area, and how much Phi changed");
+  simplify->add_option("--scene", simplify_args.scene_path, "scene.json")->required();
+  simplify->add_option("--pixels", simplify_args.pixels, "largest geometric error, in pixel footprints at the nearest eye position")->capture_default_str();
+  simplify->add_option("--normal-deg", simplify_args.normal_deviation_deg, "largest turn of a face normal, degrees")->capture_default_str();
+  simplify->add_option("--check-poses", simplify_args.check_poses, "seeded walkable poses at which Phi is compared (0: none)")->check(CLI::Range(0, 100000))->capture_default_str();
+  simplify->add_option("--seed", simplify_args.seed, "seed of the compared poses")->capture_default_str();
+  simplify->add_option("--threads", simplify_args.threads, "worker threads (0 = all cores)")->check(CLI::Range(0, 1024));
+  simplify->add_option("--out", simplify_args.out_dir, "folder for the simplified scene.json, mesh.ply, cameras.json")->required();
+
   gf::cli::RenderArgs render_args;
   CLI::App* render = app.add_subcommand(
       "render", "what the visitor sees: the view textured from one photograph (view-dependent texture mapping)");
@@ -297,6 +308,7 @@ int main(int argc, char** argv) {
   try {
     if (*scene) return gf::cli::RunScene(scene_args);
     if (*import) return gf::cli::RunImport(import_args);
+    if (*simplify) return gf::cli::RunSimplify(simplify_args);
     if (*render) return gf::cli::RunRender(render_args);
     if (*truth) return gf::cli::RunTruth(truth_args);
     if (*rephoto) return gf::cli::RunRephoto(rephoto_args);

@@ -255,6 +255,32 @@ namespace {
 // cameras moved into a frame with +y down, 5 units per metre and an offset.
 // `guidefield import --camera-height 1.5` must bring it back to a scene the
 // other commands take as it is.
+TEST_F(ValidationCli, SimplifyWritesACoarserSceneThatRecordsTheBoundAndTheCheck) {
+  const std::string out = dir_ + "/simplified";
+  const Result r = RunCli(dir_, "simplify --scene " + Quote(scene_path_) + " --check-poses 4 --seed 3 --out " + Quote(out));
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json scene = ReadJson(out + "/scene.json");
+  ASSERT_TRUE(scene.contains("simplification"));
+  const json& record = scene.at("simplification");
+  const std::size_t before = Mesh::Load(dir_ + "/bathhouse/mesh.ply").FaceCount();
+  const std::size_t after = Mesh::Load(out + "/mesh.ply").FaceCount();
+  EXPECT_EQ(record.at("faces_before").get<std::size_t>(), before);
+  EXPECT_EQ(record.at("faces_after").get<std::size_t>(), after);
+  EXPECT_LT(after, before);
+  EXPECT_EQ(record.at("check").at("poses").get<int>(), 4);
+  EXPECT_GE(record.at("check").at("max_abs_phi_change").get<double>(),
+            record.at("check").at("mean_abs_phi_change").get<double>());
+  // The simplified scene is a scene every command takes.
+  const Result eval = RunCli(dir_, "eval --scene " + Quote(out + "/scene.json") + " --pose 3,3,0");
+  EXPECT_EQ(eval.code, 0) << eval.err;
+  // A bound out of range: one line, nothing written.
+  const std::string refused = dir_ + "/not_simplified";
+  const Result bad = RunCli(dir_, "simplify --scene " + Quote(scene_path_) + " --pixels 0 --out " + Quote(refused));
+  EXPECT_CLEAN_FAILURE(bad);
+  EXPECT_NE(bad.err.find("--pixels"), std::string::npos) << bad.err;
+  EXPECT_FALSE(fs::exists(refused + "/scene.json"));
+}
+
 TEST_F(ValidationCli, ImportedColmapModelWorksWithSliceAndSimulate) {
   const glm::dmat3 to_model(1, 0, 0, 0, 0, 1, 0, -1, 0);  // columns: x→x, y→z, z→−y
   const auto model_point = [&](const glm::dvec3& p) { return 5.0 * (to_model * p) + glm::dvec3(2.0, 9.0, -4.0); };

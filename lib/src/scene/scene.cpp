@@ -45,7 +45,7 @@ Scene::Scene(Mesh mesh, std::vector<Camera> cameras, SceneSettings settings, std
 
 Scene Scene::Load(const std::string& path) {
   const json root = json_util::ParseFile(path);
-  json_util::RequireOnlyKeys(root, {"mesh", "cameras", "eye_height", "bounds", "view", "c_invisible", "metric", "photos", "truth", "import"},
+  json_util::RequireOnlyKeys(root, {"mesh", "cameras", "eye_height", "bounds", "view", "c_invisible", "metric", "photos", "truth", "import", "simplification"},
                              path);
   const fs::path base = fs::path(path).parent_path();
   auto resolve = [&](const char* key) {
@@ -67,6 +67,12 @@ Scene Scene::Load(const std::string& path) {
   if (root.contains("import")) {
     if (!root.at("import").is_object()) throw InputError(path + ": 'import' must be an object (how the scene was imported)");
     settings.import_json = root.at("import").dump();
+  }
+  if (root.contains("simplification")) {
+    if (!root.at("simplification").is_object()) {
+      throw InputError(path + ": 'simplification' must be an object (how the mesh was simplified)");
+    }
+    settings.simplification_json = root.at("simplification").dump();
   }
   if (root.contains("view")) {
     const json& view = root.at("view");
@@ -141,6 +147,7 @@ void Scene::Write(const std::string& directory) const {
   if (!settings_.photo_directory.empty()) root["photos"] = relative(settings_.photo_directory);
   if (!settings_.truth_path.empty()) root["truth"] = relative(settings_.truth_path);
   if (!settings_.import_json.empty()) root["import"] = json::parse(settings_.import_json);
+  if (!settings_.simplification_json.empty()) root["simplification"] = json::parse(settings_.simplification_json);
   WriteFileAtomically(directory + "/scene.json", root.dump(2) + "\n");
 }
 

@@ -11,6 +11,7 @@
 #include <thread>
 
 #include "guidefield/core/error.h"
+#include "internal/statistics.h"
 #include "internal/binary_io.h"
 #include "internal/ceres.h"
 #include "internal/check.h"
@@ -575,14 +576,6 @@ inline double MetricNorm(double gx, double gy, double gt) {
   return std::sqrt(gx * gx + gy * gy + t * t);
 }
 
-double Median(std::vector<double> values) {
-  if (values.empty()) return std::numeric_limits<double>::quiet_NaN();
-  const std::size_t mid = values.size() / 2;
-  std::nth_element(values.begin(), values.begin() + static_cast<std::ptrdiff_t>(mid), values.end());
-  const double upper = values[mid];
-  if (values.size() % 2 == 1) return upper;
-  return 0.5 * (upper + *std::max_element(values.begin(), values.begin() + static_cast<std::ptrdiff_t>(mid)));
-}
 
 // Errors of the model through `count` levels on samples[order[first..last)].
 struct Errors {
@@ -612,7 +605,7 @@ Errors Measure(const std::vector<Level>& levels, std::size_t count, const std::v
     }
   }
   errors.rms = std::sqrt(sum / static_cast<double>(last - first));
-  errors.gradient_median = Median(std::move(relative));
+  errors.gradient_median = stats::Median(std::move(relative), std::numeric_limits<double>::quiet_NaN());
   return errors;
 }
 

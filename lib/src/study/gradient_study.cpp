@@ -24,6 +24,7 @@
 #include "guidefield/store/fingerprint.h"
 #include "guidefield/store/gradient_method.h"
 #include "guidefield/viz/chart.h"
+#include "internal/statistics.h"
 #include "internal/files.h"
 #include "internal/progress_reporter.h"
 
@@ -73,20 +74,6 @@ std::string Format(const char* format, Args... args) {
   char text[160];
   std::snprintf(text, sizeof text, format, args...);
   return text;
-}
-
-double Median(std::vector<double> values) {
-  if (values.empty()) return 0.0;
-  std::sort(values.begin(), values.end());
-  const std::size_t n = values.size();
-  return n % 2 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
-}
-
-double Percentile(std::vector<double> values, double p) {
-  if (values.empty()) return 0.0;
-  std::sort(values.begin(), values.end());
-  const std::size_t index = std::min(values.size() - 1, static_cast<std::size_t>(std::ceil(p * values.size())) - 1);
-  return values[index];
 }
 
 std::vector<Method> MakeMethods(const FieldEvaluator& field, const ReferenceSet& reference, const StudyOptions& options,
@@ -346,16 +333,16 @@ std::vector<StudyRow> RunGradientStudy(const FieldEvaluator& field, const Refere
     StudyRow row;
     row.method = method.name;
     row.parameters = method.parameters;
-    row.cold_us = Median(cold);
-    row.warm_us = Median(warm);
+    row.cold_us = stats::Median(cold, 0.0);
+    row.warm_us = stats::Median(warm, 0.0);
     double sum = 0.0;
     for (double e : evaluations) sum += e;
     row.evaluations = evaluations.empty() ? 0.0 : sum / evaluations.size();
-    row.value_error = Median(open_value_errors);
-    row.gradient_rel_error = Median(open_errors);
-    row.gradient_rel_error_p90 = Percentile(open_errors, 0.9);
-    row.gradient_angle_deg = Median(open_angles);
-    row.hard_gradient_rel_error = Median(hard_errors);
+    row.value_error = stats::Median(open_value_errors, 0.0);
+    row.gradient_rel_error = stats::Median(open_errors, 0.0);
+    row.gradient_rel_error_p90 = stats::Percentile(open_errors, 0.9, 0.0);
+    row.gradient_angle_deg = stats::Median(open_angles, 0.0);
+    row.hard_gradient_rel_error = stats::Median(hard_errors, 0.0);
     row.low_confidence_share = reference.poses.empty() ? 0.0 : static_cast<double>(low) / reference.poses.size();
     row.build_s = build_us * 1e-6;
     row.model_values = stack.model_values;

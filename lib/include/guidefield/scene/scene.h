@@ -59,6 +59,9 @@ struct SceneSettings {
   // How the scene was imported (scene/import.h): a JSON object, kept as
   // scene.json's "import"; empty if it was not. It does not change Φ.
   std::string import_json;
+  // How the mesh was simplified for the field (scene/simplify.h): a JSON
+  // object, kept as scene.json's "simplification"; empty if it was not.
+  std::string simplification_json;
 };
 
 class Scene {
