@@ -371,19 +371,26 @@ GuidanceOptions MakeGuidanceOptions(const Args& args) {
 // walkable poses is 0.1 m/s before the caps.
 constexpr double kTypicalCorrectionMps = 0.1;
 // The field-scaled α at 64 seeded walkable poses (options->alpha kept if the
-// scene has none); false if there were none.
+// scene has none, or the field is flat at all of them); false then.
 bool SetFieldScaledAlpha(const Scene& scene, const Raycaster& raycaster, const FieldSource& source,
                          GuidanceOptions* options) {
   const std::vector<Pose> poses = RandomWalkablePoses(scene, raycaster, 64, 7);
   if (poses.empty()) return false;
-  options->alpha = FieldScaledAlpha(source, poses, *options, kTypicalCorrectionMps);
-  return true;
+  std::size_t sloped = 0;
+  options->alpha = FieldScaledAlpha(source, poses, *options, kTypicalCorrectionMps, &sloped);
+  return sloped > 0;
 }
 template <typename Args>
 void ScaleAlphaToField(const Args& args, const Scene& scene, const Raycaster& raycaster, const FieldSource& source,
                        GuidanceOptions* options) {
   if (args.preset != "default" || args.alpha || !args.guidance_config.empty()) return;
-  if (!SetFieldScaledAlpha(scene, raycaster, source, options)) return;
+  if (!SetFieldScaledAlpha(scene, raycaster, source, options)) {
+    std::fprintf(stderr,
+                 "guidefield: alpha %.4g, not scaled: the field has no slope at any of 64 seeded walkable poses "
+                 "(capped at %.2f m/s and %.0f deg/s)\n",
+                 options->alpha, options->max_correction_mps, options->max_correction_dps);
+    return;
+  }
   std::fprintf(stderr,
                "guidefield: alpha %.4g, scaled to this field (median correction %.2f m/s over 64 poses, capped at "
                "%.2f m/s and %.0f deg/s); --preset paper for the paper's constants\n",

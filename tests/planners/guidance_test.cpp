@@ -120,7 +120,20 @@ TEST(FieldScaledAlpha, MedianCorrectionIsTheTypicalOneByHand) {
   EXPECT_NEAR(std::hypot(out.correction.vx_mps, out.correction.vy_mps), 0.1, 1e-12);
   // A flat field keeps the α it was given.
   const FormulaField flat("flat", [](const Pose&) { return 0.05; }, [](const Pose&) { return PoseGradient{}; });
-  EXPECT_EQ(FieldScaledAlpha(flat, poses, GuidanceOptions{}, 0.1), 4.8e3);
+  std::size_t sloped = 99;
+  EXPECT_EQ(FieldScaledAlpha(flat, poses, GuidanceOptions{}, 0.1, &sloped), 4.8e3);
+  EXPECT_EQ(sloped, 0u);
+  // Poses where the field is flat (here x > 10: a view that sees nothing)
+  // do not count, even when they are the majority: of five poses two have a
+  // slope, Φ 0.03 and 0.05 there, and the median of the two is the upper one.
+  const FormulaField half_flat(
+      "half flat", [](const Pose& p) { return p.x_m > 10.0 ? 0.25 : 0.02 + 0.01 * p.x_m - 0.03 * p.y_m; },
+      [](const Pose& p) { return p.x_m > 10.0 ? PoseGradient{} : PoseGradient{0.01, -0.03, 0.0004}; });
+  const std::vector<Pose> mostly_flat = {{1.0, 0.0, 0.0}, {11.0, 0.0, 0.0}, {3.0, 0.0, 0.0}, {12.0, 0.0, 0.0},
+                                         {13.0, 0.0, 0.0}};
+  EXPECT_NEAR(FieldScaledAlpha(half_flat, mostly_flat, GuidanceOptions{}, 0.1, &sloped),
+              0.1 / (0.05 * std::sqrt(0.001)), 1e-9);
+  EXPECT_EQ(sloped, 2u);
   EXPECT_THROW(FieldScaledAlpha(field, {}, GuidanceOptions{}, 0.1), InputError);
 }
 

@@ -47,6 +47,20 @@ TEST(MeshLoad, ObjTriangleNormalAreaCentroidByHand) {
   ExpectTheHandTriangle(Mesh::Load(test::WriteFile(dir, "t.obj", kObjTriangle)));
 }
 
+TEST(MeshLoad, ANonManifoldEdgeIsReadWithoutOpenMeshPrintingAnything) {
+  // Three triangles on one edge (1–2): OpenMesh's reader complains
+  // ("complex edge") on its error stream and duplicates vertices to add the
+  // third. The library prints nothing; all three faces are kept.
+  const std::string dir = test::ScratchDir();
+  const std::string path = test::WriteFile(dir, "fan.obj",
+                                           "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 -1 0\nv 0 0 1\n"
+                                           "f 1 2 3\nf 2 1 4\nf 1 2 5\n");
+  testing::internal::CaptureStderr();
+  const Mesh mesh = Mesh::Load(path);
+  EXPECT_EQ(testing::internal::GetCapturedStderr(), "");
+  EXPECT_EQ(mesh.FaceCount(), 3u);
+}
+
 TEST(MeshLoad, ClockwiseWindingFlipsTheNormal) {
   // The same three points listed a, c, b: seen from +z they run clockwise,
   // so the front is −z.

@@ -15,6 +15,7 @@
 
 #include "guidefield/core/error.h"
 #include "internal/files.h"
+#include "internal/openmesh_quiet.h"
 #include "scene/io/mesh_scan.h"
 
 namespace gf {
@@ -88,7 +89,8 @@ Mesh Mesh::Load(const std::string& path) {
   using OMesh = OpenMesh::TriMesh_ArrayKernelT<>;
   OMesh om;
   OpenMesh::IO::Options options;
-  // OpenMesh prints its own complaints to std::cerr; we report one line ourselves.
+  // OpenMesh prints its own complaints; we report one line ourselves.
+  const QuietOpenMesh quiet;
   if (!OpenMesh::IO::read_mesh(om, path, options)) {
     throw InputError(path + ": cannot read mesh (malformed or truncated file)");
   }

@@ -11,7 +11,6 @@
 
 #include <OpenMesh/Core/Mesh/TriMesh_ArrayKernelT.hh>
 #include <OpenMesh/Core/Geometry/QuadricT.hh>
-#include <OpenMesh/Core/System/omstream.hh>
 #include <OpenMesh/Tools/Decimater/DecimaterT.hh>
 #include <OpenMesh/Tools/Decimater/ModBaseT.hh>
 #include <OpenMesh/Tools/Decimater/ModNormalDeviationT.hh>
@@ -20,6 +19,7 @@
 #include "guidefield/core/error.h"
 #include "guidefield/core/units.h"
 #include "internal/check.h"
+#include "internal/openmesh_quiet.h"
 #include "internal/statistics.h"
 
 namespace gf {
@@ -134,21 +134,17 @@ Mesh SimplifyForField(const Scene& scene, const SimplifyOptions& options, Simpli
   handles.reserve(mesh.VertexCount());
   for (const glm::vec3& v : mesh.Vertices()) handles.push_back(om.add_vertex(OMesh::Point(v.x, v.y, v.z)));
   // A face OpenMesh cannot add (it would make an edge non-manifold) is kept
-  // as it is, outside the decimation. OpenMesh says so on its error stream,
-  // which a library must not: silenced meanwhile.
+  // as it is, outside the decimation.
+  const QuietOpenMesh quiet;
   std::vector<glm::uvec3> kept_as_is;
-  const bool errors_were_shown = ::omerr().is_enabled();
-  ::omerr().disable();
   for (const glm::uvec3& t : mesh.Triangles()) {
     if (!om.add_face(handles[t[0]], handles[t[1]], handles[t[2]]).is_valid()) kept_as_is.push_back(t);
   }
-  if (errors_were_shown) ::omerr().enable();
 
   const SceneSettings& settings = scene.Settings();
   const FootprintBound bound{settings.bounds, settings.eye_height_m, CentralPixelAngle(settings.view),
                              options.footprint_fraction, options.min_error_m};
-  // The normal modules need face normals (and say so on OpenMesh's error
-  // stream if they must compute them).
+  // The normal modules need face normals (else they compute them, saying so).
   om.request_face_normals();
   om.update_face_normals();
   {

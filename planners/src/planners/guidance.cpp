@@ -55,7 +55,7 @@ GuidanceOptions GuidanceOptions::Paper() {
 }
 
 double FieldScaledAlpha(const FieldSource& field, const std::vector<Pose>& poses, const GuidanceOptions& options,
-                        double typical_correction_mps) {
+                        double typical_correction_mps, std::size_t* sloped_poses) {
   if (poses.empty()) throw InputError("field-scaled alpha: no poses to sample the field at");
   if (!(typical_correction_mps > 0.0) || !std::isfinite(typical_correction_mps)) {
     throw InputError("field-scaled alpha: the typical correction must be a finite number > 0");
@@ -64,13 +64,13 @@ double FieldScaledAlpha(const FieldSource& field, const std::vector<Pose>& poses
   strength.reserve(poses.size());
   for (const Pose& pose : poses) {
     const FieldGradient g = field.Gradient(pose);
-    strength.push_back(std::fabs(g.phi) *
-                       std::hypot(options.gain_x * g.gradient.d_dx, options.gain_y * g.gradient.d_dy));
+    const double s = std::fabs(g.phi) * std::hypot(options.gain_x * g.gradient.d_dx, options.gain_y * g.gradient.d_dy);
+    if (s > 0.0) strength.push_back(s);
   }
+  if (sloped_poses) *sloped_poses = strength.size();
+  if (strength.empty()) return options.alpha;
   std::sort(strength.begin(), strength.end());
-  const double median = strength[strength.size() / 2];
-  if (!(median > 0.0)) return options.alpha;
-  return typical_correction_mps / median;
+  return typical_correction_mps / strength[strength.size() / 2];
 }
 
 GreedyGuidance::GreedyGuidance(const FieldSource& field, const GuidanceOptions& options)

@@ -45,10 +45,16 @@ struct GuidanceOptions {
 // |(G_x ∂Φ/∂x, G_y ∂Φ/∂y)|). A gain scaled to the field, so that the same
 // default suits a scene whose Φ is near 0 on the cameras (omnidirectional)
 // and one where it never is (pinhole: pixels outside every photo count
-// C_invisible). Returns `options.alpha` if that median is 0 (a flat field).
-// Throws InputError for no poses or a typical correction that is not > 0.
+// C_invisible). The median is over the poses where that correction is not
+// 0: a pose whose view sees nothing, or a flat stretch, says nothing about
+// the field's scale, and where more than half are such (an object scanned
+// from one side, seen from the other) they would make the median 0. Returns
+// `options.alpha` if the correction is 0 at every pose (a flat field). If
+// `sloped_poses` is given it receives the number of poses the median was
+// taken over. Throws InputError for no poses or a typical correction that is
+// not > 0.
 double FieldScaledAlpha(const FieldSource& field, const std::vector<Pose>& poses, const GuidanceOptions& options,
-                        double typical_correction_mps);
+                        double typical_correction_mps, std::size_t* sloped_poses = nullptr);
 
 class GreedyGuidance final : public Planner {
  public:
