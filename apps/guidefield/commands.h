@@ -158,6 +158,7 @@ struct RenderArgs {
   int width = 0, height = 0; // 0: the scene's view (or the camera's image)
   std::string out_path;
   bool with_truth = false;   // also the true view and the error heatmap
+  bool rescaled_photos = false;  // photos resized after reconstruction (same aspect ratio)
   int threads = 0;
 };
 int RunRender(const RenderArgs& args);

@@ -146,6 +146,8 @@ int main(int argc, char** argv) {
   render->add_option("--height", render_args.height, "image height in pixels");
   render->add_option("--out", render_args.out_path, "PNG to write (unseen pixels magenta)")->required();
   render->add_flag("--with-truth", render_args.with_truth, "also the true view (_truth.png) and the error heatmap (_error.png)");
+  render->add_flag("--rescaled-photos", render_args.rescaled_photos,
+                   "the photos were resized after reconstruction: accept any size of the cameras' aspect ratio (within 1 %)");
   render->add_option("--threads", render_args.threads, "worker threads (0 = all cores)")->check(CLI::Range(0, 1024));
 
   gf::cli::TruthArgs truth_args;

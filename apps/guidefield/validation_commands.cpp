@@ -26,6 +26,21 @@
 namespace gf::cli {
 namespace {
 
+// The scene's photos; a size that disagrees with the cameras' is refused
+// unless `rescaled` (the photos were resized after reconstruction), and the
+// refusal says so.
+std::vector<Photo> LoadPhotos(const Scene& scene, bool rescaled) {
+  try {
+    return LoadScenePhotos(scene, rescaled ? PhotoSize::kRescaled : PhotoSize::kExact);
+  } catch (const InputError& e) {
+    const std::string message = e.what();
+    if (!rescaled && message.find(" pixels but camera ") != std::string::npos) {
+      throw InputError(message + " (if the photos were resized after reconstruction, give --rescaled-photos)");
+    }
+    throw;
+  }
+}
+
 namespace fs = std::filesystem;
 
 // "name.png" → "name_suffix.png".
@@ -138,7 +153,7 @@ int RunRender(const RenderArgs& args) {
   }
   const std::optional<TruthScene> truth =
       args.with_truth ? std::optional<TruthScene>(LoadTruth(TruthPathOf(scene, ""))) : std::nullopt;
-  std::vector<Photo> photos = LoadScenePhotos(scene);
+  std::vector<Photo> photos = LoadPhotos(scene, args.rescaled_photos);
 
   FieldOptions options = FieldOptions::FromScene(scene);
   options.view = view;
@@ -146,7 +161,8 @@ int RunRender(const RenderArgs& args) {
   const CameraRays rays = MakeCameraRays(camera, view.width, view.height, pose ? "--pose" : "--camera");
   const FieldSample sample = field.EvaluateRays(rays);
   const int texture = ChooseTexture(args.texture, sample, scene.Cameras().size());
-  const TextureRenderer renderer(scene, field.GetRaycaster(), std::move(photos));
+  const TextureRenderer renderer(scene, field.GetRaycaster(), std::move(photos),
+                                 args.rescaled_photos ? PhotoSize::kRescaled : PhotoSize::kExact);
   const RenderedView rendered = renderer.Render(rays, texture);
   rendered.ToImage().WritePng(args.out_path);
   std::printf("wrote %s: %dx%d, texture %d (%s), Phi_c = %.4f (%s), argmin %d, nearest %d, coverage %.3f\n",
@@ -251,21 +267,11 @@ int RunRephoto(const RephotoArgs& args) {
   }
   settings.photo_directory = args.images_dir;
   const Scene scene(std::move(mesh), std::move(cameras), settings, args.colmap_dir);
-  const PhotoSize photo_size = args.rescaled_photos ? PhotoSize::kRescaled : PhotoSize::kExact;
-  std::vector<Photo> photos;
-  try {
-    photos = LoadScenePhotos(scene, photo_size);  // names a missing photo, a size that disagrees
-  } catch (const InputError& e) {
-    const std::string message = e.what();
-    if (!args.rescaled_photos && message.find(" pixels but camera ") != std::string::npos) {
-      throw InputError(message + " (if the photos were resized after reconstruction, give --rescaled-photos)");
-    }
-    throw;
-  }
+  std::vector<Photo> photos = LoadPhotos(scene, args.rescaled_photos);
 
   TruthOptions options;
   options.min_coverage = args.min_coverage;
-  options.photo_size = photo_size;
+  options.photo_size = args.rescaled_photos ? PhotoSize::kRescaled : PhotoSize::kExact;
   ForFlag("--min-coverage", [&] { options.Validate("rephoto"); });
   const TruthJudge judge(scene, std::move(photos), nullptr, options);
   const std::size_t count = scene.Cameras().size();
