@@ -11,6 +11,7 @@
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <limits>
 #include <memory>
 #include <stdexcept>
@@ -30,8 +31,15 @@
 
 namespace {
 
+// The reference scene, or the scene file GF_BENCH_SCENE names (how
+// docs/performance.md times the large town).
+gf::Scene BenchScene() {
+  const char* path = std::getenv("GF_BENCH_SCENE");
+  return path && *path ? gf::Scene::Load(path) : gf::MakeBathhouse();
+}
+
 struct Fixture {
-  gf::Scene scene = gf::MakeBathhouse();
+  gf::Scene scene = BenchScene();
   std::unique_ptr<gf::FieldEvaluator> field;
   std::unique_ptr<gf::Raycaster> robust_raycaster;  // the view cast with the robust flag
   std::vector<gf::Pose> poses;

@@ -10,24 +10,29 @@
 
 namespace gf::cli {
 
-Pose ParsePose(const std::string& text, const std::string& argument) {
-  double values[3];
-  std::size_t count = 0;
-  bool valid = true;
+std::optional<std::vector<double>> ParseNumbers(const std::string& text, std::size_t count) {
+  std::vector<double> values;
   std::size_t begin = 0;
   for (;;) {
     const std::size_t comma = text.find(',', begin);
     const std::size_t length = comma == std::string::npos ? std::string::npos : comma - begin;
     const std::string_view item = TrimBlanks(std::string_view(text).substr(begin, length));
-    valid = valid && count < 3 && ParseDouble(item, &values[count]) == NumberStatus::kOk;
-    ++count;
+    double value = 0.0;
+    if (values.size() == count || ParseDouble(item, &value) != NumberStatus::kOk) return std::nullopt;
+    values.push_back(value);
     if (comma == std::string::npos) break;
     begin = comma + 1;
   }
-  if (!valid || count != 3) {
+  if (values.size() != count) return std::nullopt;
+  return values;
+}
+
+Pose ParsePose(const std::string& text, const std::string& argument) {
+  const std::optional<std::vector<double>> values = ParseNumbers(text, 3);
+  if (!values) {
     throw InputError(argument + ": '" + text + "' is not X,Y,THETA (three finite numbers: metres, metres, degrees)");
   }
-  return {values[0], values[1], values[2]};
+  return {(*values)[0], (*values)[1], (*values)[2]};
 }
 
 std::optional<int> ParseIndex(const std::string& text, std::size_t count) {

@@ -4,6 +4,7 @@
 #include <cstddef>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "guidefield/core/error.h"
 #include "guidefield/core/pose.h"
@@ -21,6 +22,10 @@ auto ForFlag(const std::string& flag, Call&& call) -> decltype(call()) {
     throw InputError(flag + ": " + e.what());
   }
 }
+
+// Exactly `count` comma-separated finite numbers in the number grammar of
+// docs/scenes.md, blanks around each ignored; nothing otherwise.
+std::optional<std::vector<double>> ParseNumbers(const std::string& text, std::size_t count);
 
 // Parses "X,Y,THETA" (metres, metres, degrees): exactly three finite numbers
 // in the number grammar of docs/scenes.md, blanks around each ignored.

@@ -197,6 +197,7 @@ struct ImportArgs {
   double scale = 0.0;            // metres per unit; 0: from the camera height, else 1
   double camera_height_m = 0.0;  // the photos were taken this high above the floor
   double eye_height_m = 0.0;     // 0: the cameras' height
+  std::string bounds;            // "XMIN,YMIN,XMAX,YMAX" in the scene's frame; empty: from the cameras
   std::string out_dir;
 };
 int RunImport(const ImportArgs& args);

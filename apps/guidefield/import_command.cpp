@@ -43,7 +43,12 @@ int RunImport(const ImportArgs& args) {
   options.scale = args.scale;
   options.camera_height_m = args.camera_height_m;
   options.eye_height_m = args.eye_height_m;
-  ForFlag("--up/--scale/--camera-height/--eye-height", [&] { options.Validate("import"); });
+  if (!args.bounds.empty()) {
+    const std::optional<std::vector<double>> b = ParseNumbers(args.bounds, 4);
+    if (!b) throw InputError("--bounds: '" + args.bounds + "' is not XMIN,YMIN,XMAX,YMAX (four finite numbers, metres)");
+    options.bounds = Bounds{(*b)[0], (*b)[1], (*b)[2], (*b)[3]};
+  }
+  ForFlag("--up/--scale/--camera-height/--eye-height/--bounds", [&] { options.Validate("import"); });
   RequireWritable(args.out_dir + "/scene.json", "--out");
 
   // Metashape's cameras come in the chunk's world frame (georeferenced when
@@ -65,9 +70,8 @@ int RunImport(const ImportArgs& args) {
   std::printf("scale       %.6g m per unit: %s\n", report.scale, report.scale_reason.c_str());
   std::printf("cameras     %zu, %.3f m above the floor on average\n", scene.Cameras().size(), report.camera_height_m);
   std::printf("eye height  %.3f m: %s\n", report.eye_height_m, report.eye_reason.c_str());
-  std::printf("bounds      [%.2f, %.2f] x [%.2f, %.2f] m: where the photos were taken, widened by 0.5 m, "
-              "clipped to the mesh\n",
-              report.bounds.xmin, report.bounds.xmax, report.bounds.ymin, report.bounds.ymax);
+  std::printf("bounds      [%.2f, %.2f] x [%.2f, %.2f] m: %s\n", report.bounds.xmin, report.bounds.xmax,
+              report.bounds.ymin, report.bounds.ymax, report.bounds_reason.c_str());
   std::printf("wrote %s/scene.json (%zu faces; the choices above are in its \"import\")\n", args.out_dir.c_str(),
               scene.GetMesh().FaceCount());
   return 0;

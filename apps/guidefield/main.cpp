@@ -122,6 +122,7 @@ int main(int argc, char** argv) {
   import->add_option("--scale", import_args.scale, "metres per model unit");
   import->add_option("--camera-height", import_args.camera_height_m, "the photos were taken this many metres above the floor (sets the scale)");
   import->add_option("--eye-height", import_args.eye_height_m, "the visitor's eye height, metres (default: the cameras')");
+  import->add_option("--bounds", import_args.bounds, "the walkable box XMIN,YMIN,XMAX,YMAX in the scene's frame, metres (default: where the photos were taken, clipped to the mesh)");
   import->add_option("--out", import_args.out_dir, "folder for scene.json, mesh.ply, cameras.json")->required();
 
   gf::cli::SimplifyArgs simplify_args;

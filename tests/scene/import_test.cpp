@@ -139,5 +139,29 @@ TEST(Import, RefusesWhatItCannotTell) {
   EXPECT_NE(test::InputErrorMessage("import", [&] { both.Validate("import"); }).find("not both"), std::string::npos);
 }
 
+TEST(Import, GivenBoundsAreUsedAsGivenAndChecked) {
+  const Known known = MakeKnown();
+  ImportOptions options;
+  options.scale = 1.0 / kUnitsPerMetre;
+  options.bounds = Bounds{0.5, 1.0, 3.0, 2.5};
+  ImportReport report;
+  const Scene scene = ImportReconstruction(known.model_mesh, known.model_cameras, options, SceneSettings{}, "model", &report);
+  EXPECT_EQ(scene.Settings().bounds.xmin, 0.5);
+  EXPECT_EQ(scene.Settings().bounds.ymin, 1.0);
+  EXPECT_EQ(scene.Settings().bounds.xmax, 3.0);
+  EXPECT_EQ(scene.Settings().bounds.ymax, 2.5);
+  EXPECT_EQ(report.bounds_reason, "given");
+  ImportOptions chosen;
+  chosen.scale = 1.0 / kUnitsPerMetre;
+  ImportReconstruction(known.model_mesh, known.model_cameras, chosen, SceneSettings{}, "model", &report);
+  EXPECT_EQ(report.bounds_reason, "where the photos were taken, widened by 0.50 m, clipped to the mesh");
+
+  for (const Bounds& bad : {Bounds{1.0, 0.0, 1.0, 2.0}, Bounds{0.0, 2.0, 1.0, 1.0}, Bounds{0.0, 0.0, INFINITY, 1.0}}) {
+    ImportOptions refused;
+    refused.bounds = bad;
+    EXPECT_NE(test::InputErrorMessage("import", [&] { refused.Validate("import"); }).find("bounds"), std::string::npos);
+  }
+}
+
 }  // namespace
 }  // namespace gf

@@ -65,6 +65,13 @@ void ImportOptions::Validate(const std::string& context) const {
   if (scale > 0.0 && camera_height_m > 0.0) {
     throw InputError(context + ": give the scale or the camera height, not both");
   }
+  if (bounds) {
+    const Bounds& b = *bounds;
+    if (!(std::isfinite(b.xmin) && std::isfinite(b.ymin) && std::isfinite(b.xmax) && std::isfinite(b.ymax)) ||
+        !(b.xmin < b.xmax && b.ymin < b.ymax)) {
+      throw InputError(context + ": bounds must be four finite numbers with xmin < xmax and ymin < ymax");
+    }
+  }
 }
 
 Scene ImportReconstruction(Mesh mesh, std::vector<Camera> cameras, const ImportOptions& options,
@@ -213,8 +220,15 @@ Scene ImportReconstruction(Mesh mesh, std::vector<Camera> cameras, const ImportO
   const double m = std::max(options.bounds_margin_m, 1e-3);
   b = {std::max(b.xmin - m, aligned.BoundsMin().x), std::max(b.ymin - m, aligned.BoundsMin().y),
        std::min(b.xmax + m, aligned.BoundsMax().x), std::min(b.ymax + m, aligned.BoundsMax().y)};
-  if (!(b.xmin < b.xmax && b.ymin < b.ymax)) {
-    throw InputError(source + ": the cameras are outside the mesh's extent on the floor; nothing is walkable");
+  char margin[32];
+  std::snprintf(margin, sizeof margin, "%.2f", m);
+  r.bounds_reason = std::string("where the photos were taken, widened by ") + margin + " m, clipped to the mesh";
+  if (options.bounds) {
+    b = *options.bounds;
+    r.bounds_reason = "given";
+  } else if (!(b.xmin < b.xmax && b.ymin < b.ymax)) {
+    throw InputError(source + ": the cameras are outside the mesh's extent on the floor; nothing is walkable "
+                              "(give the walkable box)");
   }
   r.bounds = b;
 
@@ -237,7 +251,7 @@ std::string ImportReportJson(const ImportReport& r) {
   j["camera_height_m"] = r.camera_height_m;
   j["eye_height_m"] = r.eye_height_m;
   j["eye_height_reason"] = r.eye_reason;
-  j["bounds_reason"] = "where the photos were taken, widened and clipped to the mesh";
+  j["bounds_reason"] = r.bounds_reason;
   nlohmann::ordered_json rows = nlohmann::ordered_json::array();
   for (int row = 0; row < 3; ++row) rows.push_back({r.rotation[0][row], r.rotation[1][row], r.rotation[2][row]});
   j["transform"] = {{"formula", "x_scene = metres_per_unit * rotation * (x_model - origin)"},

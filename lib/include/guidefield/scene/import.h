@@ -33,9 +33,13 @@ struct ImportOptions {
   // The walkable box is where the photos were taken, widened by this on each
   // side and clipped to the mesh's extent, metres.
   double bounds_margin_m = 0.5;
+  // The walkable box in the scene's frame (metres, after alignment), used as
+  // given; nullopt: from the cameras as above.
+  std::optional<Bounds> bounds;
 
   // Throws InputError naming `context` for a negative or non-finite value,
-  // a zero up vector, or both scale and camera_height_m.
+  // a zero up vector, both scale and camera_height_m, or given bounds that
+  // are not finite with min < max.
   void Validate(const std::string& context) const;
 };
 
@@ -52,6 +56,7 @@ struct ImportReport {
   double camera_height_m = 0.0;     // the cameras' mean height above the floor, metres
   double eye_height_m = 1.5;
   std::string eye_reason;
+  std::string bounds_reason;
   Bounds bounds;                    // metres, scene frame
   // x_scene = scale · rotation · (x_model − origin): up → +z, the walls
   // along x and y, the floor → z = 0, origin on the floor below the cameras'
