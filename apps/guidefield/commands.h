@@ -208,6 +208,7 @@ struct SimplifyArgs {
   std::string scene_path;
   double pixels = 0.5;             // error bound, in pixel footprints
   double normal_deviation_deg = 10.0;
+  double max_edge_pixels = 16.0;   // 0: unbounded
   int check_poses = 32;            // seeded walkable poses compared (0: none)
   std::uint64_t seed = 1;
   std::string out_dir;

@@ -131,6 +131,7 @@ int main(int argc, char** argv) {
   simplify->add_option("--scene", simplify_args.scene_path, "scene.json")->required();
   simplify->add_option("--pixels", simplify_args.pixels, "largest geometric error, in pixel footprints at the nearest eye position")->capture_default_str();
   simplify->add_option("--normal-deg", simplify_args.normal_deviation_deg, "largest turn of a face normal, degrees")->capture_default_str();
+  simplify->add_option("--max-edge", simplify_args.max_edge_pixels, "longest edge, in pixel footprints at its midpoint (0: unbounded)")->capture_default_str();
   simplify->add_option("--check-poses", simplify_args.check_poses, "seeded walkable poses at which Phi is compared (0: none)")->check(CLI::Range(0, 100000))->capture_default_str();
   simplify->add_option("--seed", simplify_args.seed, "seed of the compared poses")->capture_default_str();
   simplify->add_option("--threads", simplify_args.threads, "worker threads (0 = all cores)")->check(CLI::Range(0, 1024));

@@ -28,7 +28,8 @@ int RunSimplify(const SimplifyArgs& args) {
   SimplifyOptions options;
   options.footprint_fraction = args.pixels;
   options.max_normal_deviation_deg = args.normal_deviation_deg;
-  ForFlag("--pixels/--normal-deg", [&] { options.Validate("simplify"); });
+  options.max_edge_pixels = args.max_edge_pixels;
+  ForFlag("--pixels/--normal-deg/--max-edge", [&] { options.Validate("simplify"); });
   RequireWritable(args.out_dir + "/scene.json", "--out");
   const auto threads = LimitThreads(args.threads);
   const Scene original = LoadScene(args.scene_path);

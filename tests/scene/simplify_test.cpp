@@ -68,7 +68,9 @@ TEST(SimplifyForField, CentralPixelAngleIsTheCentralPixelsWidth) {
 TEST(SimplifyForField, AFlatFloorBecomesAFewFacesWithItsOutlineKept) {
   const Scene scene = HeightField(60, [](double, double) { return 0.0; });
   SimplifyReport report;
-  const Mesh simplified = SimplifyForField(scene, SimplifyOptions(), &report);
+  SimplifyOptions unbounded_edges;
+  unbounded_edges.max_edge_pixels = 0.0;
+  const Mesh simplified = SimplifyForField(scene, unbounded_edges, &report);
   EXPECT_EQ(report.faces_before, 7200u);
   EXPECT_EQ(report.faces_after, simplified.FaceCount());
   EXPECT_LE(simplified.FaceCount(), 50u);
@@ -104,7 +106,35 @@ TEST(SimplifyForField, DetailAboveTheFootprintStaysAndDetailBelowItGoes) {
   EXPECT_LE(worst, bound_m);
 
   const Scene low = HeightField(60, bump(0.0005));
-  EXPECT_LE(SimplifyForField(low, SimplifyOptions()).FaceCount(), 50u);
+  SimplifyOptions unbounded_edges;
+  unbounded_edges.max_edge_pixels = 0.0;
+  EXPECT_LE(SimplifyForField(low, unbounded_edges).FaceCount(), 50u);
+}
+
+TEST(SimplifyForField, EdgesStayWithinTheirBoundInPixelFootprints) {
+  const Scene scene = HeightField(60, [](double, double) { return 0.0; });
+  SimplifyOptions options;
+  options.max_edge_pixels = 8.0;
+  const Mesh bounded = SimplifyForField(scene, options);
+  SimplifyOptions unbounded_edges;
+  unbounded_edges.max_edge_pixels = 0.0;
+  EXPECT_GT(bounded.FaceCount(), SimplifyForField(scene, unbounded_edges).FaceCount());
+  const double pixel = CentralPixelAngle(ViewSettings());
+  // The distance from a point to the nearest eye position: the box
+  // [2, 8]² at 1.5 m, by its definition.
+  const auto eye_distance = [](const glm::dvec3& p) {
+    const double dx = std::max({2.0 - p.x, 0.0, p.x - 8.0}), dy = std::max({2.0 - p.y, 0.0, p.y - 8.0});
+    return std::sqrt(dx * dx + dy * dy + (p.z - 1.5) * (p.z - 1.5));
+  };
+  for (const glm::uvec3& t : bounded.Triangles()) {
+    for (int c = 0; c < 3; ++c) {
+      const glm::dvec3 a(bounded.Vertices()[t[c]]), b(bounded.Vertices()[t[(c + 1) % 3]]);
+      // Edges of the original grid (1/6 m) are never collapsed into longer
+      // ones beyond the bound; those already longer stay as they were.
+      const double allowed = std::max(8.0 * pixel * eye_distance(0.5 * (a + b)), 10.0 / 60.0 * std::sqrt(2.0));
+      EXPECT_LE(glm::length(a - b), allowed * (1 + 1e-5));
+    }
+  }
 }
 
 TEST(SimplifyForField, OptionsOutOfRangeAreRefused) {
@@ -114,6 +144,9 @@ TEST(SimplifyForField, OptionsOutOfRangeAreRefused) {
   EXPECT_THROW(SimplifyForField(scene, options), InputError);
   options = SimplifyOptions();
   options.max_normal_deviation_deg = std::nan("");
+  EXPECT_THROW(SimplifyForField(scene, options), InputError);
+  options = SimplifyOptions();
+  options.max_edge_pixels = 0.5;  // 0 (unbounded) or at least a pixel
   EXPECT_THROW(SimplifyForField(scene, options), InputError);
 }
 

@@ -33,11 +33,20 @@ using Quadric = OpenMesh::Geometry::QuadricT<double>;
 struct FootprintBound {
   Bounds bounds;
   double eye_z_m, pixel_angle_rad, fraction, min_error_m;
-  double operator()(const OMesh::Point& p) const {
+  double max_edge_pixels;  // 0: edges unbounded
+  // Metres from p to the nearest eye position.
+  double EyeDistance(const OMesh::Point& p) const {
     const double dx = std::max({bounds.xmin - p[0], 0.0, p[0] - bounds.xmax});
     const double dy = std::max({bounds.ymin - p[1], 0.0, p[1] - bounds.ymax});
     const double dz = p[2] - eye_z_m;
-    return std::max(min_error_m, fraction * pixel_angle_rad * std::sqrt(dx * dx + dy * dy + dz * dz));
+    return std::sqrt(dx * dx + dy * dy + dz * dz);
+  }
+  double operator()(const OMesh::Point& p) const {
+    return std::max(min_error_m, fraction * pixel_angle_rad * EyeDistance(p));
+  }
+  // The longest edge allowed with its midpoint at `midpoint`, metres.
+  double MaxEdge(const OMesh::Point& midpoint) const {
+    return std::max(min_error_m, max_edge_pixels * pixel_angle_rad * EyeDistance(midpoint));
   }
 };
 
@@ -93,6 +102,16 @@ class ModFootprintQuadricT : public OpenMesh::Decimater::ModBaseT<MeshT> {
     const double error2 = std::max(q(OpenMesh::vector_cast<OpenMesh::Vec3d>(ci.p1)), 0.0);
     const double bound = bound_(ci.p1);
     const double relative = error2 / (bound * bound);
+    if (relative > 1.0) return float(Base::ILLEGAL_COLLAPSE);
+    // The new edges (v0's neighbours to the kept vertex) within their bound.
+    if (bound_.max_edge_pixels > 0.0) {
+      for (const auto neighbour : Base::mesh().vv_range(ci.v0)) {
+        if (neighbour == ci.v1) continue;
+        const OMesh::Point& far_end = Base::mesh().point(neighbour);
+        const double length = (far_end - ci.p1).norm();
+        if (length > bound_.MaxEdge(0.5f * (far_end + ci.p1))) return float(Base::ILLEGAL_COLLAPSE);
+      }
+    }
     return relative <= 1.0 ? static_cast<float>(relative) : float(Base::ILLEGAL_COLLAPSE);
   }
 
@@ -113,6 +132,9 @@ void SimplifyOptions::Validate(const std::string& context) const {
   }
   if (!(max_normal_deviation_deg > 0.0 && max_normal_deviation_deg <= 90.0)) {
     throw InputError(context + ": normal deviation must be in (0, 90] degrees");
+  }
+  if (!(max_edge_pixels == 0.0 || (max_edge_pixels >= 1.0 && max_edge_pixels <= 1e4))) {
+    throw InputError(context + ": longest edge must be 0 (unbounded) or in [1, 10000] pixels");
   }
   if (!(min_error_m > 0.0 && min_error_m <= 1.0)) {
     throw InputError(context + ": smallest error bound must be in (0, 1] m");
@@ -142,8 +164,8 @@ Mesh SimplifyForField(const Scene& scene, const SimplifyOptions& options, Simpli
   }
 
   const SceneSettings& settings = scene.Settings();
-  const FootprintBound bound{settings.bounds, settings.eye_height_m, CentralPixelAngle(settings.view),
-                             options.footprint_fraction, options.min_error_m};
+  const FootprintBound bound{settings.bounds,          settings.eye_height_m, CentralPixelAngle(settings.view),
+                             options.footprint_fraction, options.min_error_m, options.max_edge_pixels};
   // The normal modules need face normals (else they compute them, saying so).
   om.request_face_normals();
   om.update_face_normals();
@@ -214,6 +236,7 @@ std::string SimplificationJson(const SimplifyOptions& options, const SimplifyRep
   j["footprint_fraction"] = options.footprint_fraction;
   j["max_normal_deviation_deg"] = options.max_normal_deviation_deg;
   j["min_error_m"] = options.min_error_m;
+  j["max_edge_pixels"] = options.max_edge_pixels;
   j["pixel_angle_rad"] = report.pixel_angle_rad;
   j["faces_before"] = report.faces_before;
   j["faces_after"] = report.faces_after;
