@@ -1,5 +1,7 @@
 #include "cli_util.h"
 
+#include "guidefield/core/units.h"
+
 #include <algorithm>
 #include <cstdint>
 #include <limits>
@@ -31,6 +33,11 @@ Pose ParsePose(const std::string& text, const std::string& argument) {
   const std::optional<std::vector<double>> values = ParseNumbers(text, 3);
   if (!values) {
     throw InputError(argument + ": '" + text + "' is not X,Y,THETA (three finite numbers: metres, metres, degrees)");
+  }
+  for (double v : *values) {
+    if (!WithinCoordinateLimit(v)) {
+      throw InputError(argument + ": '" + text + "' is beyond 1e6 (the coordinate limit, metres and degrees)");
+    }
   }
   return {(*values)[0], (*values)[1], (*values)[2]};
 }

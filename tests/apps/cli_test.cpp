@@ -141,6 +141,18 @@ TEST_F(Cli, SceneCommandWroteTheThreeFiles) {
   EXPECT_EQ(json::parse(test::ReadFile(scene_dir_ + "/bathhouse/cameras.json")).at("cameras").size(), 44u);
 }
 
+TEST_F(Cli, PosesBeyondTheCoordinateLimitAreRefusedNotCast) {
+  // 1.9e18 is finite but beyond what Embree casts from (Debian's build
+  // aborts, exit 134): one line, exit 1.
+  const std::string dir = test::ScratchDir();
+  for (const char* pose : {"1.9e18,3,0", "3,-2e6,0", "3,3,1e19"}) {
+    const Result r = RunCli(dir, "eval --scene " + Quote(scene_path_) + " --pose " + pose);
+    EXPECT_CLEAN_FAILURE(r);
+    EXPECT_EQ(r.code, 1) << pose;
+    EXPECT_NE(r.err.find("coordinate limit"), std::string::npos) << r.err;
+  }
+}
+
 TEST_F(Cli, EvalJsonIsConsistent) {
   const std::string dir = test::ScratchDir();
   const json j = Eval(dir, "--pose 3,3,0");

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <limits>
 #include <optional>
 #include <vector>
 
@@ -283,6 +284,45 @@ TEST(RaycasterCastView, DepthsAreTheForwardDistanceToTheHit) {
   const ViewFrame away = MakeViewFrame({0, 0, 180}, 0.0, View(8, 8, 70));
   rc.CastView(away, ids.data(), depths.data());
   for (int p = 0; p < 64; ++p) EXPECT_TRUE(std::isinf(depths[p]) && depths[p] > 0) << "pixel " << p;
+}
+
+TEST(RaycasterGuard, RaysEmbreeWouldAbortOnHitNothingAndOccludeNothing) {
+  // Debian's Embree aborts the process on such rays; here they must come
+  // back as misses (the test would die otherwise).
+  const Raycaster rc(BigWall());
+  const double nan = std::nan("");
+  const double huge = 1.9e18;
+  for (const glm::dvec3& origin : {glm::dvec3(huge, 0, 0), glm::dvec3(0, nan, 0), glm::dvec3(0, 0, -1e19)}) {
+    EXPECT_EQ(rc.Intersect(origin, {1, 0, 0}).face, kNoHit);
+    EXPECT_FALSE(rc.Occluded(origin, {1, 0, 0}, 10.0));
+  }
+  EXPECT_EQ(rc.Intersect({0, 0, 0}, {1, nan, 0}).face, kNoHit);
+  EXPECT_EQ(rc.Intersect({0, 0, 0}, {1, 0, 0}, nan).face, kNoHit);
+  EXPECT_FALSE(rc.Occluded({0, 0, 0}, {1, 0, 0}, nan));
+  // A packet: lane 0 is a good ray (the wall is 2 m away), the others are not.
+  glm::dvec3 origins[16], directions[16];
+  double distances[16];
+  int valid[16];
+  std::uint8_t occluded[16];
+  for (int lane = 0; lane < 16; ++lane) {
+    origins[lane] = lane % 3 == 1 ? glm::dvec3(huge, 0, 0) : glm::dvec3(0.0);
+    directions[lane] = lane % 3 == 2 ? glm::dvec3(nan, 0, 0) : glm::dvec3(1, 0, 0);
+    distances[lane] = lane == 0 ? 10.0 : (lane % 3 == 0 ? nan : 10.0);
+    valid[lane] = 1;
+  }
+  rc.Occluded16(origins, directions, distances, valid, occluded);
+  EXPECT_EQ(occluded[0], 1);
+  for (int lane = 1; lane < 16; ++lane) EXPECT_EQ(occluded[lane], 0) << lane;
+  // A view from beyond the guard: every pixel a miss.
+  ViewFrame frame = MakeViewFrame(Pose{0, 0, 0}, 0.0, View(8, 4, 90));
+  frame.eye.x = huge;
+  std::vector<std::uint32_t> ids(8 * 4, 0u);
+  std::vector<float> depths(8 * 4, 0.0f);
+  rc.CastView(frame, ids.data(), depths.data());
+  for (std::size_t p = 0; p < ids.size(); ++p) {
+    EXPECT_EQ(ids[p], kNoHit);
+    EXPECT_EQ(depths[p], std::numeric_limits<float>::infinity());
+  }
 }
 
 }  // namespace gf

@@ -61,6 +61,14 @@ TEST(MeshLoad, ANonManifoldEdgeIsReadWithoutOpenMeshPrintingAnything) {
   EXPECT_EQ(mesh.FaceCount(), 3u);
 }
 
+TEST(MeshLoad, AVertexBeyondTheCoordinateLimitIsRefused) {
+  EXPECT_CONTAINS(test::InputErrorMessage("far", [] {
+                    Mesh::FromTriangles({{0, 0, 0}, {1, 0, 0}, {0, 1.9e18f, 0}}, {{0, 1, 2}}, "far");
+                  }),
+                  "vertex 2 has a non-finite coordinate or one beyond 1e6 m");
+  EXPECT_EQ(Mesh::FromTriangles({{0, 0, 0}, {1e6f, 0, 0}, {0, 1, 0}}, {{0, 1, 2}}, "at the limit").FaceCount(), 1u);
+}
+
 TEST(MeshLoad, ClockwiseWindingFlipsTheNormal) {
   // The same three points listed a, c, b: seen from +z they run clockwise,
   // so the front is −z.

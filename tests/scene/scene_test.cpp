@@ -69,6 +69,24 @@ TEST(SceneLoad, GivesTheSettingsWritten) {
   EXPECT_EQ(scene.Cameras()[1].model, CameraModel::kOmnidirectional);
 }
 
+TEST(SceneLoad, NumbersBeyondTheCoordinateLimitAreRefusedNamingTheKey) {
+  // Finite numbers that every finiteness check accepts, but that would make
+  // Embree's rays invalid (issue 13): refused at 1e6 m (core/units.h).
+  const std::string dir = SceneFolder();
+  EXPECT_CONTAINS(test::InputErrorMessage(dir, [&] { Scene::Load(WriteScene(dir, R"(, "eye_height": -1.9e18)", "e.json")); }),
+                  "eye_height is not finite or beyond 1e6 m");
+  EXPECT_CONTAINS(
+      test::InputErrorMessage(dir, [&] { Scene::Load(WriteScene(dir, R"(, "bounds": [0, 0, 1e19, 1])", "b.json")); }),
+      "bounds are not finite or beyond 1e6 m");
+  test::WriteFile(dir, "far_cams.json", R"({"cameras": [{"name": "far", "position": [1.9e18, 0, 1.5]}]})");
+  EXPECT_CONTAINS(test::InputErrorMessage(dir, [&] {
+                    Scene::Load(test::WriteFile(dir, "c.json", R"({"mesh": "m.obj", "cameras": "far_cams.json"})"));
+                  }),
+                  "camera 0 has a non-finite position or one beyond 1e6 m");
+  // The limit itself is accepted.
+  EXPECT_NO_THROW(Scene::Load(WriteScene(dir, R"(, "eye_height": 1e6)", "limit.json")));
+}
+
 TEST(SceneLoad, DefaultsForMissingKeys) {
   const std::string dir = SceneFolder();
   const Scene scene = Scene::Load(WriteScene(dir, ""));

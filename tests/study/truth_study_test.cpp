@@ -87,7 +87,7 @@ TEST(TruthStudy, TrajectoryPosesAreReadByColumnName) {
   const std::string nan = test::WriteFile(dir, "nan.csv", "t,x,y,theta\n0,1,1,0\n1,nan,1,0\n");
   EXPECT_NE(test::InputErrorMessage(nan, [&] { ReadTrajectoryPoses(nan); }).find("nan.csv:3: x"), std::string::npos);
   const std::string huge = test::WriteFile(dir, "huge.csv", "t,x,y,theta\n0,1.9e18,1,0\n");
-  EXPECT_NE(test::InputErrorMessage(huge, [&] { ReadTrajectoryPoses(huge); }).find("1e9"), std::string::npos);
+  EXPECT_NE(test::InputErrorMessage(huge, [&] { ReadTrajectoryPoses(huge); }).find("huge.csv:2: x, y beyond 1e6 m"), std::string::npos);
   const std::string empty = test::WriteFile(dir, "empty.csv", "t,x,y,theta\n");
   EXPECT_NE(test::InputErrorMessage(empty, [&] { ReadTrajectoryPoses(empty); }).find("no rows"), std::string::npos);
 }

@@ -89,6 +89,20 @@ struct Raycaster::Impl {
 
 namespace {
 
+// The last guard before Embree (see the header): far inside Embree's own
+// limit, far beyond any geometry guidefield accepts.
+constexpr double kRayGuard = 1e15;
+bool Castable(double v) { return v >= -kRayGuard && v <= kRayGuard; }
+bool Castable(const glm::dvec3& v) { return Castable(v.x) && Castable(v.y) && Castable(v.z); }
+bool CastableFrame(const ViewFrame& frame) {
+  return Castable(frame.eye) && Castable(frame.forward) && Castable(frame.right) && Castable(frame.up) &&
+         Castable(frame.half_extent_x) && Castable(frame.half_extent_y);
+}
+
+}  // namespace
+
+namespace {
+
 // One committed scene of one triangle geometry over the shared buffers.
 RTCScene NewTriangleScene(RTCDevice device, RTCBuffer vertices, std::size_t vertex_count, RTCBuffer indices,
                           std::size_t triangle_count, RTCSceneFlags flags) {
@@ -161,13 +175,20 @@ void Raycaster::CastTileRows(const ViewFrame& frame, int first_tile_row, int end
                              std::uint32_t* face_ids, float* depths) const {
   static_assert(kTileSize == 4, "the packet is 4 × 4 rays");
   static_assert(kNoHit == RTC_INVALID_GEOMETRY_ID, "a lane Embree does not hit keeps primID = kNoHit");
+  const int width = frame.width, height = frame.height;
+  constexpr float kInf = std::numeric_limits<float>::infinity();
+  if (!CastableFrame(frame)) {
+    const std::size_t first = static_cast<std::size_t>(std::min(first_tile_row * kTileSize, height)) * width;
+    const std::size_t end = static_cast<std::size_t>(std::min(end_tile_row * kTileSize, height)) * width;
+    std::fill(face_ids + first, face_ids + end, kNoHit);
+    if (depths) std::fill(depths + first, depths + end, kInf);
+    return;
+  }
   SetTracingFloatMode();
   RTCIntersectContext context = CoherentContext();
   // rtcIntersect16 needs the packet and its valid mask 64-byte aligned.
   alignas(64) RTCRayHit16 packet;
   alignas(64) int valid[16];
-  const int width = frame.width, height = frame.height;
-  constexpr float kInf = std::numeric_limits<float>::infinity();
   // Embree writes only ray.tfar and the hit fields, and only for lanes that
   // hit something: the rest of the ray is set once for all tiles.
   SetPacketOrigin(packet, frame.eye);
@@ -248,7 +269,8 @@ void Raycaster::CastRays(const CameraRays& rays, int first_tile_row, int end_til
   alignas(64) int valid[16];
   constexpr float kInf = std::numeric_limits<float>::infinity();
   const int width = rays.width, height = rays.height;
-  SetPacketOrigin(packet, rays.eye);
+  const bool eye_castable = Castable(rays.eye);
+  SetPacketOrigin(packet, eye_castable ? rays.eye : glm::dvec3(0.0));
   for (int tile_row = first_tile_row; tile_row < end_tile_row; ++tile_row) {
     const int j0 = tile_row * kTileSize;
     for (int i0 = 0; i0 < width; i0 += kTileSize) {
@@ -257,7 +279,8 @@ void Raycaster::CastRays(const CameraRays& rays, int first_tile_row, int end_til
         const int i = i0 + lane % kTileSize, j = j0 + lane / kTileSize;
         const bool inside = i < width && j < height;
         const float* d = inside ? &rays.directions[3 * (static_cast<std::size_t>(j) * width + i)] : nullptr;
-        const bool has_ray = inside && (d[0] != 0.0f || d[1] != 0.0f || d[2] != 0.0f);
+        const bool has_ray = eye_castable && inside && (d[0] != 0.0f || d[1] != 0.0f || d[2] != 0.0f) &&
+                             Castable(glm::dvec3(d[0], d[1], d[2]));
         valid[lane] = has_ray ? -1 : 0;
         any = any || has_ray;
         packet.ray.dir_x[lane] = has_ray ? d[0] : 1.0f;
@@ -291,7 +314,7 @@ RayHit Raycaster::Intersect(const glm::dvec3& origin, const glm::dvec3& directio
   const double length = std::sqrt(direction.x * direction.x + direction.y * direction.y +
                                   direction.z * direction.z);
   RayHit result;
-  if (!(length > 0.0)) return result;
+  if (!(length > 0.0) || !Castable(origin) || !Castable(direction) || !(max_distance >= 0.0)) return result;
   const glm::dvec3 unit = direction / length;
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
@@ -319,6 +342,7 @@ RayHit Raycaster::Intersect(const glm::dvec3& origin, const glm::dvec3& directio
 }
 
 bool Raycaster::Occluded(const glm::dvec3& origin, const glm::dvec3& unit_direction, double max_distance) const {
+  if (!Castable(origin) || !Castable(unit_direction) || !(max_distance >= 0.0)) return false;
   SetTracingFloatMode();
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
@@ -348,16 +372,22 @@ void Raycaster::Occluded16(const glm::dvec3 origins[16], const glm::dvec3 unit_d
   rtcInitIntersectContext(&context);
   alignas(64) RTCRay16 packet;
   alignas(64) int valid[16];
+  int castable[16];
   for (int lane = 0; lane < 16; ++lane) {
-    valid[lane] = valid_in[lane] ? -1 : 0;
-    packet.org_x[lane] = static_cast<float>(origins[lane].x);
-    packet.org_y[lane] = static_cast<float>(origins[lane].y);
-    packet.org_z[lane] = static_cast<float>(origins[lane].z);
-    packet.dir_x[lane] = static_cast<float>(unit_directions[lane].x);
-    packet.dir_y[lane] = static_cast<float>(unit_directions[lane].y);
-    packet.dir_z[lane] = static_cast<float>(unit_directions[lane].z);
+    castable[lane] = valid_in[lane] && Castable(origins[lane]) && Castable(unit_directions[lane]) &&
+                     max_distances[lane] >= 0.0;
+    valid[lane] = castable[lane] ? -1 : 0;
+    // Lanes not cast carry a harmless ray all the same.
+    const glm::dvec3 origin = castable[lane] ? origins[lane] : glm::dvec3(0.0);
+    const glm::dvec3 direction = castable[lane] ? unit_directions[lane] : glm::dvec3(1.0, 0.0, 0.0);
+    packet.org_x[lane] = static_cast<float>(origin.x);
+    packet.org_y[lane] = static_cast<float>(origin.y);
+    packet.org_z[lane] = static_cast<float>(origin.z);
+    packet.dir_x[lane] = static_cast<float>(direction.x);
+    packet.dir_y[lane] = static_cast<float>(direction.y);
+    packet.dir_z[lane] = static_cast<float>(direction.z);
     packet.tnear[lane] = 0.0f;
-    packet.tfar[lane] = valid_in[lane] ? static_cast<float>(max_distances[lane]) : 0.0f;
+    packet.tfar[lane] = castable[lane] ? static_cast<float>(max_distances[lane]) : 0.0f;
     packet.time[lane] = 0.0f;
     packet.mask[lane] = kRayMask;
     packet.id[lane] = static_cast<unsigned>(lane);
@@ -365,7 +395,7 @@ void Raycaster::Occluded16(const glm::dvec3 origins[16], const glm::dvec3 unit_d
   }
   rtcOccluded16(valid, impl_->occlusion_scene, &context, &packet);
   for (int lane = 0; lane < 16; ++lane) {
-    occluded[lane] = (valid_in[lane] && packet.tfar[lane] < 0.0f) ? 1 : 0;
+    occluded[lane] = (castable[lane] && packet.tfar[lane] < 0.0f) ? 1 : 0;
   }
 }
 

@@ -17,6 +17,8 @@
 
 #include "guidefield/render/surface_texture.h"
 
+#include "guidefield/core/units.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -31,8 +33,8 @@ namespace gf {
 namespace {
 
 // Lattice indices are int64 from floor(coordinate / cell); with cells down to
-// 1.5 mm, ±1e6 m keeps them far inside the int64 range.
-constexpr double kMaxCoordinateM = 1e6;
+// 1.5 mm, the coordinate limit ±kMaxCoordinateM (core/units.h, 1e6 m) keeps
+// them far inside the int64 range.
 
 constexpr std::uint64_t kGolden = 0x9e3779b97f4a7c15ull;
 

@@ -14,6 +14,7 @@
 #include <glm/geometric.hpp>
 
 #include "guidefield/core/error.h"
+#include "guidefield/core/units.h"
 #include "internal/files.h"
 #include "internal/openmesh_quiet.h"
 #include "scene/io/mesh_scan.h"
@@ -25,8 +26,8 @@ namespace {
 // slivers a Poisson reconstruction or decimation leaves behind.
 constexpr double kMinFaceAreaM2 = 1e-12;
 
-bool IsFinite(const glm::vec3& v) {
-  return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
+bool WithinLimit(const glm::vec3& v) {
+  return WithinCoordinateLimit(v.x) && WithinCoordinateLimit(v.y) && WithinCoordinateLimit(v.z);
 }
 
 }  // namespace
@@ -35,8 +36,9 @@ Mesh Mesh::FromTriangles(std::vector<glm::vec3> vertices, std::vector<glm::uvec3
                          const std::string& source) {
   Mesh mesh;
   for (std::size_t i = 0; i < vertices.size(); ++i) {
-    if (!IsFinite(vertices[i])) {
-      throw InputError(source + ": vertex " + std::to_string(i) + " has a non-finite coordinate");
+    if (!WithinLimit(vertices[i])) {
+      throw InputError(source + ": vertex " + std::to_string(i) +
+                       " has a non-finite coordinate or one beyond 1e6 m (the coordinate limit)");
     }
   }
   mesh.triangles_.reserve(triangles.size());

@@ -4,6 +4,7 @@
 #include <filesystem>
 
 #include "guidefield/core/error.h"
+#include "guidefield/core/units.h"
 #include "internal/check.h"
 #include "internal/files.h"
 #include "internal/json_util.h"
@@ -26,15 +27,20 @@ Scene::Scene(Mesh mesh, std::vector<Camera> cameras, SceneSettings settings, std
   if (cameras_.empty()) throw InputError(source_ + ": no cameras");
   for (std::size_t c = 0; c < cameras_.size(); ++c) {
     const glm::dvec3& p = cameras_[c].position;
-    // Embree aborts on rays from beyond ~1.8e18 m; no site is 1e9 m across.
-    if (!(std::abs(p.x) < 1e9 && std::abs(p.y) < 1e9 && std::abs(p.z) < 1e9)) {
-      throw InputError(source_ + ": camera " + std::to_string(c) + " has a non-finite position or one beyond 1e9 m");
+    if (!(WithinCoordinateLimit(p.x) && WithinCoordinateLimit(p.y) && WithinCoordinateLimit(p.z))) {
+      throw InputError(source_ + ": camera " + std::to_string(c) +
+                       " has a non-finite position or one beyond 1e6 m (the coordinate limit)");
     }
   }
-  if (!std::isfinite(settings_.eye_height_m)) throw InputError(source_ + ": eye_height is not finite");
+  if (!WithinCoordinateLimit(settings_.eye_height_m)) {
+    throw InputError(source_ + ": eye_height is not finite or beyond 1e6 m (the coordinate limit)");
+  }
   const Bounds& b = settings_.bounds;
-  if (!(std::isfinite(b.xmin) && std::isfinite(b.ymin) && std::isfinite(b.xmax) && std::isfinite(b.ymax)) ||
-      !(b.xmin < b.xmax && b.ymin < b.ymax)) {
+  if (!(WithinCoordinateLimit(b.xmin) && WithinCoordinateLimit(b.ymin) && WithinCoordinateLimit(b.xmax) &&
+        WithinCoordinateLimit(b.ymax))) {
+    throw InputError(source_ + ": bounds are not finite or beyond 1e6 m (the coordinate limit)");
+  }
+  if (!(b.xmin < b.xmax && b.ymin < b.ymax)) {
     throw InputError(source_ + ": bounds must be [xmin, ymin, xmax, ymax] with xmin < xmax and ymin < ymax");
   }
   if (!std::isfinite(settings_.c_invisible) || settings_.c_invisible < 0.0) {

@@ -1,5 +1,7 @@
 #include "guidefield/scene/view.h"
 
+#include "guidefield/core/units.h"
+
 #include <cmath>
 
 #include <glm/geometric.hpp>
@@ -72,10 +74,8 @@ CameraRays MakeCameraRays(const Camera& camera, int width, int height, const std
                      " × " + std::to_string(height));
   }
   const glm::dvec3& p = camera.position;
-  // Embree aborts on rays whose origin is beyond ~1.8e18; no site is 1e9 m wide.
-  constexpr double kMaxCoordinate = 1e9;
-  if (!(std::abs(p.x) < kMaxCoordinate && std::abs(p.y) < kMaxCoordinate && std::abs(p.z) < kMaxCoordinate)) {
-    throw InputError(context + ": the camera position is not finite or beyond 1e9 m");
+  if (!(WithinCoordinateLimit(p.x) && WithinCoordinateLimit(p.y) && WithinCoordinateLimit(p.z))) {
+    throw InputError(context + ": the camera position is not finite or beyond 1e6 m (the coordinate limit)");
   }
   CameraRays rays;
   rays.eye = camera.position;

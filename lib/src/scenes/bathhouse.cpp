@@ -112,9 +112,6 @@ constexpr SurfaceMaterial kCeilingMaterial = SurfaceMaterial::kWood;
 constexpr SurfaceMaterial kLowerWallMaterial = SurfaceMaterial::kTiles;
 constexpr SurfaceMaterial kUpperWallMaterial = SurfaceMaterial::kPlaster;
 
-// Largest coordinate BathhouseAlbedo accepts, metres (MaterialAlbedo's limit).
-constexpr double kMaxCoordinateM = 1e6;
-
 // Uniforms and Gaussians from mt19937_64's raw output, identical everywhere.
 class Random {
  public:

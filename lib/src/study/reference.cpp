@@ -417,6 +417,10 @@ ReferenceSet LoadReferenceJson(const std::string& path) {
     ReferencePose r;
     r.pose = {json_util::FiniteNumber(p, "x_m", where), json_util::FiniteNumber(p, "y_m", where),
               json_util::FiniteNumber(p, "theta_deg", where)};
+    if (!(WithinCoordinateLimit(r.pose.x_m) && WithinCoordinateLimit(r.pose.y_m) &&
+          WithinCoordinateLimit(r.pose.theta_deg))) {
+      throw InputError(where + ": x_m, y_m or theta_deg beyond 1e6 (the coordinate limit)");
+    }
     const std::string kind = json_util::StringOr(p, "kind", "", where);
     bool known = false;
     for (PoseKind k : {PoseKind::kOpen, PoseKind::kWall, PoseKind::kSilhouette, PoseKind::kCamera,

@@ -1,6 +1,8 @@
 // guidefield — Φ_c against the true image error (see truth_study.h).
 #include "guidefield/study/truth_study.h"
 
+#include "guidefield/core/units.h"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -332,9 +334,8 @@ TimedPoses ReadTrajectoryPoses(const std::string& path) {
         throw InputError(path + ":" + std::to_string(number) + ": " + names[k] + " is not a finite number");
       }
     }
-    // Embree cannot cast from beyond ~1e18 m; no walk is 1e9 m from its origin.
-    if (!(std::abs(values[1]) < 1e9 && std::abs(values[2]) < 1e9)) {
-      throw InputError(path + ":" + std::to_string(number) + ": x, y beyond 1e9 m");
+    if (!(WithinCoordinateLimit(values[1]) && WithinCoordinateLimit(values[2]))) {
+      throw InputError(path + ":" + std::to_string(number) + ": x, y beyond 1e6 m (the coordinate limit)");
     }
     result.times_s.push_back(values[0]);
     result.poses.push_back(Pose{values[1], values[2], values[3]});

@@ -16,6 +16,13 @@
 // Queries on a committed scene are thread-safe; every query method here is
 // const and may be called from many threads at once. Embree errors become
 // gf::RuntimeFailure through rtcSetDeviceErrorFunction.
+//
+// No query ever hands Embree an invalid ray: Debian's Embree aborts the
+// process on one (an origin or direction not finite or beyond ~1.8e18, a NaN
+// distance). Inputs are refused long before, at kMaxCoordinateM
+// (core/units.h); as a last guard, a ray with a coordinate not finite or
+// beyond 1e15 m, or a distance that is NaN or negative, is not cast: it hits
+// nothing (kNoHit, +inf) and occludes nothing.
 #pragma once
 
 #include <cstdint>
