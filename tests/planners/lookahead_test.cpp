@@ -280,6 +280,11 @@ TEST(LookaheadPlanner, CeresJacobiansMatchNumericOnesWithTheOwnPathAndReversal) 
   o.check_gradients = true;
   o.lambda_reversal = 50.0;
   o.max_iterations = 2;  // checked where the hinge is surely active, not at iterates near its kink
+  // Bounds wide enough that the iterates stay off the cap on the applied
+  // correction, which is a kink too (at the default 0.2 m/s the second
+  // iterate reaches it and the numeric derivative straddles it).
+  o.max_correction_mps = 0.5;
+  o.max_correction_dps = 30.0;
   LookaheadPlanner planner(field, o);
   // The own path passes nearer the minimum (1, −0.5) than the visitor, so
   // every knot's view is worse than the own path's and the hinge is active

@@ -28,8 +28,8 @@ struct GuidanceOptions {
   // found translation gains between 0.86 and 1.26 go unnoticed, so a
   // correction of 0.2 m/s stays within 14 % of a 1.4 m/s walk; and 15 °/s,
   // the low end of the rotation the issue asks for (~15–30 °/s), for turning.
-  double max_correction_mps = 0.2;
-  double max_correction_dps = 15.0;
+  double max_correction_mps = kPerceptualCapMps;
+  double max_correction_dps = kPerceptualCapDps;
   // The paper's constants exactly: α = 4.8×10³, G = diag(1, 1, 25), no cap.
   static GuidanceOptions Paper();
   // Throws InputError naming `context` for a non-finite value or a negative gain.

@@ -99,8 +99,11 @@ struct LookaheadOptions {
   // now for a better one later. 0 turns it off (no own-path evaluations).
   double lambda_reversal = 10.0;
   double degrees_per_metre = 300.0;  // how |·|² counts heading (see Units above)
-  double max_correction_mps = 0.5;   // bound on the translation of the correction
-  double max_correction_dps = 30.0;  // bound on its rotation
+  // Bounds on the correction: by default the perceptual limits greedy
+  // guidance is capped at (planner.h). Before issue 12 they were 0.5 m/s
+  // and 30 °/s; docs/planning.md's first tables were measured so.
+  double max_correction_mps = kPerceptualCapMps;  // bound on the translation of the correction
+  double max_correction_dps = kPerceptualCapDps;  // bound on its rotation
   // Measure the deviation from the visitor's own path since the walk began
   // (PlannerState::own_path, when the caller keeps it) rather than from
   // where the input alone would lead from the current pose: the planner then

@@ -13,6 +13,12 @@
 
 namespace gf {
 
+// The perceptual limits on a guidance correction, every planner's default
+// cap: 0.2 m/s of translation and 15 °/s of rotation (GuidanceOptions says
+// where they come from). The paper's preset has none.
+inline constexpr double kPerceptualCapMps = 0.2;
+inline constexpr double kPerceptualCapDps = 15.0;
+
 // Where the visitor's own input alone would have taken them: the same input
 // device mapped to motion without any guidance, from the same start, through
 // the same walls. An application knows its own input mapping, so it can keep
