@@ -49,9 +49,9 @@ int RunSimplify(const SimplifyArgs& args) {
   SceneSettings settings = original.Settings();
   nlohmann::ordered_json record = nlohmann::ordered_json::parse(SimplificationJson(options, report));
   record["source_mesh_faces"] = report.faces_before;
-  const Scene simplified(std::move(mesh), original.Cameras(), settings, args.out_dir + "/scene.json");
+  Scene simplified(std::move(mesh), original.Cameras(), settings, args.out_dir + "/scene.json");
 
-  if (args.check_poses > 0) {
+  if (args.check_poses > 0) {  // the evaluators end with this block, before the scene is moved on
     FieldOptions field_options = FieldOptions::FromScene(original);
     field_options.threads = 1;
     start = std::chrono::steady_clock::now();
@@ -84,8 +84,7 @@ int RunSimplify(const SimplifyArgs& args) {
                        {"texture_changes", change.texture_changes}};
   }
   settings.simplification_json = record.dump();
-  const Scene written(Mesh(simplified.GetMesh()), original.Cameras(), settings, args.out_dir + "/scene.json");
-  written.Write(args.out_dir);
+  std::move(simplified).WithSettings(settings).Write(args.out_dir);
   std::printf("wrote %s/scene.json (its \"simplification\" records the bound and the check)\n", args.out_dir.c_str());
   return 0;
 }

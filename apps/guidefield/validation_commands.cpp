@@ -26,12 +26,14 @@
 namespace gf::cli {
 namespace {
 
+// --rescaled-photos: the photos were resized after reconstruction.
+PhotoSize PhotoSizeFor(bool rescaled) { return rescaled ? PhotoSize::kRescaled : PhotoSize::kExact; }
+
 // The scene's photos; a size that disagrees with the cameras' is refused
-// unless `rescaled` (the photos were resized after reconstruction), and the
-// refusal says so.
+// unless `rescaled`, and the refusal says so.
 std::vector<Photo> LoadPhotos(const Scene& scene, bool rescaled) {
   try {
-    return LoadScenePhotos(scene, rescaled ? PhotoSize::kRescaled : PhotoSize::kExact);
+    return LoadScenePhotos(scene, PhotoSizeFor(rescaled));
   } catch (const InputError& e) {
     const std::string message = e.what();
     if (!rescaled && message.find(" pixels but camera ") != std::string::npos) {
@@ -161,8 +163,7 @@ int RunRender(const RenderArgs& args) {
   const CameraRays rays = MakeCameraRays(camera, view.width, view.height, pose ? "--pose" : "--camera");
   const FieldSample sample = field.EvaluateRays(rays);
   const int texture = ChooseTexture(args.texture, sample, scene.Cameras().size());
-  const TextureRenderer renderer(scene, field.GetRaycaster(), std::move(photos),
-                                 args.rescaled_photos ? PhotoSize::kRescaled : PhotoSize::kExact);
+  const TextureRenderer renderer(scene, field.GetRaycaster(), std::move(photos), PhotoSizeFor(args.rescaled_photos));
   const RenderedView rendered = renderer.Render(rays, texture);
   rendered.ToImage().WritePng(args.out_path);
   std::printf("wrote %s: %dx%d, texture %d (%s), Phi_c = %.4f (%s), argmin %d, nearest %d, coverage %.3f\n",
@@ -271,7 +272,7 @@ int RunRephoto(const RephotoArgs& args) {
 
   TruthOptions options;
   options.min_coverage = args.min_coverage;
-  options.photo_size = args.rescaled_photos ? PhotoSize::kRescaled : PhotoSize::kExact;
+  options.photo_size = PhotoSizeFor(args.rescaled_photos);
   ForFlag("--min-coverage", [&] { options.Validate("rephoto"); });
   const TruthJudge judge(scene, std::move(photos), nullptr, options);
   const std::size_t count = scene.Cameras().size();

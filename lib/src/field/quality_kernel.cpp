@@ -265,13 +265,15 @@ void QualityTable::AccumulateViewQuality(const glm::dvec3& viewpoint, const std:
   // exactly 0 and the sums are those of the dense table, bit for bit.
   const std::size_t blocks = padded_cameras_ / kLanes;
   thread_local std::vector<double> stored_pixels;
-  if (!dense_) stored_pixels.assign(blocks, 0.0);
   double all_pixels = 0.0;
-  for (std::size_t n = 0; n < face_count && !dense_; ++n) {
-    const double pixels = static_cast<double>(weights[n]);
-    all_pixels += pixels;
-    for (std::size_t j = block_begin_[faces[n]]; j < block_begin_[faces[n] + 1]; ++j) {
-      stored_pixels[block_camera_[j] / kLanes] += pixels;
+  if (!dense_) {
+    stored_pixels.assign(blocks, 0.0);
+    for (std::size_t n = 0; n < face_count; ++n) {
+      const double pixels = static_cast<double>(weights[n]);
+      all_pixels += pixels;
+      for (std::size_t j = block_begin_[faces[n]]; j < block_begin_[faces[n] + 1]; ++j) {
+        stored_pixels[block_camera_[j] / kLanes] += pixels;
+      }
     }
   }
   for (std::size_t start = 0; start < face_count; start += kChunk) {
@@ -295,7 +297,8 @@ void QualityTable::AccumulateViewQuality(const glm::dvec3& viewpoint, const std:
         AccumulateScalar(input, view_dirs, faces + start, weights + start, n, sums);
     }
   }
-  for (std::size_t b = 0; b < blocks && !dense_; ++b) {
+  if (dense_) return;
+  for (std::size_t b = 0; b < blocks; ++b) {
     const double unstored = all_pixels - stored_pixels[b];
     if (unstored == 0.0) continue;
     for (std::size_t c = b * kLanes; c < (b + 1) * kLanes; ++c) sums[c] += c_invisible_ * unstored;

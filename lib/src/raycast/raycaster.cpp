@@ -99,10 +99,6 @@ bool CastableFrame(const ViewFrame& frame) {
          Castable(frame.half_extent_x) && Castable(frame.half_extent_y);
 }
 
-}  // namespace
-
-namespace {
-
 // One committed scene of one triangle geometry over the shared buffers.
 RTCScene NewTriangleScene(RTCDevice device, RTCBuffer vertices, std::size_t vertex_count, RTCBuffer indices,
                           std::size_t triangle_count, RTCSceneFlags flags) {

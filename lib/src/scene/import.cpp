@@ -213,22 +213,24 @@ Scene ImportReconstruction(Mesh mesh, std::vector<Camera> cameras, const ImportO
     r.eye_reason = "the cameras are lower than 0.3 m: 1.5 m";
   }
   Bounds b{INFINITY, INFINITY, -INFINITY, -INFINITY};
-  for (const Camera& c : cameras) {
-    b.xmin = std::min(b.xmin, c.position.x), b.xmax = std::max(b.xmax, c.position.x);
-    b.ymin = std::min(b.ymin, c.position.y), b.ymax = std::max(b.ymax, c.position.y);
-  }
-  const double m = std::max(options.bounds_margin_m, 1e-3);
-  b = {std::max(b.xmin - m, aligned.BoundsMin().x), std::max(b.ymin - m, aligned.BoundsMin().y),
-       std::min(b.xmax + m, aligned.BoundsMax().x), std::min(b.ymax + m, aligned.BoundsMax().y)};
-  char margin[32];
-  std::snprintf(margin, sizeof margin, "%.2f", m);
-  r.bounds_reason = std::string("where the photos were taken, widened by ") + margin + " m, clipped to the mesh";
   if (options.bounds) {
     b = *options.bounds;
     r.bounds_reason = "given";
-  } else if (!(b.xmin < b.xmax && b.ymin < b.ymax)) {
-    throw InputError(source + ": the cameras are outside the mesh's extent on the floor; nothing is walkable "
-                              "(give the walkable box)");
+  } else {
+    for (const Camera& c : cameras) {
+      b.xmin = std::min(b.xmin, c.position.x), b.xmax = std::max(b.xmax, c.position.x);
+      b.ymin = std::min(b.ymin, c.position.y), b.ymax = std::max(b.ymax, c.position.y);
+    }
+    const double m = std::max(options.bounds_margin_m, 1e-3);
+    b = {std::max(b.xmin - m, aligned.BoundsMin().x), std::max(b.ymin - m, aligned.BoundsMin().y),
+         std::min(b.xmax + m, aligned.BoundsMax().x), std::min(b.ymax + m, aligned.BoundsMax().y)};
+    if (!(b.xmin < b.xmax && b.ymin < b.ymax)) {
+      throw InputError(source + ": the cameras are outside the mesh's extent on the floor; nothing is walkable "
+                                "(give the walkable box)");
+    }
+    char margin[32];
+    std::snprintf(margin, sizeof margin, "%.2f", m);
+    r.bounds_reason = std::string("where the photos were taken, widened by ") + margin + " m, clipped to the mesh";
   }
   r.bounds = b;
 

@@ -26,17 +26,13 @@ namespace {
 // slivers a Poisson reconstruction or decimation leaves behind.
 constexpr double kMinFaceAreaM2 = 1e-12;
 
-bool WithinLimit(const glm::vec3& v) {
-  return WithinCoordinateLimit(v.x) && WithinCoordinateLimit(v.y) && WithinCoordinateLimit(v.z);
-}
-
 }  // namespace
 
 Mesh Mesh::FromTriangles(std::vector<glm::vec3> vertices, std::vector<glm::uvec3> triangles,
                          const std::string& source) {
   Mesh mesh;
   for (std::size_t i = 0; i < vertices.size(); ++i) {
-    if (!WithinLimit(vertices[i])) {
+    if (!PointWithinCoordinateLimit(vertices[i])) {
       throw InputError(source + ": vertex " + std::to_string(i) +
                        " has a non-finite coordinate or one beyond 1e6 m (the coordinate limit)");
     }

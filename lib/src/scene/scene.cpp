@@ -27,7 +27,7 @@ Scene::Scene(Mesh mesh, std::vector<Camera> cameras, SceneSettings settings, std
   if (cameras_.empty()) throw InputError(source_ + ": no cameras");
   for (std::size_t c = 0; c < cameras_.size(); ++c) {
     const glm::dvec3& p = cameras_[c].position;
-    if (!(WithinCoordinateLimit(p.x) && WithinCoordinateLimit(p.y) && WithinCoordinateLimit(p.z))) {
+    if (!PointWithinCoordinateLimit(p)) {
       throw InputError(source_ + ": camera " + std::to_string(c) +
                        " has a non-finite position or one beyond 1e6 m (the coordinate limit)");
     }
@@ -128,6 +128,10 @@ std::string Scene::PhotoPath(std::size_t camera) const {
     throw InputError(source_ + ": camera " + std::to_string(camera) + " (" + c.name + ") names no photo");
   }
   return (fs::path(settings_.photo_directory) / c.photo).lexically_normal().string();
+}
+
+Scene Scene::WithSettings(SceneSettings settings) && {
+  return Scene(std::move(mesh_), std::move(cameras_), std::move(settings), std::move(source_));
 }
 
 void Scene::Write(const std::string& directory) const {

@@ -74,7 +74,7 @@ CameraRays MakeCameraRays(const Camera& camera, int width, int height, const std
                      " × " + std::to_string(height));
   }
   const glm::dvec3& p = camera.position;
-  if (!(WithinCoordinateLimit(p.x) && WithinCoordinateLimit(p.y) && WithinCoordinateLimit(p.z))) {
+  if (!PointWithinCoordinateLimit(p)) {
     throw InputError(context + ": the camera position is not finite or beyond 1e6 m (the coordinate limit)");
   }
   CameraRays rays;

@@ -18,6 +18,11 @@ inline constexpr double kMaxCoordinateM = 1e6;
 
 // True if x is finite and |x| ≤ kMaxCoordinateM.
 constexpr bool WithinCoordinateLimit(double x) { return x >= -kMaxCoordinateM && x <= kMaxCoordinateM; }
+// The same for each of a point's x, y and z (any vector type with them).
+template <typename Point>
+constexpr bool PointWithinCoordinateLimit(const Point& p) {
+  return WithinCoordinateLimit(p.x) && WithinCoordinateLimit(p.y) && WithinCoordinateLimit(p.z);
+}
 
 // Degrees to radians as degrees · (π / 180).
 constexpr double DegreesToRadians(double degrees) { return degrees * (kPi / 180.0); }

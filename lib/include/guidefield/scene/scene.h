@@ -71,6 +71,10 @@ class Scene {
   Scene(Mesh mesh, std::vector<Camera> cameras, SceneSettings settings,
         std::string source = "scene");
 
+  // The same mesh and cameras, moved, with other settings (validated as by
+  // the constructor). This scene is left empty.
+  Scene WithSettings(SceneSettings settings) &&;
+
   // Loads and validates a scene file (format above). Every problem is an
   // InputError whose message starts with the offending file's path.
   static Scene Load(const std::string& path);
