@@ -44,6 +44,15 @@ void MakeParentDirectory(const std::string& path) {
 }
 
 // Fails early (before long work) if `path` cannot be written.
+std::string ParentFolder(const std::string& path) {
+  const std::string parent = std::filesystem::path(path).parent_path().string();
+  return parent.empty() ? std::string(".") : parent;
+}
+
+std::string StagedPath(const StagedFolder& staged, const std::string& final_path) {
+  return staged.Dir() + "/" + std::filesystem::path(final_path).filename().string();
+}
+
 void RequireWritable(const std::string& path, const std::string& argument) {
   MakeParentDirectory(path);
   std::error_code ec;

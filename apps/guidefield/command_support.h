@@ -14,6 +14,7 @@
 #include "guidefield/render/truth_view.h"
 #include "guidefield/scene/scene.h"
 #include "guidefield/study/truth_study.h"
+#include "internal/files.h"
 
 namespace gf::cli {
 
@@ -28,6 +29,13 @@ void RequireExtension(const std::string& path, const std::string& ext, const std
 
 // Creates the folder `path` is in.
 void MakeParentDirectory(const std::string& path);
+
+// The folder `path` is in ("." for a bare file name), for staging a command's
+// files beside it (StagedFolder).
+std::string ParentFolder(const std::string& path);
+// Where the file that ends up at `final_path` is written while `staged`
+// collects it: its name inside the staging folder.
+std::string StagedPath(const StagedFolder& staged, const std::string& final_path);
 
 // Fails early (before long work) if `path` cannot be written.
 void RequireWritable(const std::string& path, const std::string& argument);

@@ -37,6 +37,7 @@
 #include "guidefield/viz/chart.h"
 #include "guidefield/viz/report.h"
 #include "internal/files.h"
+#include "internal/statistics.h"
 #include "progress_bar.h"
 
 namespace gf::cli {
@@ -133,7 +134,9 @@ int RunScene(const SceneArgs& args) {
     truth.supersample = args.supersample;
     ForFlag("--photo-width/--photo-height/--supersample", [&] { truth.Validate("scene"); });
     truth.progress = TerminalProgress();
-    const Scene scene = WriteBathhouseWithTruth(args.out_dir, options, truth);
+    StagedFolder out(args.out_dir);
+    const Scene scene = WriteBathhouseWithTruth(out.Dir(), options, truth);
+    out.Commit();
     std::cout << "wrote " << args.out_dir << "/scene.json: " << scene.GetMesh().FaceCount()
               << " faces (the reconstruction), " << scene.Cameras().size() << " cameras with " << args.photo_width
               << " x " << args.photo_height << " photos in photos/, the truth in truth.json (seed " << args.seed
@@ -141,7 +144,9 @@ int RunScene(const SceneArgs& args) {
     return 0;
   }
   const Scene scene = MakeBathhouse(options);
-  scene.Write(args.out_dir);
+  StagedFolder out(args.out_dir);
+  scene.Write(out.Dir());
+  out.Commit();
   std::cout << "wrote " << args.out_dir << "/scene.json: " << scene.GetMesh().FaceCount() << " faces, "
             << scene.Cameras().size() << " cameras (seed " << args.seed << ")\n";
   return 0;
@@ -215,7 +220,7 @@ int RunGradients(const GradientsArgs& args) {
   const SceneField loaded(args.scene_path);
   const Scene& scene = loaded.scene;
   const FieldEvaluator& field = loaded.field;
-  MakeDirectories(args.out_dir);
+  StagedFolder out(args.out_dir);
   ReferenceSet reference;
   ReferenceOptions reference_options;
   reference_options.progress = TerminalProgress();
@@ -244,7 +249,7 @@ int RunGradients(const GradientsArgs& args) {
     reference.command = "guidefield reference --scene " + args.scene_path + " --width " +
                         std::to_string(reference_options.width) + " --height " +
                         std::to_string(reference_options.height);
-    SaveReferenceJson(reference, args.out_dir + "/reference.json");
+    SaveReferenceJson(reference, out.Dir() + "/reference.json");
   }
   StudyOptions study;
   study.progress = TerminalProgress();
@@ -253,7 +258,8 @@ int RunGradients(const GradientsArgs& args) {
   std::vector<std::string> skipped;
   const std::vector<StudyRow> rows = RunGradientStudy(field, reference, study, &detail, &skipped);
   for (const std::string& what : skipped) std::fprintf(stderr, "guidefield: skipped %s\n", what.c_str());
-  WriteStudy(args.out_dir, rows, detail);
+  WriteStudy(out.Dir(), rows, detail);
+  out.Commit();
   std::printf("%-11s %-44s %10s %10s %8s %9s %9s %6s\n", "method", "parameters", "cold_us", "warm_us", "evals",
               "grad_err", "hard_err", "pareto");
   for (const StudyRow& r : rows) {
@@ -311,14 +317,10 @@ int RunSlice(const SliceArgs& args) {
       args.theta_deg ? "Phi at theta = " + std::to_string(static_cast<int>(std::lround(*args.theta_deg))) + " deg"
                      : std::string("min over 36 headings of Phi");
   // Both files or neither.
-  WriteSlicePng(args.out_path, slice, scene, title);
-  try {
-    WriteFileAtomically(csv_path, SliceCsv(slice));
-  } catch (...) {
-    std::error_code ec;
-    std::filesystem::remove(args.out_path, ec);
-    throw;
-  }
+  StagedFolder out(ParentFolder(args.out_path));
+  WriteSlicePng(StagedPath(out, args.out_path), slice, scene, title);
+  WriteFileAtomically(StagedPath(out, csv_path), SliceCsv(slice));
+  out.Commit();
   std::cout << "wrote " << args.out_path << " and " << csv_path << " (" << slice.columns << "x" << slice.rows
             << " points)\n";
   return 0;
@@ -370,12 +372,12 @@ GuidanceOptions MakeGuidanceOptions(const Args& args) {
 // default") unless α was given: the median correction over 64 seeded
 // walkable poses is 0.1 m/s before the caps.
 constexpr double kTypicalCorrectionMps = 0.1;
-// The field-scaled α at 64 seeded walkable poses (options->alpha kept if the
-// scene has none, or the field is flat at all of them); false then.
+// The field-scaled α at 64 seeded walkable poses (InputError if the scene has
+// none; options->alpha kept if the field is flat at all of them: false then).
 bool SetFieldScaledAlpha(const Scene& scene, const Raycaster& raycaster, const FieldSource& source,
                          GuidanceOptions* options) {
-  const std::vector<Pose> poses = RandomWalkablePoses(scene, raycaster, 64, 7);
-  if (poses.empty()) return false;
+  const std::vector<Pose> poses =
+      RandomWalkablePosesOrFail(scene, raycaster, 64, 7, "the field-scaled alpha (give --alpha to skip it)");
   std::size_t sloped = 0;
   options->alpha = FieldScaledAlpha(source, poses, *options, kTypicalCorrectionMps, &sloped);
   return sloped > 0;
@@ -406,7 +408,7 @@ int RunSimulate(const SimulateArgs& args) {
   GuidanceOptions guidance_options = MakeGuidanceOptions(args);
   SimulationOptions sim;
   sim.dt_s = args.dt_s;
-  sim.Validate("--dt");
+  sim.StepCount(scenario->DurationS(), "--scenario " + args.scenario + " at --dt");  // before any model is built
   const auto threads = LimitThreads(args.threads);
   const SceneField loaded(args.scene_path);
   const Scene& scene = loaded.scene;
@@ -420,7 +422,9 @@ int RunSimulate(const SimulateArgs& args) {
   GreedyGuidance greedy(*source, guidance_options);
   const ExperimentResult result = RunExperiment(*scenario, greedy, store.Direct(), motion, field, sim.dt_s);
   store.Save();
-  WriteExperiment(args.out_dir, result, field, args.guidance == "greedy", TerminalProgress());
+  StagedFolder out(args.out_dir);
+  WriteExperiment(out.Dir(), result, field, args.guidance == "greedy", TerminalProgress());
+  out.Commit();
   const WalkComparison& c = result.comparison;
   if (args.guidance == "off") {
     // The walk as the visitor makes it, with the nearest camera's texture.
@@ -462,7 +466,9 @@ int RunBatch(const BatchArgs& args) {
       PrivatePlanners(store, method,
                       [&](const FieldSource& source) { return std::make_unique<GreedyGuidance>(source, guidance_options); }),
       store.Direct(), motion, field, batch);
-  WriteBatch(args.out_dir, walks);
+  StagedFolder out(args.out_dir);
+  WriteBatch(out.Dir(), walks);
+  out.Commit();
   std::vector<double> reductions, deviations;
   int helped = 0;
   for (const BatchWalk& w : walks) {
@@ -470,12 +476,10 @@ int RunBatch(const BatchArgs& args) {
     deviations.push_back(w.comparison.mean_deviation_m);
     helped += w.mean_phi_reduction > 0.0 ? 1 : 0;
   }
-  std::sort(reductions.begin(), reductions.end());
-  std::sort(deviations.begin(), deviations.end());
   std::printf("%zu walks (seed %llu), guidance by %s: mean-phi reduction median %.4f (guidance helped in %d), "
               "mean deviation median %.3f m\n",
               walks.size(), static_cast<unsigned long long>(args.seed), args.gradient.c_str(),
-              reductions[reductions.size() / 2], helped, deviations[deviations.size() / 2]);
+              stats::Median(reductions, 0.0), helped, stats::Median(deviations, 0.0));
   std::cout << "wrote " << args.out_dir << "/batch.csv, batch.gp" << (GnuplotAvailable() ? ", batch.svg, batch.png" : "")
             << "\n";
   return 0;
@@ -535,7 +539,9 @@ int RunCompare(const CompareArgs& args) {
     };
   }
   const ComparisonResult result = RunComparison(methods, store.Direct(), motion, field, comparison);
-  WriteComparison(args.out_dir, result, field, TerminalProgress());
+  StagedFolder out(args.out_dir);
+  WriteComparison(out.Dir(), result, field, TerminalProgress());
+  out.Commit();
   std::printf("%-8s %-17s %9s %8s %9s %10s %9s %9s\n", "scenario", "method", "mean_phi", "reversal", "mean_dev",
               "correction", "step_med", "step_p99");
   for (const auto& [scenario, methods_table] : result.table) {
@@ -567,7 +573,9 @@ int RunOptimize(const OptimizeArgs& args) {
   const double optimise_s = SecondsSince(start);
   OfflinePlanner planner(*source, std::move(plan_made));
   const ExperimentResult result = RunExperiment(*scenario, planner, store.Direct(), motion, field, 1.0 / 90.0);
-  WriteExperiment(args.out_dir, result, field, true, TerminalProgress());
+  StagedFolder out(args.out_dir);
+  WriteExperiment(out.Dir(), result, field, true, TerminalProgress());
+  out.Commit();
   const OfflinePlan& plan = planner.Plan();
   std::printf("%s optimised offline by %s in %.2f s: J %.5f -> %.5f, end %.3f m / %.2f deg from the input's end\n",
               scenario->Name().c_str(), args.gradient.c_str(), optimise_s, plan.cost_before, plan.cost_after,

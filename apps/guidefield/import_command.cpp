@@ -62,7 +62,9 @@ int RunImport(const ImportArgs& args) {
   ImportReport report;
   const Scene scene =
       ImportReconstruction(std::move(mesh), std::move(cameras), options, settings, source, &report);
-  scene.Write(args.out_dir);
+  StagedFolder out(args.out_dir);
+  scene.Write(out.Dir());
+  out.Commit();
   std::printf("up axis     (%.4f, %.4f, %.4f) in the model: %s\n", report.up.x, report.up.y, report.up.z,
               report.up_reason.c_str());
   std::printf("floor       at %.4g model units along it: %s\n", report.floor_height, report.floor_reason.c_str());

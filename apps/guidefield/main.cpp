@@ -12,6 +12,7 @@
 #include "commands.h"
 #include "guidefield/core/error.h"
 #include "guidefield/store/field_store.h"
+#include "internal/files.h"
 #include "internal/number.h"
 
 namespace {
@@ -305,7 +306,7 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForAllHelp& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    std::cerr << "guidefield: " << e.what() << " (see --help)\n";
+    std::cerr << "guidefield: " << gf::PrintableText(e.what()) << " (see --help)\n";
     return 2;
   }
 
@@ -339,10 +340,11 @@ int main(int argc, char** argv) {
     }
     if (*gradients) return gf::cli::RunGradients(gradients_args);
   } catch (const gf::Error& e) {
-    std::cerr << "guidefield: " << e.what() << "\n";
+    // Files are made in staging folders (gf::StagedFolder): name the ones asked for.
+    std::cerr << "guidefield: " << gf::WithFinalPaths(e.what()) << "\n";
     return 1;
   } catch (const std::exception& e) {
-    std::cerr << "guidefield: unexpected failure: " << e.what() << "\n";
+    std::cerr << "guidefield: unexpected failure: " << gf::PrintableText(gf::WithFinalPaths(e.what())) << "\n";
     return 3;
   }
   return 0;

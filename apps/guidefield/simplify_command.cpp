@@ -84,7 +84,9 @@ int RunSimplify(const SimplifyArgs& args) {
                        {"texture_changes", change.texture_changes}};
   }
   settings.simplification_json = record.dump();
-  std::move(simplified).WithSettings(settings).Write(args.out_dir);
+  StagedFolder out(args.out_dir);
+  std::move(simplified).WithSettings(settings).Write(out.Dir());
+  out.Commit();
   std::printf("wrote %s/scene.json (its \"simplification\" records the bound and the check)\n", args.out_dir.c_str());
   return 0;
 }

@@ -165,24 +165,31 @@ int RunRender(const RenderArgs& args) {
   const int texture = ChooseTexture(args.texture, sample, scene.Cameras().size());
   const TextureRenderer renderer(scene, field.GetRaycaster(), std::move(photos), PhotoSizeFor(args.rescaled_photos));
   const RenderedView rendered = renderer.Render(rays, texture);
-  rendered.ToImage().WritePng(args.out_path);
-  std::printf("wrote %s: %dx%d, texture %d (%s), Phi_c = %.4f (%s), argmin %d, nearest %d, coverage %.3f\n",
-              args.out_path.c_str(), view.width, view.height, texture, scene.Cameras()[texture].name.c_str(),
-              sample.per_texture[texture], MetricName(options.metric), sample.texture, sample.nearest_texture,
-              rendered.Coverage());
+  // The view, and with --with-truth its true view and error: all or none.
+  StagedFolder out(ParentFolder(args.out_path));
+  rendered.ToImage().WritePng(StagedPath(out, args.out_path));
+  std::optional<ImageError> error;
   if (truth) {
     const Raycaster truth_raycaster(truth->mesh);
     const RenderedView true_view = RenderTrueView(truth_raycaster, truth->mesh, truth->albedo, camera, view.width,
                                                   view.height, 3);
-    true_view.ToImage().WritePng(WithSuffix(args.out_path, "_truth"));
+    true_view.ToImage().WritePng(StagedPath(out, WithSuffix(args.out_path, "_truth")));
     const ImageError e = CompareViews(rendered, true_view);
     char title[200];
     std::snprintf(title, sizeof title, "texture %d: mean |error| %.4f, 1 - NCC %.3f, coverage %.2f", texture,
                   e.mean_absolute_error, e.ncc_error.value_or(0.0), e.coverage);
-    ErrorHeatmap(rendered, true_view, title, 0.3).WritePng(WithSuffix(args.out_path, "_error"));
+    ErrorHeatmap(rendered, true_view, title, 0.3).WritePng(StagedPath(out, WithSuffix(args.out_path, "_error")));
+    error = e;
+  }
+  out.Commit();
+  std::printf("wrote %s: %dx%d, texture %d (%s), Phi_c = %.4f (%s), argmin %d, nearest %d, coverage %.3f\n",
+              args.out_path.c_str(), view.width, view.height, texture, scene.Cameras()[texture].name.c_str(),
+              sample.per_texture[texture], MetricName(options.metric), sample.texture, sample.nearest_texture,
+              rendered.Coverage());
+  if (error) {
     std::printf("true view %s, error %s: MAE %.4f (linear RGB), 1 - NCC %.4f\n",
                 WithSuffix(args.out_path, "_truth").c_str(), WithSuffix(args.out_path, "_error").c_str(),
-                e.mean_absolute_error, e.ncc_error.value_or(0.0));
+                error->mean_absolute_error, error->ncc_error.value_or(0.0));
   }
   return 0;
 }
@@ -229,15 +236,17 @@ int RunTruth(const TruthArgs& args) {
   extra["scene"] = args.scene_path;
   extra["seed"] = args.seed;
   if (!args.trajectory_path.empty()) extra["trajectory"] = args.trajectory_path;
-  WriteTruthStudy(args.out_dir, rows, summary, options, extra.dump());
+  StagedFolder out(args.out_dir);
+  WriteTruthStudy(out.Dir(), rows, summary, options, extra.dump());
   ViewSettings view = scene.Settings().view;
   view.width = options.width;
   view.height = options.height;
   for (int v : ViewsToShow(rows)) {
     const Camera camera = PoseCamera(poses[static_cast<std::size_t>(v)], scene.Settings().eye_height_m, view);
     const RenderedView true_view = judge.RenderTruth(camera, options.width, options.height, options.supersample);
-    WriteViewPictures(args.out_dir + "/views", "view" + std::to_string(v), judge, camera, true_view, rows, v);
+    WriteViewPictures(out.Dir() + "/views", "view" + std::to_string(v), judge, camera, true_view, rows, v);
   }
+  out.Commit();
   PrintStatistics(summary);
   std::printf("wrote %s/truth.csv, summary.json, charts, and views/ (the worst- and best-ranked views)\n",
               args.out_dir.c_str());
@@ -302,15 +311,17 @@ int RunRephoto(const RephotoArgs& args) {
   extra["mesh"] = args.mesh_path;
   extra["scale"] = args.scale;
   extra["held_out_photos"] = count;
-  WriteTruthStudy(args.out_dir, rows, summary, options, extra.dump());
+  StagedFolder out(args.out_dir);
+  WriteTruthStudy(out.Dir(), rows, summary, options, extra.dump());
   for (int v : ViewsToShow(rows)) {
     const std::size_t k = static_cast<std::size_t>(v);
     const Photo& photo = judge.Renderer().Photos()[k];
     const int width = std::min(args.max_width, photo.Width());
     const int height = std::max(1, static_cast<int>(std::lround(static_cast<double>(photo.Height()) * width / photo.Width())));
-    WriteViewPictures(args.out_dir + "/views", "view" + std::to_string(v), judge, scene.Cameras()[k],
+    WriteViewPictures(out.Dir() + "/views", "view" + std::to_string(v), judge, scene.Cameras()[k],
                       ResamplePhoto(photo, width, height), rows, v);
   }
+  out.Commit();
   PrintStatistics(summary);
   std::printf("wrote %s/truth.csv, summary.json, charts, and views/ (the worst- and best-ranked views)\n",
               args.out_dir.c_str());

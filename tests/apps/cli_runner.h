@@ -27,12 +27,14 @@ inline std::string Quote(const std::string& text) {
 }
 
 // Runs `guidefield ARGS` (ARGS already quoted as needed), capturing its output
-// in files under `dir`.
-inline Result RunCli(const std::string& dir, const std::string& args) {
+// in files under `dir`. `prefix` goes before the command: environment
+// settings ("PATH=/x:$PATH"), or "timeout 120" so that a hang fails a test
+// (exit 124) instead of stopping the suite.
+inline Result RunCli(const std::string& dir, const std::string& args, const std::string& prefix = "") {
   static int counter = 0;
   const std::string stem = dir + "/run" + std::to_string(counter++);
-  const std::string command =
-      Quote(GF_CLI_PATH) + " " + args + " >" + Quote(stem + ".out") + " 2>" + Quote(stem + ".err") + " </dev/null";
+  const std::string command = prefix + (prefix.empty() ? "" : " ") + Quote(GF_CLI_PATH) + " " + args + " >" +
+                              Quote(stem + ".out") + " 2>" + Quote(stem + ".err") + " </dev/null";
   const int status = std::system(command.c_str());
   Result result;
   result.code = (status != -1 && WIFEXITED(status)) ? WEXITSTATUS(status) : -1;

@@ -154,7 +154,7 @@ TEST(ScriptedScenario, ErrorsNameFileAndLine) {
     EXPECT_EQ(message.rfind(path + c.expected, 0), 0u) << c.name << ": " << message;
   }
   const std::string missing = dir + "/missing.csv";
-  EXPECT_EQ(InputErrorOf([&] { LoadScriptedScenario(missing, {}); }), missing + ": cannot open");
+  EXPECT_EQ(InputErrorOf([&] { LoadScriptedScenario(missing, {}); }), missing + ": cannot open (missing file)");
   const std::string good = test::WriteFile(dir, "good.csv", "t,vx,vy,omega\n0,0,0,0\n");
   EXPECT_NE(InputErrorOf([&] { LoadScriptedScenario(good, {}, -1.0); }), "");
 }

@@ -125,13 +125,14 @@ TEST(ViewSettingsValidate, DefaultsAreValid) {
 
 TEST(ViewSettingsValidate, AcceptsTheLimits) {
   EXPECT_NO_THROW(View(1, 1, 179).Validate("ctx"));
-  EXPECT_NO_THROW(View(16384, 16384, 0.001).Validate("ctx"));
+  EXPECT_NO_THROW(View(16384, 1024, 0.001).Validate("ctx"));  // 16,777,216 pixels: the limit
+  EXPECT_NO_THROW(View(4096, 4096, 0.001).Validate("ctx"));
 }
 
 TEST(ViewSettingsValidate, RejectsBadValuesNamingTheContext) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const double inf = std::numeric_limits<double>::infinity();
-  const ViewSettings bad[] = {View(0, 120, 70),  View(-4, 120, 70), View(16385, 120, 70), View(160, 0, 70),
+  const ViewSettings bad[] = {View(0, 120, 70),  View(-4, 120, 70), View(16385, 120, 70), View(160, 0, 70), View(16384, 1025, 70), View(4097, 4096, 70),
                               View(160, -1, 70), View(160, 16385, 70), View(160, 120, 0), View(160, 120, -10),
                               View(160, 120, 180), View(160, 120, 179.5), View(160, 120, nan),
                               View(160, 120, inf)};

@@ -9,6 +9,7 @@
 
 #include "fast_acos.h"
 #include "internal/check.h"
+#include "internal/memory.h"
 
 namespace gf {
 namespace {
@@ -91,7 +92,11 @@ QualityTable::QualityTable(const Scene& scene, const VisibilityTable& visibility
     }
     block_begin_[k + 1] = block_begin_[k] + blocks;
   }
-  block_camera_.resize(block_begin_[face_count_]);
+  const std::size_t blocks = block_begin_[face_count_];
+  RequireMemory(blocks * (sizeof(block_camera_[0]) + kLanes * sizeof(weights_[0])),
+                "the quality table (" + std::to_string(face_count_) + " faces x " + std::to_string(camera_count_) +
+                    " cameras, " + std::to_string(blocks) + " blocks of " + std::to_string(kLanes) + " stored)");
+  block_camera_.resize(blocks);
   dense_ = block_camera_.size() == face_count_ * (padded_cameras_ / kLanes);
   weights_.assign(block_camera_.size() * kLanes, kInvisibleWeight);
   tbb::parallel_for(std::size_t(0), face_count_, [&](std::size_t k) {

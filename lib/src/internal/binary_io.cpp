@@ -40,6 +40,7 @@ void Writer::Commit(const std::string& path) const {
 Reader::Reader(const std::string& path, const char magic[8], std::uint32_t version, std::uint64_t fingerprint,
                const std::string& kind)
     : path_(path), kind_(kind) {
+  RequireRegularFile(path, "cannot open " + kind + " (missing file)");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path + ": cannot open " + kind);
   data_.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());

@@ -8,8 +8,11 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <mutex>
 #include <sstream>
 #include <system_error>
+#include <utility>
+#include <vector>
 
 #include "guidefield/core/error.h"
 
@@ -60,12 +63,19 @@ void WriteFileAtomically(const std::string& path, std::string_view bytes) {
   if (std::rename(temporary.c_str(), path.c_str()) != 0) fail("renaming into place", errno, false);
 }
 
-std::string ReadTextFile(const std::string& path) {
+void RequireRegularFile(const std::string& path, const std::string& missing) {
   namespace fs = std::filesystem;
   std::error_code ec;
-  const fs::file_status status = fs::status(path, ec);
-  if (!fs::exists(status)) throw InputError(path + ": missing file");
-  if (!fs::is_regular_file(status)) throw InputError(path + ": not a regular file");
+  const fs::file_status status = fs::status(path, ec);  // follows links; a link loop is an error here
+  if (ec && ec != std::errc::no_such_file_or_directory) {
+    throw InputError(path + ": cannot open (" + ec.message() + ")");
+  }
+  if (!fs::exists(status)) throw InputError(path + ": " + missing);
+  if (!fs::is_regular_file(status)) throw InputError(path + ": not a regular file (a folder, a device or a pipe)");
+}
+
+std::string ReadTextFile(const std::string& path) {
+  RequireRegularFile(path);
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path + ": cannot open file for reading");
   std::ostringstream buffer;
@@ -80,6 +90,97 @@ void MakeDirectories(const std::string& directory) {
   if (ec || !std::filesystem::is_directory(directory)) {
     throw RuntimeFailure(directory + ": cannot create folder" + (ec ? " (" + ec.message() + ")" : std::string()));
   }
+}
+
+namespace {
+
+// Staging folders made by this process and their final folders, for
+// WithFinalPaths. Kept after the StagedFolder is gone: its message is printed
+// after it has cleaned up.
+std::mutex& StagingMutex() {
+  static std::mutex mutex;
+  return mutex;
+}
+std::vector<std::pair<std::string, std::string>>& StagingNames() {
+  static std::vector<std::pair<std::string, std::string>> names;
+  return names;
+}
+
+bool Exists(const std::string& path) {
+  std::error_code ec;
+  return std::filesystem::exists(std::filesystem::symlink_status(path, ec));
+}
+
+}  // namespace
+
+StagedFolder::StagedFolder(std::string directory) : directory_(std::move(directory)) {
+  namespace fs = std::filesystem;
+  if (directory_.empty()) directory_ = ".";
+  while (directory_.size() > 1 && directory_.back() == '/') directory_.pop_back();
+  static std::atomic<unsigned long long> counter{0};
+  const std::string tag = ".partial-" + std::to_string(::getpid()) + "-" + std::to_string(counter++);
+  std::error_code ec;
+  new_folder_ = !fs::exists(directory_, ec);
+  if (!new_folder_ && !fs::is_directory(directory_, ec)) {
+    throw RuntimeFailure(directory_ + ": cannot write into it (not a folder)");
+  }
+  if (new_folder_) {
+    staging_ = directory_ + tag;  // beside it: Commit renames the whole folder
+    const std::string parent = fs::path(directory_).parent_path().string();
+    if (!parent.empty()) MakeDirectories(parent);
+  } else {
+    staging_ = directory_ + "/" + tag;
+  }
+  fs::create_directory(staging_, ec);
+  if (ec) throw RuntimeFailure(directory_ + ": cannot write into it (" + ec.message() + ")");
+  std::lock_guard<std::mutex> lock(StagingMutex());
+  StagingNames().emplace_back(staging_, directory_);
+}
+
+StagedFolder::~StagedFolder() {
+  if (committed_) return;
+  std::error_code ignored;
+  std::filesystem::remove_all(staging_, ignored);
+}
+
+void StagedFolder::Commit() {
+  namespace fs = std::filesystem;
+  if (committed_) return;
+  std::error_code ec;
+  if (new_folder_ && !Exists(directory_)) {
+    fs::rename(staging_, directory_, ec);
+    if (!ec) {
+      committed_ = true;
+      return;
+    }
+    // Made meanwhile by someone else: move entry by entry below.
+    MakeDirectories(directory_);
+  }
+  for (const fs::directory_entry& entry : fs::directory_iterator(staging_, ec)) {
+    const fs::path target = fs::path(directory_) / entry.path().filename();
+    std::error_code step;
+    // A folder replaces a folder: rename cannot, over a non-empty one.
+    if (entry.is_directory(step) && fs::is_directory(fs::symlink_status(target, step))) fs::remove_all(target, step);
+    fs::rename(entry.path(), target, step);
+    if (step) {
+      throw RuntimeFailure(target.string() + ": cannot move it into place (" + step.message() + "; the new files are in " +
+                           staging_ + ")");
+    }
+  }
+  if (ec) throw RuntimeFailure(staging_ + ": cannot list the new files (" + ec.message() + ")");
+  fs::remove(staging_, ec);
+  committed_ = true;
+}
+
+std::string WithFinalPaths(std::string message) {
+  std::lock_guard<std::mutex> lock(StagingMutex());
+  for (const auto& [staging, final_folder] : StagingNames()) {
+    for (std::size_t at = message.find(staging); at != std::string::npos;
+         at = message.find(staging, at + final_folder.size())) {
+      message.replace(at, staging.size(), final_folder);
+    }
+  }
+  return message;
 }
 
 }  // namespace gf

@@ -15,6 +15,12 @@ namespace gf {
 // leaves an old file at `path` untouched.
 void WriteFileAtomically(const std::string& path, std::string_view bytes);
 
+// InputError unless `path` names a regular file (or a link to one):
+// "<path>: <missing>" if nothing is there, "<path>: not a regular file (a
+// folder, a device or a pipe)" otherwise. Every reader checks this first:
+// reading a pipe or a device may block forever or never end.
+void RequireRegularFile(const std::string& path, const std::string& missing = "missing file");
+
 // The whole file at `path` as bytes. InputError "<path>: missing file", "not
 // a regular file", "cannot open file for reading" or "error while reading
 // file" otherwise.
@@ -22,5 +28,40 @@ std::string ReadTextFile(const std::string& path);
 
 // Creates `directory` and its parents; throws RuntimeFailure if it cannot.
 void MakeDirectories(const std::string& directory);
+
+// The files one command writes into `directory`, made all or nothing. The
+// writer puts them into Dir(), a new folder of this object's own (beside
+// `directory` if that does not exist yet, else hidden inside it); Commit()
+// moves them into `directory`, replacing files of the same name. Destroyed
+// without Commit (an exception on the way), it removes what it staged: on
+// failure nothing new remains. Commit of a new folder is one rename; into an
+// existing one it is one rename per entry, so a crash during it can leave a
+// part (never a torn file: each file was whole before it moved).
+class StagedFolder {
+ public:
+  explicit StagedFolder(std::string directory);
+  ~StagedFolder();
+  StagedFolder(const StagedFolder&) = delete;
+  StagedFolder& operator=(const StagedFolder&) = delete;
+
+  // Where to write now.
+  const std::string& Dir() const { return staging_; }
+  // Where the files end up.
+  const std::string& Final() const { return directory_; }
+  // Throws RuntimeFailure if an entry cannot be moved (what could not be
+  // moved is left in a folder the message names).
+  void Commit();
+
+ private:
+  std::string directory_;
+  std::string staging_;
+  bool new_folder_ = false;
+  bool committed_ = false;
+};
+
+// `message` with every staging folder of this process (StagedFolder::Dir)
+// replaced by its final folder, so that a failure names the file the user
+// asked for, not where it was being made.
+std::string WithFinalPaths(std::string message);
 
 }  // namespace gf

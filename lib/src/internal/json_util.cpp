@@ -1,5 +1,7 @@
 #include "internal/json_util.h"
 
+#include "internal/files.h"
+
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
@@ -128,7 +130,7 @@ std::string OneLine(std::string text) {
   for (char& c : text) {
     if (c == '\n' || c == '\r') c = ' ';
   }
-  return text;
+  return PrintableText(text, kMaxQuotedBytes);
 }
 
 json Parse(const std::string& text, const std::string& path, const ListNaming* list) {
@@ -152,13 +154,8 @@ json Parse(const std::string& text, const std::string& path, const ListNaming* l
 }
 
 json ParseFile(const std::string& path, const ListNaming* list) {
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) throw InputError(path + ": file not found");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path + ": cannot open file");
-  std::stringstream text;
-  text << in.rdbuf();
-  return Parse(text.str(), path, list);
+  RequireRegularFile(path, "file not found");
+  return Parse(ReadTextFile(path), path, list);
 }
 
 void RequireOnlyKeys(const json& object, std::initializer_list<const char*> allowed, const std::string& where) {

@@ -3,6 +3,7 @@
 // InputError that starts with the file's path (and where inside it).
 #pragma once
 
+#include <cstddef>
 #include <initializer_list>
 #include <string>
 
@@ -14,8 +15,12 @@ namespace gf::json_util {
 
 using nlohmann::json;
 
-// `text` with line breaks replaced by spaces: messages stay on one line,
-// whatever a file puts in a key or a name.
+// A value quoted from input is cut after this many bytes in messages.
+inline constexpr std::size_t kMaxQuotedBytes = 200;
+
+// `text` with line breaks replaced by spaces, other control characters and
+// invalid UTF-8 escaped and cut after kMaxQuotedBytes (PrintableText):
+// messages stay on one printable line, whatever a file puts in a key or a name.
 std::string OneLine(std::string text);
 
 // How the items of a top-level list are named in messages: {"cameras",

@@ -2,9 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 
 #include <glm/geometric.hpp>
 #include <tbb/parallel_for.h>
+
+#include "internal/memory.h"
 
 namespace gf {
 namespace {
@@ -81,6 +84,8 @@ VisibilityTable::VisibilityTable(const Scene& scene, const Raycaster& raycaster)
   face_begin_.assign(face_count_ + 1, 0);
   std::size_t pairs = 0;
   for (const TaskResult& result : results) pairs += result.cameras.size();
+  RequireMemory(pairs * sizeof(std::uint32_t) + (face_count_ + 1) * sizeof(std::size_t),
+                "the visibility table (" + std::to_string(pairs) + " (face, camera) pairs seen)");
   cameras_.reserve(pairs);
   std::size_t face = 0;
   for (TaskResult& result : results) {

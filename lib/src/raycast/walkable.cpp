@@ -1,9 +1,12 @@
 #include "guidefield/raycast/walkable.h"
 
 #include <cmath>
+#include <cstdio>
+#include <string>
 
 #include <glm/geometric.hpp>
 
+#include "guidefield/core/error.h"
 #include "guidefield/core/random.h"
 #include "guidefield/core/units.h"
 
@@ -49,6 +52,21 @@ std::vector<Pose> RandomWalkablePoses(const Scene& scene, const Raycaster& rayca
     const double x = random.Uniform(b.xmin, b.xmax), y = random.Uniform(b.ymin, b.ymax);
     const double theta = random.Uniform(0.0, 360.0);
     if (IsWalkable(scene, raycaster, x, y)) poses.push_back({x, y, theta});
+  }
+  return poses;
+}
+
+std::vector<Pose> RandomWalkablePosesOrFail(const Scene& scene, const Raycaster& raycaster, std::size_t count,
+                                            std::uint64_t seed, const char* needed_for) {
+  std::vector<Pose> poses = RandomWalkablePoses(scene, raycaster, count, seed);
+  if (poses.empty() && count > 0) {
+    const Bounds& b = scene.Settings().bounds;
+    char text[256];
+    std::snprintf(text, sizeof text,
+                  ": no walkable pose within the scene's bounds [%g, %g] x [%g, %g] m in %zu draws (the ground under "
+                  "the eye is higher than %g m, or the eye is inside a solid, everywhere)",
+                  b.xmin, b.xmax, b.ymin, b.ymax, 50 * count, WalkableOptions{}.max_step_m);
+    throw InputError(needed_for + std::string(text));
   }
   return poses;
 }

@@ -18,10 +18,10 @@ RenderedView RenderTrueView(const Raycaster& raycaster, const Mesh& mesh, const 
   if (supersample < 1 || supersample > 8) {
     throw InputError("supersample must be in [1, 8], got " + std::to_string(supersample));
   }
-  if (width < 1 || height < 1 || width > 16384 || height > 16384) {
-    throw InputError("true view size must be in [1, 16384], got " + std::to_string(width) + " x " +
-                     std::to_string(height));
-  }
+  // The rays cast are the supersampled image's.
+  RequireImageSize(static_cast<long long>(width) * supersample, static_cast<long long>(height) * supersample,
+                   "true view (" + std::to_string(supersample) + " x " + std::to_string(supersample) +
+                       " rays per pixel)");
   const int s = supersample;
   // The subsample rays of a (W·s) × (H·s) image of the same camera: the
   // camera's intrinsics scale with the size, so subsample (a, b) of pixel

@@ -11,14 +11,22 @@
 
 namespace gf {
 
-void ViewSettings::Validate(const std::string& context) const {
-  constexpr int kMaxPixels = 16384;
-  if (width < 1 || width > kMaxPixels) {
+void RequireImageSize(long long width, long long height, const std::string& context) {
+  if (width < 1 || width > kMaxImageSide) {
     throw InputError(context + ": view width must be in [1, 16384], got " + std::to_string(width));
   }
-  if (height < 1 || height > kMaxPixels) {
+  if (height < 1 || height > kMaxImageSide) {
     throw InputError(context + ": view height must be in [1, 16384], got " + std::to_string(height));
   }
+  if (width * height > kMaxImagePixels) {
+    throw InputError(context + ": a view of " + std::to_string(width) + " x " + std::to_string(height) + " is " +
+                     std::to_string(width * height) + " pixels, more than the limit of " +
+                     std::to_string(kMaxImagePixels) + " (4096 x 4096)");
+  }
+}
+
+void ViewSettings::Validate(const std::string& context) const {
+  RequireImageSize(width, height, context);
   if (!std::isfinite(fov_deg) || fov_deg <= 0.0 || fov_deg > 179.0) {
     throw InputError(context + ": view fov_deg must be in (0, 179] degrees, got " + std::to_string(fov_deg));
   }
@@ -68,11 +76,7 @@ Camera PoseCamera(const Pose& pose, double eye_height_m, const ViewSettings& vie
 }
 
 CameraRays MakeCameraRays(const Camera& camera, int width, int height, const std::string& context) {
-  constexpr int kMaxPixels = 16384;
-  if (width < 1 || width > kMaxPixels || height < 1 || height > kMaxPixels) {
-    throw InputError(context + ": image size must be in [1, 16384] × [1, 16384], got " + std::to_string(width) +
-                     " × " + std::to_string(height));
-  }
+  RequireImageSize(width, height, context);
   const glm::dvec3& p = camera.position;
   if (!PointWithinCoordinateLimit(p)) {
     throw InputError(context + ": the camera position is not finite or beyond 1e6 m (the coordinate limit)");

@@ -6,6 +6,7 @@
 #include <tbb/parallel_for.h>
 
 #include "guidefield/core/error.h"
+#include "guidefield/core/units.h"
 #include "internal/binary_io.h"
 #include "internal/check.h"
 #include "internal/progress_reporter.h"
@@ -133,6 +134,9 @@ SampledGrid SampledGrid::Load(const std::string& path, std::uint64_t fingerprint
   }
   grid.x0_ = reader.Get<double>();
   grid.y0_ = reader.Get<double>();
+  if (!WithinCoordinateLimit(grid.x0_) || !WithinCoordinateLimit(grid.y0_)) {
+    throw InputError(path + ": grid origin not finite or beyond 1e6 m (corrupt)");
+  }
   grid.values_ = reader.GetFiniteDoubles(static_cast<std::size_t>(columns) * rows * headings);
   reader.ExpectEnd();
   return grid;

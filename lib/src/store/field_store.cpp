@@ -1,6 +1,7 @@
 #include "guidefield/store/field_store.h"
 
 #include <filesystem>
+#include <limits>
 
 #include <tbb/task_arena.h>
 
@@ -20,6 +21,7 @@ FieldStore::FieldStore(const FieldEvaluator& field, std::string directory, Progr
       directory_(std::move(directory)),
       progress_(std::move(progress)),
       fingerprint_(FieldFingerprint(field.GetScene(), field.Options())),
+      model_fingerprint_(BoundedModelFingerprint(fingerprint_, field.GetScene().Settings().bounds)),
       direct_(field),
       analytic_(field) {
   MakeDirectories(directory_);
@@ -40,15 +42,35 @@ std::string FieldStore::CachePath() const { return directory_ + "/cache-" + Fing
 std::string FieldStore::AnalyticCachePath() const {
   return directory_ + "/cache-analytic-" + FingerprintHex(fingerprint_) + ".bin";
 }
-std::string FieldStore::GridPath() const { return directory_ + "/grid-" + FingerprintHex(fingerprint_) + ".bin"; }
-std::string FieldStore::GlobalPath() const { return directory_ + "/global-" + FingerprintHex(fingerprint_) + ".bin"; }
+std::string FieldStore::GridPath() const { return directory_ + "/grid-" + FingerprintHex(model_fingerprint_) + ".bin"; }
+std::string FieldStore::GlobalPath() const { return directory_ + "/global-" + FingerprintHex(model_fingerprint_) + ".bin"; }
+
+namespace {
+// Whether anything is at `path`: a file, a folder, a link (even a broken or
+// looping one). Never throws: what is there is for the loader to judge.
+bool Occupied(const std::string& path) {
+  std::error_code ec;
+  const fs::file_status status = fs::symlink_status(path, ec);
+  return ec ? ec != std::errc::no_such_file_or_directory : fs::exists(status);
+}
+}  // namespace
 
 const CachedField& FieldStore::KeptCache::Open(const FieldSource& base, std::uint64_t fingerprint,
                                                const CacheOptions& options, const std::string& path) {
   if (!cache) {
     cache = std::make_unique<CachedField>(base, fingerprint, options);
-    if (fs::exists(path)) cache->Load(path);
-    saved_size = cache->Size();
+    // The store's files are caches: one that does not load (torn by a
+    // crash, damaged, of an older format) is not trusted but rebuilt, and
+    // replaced when the cache is saved. Load adds all of a file or nothing.
+    saved_size = 0;
+    if (Occupied(path)) {
+      try {
+        cache->Load(path);
+        saved_size = cache->Size();
+      } catch (const InputError&) {
+        saved_size = std::numeric_limits<std::size_t>::max();  // replace it at the next Save
+      }
+    }
   }
   return *cache;
 }
@@ -83,14 +105,19 @@ const SampledGrid& FieldStore::Grid() {
   if (!grid_) {
     GridOptions options;
     options.progress = progress_;
-    if (fs::exists(GridPath())) {
-      grid_ = std::make_unique<SampledGrid>(SampledGrid::Load(GridPath(), fingerprint_, options));
-    } else {
+    if (Occupied(GridPath())) {
+      try {
+        grid_ = std::make_unique<SampledGrid>(SampledGrid::Load(GridPath(), model_fingerprint_, options));
+      } catch (const InputError&) {
+        // As a kept cache: a grid file that does not load is rebuilt.
+      }
+    }
+    if (!grid_) {
       // Isolated: while this thread holds the lock and helps with the
       // build's parallel loop, it must not pick up an outer task (another
       // walk asking this store for a source) and re-enter.
       tbb::this_task_arena::isolate([&] {
-        grid_ = std::make_unique<SampledGrid>(direct_, field_.GetScene().Settings().bounds, options, fingerprint_);
+        grid_ = std::make_unique<SampledGrid>(direct_, field_.GetScene().Settings().bounds, options, model_fingerprint_);
       });
       grid_->Save(GridPath());
     }
@@ -101,9 +128,9 @@ const SampledGrid& FieldStore::Grid() {
 const GlobalSurrogate& FieldStore::Global(int samples) {
   std::lock_guard<std::recursive_mutex> lock(mutex_);
   if (!global_) {
-    if (fs::exists(GlobalPath())) {
+    if (Occupied(GlobalPath())) {
       try {
-        global_ = std::make_unique<GlobalSurrogate>(GlobalSurrogate::Load(GlobalPath(), fingerprint_));
+        global_ = std::make_unique<GlobalSurrogate>(GlobalSurrogate::Load(GlobalPath(), model_fingerprint_));
         return *global_;
       } catch (const InputError&) {
         // A file of an older format (or a damaged one) in the store's own
@@ -116,7 +143,8 @@ const GlobalSurrogate& FieldStore::Global(int samples) {
     const CachedField& cache = AnalyticCache();
     tbb::this_task_arena::isolate([&] {  // as in Grid(): no outer task while the lock is held
       const std::vector<CachedSample> values = SampleFieldWithGradients(
-          cache, RandomWalkablePoses(scene, field_.GetRaycaster(), samples, /*seed=*/1), "global surrogate samples",
+          cache, RandomWalkablePosesOrFail(scene, field_.GetRaycaster(), samples, /*seed=*/1,
+                                           "global surrogate samples"), "global surrogate samples",
           progress_);
       // The coarse level sized to the site (0.6 m on a room; coarser on a
       // square of streets), so that a large site is fitted, not refused.
@@ -124,7 +152,7 @@ const GlobalSurrogate& FieldStore::Global(int samples) {
       options.coarse.spacing_m = GlobalCoarseSpacingFor(scene.Settings().bounds, static_cast<std::size_t>(samples),
                                                         options.coarse.spacing_deg);
       global_ = std::make_unique<GlobalSurrogate>(
-          GlobalSurrogate::Fit(values, scene.Settings().bounds, options, fingerprint_));
+          GlobalSurrogate::Fit(values, scene.Settings().bounds, options, model_fingerprint_));
     });
     global_->Save(GlobalPath());
   }

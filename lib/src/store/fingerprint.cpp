@@ -91,6 +91,16 @@ std::uint64_t FieldFingerprint(const Scene& scene, const FieldOptions& options) 
   return h.Value();
 }
 
+std::uint64_t BoundedModelFingerprint(std::uint64_t field_fingerprint, const Bounds& bounds) {
+  FingerprintHash h;
+  h.Add(field_fingerprint);
+  h.Add(bounds.xmin);
+  h.Add(bounds.ymin);
+  h.Add(bounds.xmax);
+  h.Add(bounds.ymax);
+  return h.Value();
+}
+
 std::string FingerprintHex(std::uint64_t fingerprint) {
   char text[17];
   std::snprintf(text, sizeof text, "%016" PRIx64, fingerprint);

@@ -406,6 +406,7 @@ ReferenceSet LoadReferenceJson(const std::string& path) {
   set.width = json_util::IntegerOr(root, "width", 0, path);
   set.height = json_util::IntegerOr(root, "height", 0, path);
   if (!root.contains("poses") || !root["poses"].is_array()) throw InputError(path + ": missing 'poses' array");
+  if (root["poses"].empty()) throw InputError(path + ": 'poses' is empty (a reference needs at least one pose)");
   for (std::size_t n = 0; n < root["poses"].size(); ++n) {
     const auto& p = root["poses"][n];
     const std::string where = path + ": poses[" + std::to_string(n) + "]";

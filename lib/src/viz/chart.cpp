@@ -14,6 +14,14 @@ std::string ShellQuote(const std::string& text) {
   for (char c : text) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
   return quoted + "'";
 }
+// The last line of `text` that is not blank, without its line break.
+std::string LastLine(const std::string& text) {
+  const std::size_t end = text.find_last_not_of(" \t\r\n");
+  if (end == std::string::npos) return {};
+  const std::size_t newline = text.rfind('\n', end);
+  const std::size_t begin = newline == std::string::npos ? 0 : newline + 1;
+  return text.substr(begin, end + 1 - begin);
+}
 }  // namespace
 
 bool GnuplotAvailable() { return std::system("command -v gnuplot > /dev/null 2>&1") == 0; }
@@ -24,10 +32,20 @@ bool RunGnuplot(const std::string& directory, const std::string& name, const std
   if (!GnuplotAvailable()) return false;
   const std::string command = "cd " + ShellQuote(directory) + " && gnuplot " + ShellQuote(name + ".gp") +
                               " > " + ShellQuote(name + ".gnuplot.log") + " 2>&1";
-  if (std::system(command.c_str()) != 0) {
-    throw RuntimeFailure(script_path + ": gnuplot failed (see " + directory + "/" + name + ".gnuplot.log)");
+  const std::string log_path = directory + "/" + name + ".gnuplot.log";
+  const int status = std::system(command.c_str());
+  std::string log;
+  try {
+    log = ReadTextFile(log_path);
+  } catch (const InputError&) {
   }
-  std::remove((directory + "/" + name + ".gnuplot.log").c_str());
+  std::remove(log_path.c_str());
+  if (status != 0) {
+    // The message carries gnuplot's complaint: a failed command leaves no
+    // files behind (StagedFolder), the log included.
+    const std::string last_line = LastLine(log);
+    throw RuntimeFailure(script_path + ": gnuplot failed" + (last_line.empty() ? std::string() : ": " + last_line));
+  }
   return true;
 }
 

@@ -92,8 +92,9 @@ ComparisonResult RunComparison(const std::vector<GuidanceMethod>& methods, const
     }
   }
   // The batch: walk n from RandomWalkablePoses(seed)[n] with inputs seeded seed + n.
-  const std::vector<Pose> starts = RandomWalkablePoses(motion.GetScene(), motion.GetRaycaster(),
-                                                       static_cast<std::size_t>(options.walks), options.seed);
+  const std::vector<Pose> starts = RandomWalkablePosesOrFail(motion.GetScene(), motion.GetRaycaster(),
+                                                             static_cast<std::size_t>(options.walks), options.seed,
+                                                             "comparison walks");
   const std::size_t n_methods = methods.size() + 1;
   std::vector<std::vector<WalkComparison>> per_walk(starts.size(), std::vector<WalkComparison>(n_methods));
   std::vector<std::vector<std::vector<double>>> step_ms(starts.size(), std::vector<std::vector<double>>(n_methods));

@@ -30,15 +30,16 @@ void BatchOptions::Validate(const std::string& context) const {
   }
   SimulationOptions sim;
   sim.dt_s = dt_s;
-  sim.Validate(context);
+  sim.StepCount(duration_s, context);
 }
 
 std::vector<BatchWalk> RunBatch(const std::function<std::unique_ptr<Planner>()>& make_planner,
                                 const FieldSource& values, const MotionModel& motion, const ViewJudge& judge,
                                 const BatchOptions& options) {
   options.Validate("batch");
-  const std::vector<Pose> starts = RandomWalkablePoses(motion.GetScene(), motion.GetRaycaster(),
-                                                       static_cast<std::size_t>(options.walks), options.seed);
+  const std::vector<Pose> starts = RandomWalkablePosesOrFail(motion.GetScene(), motion.GetRaycaster(),
+                                                             static_cast<std::size_t>(options.walks), options.seed,
+                                                             "random walks");
   std::vector<BatchWalk> walks(starts.size());
   ProgressReporter progress(options.progress, "random walks", starts.size());
   tbb::parallel_for(std::size_t(0), starts.size(), [&](std::size_t n) {

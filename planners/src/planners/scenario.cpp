@@ -15,6 +15,7 @@
 #include "guidefield/core/error.h"
 #include "guidefield/core/random.h"
 #include "guidefield/core/units.h"
+#include "internal/files.h"
 #include "internal/number.h"
 
 namespace gf {
@@ -283,8 +284,7 @@ std::unique_ptr<Scenario> LoadScriptedScenario(const std::string& path, const Po
     throw InputError(path + ": hold_last_s must be finite and >= 0, got " + Describe(hold_last_s));
   }
   if (!FinitePose(start)) throw InputError(path + ": the start pose must be finite");
-  std::error_code ignored;
-  if (std::filesystem::is_directory(path, ignored)) throw InputError(path + ": cannot open (a directory)");
+  RequireRegularFile(path, "cannot open (missing file)");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path + ": cannot open");
 

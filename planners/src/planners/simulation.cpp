@@ -18,15 +18,29 @@ void SimulationOptions::Validate(const std::string& context) const {
   }
 }
 
+int SimulationOptions::StepCount(double duration_s, const std::string& context) const {
+  Validate(context);
+  if (!(std::isfinite(duration_s) && duration_s >= 0.0)) {
+    throw InputError(context + ": the walk's duration must be finite and >= 0 s");
+  }
+  const double steps = std::round(duration_s / dt_s);
+  if (steps > kMaxSimulationSteps) {
+    char text[200];
+    std::snprintf(text, sizeof text, ": a walk of %.6g s at dt %.4g s is %.3g steps, more than the limit of %.0f",
+                  duration_s, dt_s, steps, kMaxSimulationSteps);
+    throw InputError(context + text);
+  }
+  return static_cast<int>(steps);
+}
+
 Trajectory Simulate(const Scenario& scenario, Planner& planner, const MotionModel& motion, const ViewJudge& judge,
                     const SimulationOptions& options) {
-  options.Validate("simulate");
+  const int steps = options.StepCount(scenario.DurationS(), "simulate: scenario " + scenario.Name());
   Trajectory trajectory;
   trajectory.scenario = scenario.Name();
   trajectory.planner = planner.Name();
   trajectory.dt_s = options.dt_s;
   planner.Reset();
-  const int steps = static_cast<int>(std::lround(scenario.DurationS() / options.dt_s));
   Pose pose = scenario.Start();
   pose.theta_deg = WrapDegrees(pose.theta_deg);
   Pose own_pose = pose;  // the unguided walk, kept beside the guided one (planner.h)

@@ -32,4 +32,11 @@ bool IsWalkable(const Scene& scene, const Raycaster& raycaster, double x_m, doub
 std::vector<Pose> RandomWalkablePoses(const Scene& scene, const Raycaster& raycaster, std::size_t count,
                                       std::uint64_t seed);
 
+// RandomWalkablePoses where at least one pose is needed (walks, fits): throws
+// InputError "no walkable pose within the scene's bounds ..." when none of the
+// draws is walkable (the ground higher than max_step_m everywhere, or every
+// eye inside a solid). `needed_for` names what wanted them ("random walks").
+std::vector<Pose> RandomWalkablePosesOrFail(const Scene& scene, const Raycaster& raycaster, std::size_t count,
+                                            std::uint64_t seed, const char* needed_for);
+
 }  // namespace gf

@@ -22,14 +22,26 @@ namespace gf {
 
 enum class FovAxis { kHorizontal, kVertical };
 
+// The largest image guidefield casts: each side at most kMaxImageSide
+// pixels and at most kMaxImagePixels in all (4096 × 4096; a view holds about
+// 60 bytes per pixel in rays, hits and qualities, so this is ~1 GB, where the
+// 16384 × 16384 the sides allow would be 16 GB).
+inline constexpr int kMaxImageSide = 16384;
+inline constexpr long long kMaxImagePixels = 4096LL * 4096LL;
+
+// Throws InputError naming `context` ("view", "--width/--height") unless
+// width and height are in [1, kMaxImageSide] and width × height ≤
+// kMaxImagePixels.
+void RequireImageSize(long long width, long long height, const std::string& context);
+
 struct ViewSettings {
   int width = 160;            // pixels
   int height = 120;           // pixels
   double fov_deg = 70.0;      // degrees, along fov_axis; the paper's 70°
   FovAxis fov_axis = FovAxis::kHorizontal;
 
-  // Throws InputError naming `context` if a size is not in [1, 16384] or the
-  // field of view is not in (0, 179] degrees.
+  // Throws InputError naming `context` if the size is refused by
+  // RequireImageSize or the field of view is not in (0, 179] degrees.
   void Validate(const std::string& context) const;
 };
 
@@ -74,8 +86,8 @@ struct CameraRays {
   std::vector<float> directions;
 };
 
-// Throws InputError naming `context` if a size is not in [1, 16384] or the
-// camera position is not finite.
+// Throws InputError naming `context` if the size is refused by
+// RequireImageSize or the camera position is not finite.
 CameraRays MakeCameraRays(const Camera& camera, int width, int height, const std::string& context = "view");
 
 }  // namespace gf

@@ -63,7 +63,11 @@ class FieldStore {
   // Writes the cache if it grew.
   void Save();
 
+  // The key of the point caches (FieldFingerprint).
   std::uint64_t Fingerprint() const { return fingerprint_; }
+  // The key of the grid and the global surrogate (BoundedModelFingerprint):
+  // other bounds, another model.
+  std::uint64_t ModelFingerprint() const { return model_fingerprint_; }
   std::string CachePath() const;
   std::string AnalyticCachePath() const;
   std::string GridPath() const;
@@ -74,6 +78,7 @@ class FieldStore {
   std::string directory_;
   ProgressCallback progress_;
   std::uint64_t fingerprint_;
+  std::uint64_t model_fingerprint_;
   DirectField direct_;
   AnalyticField analytic_;
   // A cache kept in a file: loaded when first opened, written when it grew.

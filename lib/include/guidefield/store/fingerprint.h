@@ -16,6 +16,12 @@ namespace gf {
 // Thread counts do not enter: they do not change Φ.
 std::uint64_t FieldFingerprint(const Scene& scene, const FieldOptions& options);
 
+// The key of a model fitted over the scene's bounds (the sampled grid, the
+// global surrogate): `field_fingerprint` with the bounds added. Point caches
+// keep FieldFingerprint, since a sample of Φ does not depend on the bounds;
+// a grid or a surrogate made for other bounds covers another area.
+std::uint64_t BoundedModelFingerprint(std::uint64_t field_fingerprint, const Bounds& bounds);
+
 // The fingerprint as 16 hexadecimal digits (for file names).
 std::string FingerprintHex(std::uint64_t fingerprint);
 

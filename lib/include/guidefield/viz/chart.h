@@ -13,7 +13,8 @@ bool GnuplotAvailable();
 // Writes `script` to `directory`/`name`.gp and runs gnuplot on it from
 // `directory` (so the script refers to files by bare name). Returns false,
 // leaving the script for later, if gnuplot is missing; throws RuntimeFailure
-// if gnuplot fails.
+// "<script>: gnuplot failed: <gnuplot's last line>" if gnuplot fails. Either
+// way no log is left behind.
 bool RunGnuplot(const std::string& directory, const std::string& name, const std::string& script);
 
 }  // namespace gf

@@ -36,17 +36,7 @@ inline constexpr std::size_t kBufferBytes = std::size_t{1} << 16;
 // ---------------------------------------------------------------- messages
 
 // A token as it may appear in a one-line message: printable, at most 40 bytes.
-inline std::string Quote(std::string_view token) {
-  std::string out = "'";
-  const std::size_t shown = std::min<std::size_t>(token.size(), 40);
-  for (std::size_t i = 0; i < shown; ++i) {
-    const unsigned char c = static_cast<unsigned char>(token[i]);
-    out.push_back(c >= 0x20 && c < 0x7f ? static_cast<char>(c) : '?');
-  }
-  if (token.size() > shown) out += "...";
-  out += "'";
-  return out;
-}
+inline std::string Quote(std::string_view token) { return "'" + PrintableText(token, 40) + "'"; }
 
 inline std::string Count(std::int64_t n, const char* one, const char* many) {
   return std::to_string(n) + " " + (n == 1 ? one : many);

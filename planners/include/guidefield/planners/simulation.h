@@ -18,7 +18,16 @@ struct SimulationOptions {
   TextureSelection texture = TextureSelection::kBest;
   // Throws InputError naming `context` unless 0 < dt_s ≤ 1.
   void Validate(const std::string& context) const;
+  // The steps of a walk lasting `duration_s` seconds: round(duration / dt).
+  // Throws InputError naming `context` if the duration is not finite and
+  // ≥ 0, or the walk would take more than kMaxSimulationSteps steps (its rows
+  // are kept in memory: a walk of 4e9 s at 90 Hz is not run, but refused).
+  int StepCount(double duration_s, const std::string& context) const;
 };
+
+// The longest walk simulated, in steps: 10^6 steps is 3 h 5 min at 90 Hz
+// (about 150 MB of trajectory rows, twice: guided and unguided).
+inline constexpr double kMaxSimulationSteps = 1e6;
 
 // One step: the pose at t and what was applied during [t, t + dt).
 struct TrajectoryRow {
