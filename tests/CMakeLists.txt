@@ -1,17 +1,23 @@
 include(GoogleTest)
 # One test executable per source tree; tests/<layer>/ mirrors lib/src/<layer>/.
-set(GF_LIB_TEST_LAYERS core internal scene raycast field sources store viz render study scenes)
+set(GF_LIB_TEST_LAYERS core internal scene raycast field sources store viz render study scenes fuzz)
 set(GF_LIB_TESTS)
 foreach(layer ${GF_LIB_TEST_LAYERS})
   file(GLOB layer_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/*_test.cpp)
   list(APPEND GF_LIB_TESTS ${layer_tests})
 endforeach()
-add_executable(guidefield_lib_tests ${GF_LIB_TESTS} test_util.cpp scene_fixtures.cpp)
+# The fuzz driver (tests/fuzz/), shared with the planners' fuzz tests; its
+# seeds in fuzz/corpus/<loader>/, its findings kept in fuzz/regressions/.
+set(GF_FUZZ_DRIVER fuzz/mutator.cpp fuzz/fuzz_driver.cpp)
+set(GF_FUZZ_DEFINITIONS GF_FUZZ_CORPUS="${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus"
+  GF_FUZZ_REGRESSIONS="${CMAKE_CURRENT_SOURCE_DIR}/fuzz/regressions")
+add_executable(guidefield_lib_tests ${GF_LIB_TESTS} test_util.cpp scene_fixtures.cpp ${GF_FUZZ_DRIVER})
 target_include_directories(guidefield_lib_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(guidefield_lib_tests PRIVATE guidefield guidefield_scenes guidefield_viz guidefield_render guidefield_study
   guidefield_internal gf_warnings GTest::gtest_main
   embree TBB::tbb nlohmann_json::nlohmann_json)
-target_compile_definitions(guidefield_lib_tests PRIVATE GF_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+target_compile_definitions(guidefield_lib_tests PRIVATE GF_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  ${GF_FUZZ_DEFINITIONS})
 gtest_discover_tests(guidefield_lib_tests DISCOVERY_TIMEOUT 60
   PROPERTIES ENVIRONMENT "GF_TEST_TMP=${CMAKE_CURRENT_BINARY_DIR}/tmp")
 
@@ -33,7 +39,8 @@ endif()
 # Planners (tests/planners mirrors planners/src).
 file(GLOB GF_PLANNER_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/planners/*_test.cpp)
 if(GF_PLANNER_TESTS)
-  add_executable(guidefield_planner_tests ${GF_PLANNER_TESTS} test_util.cpp scene_fixtures.cpp)
+  add_executable(guidefield_planner_tests ${GF_PLANNER_TESTS} test_util.cpp scene_fixtures.cpp ${GF_FUZZ_DRIVER})
+  target_compile_definitions(guidefield_planner_tests PRIVATE ${GF_FUZZ_DEFINITIONS})
   target_include_directories(guidefield_planner_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(guidefield_planner_tests PRIVATE guidefield_planners guidefield_experiments
   guidefield_scenes guidefield_internal gf_warnings GTest::gtest_main)

@@ -1,0 +1,1 @@
+<document><chunk><sensors><sensor id="0" type="frame"><resolution width="40" height="30"/><calibration><resolution width="40" height="30"/><fx>30</fx><fy>31</fy></calibration></sensor></sensors><cameras><camera id="0" sensor_id="0" label="x"><transform>1 0 0 0 0 -1 0 0 0 0 -1 2 0 0 0 1</transform></camera></cameras></chunk></document>
