@@ -117,5 +117,90 @@ TEST(MakeDirectories, CreatesParentsAndRefusesAFileInTheWay) {
   EXPECT_EQ(message.rfind(dir + "/plain/sub: cannot create folder", 0), 0u) << message;
 }
 
+TEST(RequireRegularFile, RefusesWhatCannotBeReadToAnEnd) {
+  const std::string dir = test::ScratchDir();
+  const std::string file = test::WriteFile(dir, "a.txt", "x");
+  EXPECT_NO_THROW(RequireRegularFile(file));
+  EXPECT_EQ(ReadTextFile(file), "x");
+  EXPECT_EQ(test::InputErrorMessage(dir + "/missing: ", [&] { RequireRegularFile(dir + "/missing"); }),
+            dir + "/missing: missing file");
+  const std::string fifo = dir + "/pipe";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  const std::string not_regular = ": not a regular file (a folder, a device or a pipe)";
+  EXPECT_EQ(test::InputErrorMessage(fifo, [&] { ReadTextFile(fifo); }), fifo + not_regular);  // would block
+  EXPECT_EQ(test::InputErrorMessage(dir, [&] { ReadTextFile(dir); }), dir + not_regular);
+  fs::create_symlink("/dev/zero", dir + "/zero");  // would never end
+  EXPECT_EQ(test::InputErrorMessage(dir, [&] { ReadTextFile(dir + "/zero"); }), dir + "/zero" + not_regular);
+  fs::create_symlink("loop", dir + "/loop");
+  EXPECT_NE(test::InputErrorMessage(dir + "/loop: cannot open (", [&] { ReadTextFile(dir + "/loop"); }), "");
+}
+
+TEST(StagedFolder, ANewFolderAppearsWholeOnCommit) {
+  const std::string dir = test::ScratchDir();
+  const std::string out = dir + "/sub/out";
+  {
+    StagedFolder staged(out);
+    EXPECT_FALSE(fs::exists(out));
+    WriteFileAtomically(staged.Dir() + "/a.csv", "a");
+    MakeDirectories(staged.Dir() + "/views");
+    WriteFileAtomically(staged.Dir() + "/views/v.png", "v");
+    EXPECT_FALSE(fs::exists(out));  // nothing shows before the commit
+    staged.Commit();
+  }
+  EXPECT_EQ(Names(out), (std::set<std::string>{"a.csv", "views"}));
+  EXPECT_EQ(test::ReadFile(out + "/views/v.png"), "v");
+  EXPECT_EQ(Names(dir + "/sub"), std::set<std::string>{"out"});
+}
+
+TEST(StagedFolder, WithoutCommitNothingNewRemains) {
+  const std::string dir = test::ScratchDir();
+  try {
+    StagedFolder staged(dir + "/out");
+    WriteFileAtomically(staged.Dir() + "/a.csv", "a");
+    throw InputError("a later step failed");
+  } catch (const InputError&) {
+  }
+  EXPECT_EQ(Names(dir), std::set<std::string>{});
+  // An existing folder keeps exactly what it held.
+  const std::string used = dir + "/used";
+  MakeDirectories(used);
+  test::WriteFile(used, "a.csv", "old");
+  {
+    StagedFolder staged(used);
+    WriteFileAtomically(staged.Dir() + "/a.csv", "new");
+    WriteFileAtomically(staged.Dir() + "/b.csv", "new");
+  }
+  EXPECT_EQ(Names(used), std::set<std::string>{"a.csv"});
+  EXPECT_EQ(test::ReadFile(used + "/a.csv"), "old");
+}
+
+TEST(StagedFolder, CommitIntoAnExistingFolderReplacesSameNamesKeepsTheRest) {
+  const std::string dir = test::ScratchDir();
+  test::WriteFile(dir, "a.csv", "old");
+  test::WriteFile(dir, "notes.txt", "mine");
+  MakeDirectories(dir + "/views");
+  test::WriteFile(dir + "/views", "stale.png", "stale");
+  StagedFolder staged(dir);
+  WriteFileAtomically(staged.Dir() + "/a.csv", "new");
+  MakeDirectories(staged.Dir() + "/views");
+  WriteFileAtomically(staged.Dir() + "/views/v.png", "v");
+  staged.Commit();
+  EXPECT_EQ(Names(dir), (std::set<std::string>{"a.csv", "notes.txt", "views"}));
+  EXPECT_EQ(test::ReadFile(dir + "/a.csv"), "new");
+  EXPECT_EQ(test::ReadFile(dir + "/notes.txt"), "mine");
+  EXPECT_EQ(Names(dir + "/views"), std::set<std::string>{"v.png"});  // a folder is replaced whole
+}
+
+TEST(StagedFolder, MessagesNameTheFinalFolder) {
+  const std::string dir = test::ScratchDir();
+  StagedFolder staged(dir + "/out");
+  EXPECT_NE(staged.Dir(), staged.Final());
+  EXPECT_EQ(WithFinalPaths(staged.Dir() + "/phi_t.gp: gnuplot failed; " + staged.Dir() + "/x"),
+            dir + "/out/phi_t.gp: gnuplot failed; " + dir + "/out/x");
+  EXPECT_EQ(WithFinalPaths("unrelated"), "unrelated");
+  const std::string file = test::WriteFile(dir, "f", "x");
+  EXPECT_NE(test::ErrorMessage<RuntimeFailure>(file + ": ", [&] { StagedFolder into_a_file(file); }), "");
+}
+
 }  // namespace
 }  // namespace gf

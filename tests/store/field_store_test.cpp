@@ -9,6 +9,7 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
+#include "guidefield/store/fingerprint.h"
 #include "scene_fixtures.h"
 #include "test_util.h"
 
@@ -118,6 +119,70 @@ TEST_F(FieldStoreTest, ManyWalksAskingAColdStoreAtOnceBuildTheModelOnce) {
   FieldStore again(field_, fs::path(store.GridPath()).parent_path().string(), count_builds);
   EXPECT_EQ(again.MakeGradientSource(GradientMethod::kGrid)->Value(pose).phi, values[0]);
   EXPECT_EQ(builds.load(), 1);
+}
+
+TEST_F(FieldStoreTest, ModelsOverTheBoundsAreKeyedByThemPointCachesAreNot) {
+  const std::string dir = test::ScratchDir() + "/store";
+  SceneSettings wider = scene_.Settings();
+  wider.bounds.xmax += 0.5;
+  const Scene other = test::MakeBoxRoom(4, {test::Omni(1.0, 1.0, 1.5), test::Omni(3.0, 1.2, 1.5)}, wider)
+                          .WithSettings(wider);
+  ASSERT_EQ(other.Settings().bounds.xmax, scene_.Settings().bounds.xmax + 0.5);
+  const FieldEvaluator other_field(other, OneThread());
+  FieldStore store(field_, dir), other_store(other_field, dir);
+  // Φ at a pose does not depend on the bounds; the grid and the surrogate
+  // cover them, so enlarged bounds must build new ones.
+  EXPECT_EQ(store.Fingerprint(), other_store.Fingerprint());
+  EXPECT_EQ(store.CachePath(), other_store.CachePath());
+  EXPECT_NE(store.GridPath(), other_store.GridPath());
+  EXPECT_NE(store.GlobalPath(), other_store.GlobalPath());
+  for (double Bounds::*side : {&Bounds::xmin, &Bounds::ymin, &Bounds::xmax, &Bounds::ymax}) {
+    Bounds moved = scene_.Settings().bounds;
+    moved.*side += 0.25;
+    EXPECT_NE(BoundedModelFingerprint(store.Fingerprint(), moved), store.ModelFingerprint());
+  }
+  EXPECT_EQ(BoundedModelFingerprint(store.Fingerprint(), scene_.Settings().bounds), store.ModelFingerprint());
+}
+
+TEST_F(FieldStoreTest, AKeptGridTornAtAnyLengthOrDamagedIsRebuiltNotTrusted) {
+  std::atomic<int> builds{0};
+  const ProgressCallback count_builds = [&builds](const ProgressUpdate& update) {
+    if (update.label == "sampled grid" && update.done == 0) ++builds;
+  };
+  const std::string dir = test::ScratchDir() + "/store";
+  const Pose pose{1.3, 2.6, 100.0};
+  double value = 0.0;
+  {
+    FieldStore store(field_, dir, count_builds);
+    value = store.MakeGradientSource(GradientMethod::kGrid)->Value(pose).phi;
+  }
+  FieldStore probe(field_, dir);
+  const std::string path = probe.GridPath();
+  const std::string whole = test::ReadFile(path);
+  ASSERT_EQ(builds.load(), 1);
+  // A crash can leave any prefix (a kill -9 during a write that did not go
+  // through a temporary file); a disk, any flipped byte. Lengths: empty,
+  // inside the magic, the header, the payload, the checksum.
+  const std::size_t lengths[] = {0, 3, 8, 15, 20, 40, whole.size() / 2, whole.size() - 8, whole.size() - 1};
+  int expected_builds = 1;
+  for (std::size_t length : lengths) {
+    SCOPED_TRACE(length);
+    test::WriteFile(dir, fs::path(path).filename().string(), whole.substr(0, length));
+    FieldStore store(field_, dir, count_builds);
+    EXPECT_EQ(store.MakeGradientSource(GradientMethod::kGrid)->Value(pose).phi, value);
+    EXPECT_EQ(builds.load(), ++expected_builds);
+    EXPECT_EQ(test::ReadFile(path), whole);  // replaced by the rebuilt grid
+  }
+  std::string flipped = whole;
+  flipped[whole.size() / 3] ^= 0x10;
+  test::WriteFile(dir, fs::path(path).filename().string(), flipped);
+  FieldStore store(field_, dir, count_builds);
+  EXPECT_EQ(store.MakeGradientSource(GradientMethod::kGrid)->Value(pose).phi, value);
+  EXPECT_EQ(builds.load(), expected_builds + 1);
+  // And a whole file is reused, not rebuilt.
+  FieldStore reuse(field_, dir, count_builds);
+  EXPECT_EQ(reuse.MakeGradientSource(GradientMethod::kGrid)->Value(pose).phi, value);
+  EXPECT_EQ(builds.load(), expected_builds + 1);
 }
 
 }  // namespace

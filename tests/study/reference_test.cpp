@@ -137,6 +137,9 @@ TEST(ReferenceJson, RefusesMalformedFiles) {
       "kind": "sideways", "phi": 0.1, "gradient": [0, 0, 0]}]})").find("unknown kind"), std::string::npos);
   EXPECT_NE(message(R"({"fingerprint": "0000000000000001", "extra": 1, "poses": []})").find("unknown key"),
             std::string::npos);
+  // An empty reference gave an all-zero table and exit 0.
+  EXPECT_NE(message(R"({"fingerprint": "0000000000000001", "poses": []})").find("'poses' is empty"),
+            std::string::npos);
 }
 
 TEST(GradientComparison, RelativeErrorAndAngleByHand) {

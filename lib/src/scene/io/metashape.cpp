@@ -18,6 +18,7 @@
 #include <glm/matrix.hpp>
 
 #include "guidefield/core/error.h"
+#include "guidefield/core/units.h"
 #include "guidefield/scene/camera.h"
 #include "internal/files.h"
 #include "internal/json_util.h"
@@ -201,6 +202,11 @@ std::vector<Camera> LoadMetashapeXml(const std::string& path) {
     camera.name = label ? json_util::OneLine(*label) : "camera_" + std::to_string(cameras.size());
     camera.photo = camera.name;
     camera.position = chunk_scale * (chunk_rotation * glm::dvec3(m[3], m[7], m[11])) + chunk_translation;
+    // Each number is finite, but the chunk's scale times a centre may not be.
+    if (!PointWithinCoordinateLimit(camera.position)) {
+      throw InputError(At(path, *transform) + ": the camera's centre in the chunk's frame is not finite or beyond 1e6 m "
+                       "(the coordinate limit)");
+    }
     camera.model = sensor->second.model;
     if (camera.model == CameraModel::kPinhole) {
       camera.world_to_camera = glm::transpose(chunk_rotation * camera_to_chunk);
