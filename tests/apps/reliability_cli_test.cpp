@@ -210,7 +210,10 @@ TEST_F(Reliability, AKeptCacheThatIsAFolderFailsCleanlyALinkLoopIsReplaced) {
   const std::string eval = "eval --scene " + Quote(scene) + " --pose 3,3,0 --gradient cached-fd --cache " + Quote(cache);
   const Result first = RunCli(dir_, eval, kLimit);
   ASSERT_EQ(first.code, 0) << first.err;
-  const std::vector<std::string> kept = Tree(cache);
+  std::vector<std::string> kept;  // the cache file (beside it: the lock file writers share)
+  for (const std::string& name : Tree(cache)) {
+    if (fs::path(name).extension() == ".bin") kept.push_back(name);
+  }
   ASSERT_EQ(kept.size(), 1u);
   const std::string file = cache + "/" + kept[0];
   fs::remove(file);
@@ -230,6 +233,101 @@ TEST_F(Reliability, AViewTooLargeForMemoryIsRefused) {
   const std::string scene = CopyScene("s");
   EXPECT_REFUSED(RunCli(dir_, "eval --scene " + Quote(scene) + " --pose 3,3,0 --width 16384 --height 16384", kLimit),
                  "more than the limit of 16777216 (4096 x 4096)");
+}
+
+TEST_F(Reliability, ProcessesSharingACacheFolderLoseNoSample) {
+  const std::string scene = CopyScene("s");
+  const std::vector<std::string> poses = {"1.5,1.5,0", "4.5,1.5,90", "1.5,4.5,180", "4.5,4.5,270"};
+  auto eval = [&](const std::string& pose, const std::string& cache) {
+    return Quote(GF_CLI_PATH) + " eval --scene " + Quote(scene) + " --gradient cached-fd --pose " + pose +
+           " --cache " + Quote(cache) + " > /dev/null 2>&1";
+  };
+  // A cache file: a 20-byte header, the tolerance and the count (8 bytes
+  // each), 32 bytes a sample, an 8-byte checksum.
+  auto samples_in = [](const std::string& cache) {
+    std::uintmax_t bytes = 0;
+    for (const auto& entry : fs::directory_iterator(cache)) {
+      if (entry.path().extension() == ".bin") bytes += entry.file_size() - 44;
+    }
+    return bytes / 32;
+  };
+  // Each pose alone, in a folder of its own: how many samples it saves.
+  std::uintmax_t expected = 0;
+  for (std::size_t i = 0; i < poses.size(); ++i) {
+    const std::string cache = dir_ + "/alone" + std::to_string(i);
+    ASSERT_EQ(std::system(eval(poses[i], cache).c_str()), 0);
+    expected += samples_in(cache);
+  }
+  ASSERT_GT(expected, 0u);
+  // All four at once, sharing one folder, three times over.
+  for (int round = 0; round < 3; ++round) {
+    SCOPED_TRACE(round);
+    const std::string shared = dir_ + "/shared" + std::to_string(round);
+    std::string command = "(";
+    for (const std::string& pose : poses) command += eval(pose, shared) + " & ";
+    command += "wait)";
+    ASSERT_EQ(std::system(command.c_str()), 0);
+    EXPECT_EQ(samples_in(shared), expected);
+    for (const std::string& name : Tree(shared)) EXPECT_EQ(name.find(".tmp"), std::string::npos) << name;
+  }
+}
+
+// The last line of `text` (which ends in a line break), with its break.
+std::string LastLine(const std::string& text) {
+  const std::size_t end = text.find_last_not_of('\n');
+  if (end == std::string::npos) return text;
+  const std::size_t begin = text.rfind('\n', end);
+  return text.substr(begin == std::string::npos ? 0 : begin + 1);
+}
+
+TEST_F(Reliability, AFullDiskIsOneClearErrorAndLeavesNothing) {
+  const std::string scene = CopyScene("s");
+  // No file may grow beyond 64 blocks of 512 bytes; with SIGXFSZ ignored a
+  // longer write fails with EFBIG, as one on a full disk fails with ENOSPC.
+  const std::string full = std::string("trap '' XFSZ; ulimit -f 64; ") + kLimit;
+  const std::string out = dir_ + "/out";
+  const Result simulated = RunCli(dir_, "simulate --scene " + Quote(scene) + " --scenario scene1 --out " + Quote(out), full);
+  EXPECT_EQ(simulated.code, 1) << simulated.err;
+  EXPECT_CONTAINS(LastLine(simulated.err), "cannot write (writing: File too large)");
+  EXPECT_CONTAINS(LastLine(simulated.err), out + "/");
+  EXPECT_FALSE(fs::exists(out));
+  std::vector<std::string> left = Tree(dir_);
+  for (const std::string& name : left) EXPECT_EQ(name.find("partial"), std::string::npos) << name;
+  const std::string png = dir_ + "/slice/phi.png";
+  const Result sliced =
+      RunCli(dir_, "slice --scene " + Quote(scene) + " --theta 90 --step 0.25 --out " + Quote(png), full);
+  EXPECT_EQ(sliced.code, 1) << sliced.err;
+  EXPECT_CONTAINS(LastLine(sliced.err), "File too large");
+  EXPECT_FALSE(fs::exists(png));
+  EXPECT_FALSE(fs::exists(dir_ + "/slice/phi.csv"));
+}
+
+TEST_F(Reliability, AKilledCommandLeavesNoTornFileAndTheNextRunSucceeds) {
+  const std::string scene = CopyScene("s");
+  const std::string png = dir_ + "/slice/phi.png", csv = dir_ + "/slice/phi.csv";
+  const std::string slice = Quote(GF_CLI_PATH) + " slice --scene " + Quote(scene) + " --theta 90 --step 0.1 --out " +
+                            Quote(png) + " > /dev/null 2>&1";
+  // Killed at 0.5, 1 and 2 s: in the middle of the slice or of its writes.
+  for (const char* after_s : {"0.5", "1", "2"}) {
+    SCOPED_TRACE(after_s);
+    const std::string command = "(" + slice + " & pid=$!; sleep " + after_s + "; kill -9 $pid; wait $pid) 2>/dev/null";
+    std::system(command.c_str());
+    // Both files whole or neither: a PNG has its signature and end, a CSV
+    // its header.
+    EXPECT_EQ(fs::exists(png), fs::exists(csv));
+    if (fs::exists(png)) {
+      const std::string bytes = test::ReadFile(png);
+      EXPECT_EQ(bytes.substr(0, 4), "\x89PNG");
+      EXPECT_EQ(bytes.substr(bytes.size() - 8, 4), "IEND");
+    }
+  }
+  const Result again = RunCli(dir_, "slice --scene " + Quote(scene) + " --theta 90 --step 0.5 --out " + Quote(png), kLimit);
+  EXPECT_EQ(again.code, 0) << again.err;
+  EXPECT_TRUE(fs::is_regular_file(png));
+  EXPECT_TRUE(fs::is_regular_file(csv));
+  // What the killed runs were making is gone too.
+  EXPECT_EQ(Tree(dir_ + "/slice"), (std::vector<std::string>{"phi.csv", "phi.png"}));
+  for (const std::string& name : Tree(dir_)) EXPECT_EQ(name.find("partial"), std::string::npos) << name;
 }
 
 }  // namespace

@@ -1,9 +1,13 @@
 #include "internal/files.h"
 
 #include <fcntl.h>
+#include <signal.h>
+#include <sys/file.h>
 #include <unistd.h>
 
 #include <atomic>
+#include <charconv>
+#include <cstdint>
 #include <cerrno>
 #include <cstdio>
 #include <filesystem>
@@ -92,6 +96,21 @@ void MakeDirectories(const std::string& directory) {
   }
 }
 
+FileLock::FileLock(const std::string& path) {
+  fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0666);
+  if (fd_ < 0) Fail(path, "opening the lock file", errno);
+  while (::flock(fd_, LOCK_EX) != 0) {
+    if (errno == EINTR) continue;
+    const int error = errno;
+    ::close(fd_);
+    Fail(path, "locking", error);
+  }
+}
+
+FileLock::~FileLock() {
+  if (fd_ >= 0) ::close(fd_);  // closing releases the lock
+}
+
 namespace {
 
 // Staging folders made by this process and their final folders, for
@@ -104,6 +123,26 @@ std::mutex& StagingMutex() {
 std::vector<std::pair<std::string, std::string>>& StagingNames() {
   static std::vector<std::pair<std::string, std::string>> names;
   return names;
+}
+
+// Removes the staging folders in `folder` whose names are `prefix` +
+// ".partial-<pid>-<n>" and whose process is gone (killed during a command):
+// what a kill -9 leaves is cleared by the next run into the same place.
+void RemoveAbandonedStaging(const std::string& folder, const std::string& prefix) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const std::string tag = prefix + ".partial-";
+  for (const fs::directory_entry& entry : fs::directory_iterator(folder, ec)) {
+    const std::string name = entry.path().filename().string();
+    if (name.compare(0, tag.size(), tag) != 0) continue;
+    const std::string rest = name.substr(tag.size());
+    std::uint64_t pid = 0;
+    const auto [end, error] = std::from_chars(rest.data(), rest.data() + rest.size(), pid);
+    if (error != std::errc() || end == rest.data() || *end != '-' || pid == 0 || pid > 0x7fffffff) continue;
+    if (::kill(static_cast<pid_t>(pid), 0) == 0 || errno != ESRCH) continue;  // still running (or not ours)
+    std::error_code ignored;
+    fs::remove_all(entry.path(), ignored);
+  }
 }
 
 bool Exists(const std::string& path) {
@@ -121,13 +160,16 @@ StagedFolder::StagedFolder(std::string directory) : directory_(std::move(directo
   const std::string tag = ".partial-" + std::to_string(::getpid()) + "-" + std::to_string(counter++);
   std::error_code ec;
   new_folder_ = !fs::exists(directory_, ec);
+  const fs::path as_path(directory_);
+  const std::string parent = as_path.has_parent_path() ? as_path.parent_path().string() : std::string(".");
+  RemoveAbandonedStaging(parent, as_path.filename().string());
+  if (!new_folder_) RemoveAbandonedStaging(directory_, "");
   if (!new_folder_ && !fs::is_directory(directory_, ec)) {
     throw RuntimeFailure(directory_ + ": cannot write into it (not a folder)");
   }
   if (new_folder_) {
     staging_ = directory_ + tag;  // beside it: Commit renames the whole folder
-    const std::string parent = fs::path(directory_).parent_path().string();
-    if (!parent.empty()) MakeDirectories(parent);
+    MakeDirectories(parent);
   } else {
     staging_ = directory_ + "/" + tag;
   }

@@ -29,6 +29,21 @@ std::string ReadTextFile(const std::string& path);
 // Creates `directory` and its parents; throws RuntimeFailure if it cannot.
 void MakeDirectories(const std::string& directory);
 
+// An exclusive advisory lock (flock) on `path` (created if missing) for the
+// object's lifetime: processes sharing a folder of kept files take it around
+// read-merge-write, so that no process's samples are lost to another's
+// rename. Throws RuntimeFailure if the lock file cannot be opened.
+class FileLock {
+ public:
+  explicit FileLock(const std::string& path);
+  ~FileLock();
+  FileLock(const FileLock&) = delete;
+  FileLock& operator=(const FileLock&) = delete;
+
+ private:
+  int fd_ = -1;
+};
+
 // The files one command writes into `directory`, made all or nothing. The
 // writer puts them into Dir(), a new folder of this object's own (beside
 // `directory` if that does not exist yet, else hidden inside it); Commit()
@@ -36,7 +51,9 @@ void MakeDirectories(const std::string& directory);
 // without Commit (an exception on the way), it removes what it staged: on
 // failure nothing new remains. Commit of a new folder is one rename; into an
 // existing one it is one rename per entry, so a crash during it can leave a
-// part (never a torn file: each file was whole before it moved).
+// part (never a torn file: each file was whole before it moved). A staging
+// folder left by a killed process is removed by the next StagedFolder for
+// the same place.
 class StagedFolder {
  public:
   explicit StagedFolder(std::string directory);

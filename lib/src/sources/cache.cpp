@@ -6,6 +6,7 @@
 #include <condition_variable>
 #include <limits>
 #include <mutex>
+#include <set>
 #include <shared_mutex>
 #include <thread>
 #include <utility>
@@ -516,10 +517,16 @@ void CachedField::Load(const std::string& path) {
   }
   reader.ExpectEnd();
 
-  // All or nothing: the file was checked completely before this.
+  // All or nothing: the file was checked completely before this. A pose
+  // already stored (loaded before, or the file was written by a process that
+  // loaded the same samples) is not added twice: the same pose has the same Φ.
   std::unique_lock<std::shared_mutex> lock(index_->mutex);
+  auto key = [](const Pose& p) { return std::array<double, 3>{p.x_m, p.y_m, p.theta_deg}; };
+  std::set<std::array<double, 3>> stored;
+  for (const CachedSample& s : index_->samples) stored.insert(key(s.pose));
   index_->samples.reserve(index_->samples.size() + loaded.size());
   for (const CachedSample& s : loaded) {
+    if (!stored.insert(key(s.pose)).second) continue;
     index_->Append(s.pose, Embed(s.pose), s.phi, s.has_gradient ? &s.gradient : nullptr);
   }
   index_->MaybeFlush();

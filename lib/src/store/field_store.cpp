@@ -77,6 +77,17 @@ const CachedField& FieldStore::KeptCache::Open(const FieldSource& base, std::uin
 
 void FieldStore::KeptCache::SaveIfGrown(const std::string& path) {
   if (cache && cache->Size() != saved_size) {
+    // Other processes may share the folder: under the lock, what they saved
+    // since this cache was opened is merged in (Load skips the poses it has)
+    // before the file is replaced, so every sample reported saved stays.
+    const FileLock lock(path + ".lock");
+    if (Occupied(path)) {
+      try {
+        cache->Load(path);
+      } catch (const InputError&) {
+        // Torn or damaged: replaced below.
+      }
+    }
     cache->Save(path);
     saved_size = cache->Size();
   }

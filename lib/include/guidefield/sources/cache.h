@@ -77,7 +77,8 @@ class CachedField final : public FieldSource {
   // Versioned binary file (another magic when store_gradients: value-only
   // and gradient caches never load into each other). Save writes to a
   // temporary name and renames.
-  // Load adds the file's samples; it throws InputError naming the file if it
+  // Load adds the file's samples (a pose already stored is not added
+  // again, so loading a file this cache saved adds nothing); it throws InputError naming the file if it
   // is not a guidefield cache, is of another version, is truncated or
   // corrupt (checksum), or was made for another fingerprint.
   void Save(const std::string& path) const;
