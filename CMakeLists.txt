@@ -58,6 +58,36 @@ if(GF_WERROR)
   target_compile_options(gf_warnings INTERFACE -Werror)
 endif()
 
+# Sanitizers for guidefield's own code (scripts/sanitize.sh runs both builds):
+#   -DGF_SANITIZE=address,undefined   ASan + UBSan (+ LSan), the whole suite
+#   -DGF_SANITIZE=thread              TSan, the tests that evaluate in parallel
+#   empty (the default)               no sanitizer
+# adds -fsanitize=<value> -fno-omit-frame-pointer (and, with undefined,
+# -fno-sanitize-recover=undefined: every UB report is fatal) to the compile
+# and link flags of every target built here: libraries, tool, tests. Set
+# globally rather than through gf_warnings, so that the targets that do not
+# link gf_warnings are instrumented too. The dependencies (Embree, TBB,
+# Ceres, OpenMesh, FLANN) are Debian's uninstrumented builds: see
+# tests/sanitizers/ for what that takes (suppressions, the TBB shim).
+set(GF_SANITIZE "" CACHE STRING "Sanitizers for guidefield's own code: empty, address,undefined or thread")
+set_property(CACHE GF_SANITIZE PROPERTY STRINGS "" "address,undefined" "thread")
+if(GF_SANITIZE)
+  if(NOT GF_SANITIZE MATCHES "^(address|undefined|address,undefined|undefined,address|thread)$")
+    message(FATAL_ERROR "GF_SANITIZE='${GF_SANITIZE}': expected address,undefined or thread")
+  endif()
+  add_compile_options(-fsanitize=${GF_SANITIZE} -fno-omit-frame-pointer)
+  if(GF_SANITIZE MATCHES "undefined")
+    add_compile_options(-fno-sanitize-recover=undefined)
+  endif()
+  add_link_options(-fsanitize=${GF_SANITIZE})
+  # TSan cannot see the synchronisation inside Debian's libtbb: TBB's headers
+  # report their hand-offs through ITT (TBB_USE_PROFILING_TOOLS=2), which
+  # tests/sanitizers/tbb_tsan.cpp turns into TSan's.
+  if(GF_SANITIZE STREQUAL "thread")
+    add_compile_definitions(TBB_USE_PROFILING_TOOLS=2)
+  endif()
+endif()
+
 add_subdirectory(lib)
 add_subdirectory(planners)
 if(GF_BUILD_TOOLS)

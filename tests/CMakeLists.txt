@@ -81,7 +81,10 @@ function(gf_export_test step)
   set_tests_properties(cmake_export.${step} PROPERTIES LABELS cmake_export TIMEOUT 900
     FIXTURES_SETUP "${arg_SETUP}" FIXTURES_REQUIRED "${arg_REQUIRES}")
 endfunction()
-set(GF_EXPORT_TOOLS -DGENERATOR=${CMAKE_GENERATOR} -DCXX=${CMAKE_CXX_COMPILER} -DBUILD_TYPE=${CMAKE_BUILD_TYPE})
+# SANITIZE: a sanitizer build's libraries need the sanitizer's runtime in
+# whatever links them, so the consumer is built with the same -fsanitize.
+set(GF_EXPORT_TOOLS -DGENERATOR=${CMAKE_GENERATOR} -DCXX=${CMAKE_CXX_COMPILER} -DBUILD_TYPE=${CMAKE_BUILD_TYPE}
+  -DSANITIZE=${GF_SANITIZE})
 gf_export_test(install ARGS -DBUILD_DIR=${PROJECT_BINARY_DIR} -DCONFIG=$<CONFIG> SETUP gf_installed)
 gf_export_test(configure SETUP gf_consumer_configured REQUIRES gf_installed ARGS ${GF_EXPORT_TOOLS})
 gf_export_test(build SETUP gf_consumer REQUIRES gf_consumer_configured)

@@ -1,6 +1,6 @@
 # The steps of the installed-package test (tests/CMakeLists.txt, cmake_export.*):
 #   cmake -DSTEP=install -DBUILD_DIR=B -DPREFIX=P [-DCONFIG=C] -P steps.cmake
-#   cmake -DSTEP=configure -DPREFIX=P -DCONSUMER_DIR=D -DGENERATOR=G -DCXX=C -DBUILD_TYPE=T -P steps.cmake
+#   cmake -DSTEP=configure -DPREFIX=P -DCONSUMER_DIR=D -DGENERATOR=G -DCXX=C -DBUILD_TYPE=T [-DSANITIZE=S] -P steps.cmake
 #   cmake -DSTEP=build -DCONSUMER_DIR=D -P steps.cmake
 #   cmake -DSTEP=subdirectory -DSOURCE_DIR=GUIDEFIELD -DCONSUMER_DIR=D -DGENERATOR=G -DCXX=C -DBUILD_TYPE=T -P steps.cmake
 #   cmake -DSTEP=scene -DPREFIX=P -DSCENE_DIR=S -P steps.cmake      (the installed tool)
@@ -55,8 +55,16 @@ if(STEP STREQUAL "install")
   endif()
 elseif(STEP STREQUAL "configure")
   file(REMOVE_RECURSE ${CONSUMER_DIR})
+  # An installed sanitizer build (GF_SANITIZE) needs the sanitizer's runtime
+  # in the programs that link it.
+  set(sanitize_flags)
+  if(SANITIZE)
+    set(sanitize_flags "-DCMAKE_CXX_FLAGS=-fsanitize=${SANITIZE} -fno-omit-frame-pointer"
+                       "-DCMAKE_EXE_LINKER_FLAGS=-fsanitize=${SANITIZE}")
+  endif()
   must_run(${CMAKE_COMMAND} -S ${CMAKE_CURRENT_LIST_DIR} -B ${CONSUMER_DIR} -G ${GENERATOR}
-           -DCMAKE_CXX_COMPILER=${CXX} -DCMAKE_BUILD_TYPE=${BUILD_TYPE} -DCMAKE_PREFIX_PATH=${PREFIX})
+           -DCMAKE_CXX_COMPILER=${CXX} -DCMAKE_BUILD_TYPE=${BUILD_TYPE} -DCMAKE_PREFIX_PATH=${PREFIX}
+           ${sanitize_flags})
 elseif(STEP STREQUAL "subdirectory")
   file(REMOVE_RECURSE ${CONSUMER_DIR})
   must_run(${CMAKE_COMMAND} -S ${CMAKE_CURRENT_LIST_DIR}/subdirectory -B ${CONSUMER_DIR} -G ${GENERATOR}
