@@ -145,7 +145,7 @@ int RunScene(const SceneArgs& args) {
   }
   const Scene scene = MakeBathhouse(options);
   StagedFolder out(args.out_dir);
-  scene.Write(out.Dir());
+  scene.Write(out.Dir(), out.Final());
   out.Commit();
   std::cout << "wrote " << args.out_dir << "/scene.json: " << scene.GetMesh().FaceCount() << " faces, "
             << scene.Cameras().size() << " cameras (seed " << args.seed << ")\n";

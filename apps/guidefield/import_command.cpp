@@ -63,7 +63,7 @@ int RunImport(const ImportArgs& args) {
   const Scene scene =
       ImportReconstruction(std::move(mesh), std::move(cameras), options, settings, source, &report);
   StagedFolder out(args.out_dir);
-  scene.Write(out.Dir());
+  scene.Write(out.Dir(), out.Final());
   out.Commit();
   std::printf("up axis     (%.4f, %.4f, %.4f) in the model: %s\n", report.up.x, report.up.y, report.up.z,
               report.up_reason.c_str());

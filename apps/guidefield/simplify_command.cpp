@@ -85,7 +85,7 @@ int RunSimplify(const SimplifyArgs& args) {
   }
   settings.simplification_json = record.dump();
   StagedFolder out(args.out_dir);
-  std::move(simplified).WithSettings(settings).Write(out.Dir());
+  std::move(simplified).WithSettings(settings).Write(out.Dir(), out.Final());
   out.Commit();
   std::printf("wrote %s/scene.json (its \"simplification\" records the bound and the check)\n", args.out_dir.c_str());
   return 0;

@@ -275,8 +275,12 @@ class CaseRunner {
     if (child == 0) {
       close(requests[1]);
       close(answers[0]);
+#if !defined(__SANITIZE_ADDRESS__) && !defined(__SANITIZE_THREAD__)
+      // Not under a sanitizer: its shadow memory alone is terabytes of
+      // address space, so the cap would fail every allocation.
       const rlimit limit{kCaseAddressSpace, kCaseAddressSpace};
       setrlimit(RLIMIT_AS, &limit);
+#endif
       std::string path;
       while (Receive(requests[0], &path, nullptr, nullptr)) {
         const Outcome outcome = RunHere(target_, path);

@@ -517,6 +517,17 @@ std::string ColmapError(const std::string& dir, const std::string& cameras_txt,
   return InputErrorMessage(dir + "/" + expected_file, [&] { LoadColmapText(dir); });
 }
 
+TEST(Colmap, ACentreEmbreeCouldNotCastFromIsRefusedNamingTheLine) {
+  const std::string dir = test::ScratchDir();
+  for (const char* t : {"1.9e18 0 0", "0 0 -1e19", "0 2e6 0"}) {
+    SCOPED_TRACE(t);
+    const std::string message = ColmapError(dir, "1 PINHOLE 10 10 5 5 5 5\n",
+                                            std::string(kColmapImageHeader) + "1 1 0 0 0 " + t + " 1 a.png\n\n",
+                                            "images.txt");
+    EXPECT_EQ(message, dir + "/images.txt:4: the camera's centre (from TX TY TZ) is beyond 1e6 (the coordinate limit)");
+  }
+}
+
 TEST(Colmap, MissingFiles) {
   const std::string dir = test::ScratchDir();
   EXPECT_EQ(InputErrorMessage(dir + "/cameras.txt", [&] { LoadColmapText(dir); }),

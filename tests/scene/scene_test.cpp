@@ -123,6 +123,24 @@ TEST(SceneLoad, PathsAreRelativeToTheSceneFile) {
   EXPECT_EQ(Scene::Load(path).GetMesh().FaceCount(), 2u);
 }
 
+TEST(SceneWrite, PhotosAndTruthAreRelativeToWhereTheSceneWillBeRead) {
+  // A command writes into a staging folder and moves the files; the paths
+  // must hold from the final folder. Here: photos in dir/photos, written in
+  // dir/out/.stage, read from dir/out.
+  const std::string dir = test::ScratchDir();
+  SceneSettings settings = test::SmallViewSettings(8, 6, 70);
+  settings.photo_directory = dir + "/photos";
+  settings.truth_path = dir + "/truth.json";
+  const Scene scene = test::MakeBoxRoom(2, {test::Omni(1.0, 1.0, 1.5)}, settings).WithSettings(settings);
+  scene.Write(dir + "/out/.stage", dir + "/out");
+  const std::string text = test::ReadFile(dir + "/out/.stage/scene.json");
+  EXPECT_CONTAINS(text, "\"photos\": \"../photos\"");
+  EXPECT_CONTAINS(text, "\"truth\": \"../truth.json\"");
+  // Without the second folder: relative to the one written.
+  scene.Write(dir + "/out/.stage");
+  EXPECT_CONTAINS(test::ReadFile(dir + "/out/.stage/scene.json"), "\"photos\": \"../../photos\"");
+}
+
 TEST(SceneLoad, Fov179IsTheLargestAccepted) {
   const std::string dir = SceneFolder();
   EXPECT_EQ(Scene::Load(WriteScene(dir, R"(, "view": {"fov_deg": 179})")).Settings().view.fov_deg, 179.0);

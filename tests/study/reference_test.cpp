@@ -137,6 +137,10 @@ TEST(ReferenceJson, RefusesMalformedFiles) {
       "kind": "sideways", "phi": 0.1, "gradient": [0, 0, 0]}]})").find("unknown kind"), std::string::npos);
   EXPECT_NE(message(R"({"fingerprint": "0000000000000001", "extra": 1, "poses": []})").find("unknown key"),
             std::string::npos);
+  // A pose Embree could not cast from: refused at the boundary.
+  EXPECT_NE(message(R"({"fingerprint": "0000000000000001", "poses": [{"x_m": 1.9e18, "y_m": 1, "theta_deg": 0,
+      "kind": "open", "phi": 0.1, "gradient": [0, 0, 0]}]})").find("poses[0]: x_m, y_m or theta_deg beyond 1e6"),
+            std::string::npos);
   // An empty reference gave an all-zero table and exit 0.
   EXPECT_NE(message(R"({"fingerprint": "0000000000000001", "poses": []})").find("'poses' is empty"),
             std::string::npos);

@@ -205,8 +205,8 @@ void StagedFolder::Commit() {
     if (entry.is_directory(step) && fs::is_directory(fs::symlink_status(target, step))) fs::remove_all(target, step);
     fs::rename(entry.path(), target, step);
     if (step) {
-      throw RuntimeFailure(target.string() + ": cannot move it into place (" + step.message() + "; the new files are in " +
-                           staging_ + ")");
+      // What was moved stays (each file whole); the rest goes with the staging folder.
+      throw RuntimeFailure(target.string() + ": cannot move it into place (" + step.message() + ")");
     }
   }
   if (ec) throw RuntimeFailure(staging_ + ": cannot list the new files (" + ec.message() + ")");

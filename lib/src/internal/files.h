@@ -65,8 +65,9 @@ class StagedFolder {
   const std::string& Dir() const { return staging_; }
   // Where the files end up.
   const std::string& Final() const { return directory_; }
-  // Throws RuntimeFailure if an entry cannot be moved (what could not be
-  // moved is left in a folder the message names).
+  // Throws RuntimeFailure naming the entry that cannot be moved; the
+  // entries moved before it stay, the rest are removed with the staging
+  // folder.
   void Commit();
 
  private:

@@ -134,7 +134,7 @@ Scene Scene::WithSettings(SceneSettings settings) && {
   return Scene(std::move(mesh_), std::move(cameras_), std::move(settings), std::move(source_));
 }
 
-void Scene::Write(const std::string& directory) const {
+void Scene::Write(const std::string& directory, const std::string& read_from) const {
   MakeDirectories(directory);
   mesh_.WritePly(directory + "/mesh.ply");
   WriteCamerasJson(directory + "/cameras.json", cameras_);
@@ -151,7 +151,7 @@ void Scene::Write(const std::string& directory) const {
   root["metric"] = MetricName(settings_.metric);
   const auto relative = [&](const std::string& p) {
     std::error_code ec;
-    const fs::path r = fs::relative(fs::absolute(p, ec), fs::absolute(directory, ec), ec);
+    const fs::path r = fs::relative(fs::absolute(p, ec), fs::absolute(read_from.empty() ? directory : read_from, ec), ec);
     return ec || r.empty() ? fs::absolute(p).lexically_normal().string() : r.string();
   };
   if (!settings_.photo_directory.empty()) root["photos"] = relative(settings_.photo_directory);

@@ -80,8 +80,10 @@ class Scene {
   static Scene Load(const std::string& path);
 
   // Writes `directory`/mesh.ply, cameras.json and scene.json (format above;
-  // "photos" and "truth" relative to `directory` when they are set).
-  void Write(const std::string& directory) const;
+  // "photos" and "truth" relative to `read_from` when they are set: the
+  // folder scene.json will be read from, if it is written elsewhere first
+  // and moved there; empty means `directory`).
+  void Write(const std::string& directory, const std::string& read_from = "") const;
 
   // The photograph of camera `camera`: photo_directory / its photo name.
   // Throws InputError naming the scene if the scene has no photo folder or

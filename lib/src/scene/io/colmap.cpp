@@ -19,6 +19,7 @@
 #include <glm/vec3.hpp>
 
 #include "guidefield/core/error.h"
+#include "guidefield/core/units.h"
 #include "internal/binary_io.h"
 #include "internal/files.h"
 #include "internal/json_util.h"
@@ -217,6 +218,9 @@ Camera ImageCamera(double qw, double qx, double qy, double qz, const glm::dvec3&
   camera.model = CameraModel::kPinhole;
   camera.world_to_camera = QuaternionToMatrix(qw / norm, qx / norm, qy / norm, qz / norm);
   camera.position = -(glm::transpose(camera.world_to_camera) * t);
+  if (!PointWithinCoordinateLimit(camera.position)) {
+    throw InputError(where + ": the camera's centre (from TX TY TZ) is beyond 1e6 (the coordinate limit)");
+  }
   camera.intrinsics = k;
   return camera;
 }
