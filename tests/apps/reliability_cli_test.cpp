@@ -330,5 +330,45 @@ TEST_F(Reliability, AKilledCommandLeavesNoTornFileAndTheNextRunSucceeds) {
   for (const std::string& name : Tree(dir_)) EXPECT_EQ(name.find("partial"), std::string::npos) << name;
 }
 
+TEST_F(Reliability, AKilledBatchOrModelBuildIsRedoneWholeByTheNextRun) {
+  const std::string scene = CopyScene("s");
+  const std::string out = dir_ + "/batch";
+  const std::string cache = dir_ + "/cache";
+  const std::string batch = Quote(GF_CLI_PATH) + " batch --walks 4 --scene " + Quote(scene) + " --out " + Quote(out) +
+                            " > /dev/null 2>&1";
+  // The sampled grid is built over the whole floor and kept in the cache
+  // folder (at a 16 x 12 view, so that the test takes seconds).
+  const std::string grid = Quote(GF_CLI_PATH) + " eval --gradient grid --width 16 --height 12 --pose 3,3,0 --scene " + Quote(scene) +
+                           " --cache " + Quote(cache) + " > /dev/null 2>&1";
+  for (const std::string& run : {batch, grid}) {
+    for (const char* after_s : {"0.5", "1.5"}) {
+      SCOPED_TRACE(run + " killed after " + after_s + " s");
+      const std::string command = "(" + run + " & pid=$!; sleep " + std::string(after_s) +
+                                  "; kill -9 $pid; wait $pid) 2>/dev/null";
+      std::system(command.c_str());
+      // Nothing or the whole output: batch.csv is written before the chart.
+      if (fs::exists(out)) {
+        EXPECT_TRUE(fs::is_regular_file(out + "/batch.csv"));
+      }
+    }
+  }
+  // The next runs succeed, and leave no staging folder or temporary file.
+  EXPECT_EQ(std::system(batch.c_str()), 0);
+  EXPECT_TRUE(fs::is_regular_file(out + "/batch.csv"));
+  const Result again = RunCli(dir_, "eval --gradient grid --width 16 --height 12 --pose 3,3,0 --scene " + Quote(scene) + " --cache " +
+                                        Quote(cache), kLimit);
+  EXPECT_EQ(again.code, 0) << again.err;
+  for (const std::string& name : Tree(dir_)) {
+    EXPECT_EQ(name.find("partial"), std::string::npos) << name;
+    EXPECT_EQ(name.find(".tmp."), std::string::npos) << name;
+  }
+  // A kept grid that a killed build left is whole, or it was rebuilt: the
+  // same value either way (a fresh folder computes it from scratch).
+  const Result fresh = RunCli(dir_, "eval --gradient grid --width 16 --height 12 --pose 3,3,0 --scene " + Quote(scene) + " --cache " +
+                                        Quote(dir_ + "/fresh"), kLimit);
+  EXPECT_EQ(fresh.code, 0) << fresh.err;
+  EXPECT_EQ(again.out, fresh.out);
+}
+
 }  // namespace
 }  // namespace gf

@@ -23,6 +23,26 @@
 namespace gf {
 namespace {
 
+// Removes what a killed process left in `folder`: the entries named
+// `start` + <pid> + `after_pid` + ... whose process is gone. Temporary files
+// of WriteFileAtomically and staging folders of StagedFolder carry their
+// writer's pid for this.
+void RemoveAbandoned(const std::string& folder, const std::string& start, char after_pid) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  for (const fs::directory_entry& entry : fs::directory_iterator(folder, ec)) {
+    const std::string name = entry.path().filename().string();
+    if (name.compare(0, start.size(), start) != 0) continue;
+    const char* digits = name.data() + start.size();
+    std::uint64_t pid = 0;
+    const auto [end, error] = std::from_chars(digits, name.data() + name.size(), pid);
+    if (error != std::errc() || end == digits || *end != after_pid || pid == 0 || pid > 0x7fffffff) continue;
+    if (::kill(static_cast<pid_t>(pid), 0) == 0 || errno != ESRCH) continue;  // running, or another user's
+    std::error_code ignored;
+    fs::remove_all(entry.path(), ignored);
+  }
+}
+
 // A name no other writer uses: two threads or processes writing the same
 // path at once each fill their own temporary file, and the last rename wins
 // with a whole file.
@@ -40,6 +60,11 @@ std::string TemporaryPath(const std::string& path) {
 
 void WriteFileAtomically(const std::string& path, std::string_view bytes) {
   if (path.empty()) throw RuntimeFailure("(empty path): cannot write");
+  {
+    const std::filesystem::path as_path(path);
+    RemoveAbandoned(as_path.has_parent_path() ? as_path.parent_path().string() : ".",
+                    as_path.filename().string() + ".tmp.", '.');
+  }
   const std::string temporary = TemporaryPath(path);
   // 0666 before the umask, as any other program's new file; O_EXCL never
   // reuses a file left behind by a crash.
@@ -125,26 +150,6 @@ std::vector<std::pair<std::string, std::string>>& StagingNames() {
   return names;
 }
 
-// Removes the staging folders in `folder` whose names are `prefix` +
-// ".partial-<pid>-<n>" and whose process is gone (killed during a command):
-// what a kill -9 leaves is cleared by the next run into the same place.
-void RemoveAbandonedStaging(const std::string& folder, const std::string& prefix) {
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  const std::string tag = prefix + ".partial-";
-  for (const fs::directory_entry& entry : fs::directory_iterator(folder, ec)) {
-    const std::string name = entry.path().filename().string();
-    if (name.compare(0, tag.size(), tag) != 0) continue;
-    const std::string rest = name.substr(tag.size());
-    std::uint64_t pid = 0;
-    const auto [end, error] = std::from_chars(rest.data(), rest.data() + rest.size(), pid);
-    if (error != std::errc() || end == rest.data() || *end != '-' || pid == 0 || pid > 0x7fffffff) continue;
-    if (::kill(static_cast<pid_t>(pid), 0) == 0 || errno != ESRCH) continue;  // still running (or not ours)
-    std::error_code ignored;
-    fs::remove_all(entry.path(), ignored);
-  }
-}
-
 bool Exists(const std::string& path) {
   std::error_code ec;
   return std::filesystem::exists(std::filesystem::symlink_status(path, ec));
@@ -162,8 +167,8 @@ StagedFolder::StagedFolder(std::string directory) : directory_(std::move(directo
   new_folder_ = !fs::exists(directory_, ec);
   const fs::path as_path(directory_);
   const std::string parent = as_path.has_parent_path() ? as_path.parent_path().string() : std::string(".");
-  RemoveAbandonedStaging(parent, as_path.filename().string());
-  if (!new_folder_) RemoveAbandonedStaging(directory_, "");
+  RemoveAbandoned(parent, as_path.filename().string() + ".partial-", '-');
+  if (!new_folder_) RemoveAbandoned(directory_, ".partial-", '-');
   if (!new_folder_ && !fs::is_directory(directory_, ec)) {
     throw RuntimeFailure(directory_ + ": cannot write into it (not a folder)");
   }

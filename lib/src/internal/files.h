@@ -12,7 +12,8 @@ namespace gf {
 // to disk with fsync, then renamed over `path`. Readers see the old file or
 // the new one, never a part. On failure throws RuntimeFailure
 // "<path>: cannot write (<step>: <reason>)", removes the temporary file and
-// leaves an old file at `path` untouched.
+// leaves an old file at `path` untouched. Temporary files of `path` left by
+// a killed writer are removed first.
 void WriteFileAtomically(const std::string& path, std::string_view bytes);
 
 // InputError unless `path` names a regular file (or a link to one):
