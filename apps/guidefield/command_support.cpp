@@ -43,7 +43,6 @@ void MakeParentDirectory(const std::string& path) {
   if (!parent.empty()) MakeDirectories(parent.string());
 }
 
-// Fails early (before long work) if `path` cannot be written.
 std::string ParentFolder(const std::string& path) {
   const std::string parent = std::filesystem::path(path).parent_path().string();
   return parent.empty() ? std::string(".") : parent;
@@ -53,18 +52,28 @@ std::string StagedPath(const StagedFolder& staged, const std::string& final_path
   return staged.Dir() + "/" + std::filesystem::path(final_path).filename().string();
 }
 
+// Fails early (before long work) if `path` cannot be written, creating no
+// folder: a command that fails later leaves nothing, an empty folder included.
 void RequireWritable(const std::string& path, const std::string& argument) {
-  MakeParentDirectory(path);
+  namespace fs = std::filesystem;
   std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) throw InputError(argument + ": '" + path + "' is a folder");
-  // A probe written the way the output will be (internal/files.h), then removed.
-  const std::string probe = path + ".probe";
+  if (fs::is_directory(path, ec)) throw InputError(argument + ": '" + path + "' is a folder");
+  // The nearest folder that exists is where the first new entry will go.
+  fs::path folder = fs::path(path).parent_path();
+  while (!folder.empty() && !fs::exists(folder, ec)) folder = folder.parent_path();
+  const std::string existing = folder.empty() ? std::string(".") : folder.string();
+  if (!fs::is_directory(existing, ec)) {
+    throw InputError(argument + ": cannot write '" + path + "' ('" + existing + "' is not a folder)");
+  }
+  // A probe written there the way the output will be (internal/files.h),
+  // then removed: permissions alone do not tell (root, /proc, a full disk).
+  const std::string probe = existing + "/.guidefield-probe";
   try {
     WriteFileAtomically(probe, "");
   } catch (const Error&) {
     throw InputError(argument + ": cannot write '" + path + "'");
   }
-  std::filesystem::remove(probe, ec);
+  fs::remove(probe, ec);
 }
 
 // Loads a scene file and says on stderr what was dropped on the way in.

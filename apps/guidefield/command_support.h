@@ -37,7 +37,8 @@ std::string ParentFolder(const std::string& path);
 // collects it: its name inside the staging folder.
 std::string StagedPath(const StagedFolder& staged, const std::string& final_path);
 
-// Fails early (before long work) if `path` cannot be written.
+// Fails early (before long work) if `path` cannot be written; creates no
+// folder.
 void RequireWritable(const std::string& path, const std::string& argument);
 
 // Loads a scene file and says on stderr what was dropped on the way in.

@@ -372,12 +372,12 @@ GuidanceOptions MakeGuidanceOptions(const Args& args) {
 // default") unless α was given: the median correction over 64 seeded
 // walkable poses is 0.1 m/s before the caps.
 constexpr double kTypicalCorrectionMps = 0.1;
-// The field-scaled α at 64 seeded walkable poses (InputError if the scene has
-// none; options->alpha kept if the field is flat at all of them: false then).
+// The field-scaled α at 64 seeded walkable poses (options->alpha kept if the
+// scene has none, or the field is flat at all of them: false then).
 bool SetFieldScaledAlpha(const Scene& scene, const Raycaster& raycaster, const FieldSource& source,
                          GuidanceOptions* options) {
-  const std::vector<Pose> poses =
-      RandomWalkablePosesOrFail(scene, raycaster, 64, 7, "the field-scaled alpha (give --alpha to skip it)");
+  const std::vector<Pose> poses = RandomWalkablePoses(scene, raycaster, 64, 7);
+  if (poses.empty()) return false;
   std::size_t sloped = 0;
   options->alpha = FieldScaledAlpha(source, poses, *options, kTypicalCorrectionMps, &sloped);
   return sloped > 0;
@@ -388,7 +388,7 @@ void ScaleAlphaToField(const Args& args, const Scene& scene, const Raycaster& ra
   if (args.preset != "default" || args.alpha || !args.guidance_config.empty()) return;
   if (!SetFieldScaledAlpha(scene, raycaster, source, options)) {
     std::fprintf(stderr,
-                 "guidefield: alpha %.4g, not scaled: the field has no slope at any of 64 seeded walkable poses "
+                 "guidefield: alpha %.4g, not scaled: no slope of the field at 64 seeded walkable poses (or none walkable) "
                  "(capped at %.2f m/s and %.0f deg/s)\n",
                  options->alpha, options->max_correction_mps, options->max_correction_dps);
     return;
@@ -457,6 +457,9 @@ int RunBatch(const BatchArgs& args) {
   const SceneField loaded(args.scene_path);
   const Scene& scene = loaded.scene;
   const FieldEvaluator& field = loaded.field;
+  // The starts RunBatch will draw, before any model is built for them.
+  RandomWalkablePosesOrFail(scene, field.GetRaycaster(), static_cast<std::size_t>(batch.walks), batch.seed,
+                            args.scene_path.c_str());
   FieldStore store = OpenStore(field, args.scene_path, args.cache_dir);
   const GradientMethod method = GradientArg(args.gradient);
   store.MakeGradientSource(method);  // builds or loads a shared model (grid, global) once, up front
@@ -493,6 +496,9 @@ int RunCompare(const CompareArgs& args) {
   const SceneField loaded(args.scene_path);
   const Scene& scene = loaded.scene;
   const FieldEvaluator& field = loaded.field;
+  // The batch's starts (RunComparison draws them so), before any model is built.
+  RandomWalkablePosesOrFail(scene, field.GetRaycaster(), static_cast<std::size_t>(std::max(0, args.walks)), args.seed,
+                            args.scene_path.c_str());
   FieldStore store = OpenStore(field, args.scene_path, args.cache_dir);
   const GradientMethod method = GradientArg(args.gradient);
   store.MakeGradientSource(method);  // build or load a shared model once

@@ -341,7 +341,7 @@ int main(int argc, char** argv) {
     if (*gradients) return gf::cli::RunGradients(gradients_args);
   } catch (const gf::Error& e) {
     // Files are made in staging folders (gf::StagedFolder): name the ones asked for.
-    std::cerr << "guidefield: " << gf::WithFinalPaths(e.what()) << "\n";
+    std::cerr << "guidefield: " << gf::PrintableText(gf::WithFinalPaths(e.what())) << "\n";
     return 1;
   } catch (const std::exception& e) {
     std::cerr << "guidefield: unexpected failure: " << gf::PrintableText(gf::WithFinalPaths(e.what())) << "\n";

@@ -3,6 +3,8 @@
 
 #include <sys/resource.h>
 #include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <csignal>
 #include <filesystem>
@@ -189,6 +191,30 @@ TEST(StagedFolder, CommitIntoAnExistingFolderReplacesSameNamesKeepsTheRest) {
   EXPECT_EQ(test::ReadFile(dir + "/a.csv"), "new");
   EXPECT_EQ(test::ReadFile(dir + "/notes.txt"), "mine");
   EXPECT_EQ(Names(dir + "/views"), std::set<std::string>{"v.png"});  // a folder is replaced whole
+}
+
+TEST(StagedFolder, WhatAKilledRunLeftIsRemovedByTheNextRunIntoThePlace) {
+  const std::string dir = test::ScratchDir();
+  // A child that stages a file and dies without cleaning up, as under kill -9.
+  const pid_t child = ::fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    StagedFolder staged(dir + "/out");
+    WriteFileAtomically(staged.Dir() + "/a.csv", "a");
+    ::_exit(0);
+  }
+  int status = 0;
+  ASSERT_EQ(::waitpid(child, &status, 0), child);
+  ASSERT_EQ(Names(dir).size(), 1u);
+  const std::string left = *Names(dir).begin();
+  EXPECT_NE(left.find("out.partial-"), std::string::npos) << left;
+  {
+    StagedFolder next(dir + "/out");
+    WriteFileAtomically(next.Dir() + "/b.csv", "b");
+    next.Commit();
+  }
+  EXPECT_EQ(Names(dir), std::set<std::string>{"out"});
+  EXPECT_EQ(Names(dir + "/out"), std::set<std::string>{"b.csv"});
 }
 
 TEST(StagedFolder, MessagesNameTheFinalFolder) {

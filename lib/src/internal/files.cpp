@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <cctype>
 #include <charconv>
 #include <cstdint>
 #include <cerrno>
@@ -13,6 +14,7 @@
 #include <filesystem>
 #include <fstream>
 #include <mutex>
+#include <set>
 #include <sstream>
 #include <system_error>
 #include <utility>
@@ -23,23 +25,48 @@
 namespace gf {
 namespace {
 
-// Removes what a killed process left in `folder`: the entries named
-// `start` + <pid> + `after_pid` + ... whose process is gone. Temporary files
-// of WriteFileAtomically and staging folders of StagedFolder carry their
-// writer's pid for this.
-void RemoveAbandoned(const std::string& folder, const std::string& start, char after_pid) {
+// This machine's name, in the names of temporary files and staging folders:
+// a folder may be shared with other machines, whose pids mean nothing here.
+const std::string& HostTag() {
+  static const std::string tag = [] {
+    char name[256] = {};
+    if (::gethostname(name, sizeof name - 1) != 0 || name[0] == '\0') return std::string("host");
+    std::string text(name);
+    for (char& c : text) {
+      if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+    }
+    return text;
+  }();
+  return tag;
+}
+
+// Removes what a killed process of this machine left in `folder`: the
+// entries whose names hold `marker` + HostTag() + "-" + <pid> + `after_pid`
+// and whose process is gone. Temporary files of WriteFileAtomically
+// (".tmp.") and staging folders of StagedFolder (".partial-") are named so.
+// Each folder is looked at once per process and marker: a folder of
+// thousands of pictures is not listed once per picture.
+void RemoveAbandoned(const std::string& folder, const std::string& marker, char after_pid) {
   namespace fs = std::filesystem;
+  static std::mutex mutex;
+  static std::set<std::string> done;
+  {
+    std::lock_guard<std::mutex> lock(mutex);
+    if (!done.insert(folder + '\0' + marker).second) return;
+  }
+  const std::string tag = marker + HostTag() + "-";
   std::error_code ec;
-  for (const fs::directory_entry& entry : fs::directory_iterator(folder, ec)) {
-    const std::string name = entry.path().filename().string();
-    if (name.compare(0, start.size(), start) != 0) continue;
-    const char* digits = name.data() + start.size();
+  for (fs::directory_iterator it(folder, ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    const std::size_t at = name.find(tag);
+    if (at == std::string::npos) continue;
+    const char* digits = name.data() + at + tag.size();
     std::uint64_t pid = 0;
-    const auto [end, error] = std::from_chars(digits, name.data() + name.size(), pid);
-    if (error != std::errc() || end == digits || *end != after_pid || pid == 0 || pid > 0x7fffffff) continue;
+    const auto [stop, error] = std::from_chars(digits, name.data() + name.size(), pid);
+    if (error != std::errc() || stop == digits || *stop != after_pid || pid == 0 || pid > 0x7fffffff) continue;
     if (::kill(static_cast<pid_t>(pid), 0) == 0 || errno != ESRCH) continue;  // running, or another user's
     std::error_code ignored;
-    fs::remove_all(entry.path(), ignored);
+    fs::remove_all(it->path(), ignored);
   }
 }
 
@@ -48,7 +75,7 @@ void RemoveAbandoned(const std::string& folder, const std::string& start, char a
 // with a whole file.
 std::string TemporaryPath(const std::string& path) {
   static std::atomic<unsigned long long> counter{0};
-  return path + ".tmp." + std::to_string(::getpid()) + "." + std::to_string(counter++);
+  return path + ".tmp." + HostTag() + "-" + std::to_string(::getpid()) + "." + std::to_string(counter++);
 }
 
 [[noreturn]] void Fail(const std::string& path, const char* step, int error) {
@@ -62,8 +89,7 @@ void WriteFileAtomically(const std::string& path, std::string_view bytes) {
   if (path.empty()) throw RuntimeFailure("(empty path): cannot write");
   {
     const std::filesystem::path as_path(path);
-    RemoveAbandoned(as_path.has_parent_path() ? as_path.parent_path().string() : ".",
-                    as_path.filename().string() + ".tmp.", '.');
+    RemoveAbandoned(as_path.has_parent_path() ? as_path.parent_path().string() : ".", ".tmp.", '.');
   }
   const std::string temporary = TemporaryPath(path);
   // 0666 before the umask, as any other program's new file; O_EXCL never
@@ -162,12 +188,12 @@ StagedFolder::StagedFolder(std::string directory) : directory_(std::move(directo
   if (directory_.empty()) directory_ = ".";
   while (directory_.size() > 1 && directory_.back() == '/') directory_.pop_back();
   static std::atomic<unsigned long long> counter{0};
-  const std::string tag = ".partial-" + std::to_string(::getpid()) + "-" + std::to_string(counter++);
+  const std::string tag = ".partial-" + HostTag() + "-" + std::to_string(::getpid()) + "-" + std::to_string(counter++);
   std::error_code ec;
   new_folder_ = !fs::exists(directory_, ec);
   const fs::path as_path(directory_);
   const std::string parent = as_path.has_parent_path() ? as_path.parent_path().string() : std::string(".");
-  RemoveAbandoned(parent, as_path.filename().string() + ".partial-", '-');
+  RemoveAbandoned(parent, ".partial-", '-');
   if (!new_folder_) RemoveAbandoned(directory_, ".partial-", '-');
   if (!new_folder_ && !fs::is_directory(directory_, ec)) {
     throw RuntimeFailure(directory_ + ": cannot write into it (not a folder)");
@@ -203,16 +229,23 @@ void StagedFolder::Commit() {
     // Made meanwhile by someone else: move entry by entry below.
     MakeDirectories(directory_);
   }
-  for (const fs::directory_entry& entry : fs::directory_iterator(staging_, ec)) {
-    const fs::path target = fs::path(directory_) / entry.path().filename();
+  for (fs::directory_iterator it(staging_, ec), end; !ec && it != end; it.increment(ec)) {
+    const fs::path target = fs::path(directory_) / it->path().filename();
     std::error_code step;
-    // A folder replaces a folder: rename cannot, over a non-empty one.
-    if (entry.is_directory(step) && fs::is_directory(fs::symlink_status(target, step))) fs::remove_all(target, step);
-    fs::rename(entry.path(), target, step);
+    // A folder replaces a folder, but rename cannot over a non-empty one:
+    // the old one is moved aside first and removed only once the new one is
+    // in place (put back if it cannot be).
+    const fs::path aside = target.string() + ".old" + staging_.substr(staging_.rfind(".partial-") + 8);
+    const bool folder_over_folder = it->is_directory(step) && fs::is_directory(fs::symlink_status(target, step));
+    if (folder_over_folder) fs::rename(target, aside, step);
+    if (!step) fs::rename(it->path(), target, step);
     if (step) {
+      std::error_code ignored;
+      if (folder_over_folder) fs::rename(aside, target, ignored);
       // What was moved stays (each file whole); the rest goes with the staging folder.
       throw RuntimeFailure(target.string() + ": cannot move it into place (" + step.message() + ")");
     }
+    if (folder_over_folder) fs::remove_all(aside, step);
   }
   if (ec) throw RuntimeFailure(staging_ + ": cannot list the new files (" + ec.message() + ")");
   fs::remove(staging_, ec);
@@ -222,8 +255,10 @@ void StagedFolder::Commit() {
 std::string WithFinalPaths(std::string message) {
   std::lock_guard<std::mutex> lock(StagingMutex());
   for (const auto& [staging, final_folder] : StagingNames()) {
-    for (std::size_t at = message.find(staging); at != std::string::npos;
-         at = message.find(staging, at + final_folder.size())) {
+    // Whole names only: "….partial-h-7-1" is not a part of "….partial-h-7-10".
+    for (std::size_t at = message.find(staging); at != std::string::npos; at = message.find(staging, at + 1)) {
+      const std::size_t after = at + staging.size();
+      if (after < message.size() && std::isdigit(static_cast<unsigned char>(message[after]))) continue;
       message.replace(at, staging.size(), final_folder);
     }
   }

@@ -47,7 +47,11 @@ std::uint64_t AvailableMemoryBytes() {
   }
   const std::uint64_t cgroup_max = ReadNumber("/sys/fs/cgroup/memory.max", "");
   if (cgroup_max > 0) {
-    const std::uint64_t used = ReadNumber("/sys/fs/cgroup/memory.current", "");
+    // memory.current counts the page cache too, which the kernel reclaims
+    // before it fails an allocation: its inactive part is not in use.
+    const std::uint64_t current = ReadNumber("/sys/fs/cgroup/memory.current", "");
+    const std::uint64_t reclaimable = ReadNumber("/sys/fs/cgroup/memory.stat", "inactive_file");
+    const std::uint64_t used = current > reclaimable ? current - reclaimable : 0;
     available = std::min(available, cgroup_max > used ? cgroup_max - used : 0);
   }
   return available;

@@ -9,8 +9,9 @@
 namespace gf {
 
 // The bytes this process may still allocate: the smaller of the system's
-// MemAvailable (/proc/meminfo) and what the cgroup's memory.max leaves;
-// the physical memory if neither can be read.
+// MemAvailable (/proc/meminfo) and what the cgroup's memory.max leaves
+// (beyond memory.current less its inactive page cache); the physical memory
+// if neither can be read.
 std::uint64_t AvailableMemoryBytes();
 
 // Throws InputError "<what> needs 12.5 GB, more than the 8.1 GB of memory

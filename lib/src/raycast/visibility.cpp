@@ -84,6 +84,8 @@ VisibilityTable::VisibilityTable(const Scene& scene, const Raycaster& raycaster)
   face_begin_.assign(face_count_ + 1, 0);
   std::size_t pairs = 0;
   for (const TaskResult& result : results) pairs += result.cameras.size();
+  // The pairs are held per task already; this guards the table's own copy
+  // (the per-task lists are freed as it fills).
   RequireMemory(pairs * sizeof(std::uint32_t) + (face_count_ + 1) * sizeof(std::size_t),
                 "the visibility table (" + std::to_string(pairs) + " (face, camera) pairs seen)");
   cameras_.reserve(pairs);

@@ -46,6 +46,9 @@ void TruthSceneOptions::Validate(const std::string& context) const {
   check("photo width", photo_width, 8, 16384);
   check("photo height", photo_height, 8, 16384);
   check("supersample", supersample, 1, 8);
+  // The photos are rendered with supersample² rays a pixel: those are the image's.
+  RequireImageSize(static_cast<long long>(photo_width) * supersample, static_cast<long long>(photo_height) * supersample,
+                   context + ": photo width and height times supersample");
 }
 
 Scene WriteBathhouseWithTruth(const std::string& directory, const BathhouseOptions& bathhouse,

@@ -139,9 +139,8 @@ void TruthOptions::Validate(const std::string& context) const {
                      std::to_string(height));
   }
   if (supersample < 1 || supersample > 8) throw InputError(context + ": supersample must be in [1, 8]");
-  if (width * supersample > 16384 || height * supersample > 16384) {
-    throw InputError(context + ": image size times supersample must be at most 16384 a side");
-  }
+  RequireImageSize(static_cast<long long>(width) * supersample, static_cast<long long>(height) * supersample,
+                   context + ": image size times supersample");
   if (patch_size < 2 || patch_size > std::min(width, height)) {
     throw InputError(context + ": patch size must be in [2, " + std::to_string(std::min(width, height)) + "]");
   }

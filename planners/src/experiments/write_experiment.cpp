@@ -49,12 +49,16 @@ void WriteExperiment(const std::string& directory, const ExperimentResult& resul
                 result.guided.scenario.c_str(), *slice_options.theta_deg);
   WriteSliceWithPathsPng(directory + "/paths.png", slice, evaluator.GetScene(), title,
                          {{PathOf(result.unguided), {255, 255, 255}}, {PathOf(result.guided), {230, 40, 40}}});
-  // Views every second (Fig. 6c / 7c), on one colour scale.
+  // Views every second (Fig. 6c / 7c), on one colour scale; on a walk longer
+  // than a minute, at most kMaxViewPictures of them, evenly spaced.
   const double c_invisible = evaluator.Options().c_invisible;
+  constexpr int kMaxViewPictures = 60;
   for (const auto& [trajectory, label] : {std::pair<const Trajectory*, std::string>{&result.guided, "guided"},
                                           std::pair<const Trajectory*, std::string>{&result.unguided, "unguided"}}) {
     const double dt = trajectory->dt_s;
-    for (int second = 0;; ++second) {
+    const double last_s = trajectory->rows.empty() ? 0.0 : (trajectory->rows.size() - 1) * dt;
+    const int stride = std::max(1, static_cast<int>(std::ceil((std::floor(last_s) + 1.0) / kMaxViewPictures)));
+    for (int second = 0;; second += stride) {
       const std::size_t k = static_cast<std::size_t>(std::lround(second / dt));
       if (k >= trajectory->rows.size()) break;
       const TrajectoryRow& row = trajectory->rows[k];

@@ -74,16 +74,16 @@ void ValidateOff(Source& src) {
       }
       CheckZeroBasedIndex(src, word, vertices);
     }
-    // A face colour may follow: 3 or 4 components, each an integer in
-    // [0, 255] or a number in [0, 1]. Anything else is refused: OpenMesh
-    // reads it as a colour anyway and, for some values (3 0 1 2 4000000000),
-    // never returns.
+    // A face colour may follow: 3 or 4 components (RGB or RGBA), each a
+    // number in [0, 255] (integers, or reals in [0, 1]). Anything else is
+    // refused, a colour-map index (1 value) too: OpenMesh reads what follows
+    // as a colour and, for some values (3 0 1 2 4000000000), never returns.
     int components = 0;
     for (; values.Next(word); ++components) {
       double value = 0.0;
       if (components == 4 || ParseDouble(word, &value) != NumberStatus::kOk || value < 0.0 || value > 255.0) {
         src.FailHere("face line has " + Quote(word) + " after its " + Count(n, "vertex", "vertices") +
-                     " (only a colour may follow: 3 or 4 values in [0, 255] or [0, 1])");
+                     " (only a colour may follow: 3 or 4 numbers in [0, 255])");
       }
     }
     if (components != 0 && components < 3) {
