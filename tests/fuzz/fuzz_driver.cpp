@@ -396,37 +396,54 @@ std::string MessageProblem(const std::string& message) {
   return "";
 }
 
-void CheckSeeds(const Target& target) {
+std::size_t CheckSeeds(const Target& target) {
   const std::vector<Seed> seeds = ReadSeeds(std::string(GF_FUZZ_CORPUS) + "/" + target.name);
-  ASSERT_FALSE(seeds.empty()) << "no seeds in " << GF_FUZZ_CORPUS << "/" << target.name;
+  if (seeds.empty()) {
+    ADD_FAILURE() << "no seeds in " << GF_FUZZ_CORPUS << "/" << target.name;
+    return 1;
+  }
+  std::size_t failing = 0;
   CaseFolder folder(test::ScratchDir() + "/case");
   for (const Seed& seed : seeds) {
     const std::string path = folder.Write(seed, seed.files);
     // In this process: a seed must load, not merely be refused well.
     try {
       const std::string problem = target.load(path);
-      EXPECT_EQ(problem, "") << "seed " << seed.name << " loads inconsistently";
+      if (!problem.empty()) {
+        ADD_FAILURE() << "seed " << seed.name << " loads inconsistently: " << problem;
+        ++failing;
+      }
     } catch (const std::exception& e) {
       ADD_FAILURE() << "seed " << seed.name << " does not load: " << e.what();
+      ++failing;
     }
   }
+  return failing;
 }
 
-void CheckRegressions(const Target& target) {
+std::size_t CheckRegressions(const Target& target) {
   const std::vector<Seed> inputs = ReadSeeds(std::string(GF_FUZZ_REGRESSIONS) + "/" + target.name);
-  if (inputs.empty()) return;  // no findings kept for this loader
+  if (inputs.empty()) return 0;  // no findings kept for this loader
+  std::size_t failing = 0;
   CaseFolder folder(test::ScratchDir() + "/case");
   CaseRunner runner(target);
   for (const Seed& input : inputs) {
     const Outcome outcome = runner.Run(folder.Write(input, input.files));
-    EXPECT_EQ(outcome.kind, "") << "regression " << target.name << "/" << input.name << ": "
-                                << Printable(outcome.detail);
+    if (!outcome.kind.empty()) {
+      ADD_FAILURE() << "regression " << target.name << "/" << input.name << ": " << outcome.kind << ": "
+                    << Printable(outcome.detail);
+      ++failing;
+    }
   }
+  return failing;
 }
 
-void RunMutations(const Target& target, std::size_t default_cases) {
+std::size_t RunMutations(const Target& target, std::size_t default_cases) {
   const std::vector<Seed> seeds = ReadSeeds(std::string(GF_FUZZ_CORPUS) + "/" + target.name);
-  ASSERT_FALSE(seeds.empty()) << "no seeds in " << GF_FUZZ_CORPUS << "/" << target.name;
+  if (seeds.empty()) {
+    ADD_FAILURE() << "no seeds in " << GF_FUZZ_CORPUS << "/" << target.name;
+    return 1;
+  }
   const std::size_t cases = CasesPerSeed(default_cases);
   const std::string scratch = test::ScratchDir();
   CaseFolder folder(scratch + "/case");
@@ -447,7 +464,10 @@ void RunMutations(const Target& target, std::size_t default_cases) {
     for (std::size_t f = 0; f < seed.files.size(); ++f) {
       if (target.primary.empty() || seed.files[f].first == target.primary) mutable_files.push_back(f);
     }
-    ASSERT_FALSE(mutable_files.empty()) << seed.name << " has no file " << target.primary;
+    if (mutable_files.empty()) {
+      ADD_FAILURE() << seed.name << " has no file " << target.primary;
+      return 1;
+    }
     const std::string seed_name = target.name + "/" + seed.name;
 
     for (std::size_t index = 0; index < cases; ++index) {
@@ -497,11 +517,11 @@ void RunMutations(const Target& target, std::size_t default_cases) {
     }
     ADD_FAILURE() << group.count << " case(s) like " << group.first;
   }
-  EXPECT_EQ(failures, 0u) << "failing cases of " << seeds.size() * cases << " of " << target.name;
   std::string by_kind;
   for (const auto& [kind, count] : kinds) by_kind += "; " + std::to_string(count) + " " + kind;
   std::printf("[ fuzz     ] %s: %zu seeds x %zu cases, %zu failing%s\n", target.name.c_str(), seeds.size(), cases,
               failures, by_kind.c_str());
+  return failures;
 }
 
 }  // namespace gf::fuzz

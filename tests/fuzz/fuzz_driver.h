@@ -43,13 +43,15 @@ struct Target {
 // Mutations per seed: $GF_FUZZ_CASES if set (a long run), else `default_cases`.
 std::size_t CasesPerSeed(std::size_t default_cases);
 
-// Every seed of the corpus loads, and its result is consistent.
-void CheckSeeds(const Target& target);
-// CasesPerSeed(default_cases) mutations of every seed, under the contract above.
-void RunMutations(const Target& target, std::size_t default_cases);
+// Every seed of the corpus loads, and its result is consistent: returns how
+// many do not (each also reported), 1 if there are no seeds.
+std::size_t CheckSeeds(const Target& target);
+// CasesPerSeed(default_cases) mutations of every seed, under the contract
+// above: returns how many cases break it (the first of each kind reported).
+std::size_t RunMutations(const Target& target, std::size_t default_cases);
 // Each input of tests/fuzz/regressions/<name>/ (once a fuzz finding) meets
-// the contract.
-void CheckRegressions(const Target& target);
+// the contract: returns how many do not.
+std::size_t CheckRegressions(const Target& target);
 
 // What is wrong with an error message under the contract ("" if nothing).
 std::string MessageProblem(const std::string& message);
@@ -59,6 +61,6 @@ std::string MessageProblem(const std::string& message);
 // The three tests of a target: FuzzCorpus.<Name>, Fuzz.<Name>,
 // FuzzRegression.<Name>.
 #define GF_FUZZ_TESTS(Name, make_target, default_cases)                                 \
-  TEST(FuzzCorpus, Name) { ::gf::fuzz::CheckSeeds(make_target()); }                     \
-  TEST(Fuzz, Name) { ::gf::fuzz::RunMutations(make_target(), default_cases); }          \
-  TEST(FuzzRegression, Name) { ::gf::fuzz::CheckRegressions(make_target()); }
+  TEST(FuzzCorpus, Name) { EXPECT_EQ(::gf::fuzz::CheckSeeds(make_target()), 0u); }                        \
+  TEST(Fuzz, Name) { EXPECT_EQ(::gf::fuzz::RunMutations(make_target(), default_cases), 0u); }             \
+  TEST(FuzzRegression, Name) { EXPECT_EQ(::gf::fuzz::CheckRegressions(make_target()), 0u); }
