@@ -19,6 +19,7 @@
 #include "guidefield/experiments/write_experiment.h"
 #include "guidefield/field/field.h"
 #include "guidefield/field/slice.h"
+#include "guidefield/planners/clearance.h"
 #include "guidefield/planners/comparison.h"
 #include "guidefield/planners/experiment.h"
 #include "guidefield/planners/guidance.h"
@@ -501,19 +502,42 @@ int RunCompare(const CompareArgs& args) {
                             args.scene_path.c_str());
   FieldStore store = OpenStore(field, args.scene_path, args.cache_dir);
   const GradientMethod method = GradientArg(args.gradient);
+  const GradientMethod greedy_method = GradientArg(args.greedy_gradient);
+  const bool anchored = args.plan_exact != "none";
+  const GradientMethod exact_method = anchored ? GradientArg(args.plan_exact) : method;
   store.MakeGradientSource(method);  // build or load a shared model once
+  store.MakeGradientSource(greedy_method);
   const MotionModel motion(scene, field.GetRaycaster());
-  ScaleAlphaToField(args, scene, field.GetRaycaster(), *store.MakePrivateGradientSource(method), &greedy_options);
-  auto per_walk = [&](PlannerBuilder build) {
-    return [make = PrivatePlanners(store, method, std::move(build))](const Scenario&) { return make(); };
+  ScaleAlphaToField(args, scene, field.GetRaycaster(), *store.MakePrivateGradientSource(greedy_method), &greedy_options);
+  auto per_walk = [&](GradientMethod source, PlannerBuilder build) {
+    return [make = PrivatePlanners(store, source, std::move(build))](const Scenario&) { return make(); };
   };
   std::vector<GuidanceMethod> methods;
-  methods.push_back({"greedy", per_walk([&](const FieldSource& s) { return std::make_unique<GreedyGuidance>(s, greedy_options); })});
+  methods.push_back({"greedy", per_walk(greedy_method, [&](const FieldSource& s) {
+                       return std::make_unique<GreedyGuidance>(s, greedy_options);
+                     })});
+  LookaheadOptions planning = args.planning;
+  planning.input_prediction =
+      args.predict == "constant" ? InputPrediction::kConstant : InputPrediction::kConstantTurn;
+  // The rollouts' free space, sampled once and shared (read-only) by every walk.
+  const auto walls = std::make_shared<const ClearanceMap>(motion);
   for (LookaheadSolver solver : {LookaheadSolver::kCeres, LookaheadSolver::kSampling}) {
-    LookaheadOptions lookahead = args.planning;
+    LookaheadOptions lookahead = planning;
     lookahead.solver = solver;
-    methods.push_back({solver == LookaheadSolver::kCeres ? "planned-ceres" : "planned-sampling",
-                       per_walk([lookahead](const FieldSource& s) { return std::make_unique<LookaheadPlanner>(s, lookahead); })});
+    const std::string name = solver == LookaheadSolver::kCeres ? "planned-ceres" : "planned-sampling";
+    if (!anchored) {
+      methods.push_back({name, per_walk(method, [lookahead, walls](const FieldSource& s) {
+                           return std::make_unique<LookaheadPlanner>(s, nullptr, walls.get(), lookahead);
+                         })});
+      continue;
+    }
+    methods.push_back({name, [&store, method, exact = exact_method, lookahead, walls](const Scenario&) -> std::unique_ptr<Planner> {
+                         return std::make_unique<OwningPlanner>(
+                             store.MakePrivateGradientSource(method), store.MakePrivateGradientSource(exact),
+                             [lookahead, &walls](const FieldSource& s, const FieldSource& e) {
+                               return std::make_unique<LookaheadPlanner>(s, &e, walls.get(), lookahead);
+                             });
+                       }});
   }
   const OfflineOptions offline = OfflineOptions{}.WithCostOf(args.planning);
   offline.Validate("offline options");

@@ -124,6 +124,11 @@ struct CompareArgs {
   // The planners' horizon, weights and bounds (the solver is set per method);
   // the offline optimum shares the weights and bounds.
   gf::LookaheadOptions planning;
+  // The exact source the planners anchor to each step ("none": plan on
+  // --gradient alone), and greedy guidance's source.
+  std::string plan_exact = GradientMethodName(GradientMethod::kAnalytic);
+  std::string greedy_gradient = GradientMethodName(GradientMethod::kAnalytic);
+  std::string predict = "constant-turn";
   std::string cache_dir;
   std::string out_dir;
   int threads = 0;

@@ -257,9 +257,21 @@ int main(int argc, char** argv) {
   compare->add_option("--scene", compare_args.scene_path, "scene.json")->required();
   compare->add_option("--walks", compare_args.walks, "random walks in the batch")->check(CLI::Range(1, 100000));
   compare->add_option("--seed", compare_args.seed, "seed of the walks");
-  compare->add_option("--gradient", compare_args.gradient, "field source of every planner")
+  compare->add_option("--gradient", compare_args.gradient, "fast field source the planners roll out on")
       ->capture_default_str()
       ->check(CLI::IsMember(gf::cli::GradientMethodChoices()));
+  std::vector<std::string> exact_choices = gf::cli::GradientMethodChoices();
+  exact_choices.push_back("none");
+  compare->add_option("--plan-exact", compare_args.plan_exact,
+                      "exact source the planners anchor to at the visitor's pose each step (none: --gradient alone)")
+      ->capture_default_str()
+      ->check(CLI::IsMember(exact_choices));
+  compare->add_option("--greedy-gradient", compare_args.greedy_gradient, "field source of greedy guidance")
+      ->capture_default_str()
+      ->check(CLI::IsMember(gf::cli::GradientMethodChoices()));
+  compare->add_option("--predict", compare_args.predict, "the planners' input prediction: constant or constant-turn")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"constant", "constant-turn"}));
   double compare_alpha = 0.0;
   CLI::Option* compare_alpha_option =
       compare->add_option("--alpha", compare_alpha, "greedy guidance's alpha (default: scaled to the field)");

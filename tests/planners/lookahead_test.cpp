@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "guidefield/core/error.h"
+#include "guidefield/core/units.h"
 #include "guidefield/sources/direct_field.h"
 #include "test_fields.h"
 
@@ -432,6 +433,124 @@ TEST(LookaheadPlanner, UsesThePredictorForTheInputAhead) {
   }
   // The output adds the correction to the input now, not to a predicted one.
   EXPECT_NEAR(out.output.vx_mps, 0.5 + out.correction.vx_mps, 1e-15);
+}
+
+TEST(InputPrediction, ConstantTurnRotatesTheTranslationAndHoldsTheRotation) {
+  const Velocity v = PredictConstantTurn({1.0, 0.0, 7.0}, 90.0, 1.0);  // a quarter turn
+  EXPECT_NEAR(v.vx_mps, 0.0, 1e-12);
+  EXPECT_NEAR(v.vy_mps, 1.0, 1e-12);
+  EXPECT_EQ(v.omega_dps, 7.0);
+  const Velocity back = PredictConstantTurn({0.3, 0.4, 0.0}, -45.0, 2.0);  // −90°
+  EXPECT_NEAR(back.vx_mps, 0.4, 1e-12);
+  EXPECT_NEAR(back.vy_mps, -0.3, 1e-12);
+}
+
+TEST(InputPrediction, TurnRateOfTheTranslationWrapsAndIgnoresStandingStill) {
+  const double a = 10.0 * kPi / 180.0;
+  EXPECT_NEAR(TranslationTurnRateDps({1.0, 0.0, 0.0}, {std::cos(a), std::sin(a), 0.0}, 0.1), 100.0, 1e-9);
+  // From 175° to −175° is +10°, not −350°.
+  const double from = 175.0 * kPi / 180.0, to = -175.0 * kPi / 180.0;
+  EXPECT_NEAR(TranslationTurnRateDps({std::cos(from), std::sin(from), 0.0}, {std::cos(to), std::sin(to), 0.0}, 0.5),
+              20.0, 1e-9);
+  EXPECT_EQ(TranslationTurnRateDps({0.0, 0.0, 30.0}, {1.0, 0.0, 30.0}, 0.1), 0.0);
+  EXPECT_EQ(TranslationTurnRateDps({1.0, 0.0, 0.0}, {0.0, 1.0, 0.0}, 0.0), 0.0);
+}
+
+// A visitor walking a circle: speed 0.8 m/s, the direction turning at 20 °/s.
+Velocity CircleInput(double t_s) {
+  const double heading = (90.0 + 20.0 * t_s) * kPi / 180.0;
+  return {0.8 * std::cos(heading), 0.8 * std::sin(heading), 20.0};
+}
+
+TEST(LookaheadPlanner, ConstantTurnPredictsACircleWalkExactly) {
+  const FormulaField field = Tilted();
+  for (InputPrediction prediction : {InputPrediction::kConstant, InputPrediction::kConstantTurn}) {
+    LookaheadOptions o;
+    o.input_prediction = prediction;
+    LookaheadPlanner planner(field, o);
+    const double dt = 1.0 / 90.0;
+    planner.Step({{0.0, 0.0, 90.0}, 0.0}, CircleInput(0.0));
+    planner.Step({{0.0, 0.01, 90.2}, dt}, CircleInput(dt));
+    const LookaheadDiagnostics& d = planner.Diagnostics();
+    double worst = 0.0;
+    for (std::size_t k = 0; k < d.problem.input.size(); ++k) {
+      const Velocity truth = CircleInput(dt + 0.1 * static_cast<double>(k));
+      worst = std::max(worst, std::hypot(d.problem.input[k].vx_mps - truth.vx_mps,
+                                         d.problem.input[k].vy_mps - truth.vy_mps));
+    }
+    if (prediction == InputPrediction::kConstantTurn) {
+      EXPECT_LT(worst, 1e-9);
+    } else {
+      // Held constant, the input is 0.9 s × 20 °/s = 18° off by the last knot: 2·0.8·sin 9° m/s.
+      EXPECT_NEAR(worst, 2.0 * 0.8 * std::sin(9.0 * kPi / 180.0), 1e-9);
+    }
+  }
+}
+
+TEST(LookaheadPlanner, ConstantTurnHoldsTheInputOnTheFirstStepAndAfterReset) {
+  const FormulaField field = Tilted();
+  LookaheadPlanner planner(field);  // constant-turn is the default
+  planner.Step({{0.0, 0.0, 90.0}, 0.0}, CircleInput(0.0));
+  EXPECT_NEAR(planner.Diagnostics().problem.input.back().vx_mps, CircleInput(0.0).vx_mps, 1e-12);
+  planner.Step({{0.0, 0.01, 90.2}, 0.1}, CircleInput(0.1));
+  planner.Reset();
+  planner.Step({{0.0, 0.02, 90.4}, 0.2}, CircleInput(0.2));
+  EXPECT_NEAR(planner.Diagnostics().problem.input.back().vx_mps, CircleInput(0.2).vx_mps, 1e-12);
+}
+
+TEST(LookaheadPlanner, AnchoredToAnExactSourceItFollowsTheExactSlope) {
+  // The fast source is flat (no slope at all); the exact one is the bowl.
+  // Without the anchor the planner sees nothing to gain; with it, its first
+  // correction points down the bowl's gradient where the visitor stands.
+  const FormulaField flat = Constant();
+  const FormulaField bowl = Bowl();
+  LookaheadOptions o = WithSolver(LookaheadSolver::kCeres);
+  o.anchor_radius_m = 1.0;
+  LookaheadPlanner plain(flat, o);
+  LookaheadPlanner anchored(flat, &bowl, nullptr, o);
+  const PlannerState state{{1.5, 1.0, 0.0}, 0.0};  // ∇Φ = (−1, 0): the minimum lies in +x
+  const PlannerOutput p = plain.Step(state, {});
+  const PlannerOutput a = anchored.Step(state, {});
+  EXPECT_NEAR(std::hypot(p.correction.vx_mps, p.correction.vy_mps), 0.0, 1e-9);
+  EXPECT_GT(a.correction.vx_mps, 0.05);
+  EXPECT_NEAR(a.correction.vy_mps, 0.0, 1e-9);
+  EXPECT_NEAR(a.phi, 0.25, 1e-12);  // the exact Φ at the pose, (1.5 − 2)²
+  EXPECT_GE(a.cost.evaluations, 1u);  // the exact answer is counted
+}
+
+// Counts the calls a source answers.
+class CountingSource final : public FieldSource {
+ public:
+  explicit CountingSource(const FieldSource& inner) : inner_(inner) {}
+  std::string Name() const override { return inner_.Name(); }
+  FieldValue Value(const Pose& p) const override {
+    ++calls;
+    return inner_.Value(p);
+  }
+  FieldGradient Gradient(const Pose& p) const override {
+    ++calls;
+    return inner_.Gradient(p);
+  }
+  mutable int calls = 0;
+
+ private:
+  const FieldSource& inner_;
+};
+
+TEST(LookaheadPlanner, AsksTheExactSourceAtMostOncePerInterval) {
+  const FormulaField flat = Constant();
+  const FormulaField bowl = Bowl();
+  const CountingSource exact(bowl);
+  LookaheadOptions o = WithSolver(LookaheadSolver::kCeres);
+  o.exact_interval_s = 0.05;
+  LookaheadPlanner planner(flat, &exact, nullptr, o);
+  for (int i = 0; i < 9; ++i) planner.Step({{1.5, 1.0, 0.0}, i / 90.0}, {});
+  EXPECT_EQ(exact.calls, 2);  // at t = 0 and t = 5/90 s (the first ≥ 0.05 s later)
+  o.exact_interval_s = 0.0;
+  const CountingSource every(bowl);
+  LookaheadPlanner each_step(flat, &every, nullptr, o);
+  for (int i = 0; i < 9; ++i) each_step.Step({{1.5, 1.0, 0.0}, i / 90.0}, {});
+  EXPECT_EQ(every.calls, 9);
 }
 
 // Φ = x, trusted only for x < 1.

@@ -8,6 +8,7 @@
 
 #include "guidefield/core/error.h"
 #include "guidefield/core/units.h"
+#include "guidefield/field/anchored_source.h"
 #include "internal/check.h"
 #include "lookahead_cost.h"
 
@@ -66,6 +67,33 @@ const char* LookaheadSolverName(LookaheadSolver solver) {
   return "unknown";
 }
 
+const char* InputPredictionName(InputPrediction prediction) {
+  switch (prediction) {
+    case InputPrediction::kConstant:
+      return "constant";
+    case InputPrediction::kConstantTurn:
+      return "constant-turn";
+  }
+  return "unknown";
+}
+
+Velocity PredictConstantTurn(const Velocity& input, double turn_rate_dps, double ahead_s) {
+  const double a = turn_rate_dps * ahead_s * kPi / 180.0;
+  const double c = std::cos(a), s = std::sin(a);
+  return {c * input.vx_mps - s * input.vy_mps, s * input.vx_mps + c * input.vy_mps, input.omega_dps};
+}
+
+double TranslationTurnRateDps(const Velocity& before, const Velocity& now, double dt_s) {
+  constexpr double kSlowMps = 1e-3;  // below this a direction means nothing
+  if (!(dt_s > 0.0) || std::hypot(before.vx_mps, before.vy_mps) < kSlowMps ||
+      std::hypot(now.vx_mps, now.vy_mps) < kSlowMps) {
+    return 0.0;
+  }
+  const double from = std::atan2(before.vy_mps, before.vx_mps) * 180.0 / kPi;
+  const double to = std::atan2(now.vy_mps, now.vx_mps) * 180.0 / kPi;
+  return AngleDifferenceDegrees(to, from) / dt_s;
+}
+
 void LookaheadOptions::Validate(const std::string& context) const {
   if (!std::isfinite(horizon_s) || horizon_s <= 0.0) throw InputError(context + ": the horizon must be a number > 0 s");
   if (!std::isfinite(dt_plan_s) || dt_plan_s <= 0.0) throw InputError(context + ": dt_plan must be a number > 0 s");
@@ -73,7 +101,8 @@ void LookaheadOptions::Validate(const std::string& context) const {
   if (horizon_s / dt_plan_s > kMaxKnots + 0.5) {
     throw InputError(context + ": the horizon holds more than " + std::to_string(kMaxKnots) + " knots");
   }
-  const double weights[] = {lambda_dev, lambda_u, lambda_smooth, lambda_reversal, deviation_phi_reference};
+  const double weights[] = {lambda_dev,     lambda_u, lambda_smooth, lambda_reversal, deviation_phi_reference,
+                            lambda_wall, wall_margin_m};
   for (double w : weights) {
     if (!std::isfinite(w) || w < 0.0) throw InputError(context + ": the weights must be finite numbers >= 0");
   }
@@ -83,6 +112,15 @@ void LookaheadOptions::Validate(const std::string& context) const {
   }
   if (!std::isfinite(degrees_per_metre) || degrees_per_metre <= 0.0) {
     throw InputError(context + ": degrees_per_metre must be a finite number > 0");
+  }
+  if (!std::isfinite(anchor_radius_m) || anchor_radius_m <= 0.0) {
+    throw InputError(context + ": the anchor radius must be a finite number > 0 m");
+  }
+  if (!std::isfinite(exact_interval_s) || exact_interval_s < 0.0) {
+    throw InputError(context + ": the exact interval must be a finite number >= 0 s");
+  }
+  if (input_prediction != InputPrediction::kConstant && input_prediction != InputPrediction::kConstantTurn) {
+    throw InputError(context + ": unknown input prediction");
   }
   if (max_iterations < 1 || samples < 1 || sampling_iterations < 1) {
     throw InputError(context + ": iterations and samples must be >= 1");
@@ -97,8 +135,8 @@ void LookaheadOptions::Validate(const std::string& context) const {
 
 int LookaheadOptions::Knots() const { return std::max(1, static_cast<int>(std::lround(horizon_s / dt_plan_s))); }
 
-double LookaheadCost(const FieldSource& field, const LookaheadOptions& options, const LookaheadProblem& problem,
-                     const std::vector<Velocity>& corrections) {
+namespace {
+void RequireSizes(const LookaheadProblem& problem, const std::vector<Velocity>& corrections) {
   if (corrections.size() != problem.input.size()) {
     throw InputError("lookahead: " + std::to_string(corrections.size()) + " corrections for " +
                      std::to_string(problem.input.size()) + " knots");
@@ -107,6 +145,12 @@ double LookaheadCost(const FieldSource& field, const LookaheadOptions& options, 
     throw InputError("lookahead: " + std::to_string(problem.own_input.size()) + " own-path inputs for " +
                      std::to_string(problem.input.size()) + " knots");
   }
+}
+}  // namespace
+
+double LookaheadCost(const FieldSource& field, const LookaheadOptions& options, const LookaheadProblem& problem,
+                     const std::vector<Velocity>& corrections) {
+  RequireSizes(problem, corrections);
   const std::vector<double> x = Flatten(corrections);
   std::vector<Pose> states;
   Tally tally;
@@ -114,9 +158,39 @@ double LookaheadCost(const FieldSource& field, const LookaheadOptions& options, 
   return CostOf(field, options, problem, x.data(), own_phi, states, tally);
 }
 
+std::vector<Velocity> LookaheadCostGradient(const FieldSource& field, const LookaheadOptions& options,
+                                            const LookaheadProblem& problem, const std::vector<Velocity>& corrections) {
+  RequireSizes(problem, corrections);
+  const std::vector<double> x = Flatten(corrections);
+  LookaheadCostFunction function(field, options, problem);
+  const int rows = function.num_residuals();
+  const int cols = static_cast<int>(x.size());
+  std::vector<double> residuals(static_cast<std::size_t>(rows));
+  std::vector<double> jacobian(static_cast<std::size_t>(rows) * static_cast<std::size_t>(cols));
+  const double* parameters[] = {x.data()};
+  double* jacobians[] = {jacobian.data()};
+  function.Evaluate(parameters, residuals.data(), jacobians);
+  std::vector<double> gradient(x.size(), 0.0);  // ∂(½Σr²)/∂x = Jᵀr; ½Σr² = J + constant
+  for (int r = 0; r < rows; ++r) {
+    for (int c = 0; c < cols; ++c) {
+      gradient[static_cast<std::size_t>(c)] +=
+          jacobian[static_cast<std::size_t>(r) * static_cast<std::size_t>(cols) + static_cast<std::size_t>(c)] *
+          residuals[static_cast<std::size_t>(r)];
+    }
+  }
+  return Unflatten(gradient.data(), static_cast<int>(corrections.size()));
+}
+
 LookaheadPlanner::LookaheadPlanner(const FieldSource& field, const LookaheadOptions& options, InputPredictor predictor)
     : field_(field), options_(options), predictor_(std::move(predictor)), random_(options.seed) {
   options_.Validate("lookahead");
+}
+
+LookaheadPlanner::LookaheadPlanner(const FieldSource& field, const FieldSource* exact, const ClearanceMap* walls,
+                                   const LookaheadOptions& options)
+    : LookaheadPlanner(field, options) {
+  exact_ = exact;
+  walls_ = walls;
 }
 
 std::string LookaheadPlanner::Name() const { return std::string("planned-") + LookaheadSolverName(options_.solver); }
@@ -127,6 +201,18 @@ void LookaheadPlanner::Reset() {
   plan_t_s_ = 0.0;
   applied_ = {};
   diagnostics_ = {};
+  anchored_.reset();
+  anchored_t_s_ = 0.0;
+  has_history_ = false;
+  history_t_s_ = 0.0;
+  last_input_ = last_own_input_ = {};
+  turn_rate_dps_ = own_turn_rate_dps_ = 0.0;
+}
+
+Velocity LookaheadPlanner::Predict(const PlannerState& state, const Velocity& input, double ahead_s, bool own) const {
+  if (predictor_) return predictor_(state, input, ahead_s);
+  if (options_.input_prediction == InputPrediction::kConstant) return input;
+  return PredictConstantTurn(input, own ? own_turn_rate_dps_ : turn_rate_dps_, ahead_s);
 }
 
 std::vector<Velocity> LookaheadPlanner::WarmStart(double t_s) const {
@@ -147,10 +233,11 @@ std::vector<Velocity> LookaheadPlanner::WarmStart(double t_s) const {
   return warm;
 }
 
-void LookaheadPlanner::SolveCeres(const LookaheadProblem& problem, std::vector<Velocity>& plan, Tally& tally) {
+void LookaheadPlanner::SolveCeres(const FieldSource& field, const LookaheadProblem& problem, std::vector<Velocity>& plan,
+                                  Tally& tally) {
   const int n = static_cast<int>(plan.size());
   std::vector<double> x = Flatten(plan);
-  LookaheadCostFunction function(field_, options_, problem);
+  LookaheadCostFunction function(field, options_, problem);
   ceres::Problem::Options problem_options;
   problem_options.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
   ceres::Problem ceres_problem(problem_options);
@@ -176,16 +263,17 @@ void LookaheadPlanner::SolveCeres(const LookaheadProblem& problem, std::vector<V
   plan = Unflatten(x.data(), n);
 }
 
-void LookaheadPlanner::SolveSampling(const LookaheadProblem& problem, std::vector<Velocity>& plan, Tally& tally) {
+void LookaheadPlanner::SolveSampling(const FieldSource& field, const LookaheadProblem& problem,
+                                     std::vector<Velocity>& plan, Tally& tally) {
   const int n = static_cast<int>(plan.size());
   const int dims = 3 * n;
   std::vector<double> mean = Flatten(plan);
   std::vector<double> sigma(static_cast<std::size_t>(dims));
   for (int i = 0; i < dims; ++i) sigma[static_cast<std::size_t>(i)] = options_.sigma_fraction * Bound(options_, i % 3);
   std::vector<Pose> states;
-  const std::vector<double> own_phi = detail::OwnPathPhi(field_, options_, problem, tally);
+  const std::vector<double> own_phi = detail::OwnPathPhi(field, options_, problem, tally);
   std::vector<double> best = mean;
-  double best_cost = CostOf(field_, options_, problem, best.data(), own_phi, states, tally);
+  double best_cost = CostOf(field, options_, problem, best.data(), own_phi, states, tally);
   diagnostics_.cost_history.push_back(best_cost);
 
   const auto samples = static_cast<std::size_t>(options_.samples);
@@ -204,7 +292,7 @@ void LookaheadPlanner::SolveSampling(const LookaheadProblem& problem, std::vecto
         const double b = Bound(options_, i % 3);
         u[ii] = std::clamp(mean[ii] + sigma[ii] * gaussian.Next(), -b, b);
       }
-      drawn_cost[s] = CostOf(field_, options_, problem, u.data(), own_phi, states, tally);
+      drawn_cost[s] = CostOf(field, options_, problem, u.data(), own_phi, states, tally);
       if (drawn_cost[s] < best_cost) {
         best_cost = drawn_cost[s];
         best = u;
@@ -226,7 +314,7 @@ void LookaheadPlanner::SolveSampling(const LookaheadProblem& problem, std::vecto
       sigma[ii] = std::max(std::sqrt(var), 0.02 * options_.sigma_fraction * Bound(options_, i % 3));
     }
     // The elite mean is often better than any one sample: try it too.
-    const double mean_cost = CostOf(field_, options_, problem, mean.data(), own_phi, states, tally);
+    const double mean_cost = CostOf(field, options_, problem, mean.data(), own_phi, states, tally);
     if (mean_cost < best_cost) {
       best_cost = mean_cost;
       best = mean;
@@ -245,15 +333,25 @@ PlannerOutput LookaheadPlanner::Step(const PlannerState& state, const Velocity& 
     if (!std::isfinite(v)) throw InputError("lookahead: the pose, time and input must be finite");
   }
   const int n = options_.Knots();
+  // The constant-turn model's rates, from the last Step's inputs.
+  const bool has_own = options_.anchor_to_own_path && state.own_path.has_value();
+  if (has_history_) {
+    const double since = state.t_s - history_t_s_;
+    if (since > 0.0) {
+      turn_rate_dps_ = TranslationTurnRateDps(last_input_, input, since);
+      if (has_own) own_turn_rate_dps_ = TranslationTurnRateDps(last_own_input_, state.own_path->input, since);
+    }
+  }
   LookaheadProblem problem;
   problem.start = state.pose;
   problem.previous_correction = applied_;
+  problem.walls = walls_;
   problem.input.resize(static_cast<std::size_t>(n));
   for (int k = 0; k < n; ++k) {
     problem.input[static_cast<std::size_t>(k)] =
-        predictor_ ? predictor_(state, input, k * options_.dt_plan_s) : input;
+        Predict(state, input, k * options_.dt_plan_s, false);
   }
-  if (options_.anchor_to_own_path && state.own_path) {
+  if (has_own) {
     const OwnPath& own = *state.own_path;
     const double own_given[] = {own.pose.x_m, own.pose.y_m, own.pose.theta_deg,
                                 own.input.vx_mps, own.input.vy_mps, own.input.omega_dps};
@@ -265,7 +363,7 @@ PlannerOutput LookaheadPlanner::Step(const PlannerState& state, const Velocity& 
     problem.own_input.resize(static_cast<std::size_t>(n));
     for (int k = 0; k < n; ++k) {
       problem.own_input[static_cast<std::size_t>(k)] =
-          predictor_ ? predictor_(state, own.input, k * options_.dt_plan_s) : own.input;
+          Predict(state, own.input, k * options_.dt_plan_s, true);
     }
   }
   std::vector<Velocity> plan = WarmStart(state.t_s);
@@ -277,14 +375,26 @@ PlannerOutput LookaheadPlanner::Step(const PlannerState& state, const Velocity& 
 
   diagnostics_ = {};
   PlannerOutput out;
-  const FieldValue here = field_.Value(state.pose);
-  out.phi = here.phi;
   Tally tally;
+  // The field the plan is made on: the fast source, or it anchored to the
+  // exact one at this pose (refreshed every exact_interval_s).
+  const FieldSource* plan_field = &field_;
+  if (exact_ != nullptr) {
+    if (!anchored_ || state.t_s - anchored_t_s_ >= options_.exact_interval_s || state.t_s < anchored_t_s_) {
+      const FieldGradient exact_here = exact_->Gradient(state.pose);
+      tally.Add(exact_here.cost, exact_here.confidence);
+      anchored_ = std::make_shared<AnchoredSource>(field_, state.pose, exact_here, options_.anchor_radius_m);
+      anchored_t_s_ = state.t_s;
+    }
+    plan_field = anchored_.get();
+  }
+  const FieldValue here = plan_field->Value(state.pose);
+  out.phi = here.phi;
   tally.Add(here.cost, here.confidence);
   if (options_.deviation_phi_reference > 0.0) {
     double own_phi = here.phi;
     if (state.own_path) {
-      const FieldValue own = field_.Value(state.own_path->pose);
+      const FieldValue own = plan_field->Value(state.own_path->pose);
       tally.Add(own.cost, own.confidence);
       own_phi = own.phi;
     }
@@ -292,9 +402,9 @@ PlannerOutput LookaheadPlanner::Step(const PlannerState& state, const Velocity& 
     problem.deviation_weight_scale = std::clamp(ratio, 1.0 / kMaxDeviationScale, kMaxDeviationScale);
   }
   if (options_.solver == LookaheadSolver::kCeres) {
-    SolveCeres(problem, plan, tally);
+    SolveCeres(*plan_field, problem, plan, tally);
   } else {
-    SolveSampling(problem, plan, tally);
+    SolveSampling(*plan_field, problem, plan, tally);
   }
   out.cost = tally.cost;
   out.confidence = tally.confidence;
@@ -318,6 +428,10 @@ PlannerOutput LookaheadPlanner::Step(const PlannerState& state, const Velocity& 
                 input.omega_dps + correction.omega_dps};
 
   applied_ = correction;
+  has_history_ = true;
+  history_t_s_ = state.t_s;
+  last_input_ = input;
+  if (has_own) last_own_input_ = state.own_path->input;
   plan_ = plan;
   plan_t_s_ = state.t_s;
   diagnostics_.problem = std::move(problem);

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <vector>
 
+#include "guidefield/planners/clearance.h"
 #include "guidefield/planners/lookahead.h"
 #include "internal/ceres.h"
 
@@ -163,6 +164,31 @@ inline std::vector<double> OwnPathPhi(const FieldSource& field, const LookaheadO
   return phi;
 }
 
+// Whether the problem pays the wall barrier.
+inline bool HasWalls(const LookaheadOptions& o, const LookaheadProblem& problem) {
+  return problem.walls != nullptr && o.lambda_wall > 0.0;
+}
+
+// p(s) = max(0, margin − free(s)) and, when it is > 0, its slope ∂p/∂(x, y).
+inline double Penetration(const LookaheadOptions& o, const ClearanceMap& walls, const Pose& s, double slope[2]) {
+  double gx = 0.0, gy = 0.0;
+  const double p = o.wall_margin_m - walls.Free(s.x_m, s.y_m, &gx, &gy);
+  slope[0] = -gx;
+  slope[1] = -gy;
+  return std::max(0.0, p);
+}
+
+// p(s_k^input) along the own path's rollout; empty without walls.
+inline std::vector<double> OwnPathPenetration(const LookaheadOptions& o, const LookaheadProblem& problem) {
+  std::vector<double> p;
+  if (!HasWalls(o, problem)) return p;
+  std::vector<Pose> own;
+  OwnRollout(problem, o.dt_plan_s, own);
+  double slope[2];
+  for (const Pose& s : own) p.push_back(Penetration(o, *problem.walls, s, slope));
+  return p;
+}
+
 // J of x; own_phi from OwnPathPhi.
 inline double CostOf(const FieldSource& field, const LookaheadOptions& o, const LookaheadProblem& problem,
                      const double* x, const std::vector<double>& own_phi, std::vector<Pose>& states, Tally& tally) {
@@ -177,6 +203,14 @@ inline double CostOf(const FieldSource& field, const LookaheadOptions& o, const 
       j += o.lambda_reversal * worse * worse;
     }
   }
+  if (HasWalls(o, problem)) {
+    const std::vector<double> own = OwnPathPenetration(o, problem);
+    double slope[2];
+    for (std::size_t k = 0; k < states.size(); ++k) {
+      const double deeper = std::max(0.0, Penetration(o, *problem.walls, states[k], slope) - own[k]);
+      j += o.lambda_wall * deeper * deeper;
+    }
+  }
   return j;
 }
 
@@ -189,13 +223,17 @@ inline double CostOf(const FieldSource& field, const LookaheadOptions& o, const 
 //   3N  smoothness       √(2λ_smooth)·w_c·(u_{k,c} − u_{k−1,c})
 //   N   reversal         √(2λ_reversal)·max(0, Φ(s_k) − Φ(s_k^input))
 //                        (only when λ_reversal > 0)
+//   N   walls            √(2λ_wall)·max(0, p(s_k) − p(s_k^input))
+//                        (only with a ClearanceMap and λ_wall > 0)
 // so that ½Σr² = J + N·ε²/2 (Ceres' cost is ½Σr²).
 class LookaheadCostFunction final : public ceres::CostFunction {
  public:
   LookaheadCostFunction(const FieldSource& field, const LookaheadOptions& options, const LookaheadProblem& problem)
       : field_(field), options_(options), problem_(problem), knots_(static_cast<int>(problem.input.size())) {
     own_phi_ = OwnPathPhi(field_, options_, problem_, tally_);
-    set_num_residuals((own_phi_.empty() ? 10 : 11) * knots_);
+    own_penetration_ = OwnPathPenetration(options_, problem_);
+    wall_row_ = (own_phi_.empty() ? 10 : 11) * knots_;
+    set_num_residuals(wall_row_ + (own_penetration_.empty() ? 0 : knots_));
     mutable_parameter_block_sizes()->push_back(3 * knots_);
   }
 
@@ -230,6 +268,21 @@ class LookaheadCostFunction final : public ceres::CostFunction {
         if (jac != nullptr && worse > 0.0) {
           for (int j = 0; j <= k; ++j) {
             for (int c = 0; c < 3; ++c) jac[row * cols + 3 * j + c] = a_rev * dt * grad[c];
+          }
+        }
+      }
+    }
+    if (!own_penetration_.empty()) {
+      const double a_wall = std::sqrt(2.0 * options_.lambda_wall);
+      for (int k = 0; k < n; ++k) {
+        double slope[2];
+        const double p = Penetration(options_, *problem_.walls, states_[static_cast<std::size_t>(k)], slope);
+        const double deeper = p - own_penetration_[static_cast<std::size_t>(k)];
+        const int row = wall_row_ + k;
+        residuals[row] = deeper > 0.0 ? a_wall * deeper : 0.0;
+        if (jac != nullptr && deeper > 0.0 && p > 0.0) {
+          for (int j = 0; j <= k; ++j) {
+            for (int c = 0; c < 2; ++c) jac[row * cols + 3 * j + c] = a_wall * dt * slope[c];
           }
         }
       }
@@ -269,6 +322,8 @@ class LookaheadCostFunction final : public ceres::CostFunction {
   const LookaheadProblem& problem_;
   int knots_;
   std::vector<double> own_phi_;  // Φ(s_k^input), empty when λ_reversal = 0
+  std::vector<double> own_penetration_;  // p(s_k^input), empty without walls
+  int wall_row_ = 0;
   mutable std::vector<Pose> states_;
   mutable Tally tally_;  // Ceres evaluates on this thread only (num_threads = 1)
 };

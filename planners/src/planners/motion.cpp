@@ -1,5 +1,7 @@
 #include "guidefield/planners/motion.h"
 
+#include <glm/geometric.hpp>
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -168,6 +170,20 @@ double MeasuredClearance(const Raycaster& raycaster, Vec2 c, double z) {
 }  // namespace
 
 bool MotionModel::IsWalkable(double x_m, double y_m) const { return gf::IsWalkable(scene_, raycaster_, x_m, y_m); }
+
+double MotionModel::SignedClearance(double x_m, double y_m) const {
+  const glm::dvec3 eye(x_m, y_m, scene_.Settings().eye_height_m);
+  const auto& normals = scene_.GetMesh().FaceNormals();
+  double nearest = kInf;
+  int back_faces = 0;
+  for (const glm::dvec3& direction : RadialDirections()) {
+    const RayHit hit = raycaster_.Intersect(eye, direction);
+    if (hit.face == kNoHit) continue;
+    nearest = std::min(nearest, hit.distance);
+    back_faces += glm::dot(normals[hit.face], direction) > 0.0 ? 1 : 0;
+  }
+  return 2 * back_faces > kRadialRays ? -nearest : nearest;
+}
 
 MotionResult MotionModel::Step(const Pose& from, const Velocity& velocity, double dt_s) const {
   if (!std::isfinite(from.x_m) || !std::isfinite(from.y_m) || !std::isfinite(from.theta_deg)) {

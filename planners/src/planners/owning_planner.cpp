@@ -11,4 +11,12 @@ OwningPlanner::OwningPlanner(std::unique_ptr<FieldSource> source, const PlannerB
   GF_CHECK(planner_ != nullptr);
 }
 
+OwningPlanner::OwningPlanner(std::unique_ptr<FieldSource> source, std::unique_ptr<FieldSource> exact,
+                             const AnchoredPlannerBuilder& build)
+    : source_(std::move(source)), exact_(std::move(exact)) {
+  GF_CHECK(source_ != nullptr && exact_ != nullptr);
+  planner_ = build(*source_, *exact_);
+  GF_CHECK(planner_ != nullptr);
+}
+
 }  // namespace gf

@@ -62,12 +62,15 @@
 // bound or the cap; gradient is left zero (the decision is the plan, not one
 // gradient). Step throws InputError for a non-finite pose, time or input.
 //
-// Walls and bounds are the motion model's business, as for greedy guidance:
-// the rollout ignores them (the own path, kept by the caller, does not).
+// Walls and bounds: the motion model enforces them on the visitor (and on
+// the own path, kept by the caller). Given a ClearanceMap, the rollout pays a
+// barrier for reaching into them (lambda_wall below); without one it
+// ignores them.
 #pragma once
 
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -76,12 +79,33 @@
 
 namespace gf {
 
+class ClearanceMap;  // clearance.h
+
 namespace detail {
 struct LookaheadTally;  // what a solve's field calls cost (lookahead.cpp)
 }  // namespace detail
 
 enum class LookaheadSolver { kCeres, kSampling };
 const char* LookaheadSolverName(LookaheadSolver solver);  // "ceres", "sampling"
+
+// How the planner predicts the visitor's input over the horizon (when no
+// InputPredictor is given).
+//   kConstant      the input now, held.
+//   kConstantTurn  the speed now, its direction turning at the rate it
+//                  turned between the last two Steps, and the rotation rate
+//                  now, held (a constant-turn-rate-and-speed model: exact
+//                  for a visitor walking a circle, and the same as kConstant
+//                  for one walking straight). The first Step after Reset has
+//                  no history and holds the input.
+enum class InputPrediction { kConstant, kConstantTurn };
+const char* InputPredictionName(InputPrediction prediction);  // "constant", "constant-turn"
+// The input predicted `ahead_s` seconds from now by the constant-turn model:
+// (vx, vy) of `input` rotated by turn_rate_dps·ahead_s, ω held.
+Velocity PredictConstantTurn(const Velocity& input, double turn_rate_dps, double ahead_s);
+// The rate (°/s) at which the direction of the translation turned from
+// `before` to `now`, `dt_s` apart: 0 when either is slower than 1 mm/s or
+// dt_s is not > 0; the wrapped angle difference otherwise.
+double TranslationTurnRateDps(const Velocity& before, const Velocity& now, double dt_s);
 
 // The defaults were chosen by the sweep in docs/planning.md on the reference
 // scene (Φ ≈ 0.03–0.2, |∇Φ| ≈ 0.3 per metre): they are a starting point for
@@ -116,6 +140,24 @@ struct LookaheadOptions {
   // (Φ above Φ_ref) may be led further than one whose view is already good,
   // as greedy guidance's gain g(Φ) = α·|Φ| (Eq. 5) grows with Φ. 0: fixed λ_dev.
   double deviation_phi_reference = 0.0;
+  // The input over the horizon (InputPrediction above); a predictor given to
+  // the constructor overrides it.
+  InputPrediction input_prediction = InputPrediction::kConstantTurn;
+  // With an exact source (the second constructor): the pose-metric radius
+  // of the anchored correction (AnchoredSource), metres, and how often the
+  // exact source is asked (0: every Step; otherwise at most once per this
+  // many seconds, the last anchor kept in between).
+  double anchor_radius_m = 0.3;
+  double exact_interval_s = 0.0;
+  // The wall barrier (when the planner is given a ClearanceMap): per knot,
+  // λ_wall·max(0, p(s_k) − p(s_k^input))², with p(s) = max(0, margin −
+  // free(s)) how far s reaches into the margin before the motion model would
+  // stop or clamp the visitor (clearance.h). Charged only beyond what the own
+  // path's rollout reaches, so a visitor walking into a wall by themselves
+  // costs the plan nothing: the planner is kept from planning through walls
+  // and out of bounds, not made to fight the visitor's own input.
+  double lambda_wall = 10.0;  // per m² of penetration
+  double wall_margin_m = 0.05;
   // Ceres: at most this many Levenberg–Marquardt iterations per Step.
   int max_iterations = 10;
   // Ceres: compare the analytic Jacobians with numeric ones at every
@@ -163,12 +205,23 @@ struct LookaheadProblem {
   std::vector<Velocity> own_input;
   // λ_dev of this problem = LookaheadOptions::lambda_dev × this (> 0).
   double deviation_weight_scale = 1.0;
+  // Where the rollout may go (the wall barrier), or null for anywhere. Not
+  // owned; must outlive the problem's use.
+  const ClearanceMap* walls = nullptr;
 };
 
 // J of `corrections` (N knots) for `problem`, with Φ from FieldSource::Value.
 // Throws InputError if the sizes differ.
 double LookaheadCost(const FieldSource& field, const LookaheadOptions& options, const LookaheadProblem& problem,
                      const std::vector<Velocity>& corrections);
+
+// ∂J/∂u of `corrections` for `problem`: per knot, (∂J/∂u_x, ∂J/∂u_y, ∂J/∂u_ω)
+// in J per m/s, m/s, °/s, from the analytic Jacobians the Ceres solver uses
+// (with Φ's gradient from FieldSource::Gradient), so that tests and users
+// can hold them against differences of LookaheadCost. Throws InputError if
+// the sizes differ.
+std::vector<Velocity> LookaheadCostGradient(const FieldSource& field, const LookaheadOptions& options,
+                                            const LookaheadProblem& problem, const std::vector<Velocity>& corrections);
 
 // What the last solve did.
 struct LookaheadDiagnostics {
@@ -185,8 +238,17 @@ class LookaheadPlanner final : public Planner {
  public:
   // The predicted input at `ahead_s` seconds after `now`, given the input now.
   using InputPredictor = std::function<Velocity(const PlannerState& now, const Velocity& input_now, double ahead_s)>;
-  // `field` must outlive the planner. No predictor: the input is held constant.
+  // `field` must outlive the planner. No predictor: options.input_prediction.
   LookaheadPlanner(const FieldSource& field, const LookaheadOptions& options = {}, InputPredictor predictor = nullptr);
+  // Plans on `field` made exact to first order at the visitor's pose each
+  // Step by `exact`, when not null (AnchoredSource over one exact Gradient,
+  // e.g. AnalyticField's): the fast source gives the shape over the horizon,
+  // the exact one the value and slope where the visitor stands, so the
+  // plan's first correction — the one applied — follows the field it is
+  // judged on. With `walls` (not null) the rollouts pay the wall barrier
+  // (lambda_wall). All must outlive the planner.
+  LookaheadPlanner(const FieldSource& field, const FieldSource* exact, const ClearanceMap* walls,
+                   const LookaheadOptions& options = {});
   std::string Name() const override;  // "planned-ceres" or "planned-sampling"
   PlannerOutput Step(const PlannerState& state, const Velocity& input) override;
   void Reset() override;
@@ -195,16 +257,30 @@ class LookaheadPlanner final : public Planner {
 
  private:
   std::vector<Velocity> WarmStart(double t_s) const;
-  void SolveCeres(const LookaheadProblem& problem, std::vector<Velocity>& plan, detail::LookaheadTally& tally);
-  void SolveSampling(const LookaheadProblem& problem, std::vector<Velocity>& plan, detail::LookaheadTally& tally);
+  void SolveCeres(const FieldSource& field, const LookaheadProblem& problem, std::vector<Velocity>& plan,
+                  detail::LookaheadTally& tally);
+  void SolveSampling(const FieldSource& field, const LookaheadProblem& problem, std::vector<Velocity>& plan,
+                     detail::LookaheadTally& tally);
+  // The predicted input `ahead_s` from now, for the guided (own = false) or
+  // the own path's input.
+  Velocity Predict(const PlannerState& state, const Velocity& input, double ahead_s, bool own) const;
 
   const FieldSource& field_;
+  const FieldSource* exact_ = nullptr;
+  const ClearanceMap* walls_ = nullptr;
+  std::shared_ptr<const FieldSource> anchored_;  // the last anchored source (exact_ set)
+  double anchored_t_s_ = 0.0;
   LookaheadOptions options_;
   InputPredictor predictor_;
   SeededRandom random_;
   std::vector<Velocity> plan_;  // last plan; empty after Reset
   double plan_t_s_ = 0.0;
   Velocity applied_;  // the correction applied at the last Step
+  // The constant-turn predictor's history: the last Step's inputs and time.
+  bool has_history_ = false;
+  double history_t_s_ = 0.0;
+  Velocity last_input_, last_own_input_;
+  double turn_rate_dps_ = 0.0, own_turn_rate_dps_ = 0.0;
   LookaheadDiagnostics diagnostics_;
 };
 

@@ -54,6 +54,12 @@ class MotionModel {
   // Whether a visitor may stand at (x, y): inside the bounds and not inside
   // geometry (raycast/walkable.h).
   bool IsWalkable(double x_m, double y_m) const;
+  // The distance from (x, y) at eye height to the nearest surface along the
+  // 64 horizontal directions the end-of-step check uses (metres; +inf if
+  // none is met): the body may stand where it is ≥ body_radius_m + skin_m.
+  // Negative (minus that distance) when most of those rays meet the back of
+  // a face first: (x, y) is inside a solid, that far from leaving it.
+  double SignedClearance(double x_m, double y_m) const;
 
  private:
   const Scene& scene_;

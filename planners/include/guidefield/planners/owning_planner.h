@@ -17,11 +17,18 @@ namespace gf {
 
 // Builds a planner over a source that outlives it.
 using PlannerBuilder = std::function<std::unique_ptr<Planner>(const FieldSource& source)>;
+// Builds a planner over a fast source and an exact one (LookaheadPlanner's
+// anchored planning), both outliving it.
+using AnchoredPlannerBuilder =
+    std::function<std::unique_ptr<Planner>(const FieldSource& source, const FieldSource& exact)>;
 
 class OwningPlanner final : public Planner {
  public:
   // Builds the planner with `build(*source)`; `source` must not be null.
   OwningPlanner(std::unique_ptr<FieldSource> source, const PlannerBuilder& build);
+  // Builds the planner with `build(*source, *exact)`; neither may be null.
+  OwningPlanner(std::unique_ptr<FieldSource> source, std::unique_ptr<FieldSource> exact,
+                const AnchoredPlannerBuilder& build);
   std::string Name() const override { return planner_->Name(); }
   PlannerOutput Step(const PlannerState& state, const Velocity& input) override {
     return planner_->Step(state, input);
@@ -31,6 +38,7 @@ class OwningPlanner final : public Planner {
 
  private:
   std::unique_ptr<FieldSource> source_;  // declared first: destroyed after the planner
+  std::unique_ptr<FieldSource> exact_;   // null unless the planner is anchored
   std::unique_ptr<Planner> planner_;
 };
 
