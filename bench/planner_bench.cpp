@@ -1,7 +1,10 @@
 // Microbenchmarks of one guidance step, side by side in one run: greedy
 // Eq. 4–5 against the look-ahead planner (Ceres and sampling solvers, the
-// default H = 1 s, 10 knots), all on the global surrogate of the reference
-// bathhouse scene, one thread. Each iteration is one step of a walk at
+// default H = 1 s, 10 knots), on the global surrogate of the reference
+// bathhouse scene and, as `compare` runs them, anchored each step to the
+// exact gradient with the wall barrier (…Anchored), one thread. Besides
+// the mean, each reports the median and p99 of its steps (counters
+// median_us, p99_us), the figures the 90 Hz budget is stated in. Each iteration is one step of a walk at
 // 0.83 m/s along the heading, warm-started from the step before, with the
 // visitor 5 cm off their own path (so the deviation and reversal terms are
 // live); the walk restarts from the next random pose every 90 steps (1 s).
@@ -11,11 +14,14 @@
 // The surrogate is fitted once, outside the timed loop (about 10 s).
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <memory>
 #include <vector>
 
 #include "bench_fixtures.h"
+#include "guidefield/planners/clearance.h"
 #include "guidefield/planners/guidance.h"
 #include "guidefield/planners/lookahead.h"
 #include "guidefield/scenes/bathhouse.h"
@@ -33,11 +39,17 @@ struct Fixture {
   std::unique_ptr<gf::FieldEvaluator> field;
   std::unique_ptr<gf::GlobalSurrogate> global;
   std::vector<gf::Pose> starts;
+  std::unique_ptr<gf::AnalyticField> analytic;
+  std::unique_ptr<gf::MotionModel> motion;
+  std::unique_ptr<gf::ClearanceMap> walls;
   Fixture() {
     field = gf::bench::OneThreadField(scene);
     const gf::DirectField direct(*field);
     global = gf::bench::FitGlobal(scene, *field, direct, gf::FieldFingerprint(scene, field->Options()));
     starts = gf::RandomWalkablePoses(scene, field->GetRaycaster(), 64, 3);
+    analytic = std::make_unique<gf::AnalyticField>(*field);
+    motion = std::make_unique<gf::MotionModel>(scene, field->GetRaycaster());
+    walls = std::make_unique<gf::ClearanceMap>(*motion);
   }
 };
 
@@ -52,6 +64,7 @@ void StepAlongWalks(benchmark::State& state, gf::Planner& planner) {
   std::size_t walk = 0;
   int step = 0;
   gf::Pose pose = f.starts[0];
+  std::vector<double> step_us;
   for (auto _ : state) {
     if (step == 90) {
       step = 0;
@@ -62,12 +75,19 @@ void StepAlongWalks(benchmark::State& state, gf::Planner& planner) {
     const double heading = pose.theta_deg * kPi / 180.0;
     const gf::Velocity input{0.83 * std::cos(heading), 0.83 * std::sin(heading), 0.0};
     gf::OwnPath own{{pose.x_m - 0.05, pose.y_m, pose.theta_deg}, input};
+    const auto start = std::chrono::steady_clock::now();
     const gf::PlannerOutput out = planner.Step({pose, step * kDtS, own}, input);
+    step_us.push_back(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count());
     benchmark::DoNotOptimize(out);
     pose.x_m += out.output.vx_mps * kDtS;
     pose.y_m += out.output.vy_mps * kDtS;
     pose.theta_deg = gf::WrapDegrees(pose.theta_deg + out.output.omega_dps * kDtS);
     ++step;
+  }
+  std::sort(step_us.begin(), step_us.end());
+  if (!step_us.empty()) {
+    state.counters["median_us"] = step_us[step_us.size() / 2];
+    state.counters["p99_us"] = step_us[std::min(step_us.size() - 1, step_us.size() * 99 / 100)];
   }
 }
 
@@ -100,10 +120,26 @@ void BM_Step_PlannedSampling(benchmark::State& state) {
   StepAlongWalks(state, planner);
 }
 
+// As compare runs them: the global surrogate anchored each step to the
+// exact gradient (one 160 × 120 analytic cast), rollouts paying the walls.
+void BM_Step_PlannedCeresAnchored(benchmark::State& state) {
+  gf::LookaheadPlanner planner(*Get().global, Get().analytic.get(), Get().walls.get(), {});
+  StepAlongWalks(state, planner);
+}
+
+void BM_Step_PlannedSamplingAnchored(benchmark::State& state) {
+  gf::LookaheadOptions options;
+  options.solver = gf::LookaheadSolver::kSampling;
+  gf::LookaheadPlanner planner(*Get().global, Get().analytic.get(), Get().walls.get(), options);
+  StepAlongWalks(state, planner);
+}
+
 }  // namespace
 
 BENCHMARK(BM_Step_Greedy)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Step_GreedyAnalytic)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Step_PlannedCeres)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Step_PlannedSampling)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Step_PlannedCeresAnchored)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Step_PlannedSamplingAnchored)->Unit(benchmark::kMicrosecond);
 BENCHMARK_MAIN();

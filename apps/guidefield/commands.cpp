@@ -539,15 +539,30 @@ int RunCompare(const CompareArgs& args) {
                              });
                        }});
   }
-  const OfflineOptions offline = OfflineOptions{}.WithCostOf(args.planning);
+  OfflineOptions offline = OfflineOptions{}.WithCostOf(planning);
   offline.Validate("offline options");
-  // The offline optimum knows the whole input: it plans when it is made.
-  methods.push_back({"offline", [&store, method, offline](const Scenario& scenario) -> std::unique_ptr<Planner> {
-                       return std::make_unique<OwningPlanner>(
-                           store.MakePrivateGradientSource(method), [&](const FieldSource& s) {
-                             return std::make_unique<OfflinePlanner>(s, OptimizeOffline(s, scenario, offline));
-                           });
-                     }});
+  if (!anchored) {
+    // The offline optimum knows the whole input: it plans when it is made.
+    methods.push_back({"offline", [&store, method, offline](const Scenario& scenario) -> std::unique_ptr<Planner> {
+                         return std::make_unique<OwningPlanner>(
+                             store.MakePrivateGradientSource(method), [&](const FieldSource& s) {
+                               return std::make_unique<OfflinePlanner>(s, OptimizeOffline(s, scenario, offline));
+                             });
+                       }});
+  } else {
+    // The bound (offline.h): the exact field, the whole input known, within
+    // the online methods' deviation, played back in closed loop.
+    GuidanceMethod bound{"offline", nullptr, nullptr};
+    bound.make_after = [&store, exact = exact_method, offline, walls](const Scenario& scenario,
+                                                                      const std::vector<Trajectory>& earlier) {
+      return std::unique_ptr<Planner>(std::make_unique<OwningPlanner>(
+          store.MakePrivateGradientSource(exact), [&](const FieldSource& s) {
+            return std::make_unique<OfflinePlanner>(s, OptimizeOfflineBound(s, scenario, earlier, offline, walls.get()),
+                                                    kOfflineBoundTrackingGainPerS);
+          }));
+    };
+    methods.push_back(std::move(bound));
+  }
   ComparisonOptions comparison;
   comparison.progress = TerminalProgress();
   comparison.walks = args.walks;
@@ -580,7 +595,7 @@ int RunCompare(const CompareArgs& args) {
                   c.reversal_fraction, c.mean_deviation_m, c.mean_correction, c.step_ms_median, c.step_ms_p99);
     }
   }
-  std::cout << "wrote " << args.out_dir << "/summary.json, phi_t_*.{csv,png,svg}, paths_*.png, batch_mean_phi.*\n";
+  std::cout << "wrote " << args.out_dir << "/summary.json, input_prediction.json, phi_t_*.{csv,png,svg}, paths_*.png, batch_mean_phi.*\n";
   return 0;
 }
 

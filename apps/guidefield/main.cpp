@@ -287,6 +287,11 @@ int main(int argc, char** argv) {
                       "scale the deviation weight by this over the own view's Phi (0 = fixed weight)");
   compare->add_option("--plan-cap-mps", planning.max_correction_mps, "bound on the planners' correction, m/s");
   compare->add_option("--plan-cap-dps", planning.max_correction_dps, "bound on the planners' rotation correction, deg/s");
+  compare->add_option("--degrees-per-metre", planning.degrees_per_metre,
+                      "how the planners' cost counts heading against position (deg per m)");
+  compare->add_option("--anchor-radius", planning.anchor_radius_m,
+                      "pose-metric radius of the exact correction around the visitor, m");
+  compare->add_option("--lambda-wall", planning.lambda_wall, "weight of a rollout reaching into walls or out of bounds (per m^2)");
   compare->add_flag("!--no-anchor", planning.anchor_to_own_path,
                     "measure deviation from where the input leads from the current pose, not from the own path");
   compare->add_option("--cache", compare_args.cache_dir, "folder for the kept models (default: beside the scene)");

@@ -12,6 +12,7 @@
 #include "guidefield/planners/lookahead.h"
 #include "guidefield/sources/direct_field.h"
 #include "scene_fixtures.h"
+#include "test_fields.h"
 
 namespace gf {
 namespace {
@@ -151,18 +152,7 @@ TEST_F(BoxRoomClearance, CostGradientMatchesDifferencesOfTheCostWithTheBarrier) 
   open.walls = nullptr;
   // The barrier is live: J with the walls exceeds J without.
   ASSERT_GT(LookaheadCost(field, o, problem, u), LookaheadCost(field, o, open, u) + 1e-4);
-  const std::vector<Velocity> g = LookaheadCostGradient(field, o, problem, u);
-  const double h = 1e-6;
-  for (std::size_t k = 0; k < u.size(); ++k) {
-    for (int c = 0; c < 2; ++c) {
-      std::vector<Velocity> up = u, down = u;
-      (c == 0 ? up[k].vx_mps : up[k].vy_mps) += h;
-      (c == 0 ? down[k].vx_mps : down[k].vy_mps) -= h;
-      const double numeric = (LookaheadCost(field, o, problem, up) - LookaheadCost(field, o, problem, down)) / (2 * h);
-      EXPECT_NEAR(c == 0 ? g[k].vx_mps : g[k].vy_mps, numeric, 1e-6 * (1.0 + std::fabs(numeric)))
-          << "knot " << k << " component " << c;
-    }
-  }
+  test::ExpectCostGradientMatchesDifferences(field, o, problem, u, 1e-6, 1e-6);
 }
 
 }  // namespace

@@ -487,6 +487,42 @@ TEST(LookaheadPlanner, ConstantTurnPredictsACircleWalkExactly) {
   }
 }
 
+TEST(InputPrediction, MeasuredOnACircleWalkConstantTurnIsExactAndConstantIsOffByTheChord) {
+  Trajectory walk;
+  walk.dt_s = 1.0 / 90.0;
+  for (int i = 0; i <= 360; ++i) {  // 4 s
+    TrajectoryRow row;
+    row.t_s = i * walk.dt_s;
+    row.input = CircleInput(row.t_s);
+    walk.rows.push_back(row);
+  }
+  const PredictionError turn = MeasurePrediction(walk, InputPrediction::kConstantTurn, 1.0, 0.1);
+  const PredictionError held = MeasurePrediction(walk, InputPrediction::kConstant, 1.0, 0.1);
+  // Every row predicts knots 1..9 that lie within the walk: 9 per row up to
+  // t = 3.1 s, fewer after.
+  EXPECT_EQ(turn.pairs, held.pairs);
+  EXPECT_GT(turn.pairs, 9u * 270u);
+  // Row 0 has no history (rate 0): its 9 pairs are the constant model's,
+  // the only error the constant-turn model makes (interpolation between
+  // rows 1/90 s apart is exact to ~1e-5 m/s).
+  double row0 = 0.0, all_held = 0.0;
+  std::size_t counted = 0;
+  for (int i = 0; i <= 360; ++i) {
+    for (int k = 1; k < 10; ++k) {
+      const double tau = 0.1 * k;
+      if (i / 90.0 + tau > 4.0 + 1e-12) break;
+      const double chord = 2.0 * 0.8 * std::sin(DegreesToRadians(20.0 * tau) / 2.0);  // |v(t+τ) − v(t)|
+      all_held += chord;
+      if (i == 0) row0 += chord;
+      ++counted;
+    }
+  }
+  ASSERT_EQ(counted, held.pairs);
+  EXPECT_NEAR(held.translation_mps, all_held / counted, 2e-4);
+  EXPECT_NEAR(turn.translation_mps, row0 / counted, 2e-4);
+  EXPECT_EQ(turn.rotation_dps, 0.0);  // ω is held and constant
+}
+
 TEST(LookaheadPlanner, ConstantTurnHoldsTheInputOnTheFirstStepAndAfterReset) {
   const FormulaField field = Tilted();
   LookaheadPlanner planner(field);  // constant-turn is the default

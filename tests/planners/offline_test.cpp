@@ -353,3 +353,200 @@ TEST(OfflineOptimizer, RefusesAGoalNoVisitorCanReachBeforeSolving) {
 
 }  // namespace
 }  // namespace gf
+
+namespace gf {
+namespace {
+
+// A walk that applied `u` (per knot of 0.1 s) on top of `input`, as rows.
+Trajectory WalkApplying(const std::vector<Velocity>& u, const Velocity& input, double duration_s) {
+  Trajectory walk;
+  walk.dt_s = 0.05;
+  for (int i = 0; i * walk.dt_s <= duration_s + 1e-9; ++i) {
+    TrajectoryRow row;
+    row.t_s = i * walk.dt_s;
+    const std::size_t k = std::min(u.size() - 1, static_cast<std::size_t>(std::floor(row.t_s / 0.1 + 1e-9)));
+    row.input = input;
+    row.output = {input.vx_mps + u[k].vx_mps, input.vy_mps + u[k].vy_mps, input.omega_dps + u[k].omega_dps};
+    walk.rows.push_back(row);
+  }
+  return walk;
+}
+
+TEST(OfflineWarmStart, TakesTheWalkWithTheLowestCostOrZero) {
+  const FormulaField field = Bowl();
+  const ConstantInput scenario = PastTheCentre();
+  OfflineOptions options;
+  const LookaheadProblem problem = MakeOfflineProblem(scenario, options);
+  const std::size_t knots = problem.input.size();
+  // Toward the centre (y + 0.1 m/s for 4 s, then back) and away from it.
+  std::vector<Velocity> toward(knots), away(knots);
+  for (std::size_t k = 0; k < knots; ++k) {
+    toward[k] = {0.0, k < 40 ? 0.1 : -0.1, 0.0};
+    away[k] = {0.0, -0.1, 0.0};
+  }
+  const std::vector<Trajectory> walks = {WalkApplying(away, problem.input[0], scenario.DurationS()),
+                                         WalkApplying(toward, problem.input[0], scenario.DurationS())};
+  const std::vector<Velocity> none(knots);
+  ASSERT_LT(OfflineCost(field, options, problem, toward), OfflineCost(field, options, problem, none));
+  ASSERT_GT(OfflineCost(field, options, problem, away), OfflineCost(field, options, problem, none));
+  const std::vector<Velocity> best = BestWarmStart(field, scenario, options, walks);
+  ASSERT_EQ(best.size(), knots);
+  for (std::size_t k = 0; k < knots; ++k) EXPECT_NEAR(best[k].vy_mps, toward[k].vy_mps, 1e-9) << "knot " << k;
+  // Only the walk away, worse than no correction: zero.
+  for (const Velocity& u : BestWarmStart(field, scenario, options, {walks[0]})) EXPECT_EQ(u.vy_mps, 0.0);
+}
+
+}  // namespace
+}  // namespace gf
+
+namespace gf {
+namespace {
+
+Trajectory StraightWalk(double y_m, double speed_mps, double duration_s) {
+  Trajectory walk;
+  walk.dt_s = 0.05;
+  for (int i = 0; i * walk.dt_s <= duration_s + 1e-9; ++i) {
+    TrajectoryRow row;
+    row.t_s = i * walk.dt_s;
+    row.pose = {speed_mps * row.t_s, y_m, 0.0};
+    walk.rows.push_back(row);
+  }
+  return walk;
+}
+
+TEST(OfflineBound, DeviationLimitsAreTheLargestDeviationOfAnyWalkAtEachKnot) {
+  const Trajectory unguided = StraightWalk(0.0, 1.0, 1.0);
+  Trajectory a = StraightWalk(0.0, 1.0, 1.0), b = StraightWalk(0.0, 1.0, 1.0);
+  for (TrajectoryRow& r : a.rows) r.pose.y_m = 0.1 * r.t_s;           // drifting off at 0.1 m/s
+  for (TrajectoryRow& r : b.rows) r.pose.y_m = r.t_s < 0.5 ? 0.2 : 0.0;  // 0.2 m off, then back
+  const std::vector<double> limits = DeviationLimits(unguided, {a, b}, 0.1, 10);
+  ASSERT_EQ(limits.size(), 10u);
+  for (int k = 1; k <= 10; ++k) {
+    const double t = 0.1 * k;
+    const double expected = std::max(0.1 * t, t < 0.5 - 1e-9 ? 0.2 : 0.0);  // b is back on the row at t = 0.5
+    EXPECT_NEAR(limits[static_cast<std::size_t>(k - 1)], expected, 1e-9) << "knot " << k;
+  }
+  EXPECT_THROW(DeviationLimits(Trajectory{}, {a}, 0.1, 10), InputError);
+}
+
+TEST(OfflineBound, TheTubeHoldsThePlanWithinTheLimits) {
+  // The bowl pulls the walk along y = 0.5 toward y = 1; a 5 cm tube holds it.
+  const FormulaField field = Bowl();
+  const ConstantInput scenario = PastTheCentre();
+  OfflineOptions options;
+  options.lambda_dev = 0.0;
+  options.end_tolerance_m = 1e6;
+  options.end_tolerance_deg = 180.0;
+  const OfflinePlan free_plan = OptimizeOffline(field, scenario, options);
+  const std::size_t knots = free_plan.corrections.size();
+  const OfflinePlan tube = OptimizeOffline(field, scenario, options, {}, std::vector<double>(knots, 0.05));
+  double free_worst = 0.0, tube_worst = 0.0;
+  for (std::size_t k = 1; k < free_plan.poses.size(); ++k) {
+    const Pose& own = free_plan.input_poses[k];
+    free_worst = std::max(free_worst, std::hypot(free_plan.poses[k].x_m - own.x_m, free_plan.poses[k].y_m - own.y_m));
+    tube_worst = std::max(tube_worst, std::hypot(tube.poses[k].x_m - own.x_m, tube.poses[k].y_m - own.y_m));
+  }
+  EXPECT_GT(free_worst, 0.2);
+  // λ_tube = 1000 against a pull of at most |∇Φ|·dt ≈ 0.2 per knot: a
+  // residual overshoot of about 0.2 / (2·1000) = 0.1 mm per knot.
+  EXPECT_LT(tube_worst, 0.05 + 0.002);
+  EXPECT_GT(tube_worst, 0.045);  // and the plan uses the room it has
+  EXPECT_THROW(OptimizeOffline(field, scenario, options, {}, std::vector<double>(knots + 1, 0.05)), InputError);
+}
+
+TEST(OfflineBound, TubeGradientMatchesDifferencesOfTheCost) {
+  const FormulaField field = Bowl();
+  LookaheadOptions o;
+  o.lambda_reversal = 0.0;
+  LookaheadProblem problem;
+  problem.start = {0.3, 0.2, 10.0};
+  problem.input.assign(10, {0.4, 0.1, 2.0});
+  problem.deviation_limit_m.assign(10, 0.01);
+  std::vector<Velocity> u(10);
+  for (std::size_t k = 0; k < u.size(); ++k) u[k] = {0.1, 0.05 - 0.01 * k, 1.0};
+  LookaheadProblem open = problem;
+  open.deviation_limit_m.clear();
+  ASSERT_GT(LookaheadCost(field, o, problem, u), LookaheadCost(field, o, open, u) + 1e-3);  // the tube is live
+  test::ExpectCostGradientMatchesDifferences(field, o, problem, u, 1e-7, 1e-5);
+}
+
+}  // namespace
+}  // namespace gf
+
+namespace gf {
+namespace {
+
+TEST(OfflinePlanner, ClosedLoopPlaybackSteersBackOntoThePlan) {
+  const FormulaField field = Constant();
+  const ConstantInput scenario = PastTheCentre();  // x from 0.03 at 0.5 m/s, heading 60° + 5 °/s
+  OfflinePlan plan = OptimizeOffline(field, scenario);  // a constant field: zero corrections
+  OfflinePlanner open(field, plan);
+  OfflinePlanner closed(field, plan, 2.0);
+  // At t = 1.05 s the plan is at x = 0.03 + 0.525, y = 0.5, θ = 60 + 5.25;
+  // the visitor is 5 cm below and 2° to the left of it.
+  const Pose off{0.555, 0.45, 67.25};
+  const Velocity input{0.5, 0.0, 5.0};
+  const PlannerOutput o = open.Step({off, 1.05}, input);
+  const PlannerOutput c = closed.Step({off, 1.05}, input);
+  EXPECT_NEAR(o.correction.vy_mps, 0.0, 1e-12);
+  EXPECT_NEAR(c.correction.vx_mps, 0.0, 1e-9);
+  EXPECT_NEAR(c.correction.vy_mps, 2.0 * 0.05, 1e-9);
+  EXPECT_NEAR(c.correction.omega_dps, 2.0 * -2.0, 1e-9);
+  // Far off, the correction is held to the bounds (0.2 m/s).
+  const PlannerOutput far = closed.Step({{0.555, -1.5, 65.25}, 1.05}, input);
+  EXPECT_NEAR(far.correction.vy_mps, plan.options.max_correction_mps, 1e-12);
+  EXPECT_THROW(OfflinePlanner(field, plan, -1.0), InputError);
+}
+
+}  // namespace
+}  // namespace gf
+
+namespace gf {
+namespace {
+
+// The walk of `scenario`'s constant input plus corrections `u` (per 0.1 s
+// knot), integrated exactly at 20 Hz rows (no walls).
+Trajectory Integrated(const ConstantInput& scenario, const std::vector<Velocity>& u) {
+  Trajectory walk;
+  walk.dt_s = 0.05;
+  Pose p = scenario.Start();
+  const Velocity v = scenario.Input(0.0, p);
+  for (int i = 0; i * walk.dt_s <= scenario.DurationS() + 1e-9; ++i) {
+    TrajectoryRow row;
+    row.t_s = i * walk.dt_s;
+    row.pose = p;
+    const std::size_t k = std::min(u.size() - 1, static_cast<std::size_t>(std::floor(row.t_s / 0.1 + 1e-9)));
+    row.input = v;
+    row.output = {v.vx_mps + u[k].vx_mps, v.vy_mps + u[k].vy_mps, v.omega_dps + u[k].omega_dps};
+    walk.rows.push_back(row);
+    p.x_m += row.output.vx_mps * walk.dt_s;
+    p.y_m += row.output.vy_mps * walk.dt_s;
+    p.theta_deg = WrapDegrees(p.theta_deg + row.output.omega_dps * walk.dt_s);
+  }
+  return walk;
+}
+
+TEST(OfflineBound, StaysInTheTubeOfTheWalksAndBeatsTheBestOfThem) {
+  const FormulaField field = Bowl();
+  const ConstantInput scenario = PastTheCentre();
+  const OfflineOptions options;
+  const std::size_t knots = MakeOfflineProblem(scenario, options).input.size();
+  std::vector<Velocity> toward(knots), none(knots);
+  for (std::size_t k = 0; k < knots; ++k) toward[k] = {0.0, k < 40 ? 0.05 : -0.05, 0.0};
+  const std::vector<Trajectory> walks = {Integrated(scenario, none), Integrated(scenario, toward)};
+  const OfflinePlan plan = OptimizeOfflineBound(field, scenario, walks, options);
+  const std::vector<double> limits = DeviationLimits(walks[0], {walks[1]}, options.dt_knot_s, static_cast<int>(knots));
+  for (std::size_t k = 1; k < plan.poses.size(); ++k) {
+    const double d = std::hypot(plan.poses[k].x_m - plan.input_poses[k].x_m, plan.poses[k].y_m - plan.input_poses[k].y_m);
+    // The tube is a penalty (λ_tube = 1000): it yields about ∂Φ/∂d·dt / 2λ_tube,
+    // with the bowl's slope up to 4 per m, ≤ 2e-4 m per knot, summed over the
+    // knots that push: a few millimetres.
+    EXPECT_LT(d, limits[k - 1] + 3e-3) << "knot " << k;
+  }
+  // J of the bound (λ_dev = 0) is below that of the walk it started from.
+  EXPECT_LT(plan.cost_after, plan.cost_warm_start);
+  EXPECT_THROW(OptimizeOfflineBound(field, scenario, {walks[0]}, options), InputError);
+}
+
+}  // namespace
+}  // namespace gf

@@ -1,6 +1,12 @@
 // Small analytic fields shared by the planner tests.
 #pragma once
 
+#include <cmath>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "guidefield/planners/lookahead.h"
 #include "guidefield/sources/direct_field.h"
 
 namespace gf::test {
@@ -15,6 +21,24 @@ inline FormulaField BowlField() {
   return FormulaField(
       "bowl", [](const Pose& p) { return (p.x_m - 2.0) * (p.x_m - 2.0) + (p.y_m - 1.0) * (p.y_m - 1.0); },
       [](const Pose& p) { return PoseGradient{2.0 * (p.x_m - 2.0), 2.0 * (p.y_m - 1.0), 0.0}; });
+}
+
+// Checks LookaheadCostGradient's translation components against central
+// differences of LookaheadCost (step h), within tolerance × (1 + |numeric|).
+inline void ExpectCostGradientMatchesDifferences(const FieldSource& field, const LookaheadOptions& o,
+                                                 const LookaheadProblem& problem, const std::vector<Velocity>& u,
+                                                 double h, double tolerance) {
+  const std::vector<Velocity> g = LookaheadCostGradient(field, o, problem, u);
+  for (std::size_t k = 0; k < u.size(); ++k) {
+    for (int c = 0; c < 2; ++c) {
+      std::vector<Velocity> up = u, down = u;
+      (c == 0 ? up[k].vx_mps : up[k].vy_mps) += h;
+      (c == 0 ? down[k].vx_mps : down[k].vy_mps) -= h;
+      const double numeric = (LookaheadCost(field, o, problem, up) - LookaheadCost(field, o, problem, down)) / (2 * h);
+      EXPECT_NEAR(c == 0 ? g[k].vx_mps : g[k].vy_mps, numeric, tolerance * (1.0 + std::fabs(numeric)))
+          << "knot " << k << " component " << c;
+    }
+  }
 }
 
 }  // namespace gf::test

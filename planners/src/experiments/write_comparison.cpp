@@ -37,6 +37,16 @@ void WriteComparison(const std::string& directory, const ComparisonResult& resul
     }
   }
   WriteFileAtomically(directory + "/summary.json", summary.dump(2) + "\n");
+  // How well each input predictor foresaw the unguided walks (lookahead.h).
+  nlohmann::ordered_json prediction;
+  for (const auto& [scenario, predictors] : result.prediction) {
+    for (const auto& [name, e] : predictors) {
+      prediction[scenario][name] = {{"translation_error_mps", e.translation_mps},
+                                    {"rotation_error_dps", e.rotation_dps},
+                                    {"pairs", e.pairs}};
+    }
+  }
+  if (!prediction.empty()) WriteFileAtomically(directory + "/input_prediction.json", prediction.dump(2) + "\n");
   const Rgb palette[] = {{255, 255, 255}, {230, 40, 40}, {255, 160, 0}, {60, 200, 255}, {255, 80, 220}, {120, 255, 120}};
   for (const auto& [scene, walks] : result.walks) {
     std::vector<std::string> names;

@@ -21,6 +21,25 @@ std::optional<double> TrueError(const ComparisonOptions& options, const Trajecto
   return options.true_error ? options.true_error(walk) : std::nullopt;
 }
 
+std::unique_ptr<Planner> Make(const GuidanceMethod& method, const Scenario& scenario,
+                              const std::vector<Trajectory>& earlier) {
+  return method.make_after ? method.make_after(scenario, earlier) : method.make(scenario);
+}
+
+// MeasurePrediction of both predictors on `walk`, pooled into `into`.
+void AddPrediction(const ComparisonOptions& options, const Trajectory& walk,
+                   std::map<std::string, PredictionError>& into) {
+  for (InputPrediction p : {InputPrediction::kConstant, InputPrediction::kConstantTurn}) {
+    const PredictionError e = MeasurePrediction(walk, p, options.prediction_horizon_s, options.prediction_dt_s);
+    PredictionError& total = into[InputPredictionName(p)];
+    const double n = static_cast<double>(total.pairs + e.pairs);
+    if (n == 0.0) continue;
+    total.translation_mps = (total.translation_mps * total.pairs + e.translation_mps * e.pairs) / n;
+    total.rotation_dps = (total.rotation_dps * total.pairs + e.rotation_dps * e.pairs) / n;
+    total.pairs += e.pairs;
+  }
+}
+
 WalkComparison MeanOf(const std::vector<WalkComparison>& runs, const std::vector<double>& pooled_step_ms) {
   WalkComparison m;
   const double n = static_cast<double>(runs.size());
@@ -78,13 +97,16 @@ ComparisonResult RunComparison(const std::vector<GuidanceMethod>& methods, const
     NoGuidance none(values);
     const Trajectory unguided = Simulate(*scenario, none, motion, judge, unguided_options);
     result.walks[name][kUnguidedMethod] = unguided;
+    AddPrediction(options, unguided, result.prediction[name]);
     const std::optional<double> unguided_error = TrueError(options, unguided);
     result.table[name][kUnguidedMethod] = Baseline(unguided);
     result.table[name][kUnguidedMethod].mean_true_error = unguided_error;
     result.table[name][kUnguidedMethod].mean_true_error_unguided = unguided_error;
+    std::vector<Trajectory> earlier = {unguided};
     for (const GuidanceMethod& method : methods) {
-      const auto planner = method.make(*scenario);
+      const auto planner = Make(method, *scenario, earlier);
       const Trajectory guided = Simulate(*scenario, *planner, motion, judge, guided_options);
+      earlier.push_back(guided);
       result.walks[name][method.name] = guided;
       result.table[name][method.name] = CompareWalks(guided, unguided);
       result.table[name][method.name].mean_true_error = TrueError(options, guided);
@@ -98,18 +120,22 @@ ComparisonResult RunComparison(const std::vector<GuidanceMethod>& methods, const
   const std::size_t n_methods = methods.size() + 1;
   std::vector<std::vector<WalkComparison>> per_walk(starts.size(), std::vector<WalkComparison>(n_methods));
   std::vector<std::vector<std::vector<double>>> step_ms(starts.size(), std::vector<std::vector<double>>(n_methods));
+  std::vector<Trajectory> unguided_walks(starts.size());
   ProgressReporter progress(options.progress, "comparison walks", starts.size());
   tbb::parallel_for(std::size_t(0), starts.size(), [&](std::size_t w) {
     const auto scenario = MakeRandomWalk(starts[w], options.seed + w);
     NoGuidance none(values);
     const Trajectory unguided = Simulate(*scenario, none, motion, judge, unguided_options);
+    unguided_walks[w] = unguided;
     per_walk[w][0] = Baseline(unguided);
     const std::optional<double> unguided_error = TrueError(options, unguided);
     per_walk[w][0].mean_true_error = per_walk[w][0].mean_true_error_unguided = unguided_error;
     for (const TrajectoryRow& r : unguided.rows) step_ms[w][0].push_back(r.step_us * 1e-3);
+    std::vector<Trajectory> earlier = {unguided};
     for (std::size_t m = 0; m < methods.size(); ++m) {
-      const auto planner = methods[m].make(*scenario);
+      const auto planner = Make(methods[m], *scenario, earlier);
       const Trajectory guided = Simulate(*scenario, *planner, motion, judge, guided_options);
+      earlier.push_back(guided);
       per_walk[w][m + 1] = CompareWalks(guided, unguided);
       per_walk[w][m + 1].mean_true_error = TrueError(options, guided);
       per_walk[w][m + 1].mean_true_error_unguided = unguided_error;
@@ -118,6 +144,7 @@ ComparisonResult RunComparison(const std::vector<GuidanceMethod>& methods, const
     progress.Advance();
   });
   progress.Finish();
+  for (const Trajectory& unguided : unguided_walks) AddPrediction(options, unguided, result.prediction["batch"]);
   for (std::size_t m = 0; m < n_methods; ++m) {
     const std::string name = m == 0 ? kUnguidedMethod : methods[m - 1].name;
     std::vector<WalkComparison> runs;

@@ -94,6 +94,41 @@ double TranslationTurnRateDps(const Velocity& before, const Velocity& now, doubl
   return AngleDifferenceDegrees(to, from) / dt_s;
 }
 
+PredictionError MeasurePrediction(const Trajectory& walk, InputPrediction prediction, double horizon_s,
+                                  double dt_plan_s) {
+  PredictionError e;
+  const std::vector<TrajectoryRow>& rows = walk.rows;
+  if (rows.size() < 2 || !(dt_plan_s > 0.0) || !(horizon_s > 0.0)) return e;
+  const int knots = std::max(1, static_cast<int>(std::lround(horizon_s / dt_plan_s)));
+  std::size_t at = 0;  // the row at or before the time asked, advanced monotonically per row
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const double rate = prediction == InputPrediction::kConstantTurn && i > 0
+                            ? TranslationTurnRateDps(rows[i - 1].input, rows[i].input, rows[i].t_s - rows[i - 1].t_s)
+                            : 0.0;
+    at = i;
+    for (int k = 1; k < knots; ++k) {
+      const double t = rows[i].t_s + k * dt_plan_s;
+      if (t > rows.back().t_s) break;
+      while (at + 1 < rows.size() && rows[at + 1].t_s <= t) ++at;
+      const TrajectoryRow& a = rows[at];
+      const TrajectoryRow& b = rows[std::min(at + 1, rows.size() - 1)];
+      const double f = b.t_s > a.t_s ? (t - a.t_s) / (b.t_s - a.t_s) : 0.0;
+      const Velocity truth{a.input.vx_mps + f * (b.input.vx_mps - a.input.vx_mps),
+                           a.input.vy_mps + f * (b.input.vy_mps - a.input.vy_mps),
+                           a.input.omega_dps + f * (b.input.omega_dps - a.input.omega_dps)};
+      const Velocity predicted = PredictConstantTurn(rows[i].input, rate, k * dt_plan_s);
+      e.translation_mps += std::hypot(predicted.vx_mps - truth.vx_mps, predicted.vy_mps - truth.vy_mps);
+      e.rotation_dps += std::fabs(predicted.omega_dps - truth.omega_dps);
+      ++e.pairs;
+    }
+  }
+  if (e.pairs > 0) {
+    e.translation_mps /= static_cast<double>(e.pairs);
+    e.rotation_dps /= static_cast<double>(e.pairs);
+  }
+  return e;
+}
+
 void LookaheadOptions::Validate(const std::string& context) const {
   if (!std::isfinite(horizon_s) || horizon_s <= 0.0) throw InputError(context + ": the horizon must be a number > 0 s");
   if (!std::isfinite(dt_plan_s) || dt_plan_s <= 0.0) throw InputError(context + ": dt_plan must be a number > 0 s");
@@ -102,7 +137,7 @@ void LookaheadOptions::Validate(const std::string& context) const {
     throw InputError(context + ": the horizon holds more than " + std::to_string(kMaxKnots) + " knots");
   }
   const double weights[] = {lambda_dev,     lambda_u, lambda_smooth, lambda_reversal, deviation_phi_reference,
-                            lambda_wall, wall_margin_m};
+                            lambda_wall, wall_margin_m, lambda_tube};
   for (double w : weights) {
     if (!std::isfinite(w) || w < 0.0) throw InputError(context + ": the weights must be finite numbers >= 0");
   }
@@ -137,6 +172,10 @@ int LookaheadOptions::Knots() const { return std::max(1, static_cast<int>(std::l
 
 namespace {
 void RequireSizes(const LookaheadProblem& problem, const std::vector<Velocity>& corrections) {
+  if (!problem.deviation_limit_m.empty() && problem.deviation_limit_m.size() != problem.input.size()) {
+    throw InputError("lookahead: " + std::to_string(problem.deviation_limit_m.size()) + " deviation limits for " +
+                     std::to_string(problem.input.size()) + " knots");
+  }
   if (corrections.size() != problem.input.size()) {
     throw InputError("lookahead: " + std::to_string(corrections.size()) + " corrections for " +
                      std::to_string(problem.input.size()) + " knots");

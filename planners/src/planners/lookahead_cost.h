@@ -6,6 +6,7 @@
 #pragma once
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <vector>
 
@@ -139,6 +140,39 @@ inline double QuadraticTerms(const LookaheadOptions& o, const LookaheadProblem& 
   return j;
 }
 
+// s_k − s_k^input in position (metres), k = 1 … N, under corrections x.
+inline std::vector<std::array<double, 2>> PositionDeviations(const LookaheadOptions& o, const LookaheadProblem& problem,
+                                                            const double* x) {
+  const int knots = static_cast<int>(problem.input.size());
+  std::vector<std::array<double, 2>> d(static_cast<std::size_t>(knots));
+  double deviation[3];
+  StartDeviation(problem, deviation);
+  for (int k = 0; k < knots; ++k) {
+    for (int c = 0; c < 2; ++c) {
+      deviation[c] += (InputDrift(problem, k, c) + x[3 * k + c]) * o.dt_plan_s;
+      d[static_cast<std::size_t>(k)][static_cast<std::size_t>(c)] = deviation[c];
+    }
+  }
+  return d;
+}
+
+// Whether the problem pays the deviation tube.
+inline bool HasTube(const LookaheadOptions& o, const LookaheadProblem& problem) {
+  return !problem.deviation_limit_m.empty() && o.lambda_tube > 0.0;
+}
+
+// The tube term of J: Σ_k λ_tube·max(0, |d_k| − limit_k)².
+inline double TubeTerm(const LookaheadOptions& o, const LookaheadProblem& problem, const double* x) {
+  if (!HasTube(o, problem)) return 0.0;
+  double j = 0.0;
+  const auto d = PositionDeviations(o, problem, x);
+  for (std::size_t k = 0; k < d.size(); ++k) {
+    const double over = std::max(0.0, std::hypot(d[k][0], d[k][1]) - problem.deviation_limit_m[k]);
+    j += o.lambda_tube * over * over;
+  }
+  return j;
+}
+
 // The own path's states s_1^input … s_N^input: from s_0 − start_deviation
 // under own_input (or input when own_input is empty), no corrections.
 inline void OwnRollout(const LookaheadProblem& problem, double dt, std::vector<Pose>& states) {
@@ -193,7 +227,7 @@ inline std::vector<double> OwnPathPenetration(const LookaheadOptions& o, const L
 inline double CostOf(const FieldSource& field, const LookaheadOptions& o, const LookaheadProblem& problem,
                      const double* x, const std::vector<double>& own_phi, std::vector<Pose>& states, Tally& tally) {
   Rollout(problem, o.dt_plan_s, x, states);
-  double j = QuadraticTerms(o, problem, x);
+  double j = QuadraticTerms(o, problem, x) + TubeTerm(o, problem, x);
   for (std::size_t k = 0; k < states.size(); ++k) {
     const FieldValue v = field.Value(states[k]);
     tally.Add(v.cost, v.confidence);
@@ -225,6 +259,8 @@ inline double CostOf(const FieldSource& field, const LookaheadOptions& o, const 
 //                        (only when λ_reversal > 0)
 //   N   walls            √(2λ_wall)·max(0, p(s_k) − p(s_k^input))
 //                        (only with a ClearanceMap and λ_wall > 0)
+//   N   tube             √(2λ_tube)·max(0, |d_k| − limit_k), d_k the
+//                        position deviation (only with deviation limits)
 // so that ½Σr² = J + N·ε²/2 (Ceres' cost is ½Σr²).
 class LookaheadCostFunction final : public ceres::CostFunction {
  public:
@@ -233,7 +269,9 @@ class LookaheadCostFunction final : public ceres::CostFunction {
     own_phi_ = OwnPathPhi(field_, options_, problem_, tally_);
     own_penetration_ = OwnPathPenetration(options_, problem_);
     wall_row_ = (own_phi_.empty() ? 10 : 11) * knots_;
-    set_num_residuals(wall_row_ + (own_penetration_.empty() ? 0 : knots_));
+    tube_row_ = wall_row_ + (own_penetration_.empty() ? 0 : knots_);
+    has_tube_ = HasTube(options_, problem_);
+    set_num_residuals(tube_row_ + (has_tube_ ? knots_ : 0));
     mutable_parameter_block_sizes()->push_back(3 * knots_);
   }
 
@@ -287,6 +325,22 @@ class LookaheadCostFunction final : public ceres::CostFunction {
         }
       }
     }
+    if (has_tube_) {
+      const double a_tube = std::sqrt(2.0 * options_.lambda_tube);
+      const auto d = PositionDeviations(options_, problem_, x);
+      for (int k = 0; k < n; ++k) {
+        const auto kk = static_cast<std::size_t>(k);
+        const double norm = std::hypot(d[kk][0], d[kk][1]);
+        const double over = norm - problem_.deviation_limit_m[kk];
+        const int row = tube_row_ + k;
+        residuals[row] = over > 0.0 ? a_tube * over : 0.0;
+        if (jac != nullptr && over > 0.0 && norm > 0.0) {
+          for (int j = 0; j <= k; ++j) {
+            for (int c = 0; c < 2; ++c) jac[row * cols + 3 * j + c] = a_tube * dt * d[kk][static_cast<std::size_t>(c)] / norm;
+          }
+        }
+      }
+    }
     const double a_dev = std::sqrt(2.0 * options_.lambda_dev * problem_.deviation_weight_scale);
     const double a_u = std::sqrt(2.0 * options_.lambda_u);
     const double a_smooth = std::sqrt(2.0 * options_.lambda_smooth);
@@ -324,6 +378,8 @@ class LookaheadCostFunction final : public ceres::CostFunction {
   std::vector<double> own_phi_;  // Φ(s_k^input), empty when λ_reversal = 0
   std::vector<double> own_penetration_;  // p(s_k^input), empty without walls
   int wall_row_ = 0;
+  int tube_row_ = 0;
+  bool has_tube_ = false;
   mutable std::vector<Pose> states_;
   mutable Tally tally_;  // Ceres evaluates on this thread only (num_threads = 1)
 };

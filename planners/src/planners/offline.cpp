@@ -96,7 +96,7 @@ void OfflineOptions::Validate(const std::string& context) const {
   if (!std::isfinite(dt_knot_s) || dt_knot_s <= 0.0) {
     throw InputError(context + ": the knot spacing must be a number > 0 s");
   }
-  const double weights[] = {lambda_dev, lambda_u, lambda_smooth, lambda_reversal};
+  const double weights[] = {lambda_dev, lambda_u, lambda_smooth, lambda_reversal, lambda_tube, lambda_wall, wall_margin_m};
   for (double w : weights) {
     if (!std::isfinite(w) || w < 0.0) throw InputError(context + ": the weights must be finite numbers >= 0");
   }
@@ -130,6 +130,9 @@ LookaheadOptions OfflineOptions::CostOptions() const {
   o.lambda_smooth = lambda_smooth;
   o.lambda_reversal = lambda_reversal;
   o.degrees_per_metre = degrees_per_metre;
+  o.lambda_tube = lambda_tube;
+  o.lambda_wall = lambda_wall;
+  o.wall_margin_m = wall_margin_m;
   o.max_correction_mps = max_correction_mps;
   o.max_correction_dps = max_correction_dps;
   o.max_iterations = max_iterations;
@@ -144,6 +147,9 @@ OfflineOptions OfflineOptions::WithCostOf(const LookaheadOptions& lookahead) con
   o.lambda_smooth = lookahead.lambda_smooth;
   o.lambda_reversal = lookahead.lambda_reversal;
   o.degrees_per_metre = lookahead.degrees_per_metre;
+  o.lambda_tube = lookahead.lambda_tube;
+  o.lambda_wall = lookahead.lambda_wall;
+  o.wall_margin_m = lookahead.wall_margin_m;
   o.max_correction_mps = lookahead.max_correction_mps;
   o.max_correction_dps = lookahead.max_correction_dps;
   return o;
@@ -213,9 +219,21 @@ std::vector<Velocity> ResampleCorrections(const std::vector<double>& times, cons
 }
 
 OfflinePlan OptimizeOffline(const FieldSource& field, const Scenario& scenario, const OfflineOptions& options,
-                            const std::vector<Velocity>& warm_start) {
+                            const std::vector<Velocity>& warm_start, const std::vector<double>& deviation_limit_m,
+                            const ClearanceMap* walls) {
   OfflinePlan plan;
   plan.problem = MakeOfflineProblem(scenario, options);  // validates the options
+  plan.problem.walls = walls;
+  if (!deviation_limit_m.empty()) {
+    if (deviation_limit_m.size() != plan.problem.input.size()) {
+      throw InputError("offline: " + std::to_string(deviation_limit_m.size()) + " deviation limits for " +
+                       std::to_string(plan.problem.input.size()) + " knots");
+    }
+    for (double d : deviation_limit_m) {
+      if (!std::isfinite(d) || d < 0.0) throw InputError("offline: the deviation limits must be finite and >= 0 m");
+    }
+    plan.problem.deviation_limit_m = deviation_limit_m;
+  }
   plan.scenario = scenario.Name();
   plan.options = options;
   plan.dt_s = options.dt_knot_s;
@@ -316,14 +334,98 @@ void RequireReachableGoal(const Scenario& scenario, const MotionModel& motion, c
   }
 }
 
+namespace {
+// The pose of `walk` at time t (rows linearly interpolated by time; clamped
+// to the first and last rows).
+std::pair<double, double> PositionAt(const Trajectory& walk, double t) {
+  const std::vector<TrajectoryRow>& rows = walk.rows;
+  if (t <= rows.front().t_s) return {rows.front().pose.x_m, rows.front().pose.y_m};
+  if (t >= rows.back().t_s) return {rows.back().pose.x_m, rows.back().pose.y_m};
+  const auto after = std::lower_bound(rows.begin(), rows.end(), t,
+                                      [](const TrajectoryRow& r, double time) { return r.t_s < time; });
+  const TrajectoryRow& b = *after;
+  const TrajectoryRow& a = *(after - 1);
+  const double f = b.t_s > a.t_s ? (t - a.t_s) / (b.t_s - a.t_s) : 0.0;
+  return {a.pose.x_m + f * (b.pose.x_m - a.pose.x_m), a.pose.y_m + f * (b.pose.y_m - a.pose.y_m)};
+}
+}  // namespace
+
+std::vector<double> DeviationLimits(const Trajectory& unguided, const std::vector<Trajectory>& walks,
+                                    double dt_knot_s, int knots) {
+  if (unguided.rows.empty()) throw InputError("offline: deviation limits: the unguided walk has no rows");
+  if (!std::isfinite(dt_knot_s) || dt_knot_s <= 0.0) throw InputError("offline: deviation limits: dt must be > 0 s");
+  if (knots < 1) throw InputError("offline: deviation limits: knots must be >= 1");
+  std::vector<double> limit(static_cast<std::size_t>(knots), 0.0);
+  for (const Trajectory& walk : walks) {
+    if (walk.rows.empty()) continue;
+    for (int k = 1; k <= knots; ++k) {
+      const double t = k * dt_knot_s;
+      const auto [gx, gy] = PositionAt(walk, t);
+      const auto [ux, uy] = PositionAt(unguided, t);
+      double& l = limit[static_cast<std::size_t>(k - 1)];
+      l = std::max(l, std::hypot(gx - ux, gy - uy));
+    }
+  }
+  return limit;
+}
+
+std::vector<Velocity> BestWarmStart(const FieldSource& field, const Scenario& scenario, const OfflineOptions& options,
+                                    const std::vector<Trajectory>& walks) {
+  const LookaheadProblem problem = MakeOfflineProblem(scenario, options);
+  const int knots = static_cast<int>(problem.input.size());
+  std::vector<Velocity> best(problem.input.size());
+  double best_cost = OfflineCost(field, options, problem, best);
+  for (const Trajectory& walk : walks) {
+    if (walk.rows.empty()) continue;
+    std::vector<double> times;
+    std::vector<Velocity> applied;
+    for (const TrajectoryRow& r : walk.rows) {
+      times.push_back(r.t_s);
+      applied.push_back({r.output.vx_mps - r.input.vx_mps, r.output.vy_mps - r.input.vy_mps,
+                         r.output.omega_dps - r.input.omega_dps});
+    }
+    std::vector<Velocity> warm = ResampleCorrections(times, applied, options.dt_knot_s, knots);
+    for (Velocity& u : warm) {
+      u.vx_mps = std::clamp(u.vx_mps, -options.max_correction_mps, options.max_correction_mps);
+      u.vy_mps = std::clamp(u.vy_mps, -options.max_correction_mps, options.max_correction_mps);
+      u.omega_dps = std::clamp(u.omega_dps, -options.max_correction_dps, options.max_correction_dps);
+    }
+    const double cost = OfflineCost(field, options, problem, warm);
+    if (cost < best_cost) {
+      best_cost = cost;
+      best = std::move(warm);
+    }
+  }
+  return best;
+}
+
+OfflinePlan OptimizeOfflineBound(const FieldSource& field, const Scenario& scenario,
+                                 const std::vector<Trajectory>& earlier, const OfflineOptions& options,
+                                 const ClearanceMap* walls) {
+  if (earlier.size() < 2) throw InputError("offline bound: needs the unguided walk and at least one guided walk");
+  OfflineOptions bound = options;
+  bound.lambda_dev = 0.0;  // deviation is limited by the tube, not priced
+  bound.end_tolerance_m = 1e6;
+  bound.end_tolerance_deg = 180.0;
+  const std::vector<Trajectory> guided(earlier.begin() + 1, earlier.end());
+  const int knots = static_cast<int>(MakeOfflineProblem(scenario, bound).input.size());
+  const std::vector<double> limits = DeviationLimits(earlier.front(), guided, bound.dt_knot_s, knots);
+  const std::vector<Velocity> warm = BestWarmStart(field, scenario, bound, guided);
+  return OptimizeOffline(field, scenario, bound, warm, limits, walls);
+}
+
 OfflinePlan OptimizeOffline(const FieldSource& field, const Scenario& scenario, const MotionModel& motion,
                             const OfflineOptions& options, const std::vector<Velocity>& warm_start) {
   RequireReachableGoal(scenario, motion, options);
   return OptimizeOffline(field, scenario, options, warm_start);
 }
 
-OfflinePlanner::OfflinePlanner(const FieldSource& field, OfflinePlan plan) : field_(field), plan_(std::move(plan)) {
+OfflinePlanner::OfflinePlanner(const FieldSource& field, OfflinePlan plan, double tracking_gain_per_s)
+    : field_(field), plan_(std::move(plan)), tracking_gain_per_s_(tracking_gain_per_s) {
   plan_.options.Validate("offline planner");
+  if (!std::isfinite(tracking_gain_per_s) || tracking_gain_per_s < 0.0) {
+    throw InputError("offline planner: the tracking gain must be a finite number >= 0 per s");
+  }
   if (!std::isfinite(plan_.dt_s) || plan_.dt_s <= 0.0) {
     throw InputError("offline planner: the plan's knot spacing must be a number > 0 s");
   }
@@ -348,7 +450,22 @@ PlannerOutput OfflinePlanner::Step(const PlannerState& state, const Velocity& in
   out.phi = here.phi;
   out.cost = here.cost;
   out.confidence = here.confidence;
-  const Velocity u = CorrectionAt(state.t_s);
+  Velocity u = CorrectionAt(state.t_s);
+  const double at = state.t_s / plan_.dt_s;
+  if (tracking_gain_per_s_ > 0.0 && plan_.poses.size() >= 2 && at >= 0.0 &&
+      at < static_cast<double>(plan_.poses.size() - 1)) {
+    const auto k = static_cast<std::size_t>(std::floor(at));
+    const double f = at - static_cast<double>(k);
+    const Pose& a = plan_.poses[k];
+    const Pose& b = plan_.poses[k + 1];
+    const double x = a.x_m + f * (b.x_m - a.x_m), y = a.y_m + f * (b.y_m - a.y_m);
+    const double theta = a.theta_deg + f * AngleDifferenceDegrees(b.theta_deg, a.theta_deg);
+    const double cap = plan_.options.max_correction_mps, cap_deg = plan_.options.max_correction_dps;
+    u.vx_mps = std::clamp(u.vx_mps + tracking_gain_per_s_ * (x - state.pose.x_m), -cap, cap);
+    u.vy_mps = std::clamp(u.vy_mps + tracking_gain_per_s_ * (y - state.pose.y_m), -cap, cap);
+    u.omega_dps = std::clamp(
+        u.omega_dps + tracking_gain_per_s_ * AngleDifferenceDegrees(theta, state.pose.theta_deg), -cap_deg, cap_deg);
+  }
   out.correction = u;
   out.output = {input.vx_mps + u.vx_mps, input.vy_mps + u.vy_mps, input.omega_dps + u.omega_dps};
   const double tight = 1.0 - 1e-9;

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "guidefield/core/progress.h"
+#include "guidefield/planners/lookahead.h"
 #include "guidefield/planners/planner.h"
 #include "guidefield/planners/simulation.h"
 
@@ -24,6 +25,12 @@ namespace gf {
 struct GuidanceMethod {
   std::string name;
   std::function<std::unique_ptr<Planner>(const Scenario& scenario)> make;
+  // Instead of `make`, when set: made after the methods listed before it
+  // have walked the same scenario, given the walks so far — the unguided
+  // walk first, then each earlier method's guided walk in list order — e.g.
+  // an offline bound warm-started from the best of them.
+  std::function<std::unique_ptr<Planner>(const Scenario& scenario, const std::vector<Trajectory>& earlier)> make_after =
+      nullptr;
 };
 
 struct ComparisonOptions {
@@ -39,6 +46,10 @@ struct ComparisonOptions {
   // guidefield::study's TruthJudge), or nullopt; empty: not measured. Called
   // from the batch's threads: must be thread-safe.
   std::function<std::optional<double>(const Trajectory&)> true_error;
+  // The horizon and knot spacing at which the input predictors are measured
+  // on the unguided walks (ComparisonResult::prediction).
+  double prediction_horizon_s = 1.0;
+  double prediction_dt_s = 0.1;
 };
 
 // Per scenario ("scene1", "scene2", "batch"), per method: how its walk
@@ -52,6 +63,10 @@ struct ComparisonResult {
   std::map<std::string, std::map<std::string, Trajectory>> walks;
   // Per batch walk, per method: its mean Φ.
   std::map<std::string, std::vector<double>> batch_mean_phi;
+  // Per scenario, per input prediction ("constant", "constant-turn"): how
+  // well it foresaw the unguided walks' input (MeasurePrediction; for the
+  // batch, pooled over the walks' (row, knot) pairs).
+  std::map<std::string, std::map<std::string, PredictionError>> prediction;
 };
 
 ComparisonResult RunComparison(const std::vector<GuidanceMethod>& methods, const FieldSource& values,

@@ -76,6 +76,7 @@
 
 #include "guidefield/core/random.h"
 #include "guidefield/planners/planner.h"
+#include "guidefield/planners/simulation.h"
 
 namespace gf {
 
@@ -158,6 +159,10 @@ struct LookaheadOptions {
   // and out of bounds, not made to fight the visitor's own input.
   double lambda_wall = 10.0;  // per m² of penetration
   double wall_margin_m = 0.05;
+  // The deviation tube (when the problem has deviation_limit_m): per knot,
+  // λ_tube·max(0, |(x, y)_k − (x, y)_k^input| − limit_k)², metres. The
+  // offline bound (offline.h) limits its deviation so instead of pricing it.
+  double lambda_tube = 1000.0;  // per m² beyond the limit
   // Ceres: at most this many Levenberg–Marquardt iterations per Step.
   int max_iterations = 10;
   // Ceres: compare the analytic Jacobians with numeric ones at every
@@ -208,6 +213,9 @@ struct LookaheadProblem {
   // Where the rollout may go (the wall barrier), or null for anywhere. Not
   // owned; must outlive the problem's use.
   const ClearanceMap* walls = nullptr;
+  // Per knot k = 1 … N, how far (metres, position only) s_k may lie from
+  // s_k^input before the tube term charges; empty for no tube.
+  std::vector<double> deviation_limit_m;
 };
 
 // J of `corrections` (N knots) for `problem`, with Φ from FieldSource::Value.
@@ -222,6 +230,22 @@ double LookaheadCost(const FieldSource& field, const LookaheadOptions& options, 
 // the sizes differ.
 std::vector<Velocity> LookaheadCostGradient(const FieldSource& field, const LookaheadOptions& options,
                                             const LookaheadProblem& problem, const std::vector<Velocity>& corrections);
+
+// How well `prediction` foresees the input of `walk` (its rows' input, as
+// a planner stepping along it would see it): at every row, the input
+// predicted at k·dt_plan_s ahead (k = 1 … N − 1 knots within horizon_s,
+// and within the walk) against the walk's input then (linearly
+// interpolated between rows), as the mean translation error |Δ(vx, vy)| in
+// m/s over all (row, knot) pairs, and the mean rotation error |Δω| in °/s.
+// The constant-turn model takes its rate from the row before, as
+// LookaheadPlanner does. Zero pairs (a walk shorter than one knot): zeros.
+struct PredictionError {
+  double translation_mps = 0.0;
+  double rotation_dps = 0.0;
+  std::size_t pairs = 0;
+};
+PredictionError MeasurePrediction(const Trajectory& walk, InputPrediction prediction, double horizon_s,
+                                  double dt_plan_s);
 
 // What the last solve did.
 struct LookaheadDiagnostics {

@@ -44,10 +44,12 @@
 #include <string>
 #include <vector>
 
+#include "guidefield/planners/clearance.h"
 #include "guidefield/planners/lookahead.h"
 #include "guidefield/planners/motion.h"
 #include "guidefield/planners/planner.h"
 #include "guidefield/planners/scenario.h"
+#include "guidefield/planners/simulation.h"
 
 namespace gf {
 
@@ -64,6 +66,9 @@ struct OfflineOptions {
   double max_correction_mps = LookaheadOptions{}.max_correction_mps;
   double max_correction_dps = LookaheadOptions{}.max_correction_dps;
   double degrees_per_metre = LookaheadOptions{}.degrees_per_metre;
+  double lambda_tube = LookaheadOptions{}.lambda_tube;  // with deviation limits (OptimizeOffline)
+  double lambda_wall = LookaheadOptions{}.lambda_wall;  // with walls (OptimizeOffline)
+  double wall_margin_m = LookaheadOptions{}.wall_margin_m;
   // The end condition: within end_tolerance_m (position) and
   // end_tolerance_deg (heading) of where the input alone ends, enforced by
   // the dead-zone penalty P above with weight end_weight per m² (heading in
@@ -136,8 +141,55 @@ std::vector<Velocity> ResampleCorrections(const std::vector<double>& times, cons
 // MakeOfflineProblem rejects, a warm start of the wrong size or with a
 // non-finite value, or an end error still outside the tolerance after the
 // solve ("infeasible"); RuntimeFailure if Ceres fails.
+//
+// With `deviation_limit_m` (N values, metres; empty: none) the plan's
+// position may lie at most that far from the input's own rollout at each
+// knot, enforced by the tube term (LookaheadOptions::lambda_tube) — the
+// offline bound limits deviation so rather than pricing it (DeviationLimits).
+//
+// With `walls` (not null) the rollout pays the look-ahead planner's wall
+// barrier (LookaheadOptions::lambda_wall, ClearanceMap), so that the plan,
+// played back through the motion model, is not one that walks through them.
 OfflinePlan OptimizeOffline(const FieldSource& field, const Scenario& scenario, const OfflineOptions& options = {},
-                            const std::vector<Velocity>& warm_start = {});
+                            const std::vector<Velocity>& warm_start = {},
+                            const std::vector<double>& deviation_limit_m = {}, const ClearanceMap* walls = nullptr);
+
+// Per knot k = 1 … `knots` (at t = k·dt_knot_s), the largest position
+// deviation (metres) any of `walks` had from `unguided` at that time (rows
+// matched by time, linearly interpolated; a walk that ends earlier counts
+// its last row): the tube within which the offline bound may move, so that
+// it deviates at no time more than the online methods did. Throws
+// InputError for an empty unguided walk, dt not finite and > 0, or knots < 1.
+std::vector<double> DeviationLimits(const Trajectory& unguided, const std::vector<Trajectory>& walks,
+                                    double dt_knot_s, int knots);
+
+// The best place to start the offline solve from, knowing how other
+// methods walked `scenario`: zero, or the corrections one of `walks`
+// applied (output − input of its rows, resampled to the knots by
+// ResampleCorrections and clipped to the bounds), whichever has the lowest
+// J (OfflineCost over `field`). Warm-started so, OptimizeOffline's plan is
+// never worse under J than any of those walks' corrections (open loop).
+std::vector<Velocity> BestWarmStart(const FieldSource& field, const Scenario& scenario, const OfflineOptions& options,
+                                    const std::vector<Trajectory>& walks);
+
+// How firmly the offline bound's playback holds the visitor on its plan
+// (OfflinePlanner's tracking gain, per second).
+inline constexpr double kOfflineBoundTrackingGainPerS = 2.0;
+
+// The offline bound of a comparison: the best mean Φ any planner could
+// reach on `field` (the exact source) knowing the whole input, at no more
+// deviation than the online methods used. Given their walks of `scenario`
+// (`earlier`: the unguided walk first, then each method's guided walk), it
+// optimises J with λ_dev = 0 and no end condition, within the deviation
+// tube of those walks (DeviationLimits: at no knot further from the own
+// path than the furthest of them), paying the walls when given, warm-
+// started from the best of them (BestWarmStart, so that its J is never above
+// theirs, open loop). Play it back with OfflinePlanner(field, plan,
+// kOfflineBoundTrackingGainPerS). Throws InputError for fewer than two
+// walks, or what OptimizeOffline rejects.
+OfflinePlan OptimizeOfflineBound(const FieldSource& field, const Scenario& scenario,
+                                 const std::vector<Trajectory>& earlier, const OfflineOptions& options,
+                                 const ClearanceMap* walls = nullptr);
 
 // Throws InputError "scenario NAME: infeasible: the input's own walk ends at
 // (x, y), inside geometry or outside the walkable bounds" if the input alone
@@ -157,10 +209,18 @@ OfflinePlan OptimizeOffline(const FieldSource& field, const Scenario& scenario, 
 // is open loop: the pose is used only for Φ. phi, cost and confidence come
 // from FieldSource::Value at the pose; capped is set when the correction
 // lies on a bound. So it plugs into gf::Simulate like the other planners.
+//
+// With tracking_gain_per_s > 0 the playback is closed loop: the correction
+// is the plan's u(t) plus tracking_gain_per_s × (the plan's pose at t − the
+// visitor's pose) (m/s per m, °/s per °; the planned poses linearly
+// interpolated between knots), clamped per component to the plan's bounds,
+// so that a visitor whose input or walls took them off the plan is steered
+// back onto it.
 class OfflinePlanner final : public Planner {
  public:
-  // `field` must outlive the planner.
-  OfflinePlanner(const FieldSource& field, OfflinePlan plan);
+  // `field` must outlive the planner. Throws InputError for a gain that is
+  // not finite and >= 0.
+  OfflinePlanner(const FieldSource& field, OfflinePlan plan, double tracking_gain_per_s = 0.0);
   std::string Name() const override { return "offline"; }
   PlannerOutput Step(const PlannerState& state, const Velocity& input) override;
   const OfflinePlan& Plan() const { return plan_; }
@@ -169,6 +229,7 @@ class OfflinePlanner final : public Planner {
  private:
   const FieldSource& field_;
   OfflinePlan plan_;
+  double tracking_gain_per_s_ = 0.0;
 };
 
 }  // namespace gf
