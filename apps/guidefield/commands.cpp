@@ -553,11 +553,19 @@ int RunCompare(const CompareArgs& args) {
     // The bound (offline.h): the exact field, the whole input known, within
     // the online methods' deviation, played back in closed loop.
     GuidanceMethod bound{"offline", nullptr, nullptr};
-    bound.make_after = [&store, exact = exact_method, offline, walls](const Scenario& scenario,
-                                                                      const std::vector<Trajectory>& earlier) {
+    // The walks whose deviation it may use: the unguided one, then every
+    // online method's, or the one --bound-tube names.
+    std::vector<std::size_t> tube_walks = {0};
+    for (std::size_t m = 0; m < methods.size(); ++m) {
+      if (args.bound_tube == "all" || methods[m].name == args.bound_tube) tube_walks.push_back(m + 1);
+    }
+    bound.make_after = [&store, exact = exact_method, offline, walls, tube_walks](
+                           const Scenario& scenario, const std::vector<Trajectory>& earlier) {
+      std::vector<Trajectory> used;
+      for (std::size_t i : tube_walks) used.push_back(earlier.at(i));
       return std::unique_ptr<Planner>(std::make_unique<OwningPlanner>(
           store.MakePrivateGradientSource(exact), [&](const FieldSource& s) {
-            return std::make_unique<OfflinePlanner>(s, OptimizeOfflineBound(s, scenario, earlier, offline, walls.get()),
+            return std::make_unique<OfflinePlanner>(s, OptimizeOfflineBound(s, scenario, used, offline, walls.get()),
                                                     kOfflineBoundTrackingGainPerS);
           }));
     };

@@ -129,6 +129,9 @@ struct CompareArgs {
   std::string plan_exact = GradientMethodName(GradientMethod::kAnalytic);
   std::string greedy_gradient = GradientMethodName(GradientMethod::kAnalytic);
   std::string predict = "constant-turn";
+  // Whose deviation the offline bound may use: "all" (the furthest of the
+  // online methods at each time) or one method's name (e.g. "greedy").
+  std::string bound_tube = "all";
   std::string cache_dir;
   std::string out_dir;
   int threads = 0;

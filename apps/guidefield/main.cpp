@@ -269,6 +269,10 @@ int main(int argc, char** argv) {
   compare->add_option("--greedy-gradient", compare_args.greedy_gradient, "field source of greedy guidance")
       ->capture_default_str()
       ->check(CLI::IsMember(gf::cli::GradientMethodChoices()));
+  compare->add_option("--bound-tube", compare_args.bound_tube,
+                      "deviation the offline bound may use: all (the furthest online method) or greedy, planned-ceres, planned-sampling")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"all", "greedy", "planned-ceres", "planned-sampling"}));
   compare->add_option("--predict", compare_args.predict, "the planners' input prediction: constant or constant-turn")
       ->capture_default_str()
       ->check(CLI::IsMember({"constant", "constant-turn"}));

@@ -535,7 +535,10 @@ TEST(OfflineBound, StaysInTheTubeOfTheWalksAndBeatsTheBestOfThem) {
   for (std::size_t k = 0; k < knots; ++k) toward[k] = {0.0, k < 40 ? 0.05 : -0.05, 0.0};
   const std::vector<Trajectory> walks = {Integrated(scenario, none), Integrated(scenario, toward)};
   const OfflinePlan plan = OptimizeOfflineBound(field, scenario, walks, options);
-  const std::vector<double> limits = DeviationLimits(walks[0], {walks[1]}, options.dt_knot_s, static_cast<int>(knots));
+  // On the bound's own knots (kOfflineBoundKnotS apart).
+  EXPECT_NEAR(plan.dt_s, kOfflineBoundKnotS, 1e-15);
+  const std::vector<double> limits =
+      DeviationLimits(walks[0], {walks[1]}, plan.dt_s, static_cast<int>(plan.corrections.size()));
   for (std::size_t k = 1; k < plan.poses.size(); ++k) {
     const double d = std::hypot(plan.poses[k].x_m - plan.input_poses[k].x_m, plan.poses[k].y_m - plan.input_poses[k].y_m);
     // The tube is a penalty (λ_tube = 1000): it yields about ∂Φ/∂d·dt / 2λ_tube,

@@ -403,8 +403,14 @@ OfflinePlan OptimizeOfflineBound(const FieldSource& field, const Scenario& scena
                                  const std::vector<Trajectory>& earlier, const OfflineOptions& options,
                                  const ClearanceMap* walls) {
   if (earlier.size() < 2) throw InputError("offline bound: needs the unguided walk and at least one guided walk");
+  // Deviation is limited by the tube, not priced. Φ is sampled at the knots
+  // only, and between them the ray-cast Φ has kinks at the centimetre
+  // scale (docs/method.md): knots kOfflineBoundKnotS apart (2.8 cm at
+  // 0.83 m/s) keep the plan from finding low Φ at the knots and high Φ
+  // between them.
   OfflineOptions bound = options;
-  bound.lambda_dev = 0.0;  // deviation is limited by the tube, not priced
+  bound.lambda_dev = 0.0;
+  bound.dt_knot_s = std::min(options.dt_knot_s, kOfflineBoundKnotS);
   bound.end_tolerance_m = 1e6;
   bound.end_tolerance_deg = 180.0;
   const std::vector<Trajectory> guided(earlier.begin() + 1, earlier.end());

@@ -7,7 +7,9 @@
 // chooses corrections u_0 … u_{N−1} (3-vectors: m/s, m/s, °/s) minimising
 //
 //   J(u) = Σ_{k=1..N} [ Φ(s_k)·dt + λ_dev·|s_k − s_k^input|²
-//                       + λ_reversal·max(0, Φ(s_k) − Φ(s_k^input))² ]
+//                       + λ_reversal·max(0, Φ(s_k) − Φ(s_k^input))²
+//                       + λ_wall·max(0, p(s_k) − p(s_k^input))²          (walls given)
+//                       + λ_tube·max(0, |s_k − s_k^input|_xy − limit_k)² ] (limits given)
 //        + Σ_{k=0..N−1} [ λ_u·|u_k|² + λ_smooth·|u_k − u_{k−1}|² ]
 //
 // with dt = dt_plan, s_0 the current pose, s_{k+1} = s_k + (v_k + u_k)·dt

@@ -175,6 +175,8 @@ std::vector<Velocity> BestWarmStart(const FieldSource& field, const Scenario& sc
 // How firmly the offline bound's playback holds the visitor on its plan
 // (OfflinePlanner's tracking gain, per second).
 inline constexpr double kOfflineBoundTrackingGainPerS = 2.0;
+// The offline bound's knot spacing, seconds (see OptimizeOfflineBound).
+inline constexpr double kOfflineBoundKnotS = 1.0 / 30.0;
 
 // The offline bound of a comparison: the best mean Φ any planner could
 // reach on `field` (the exact source) knowing the whole input, at no more
@@ -182,7 +184,8 @@ inline constexpr double kOfflineBoundTrackingGainPerS = 2.0;
 // (`earlier`: the unguided walk first, then each method's guided walk), it
 // optimises J with λ_dev = 0 and no end condition, within the deviation
 // tube of those walks (DeviationLimits: at no knot further from the own
-// path than the furthest of them), paying the walls when given, warm-
+// path than the furthest of them), on knots at most kOfflineBoundKnotS
+// apart, paying the walls when given, warm-
 // started from the best of them (BestWarmStart, so that its J is never above
 // theirs, open loop). Play it back with OfflinePlanner(field, plan,
 // kOfflineBoundTrackingGainPerS). Throws InputError for fewer than two
