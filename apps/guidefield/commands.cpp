@@ -575,6 +575,8 @@ int RunCompare(const CompareArgs& args) {
   comparison.progress = TerminalProgress();
   comparison.walks = args.walks;
   comparison.seed = args.seed;
+  comparison.prediction_horizon_s = planning.horizon_s;
+  comparison.prediction_dt_s = planning.dt_plan_s;
   // The paper's Scene 1 and Scene 2 start where the reference scene lets them.
   comparison.paper_scenes = IsWalkable(scene, field.GetRaycaster(), kScene1Start.x_m, kScene1Start.y_m) &&
                             IsWalkable(scene, field.GetRaycaster(), kScene2Start.x_m, kScene2Start.y_m);

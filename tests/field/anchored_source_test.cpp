@@ -115,6 +115,7 @@ TEST(AnchoredSource, RejectsANonFiniteAnchorOrABadRadius) {
   EXPECT_THROW(AnchoredSource(base, anchor, bad, 0.3), InputError);
   EXPECT_THROW(AnchoredSource(base, anchor, ExactAnswer(anchor), 0.0), InputError);
   EXPECT_THROW(AnchoredSource(base, anchor, ExactAnswer(anchor), nan), InputError);
+  EXPECT_THROW(AnchoredSource(base, anchor, ExactAnswer(anchor), 1.8), InputError);  // 180° reaches the wrap
 }
 
 }  // namespace

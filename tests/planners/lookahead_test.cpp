@@ -43,6 +43,14 @@ double Norm(const Velocity& v) { return std::sqrt(v.vx_mps * v.vx_mps + v.vy_mps
 
 std::vector<Velocity> Zeros(std::size_t n) { return std::vector<Velocity>(n); }
 
+TEST(LookaheadOptions, RejectsAnAnchorRadiusThatReachesTheHeadingWrap) {
+  LookaheadOptions o;
+  o.anchor_radius_m = kMaxAnchorRadiusM;  // 1.8 m: 180° in the pose metric
+  EXPECT_THROW(o.Validate("t"), InputError);
+  o.anchor_radius_m = 1.7;
+  EXPECT_NO_THROW(o.Validate("t"));
+}
+
 TEST(LookaheadOptions, RejectsABadHorizonAndBadWeights) {
   LookaheadOptions o;
   EXPECT_NO_THROW(o.Validate("test"));
@@ -454,6 +462,13 @@ TEST(InputPrediction, TurnRateOfTheTranslationWrapsAndIgnoresStandingStill) {
               20.0, 1e-9);
   EXPECT_EQ(TranslationTurnRateDps({0.0, 0.0, 30.0}, {1.0, 0.0, 30.0}, 0.1), 0.0);
   EXPECT_EQ(TranslationTurnRateDps({1.0, 0.0, 0.0}, {0.0, 1.0, 0.0}, 0.0), 0.0);
+  // A scripted input that turns 90° between two steps 1/90 s apart: 8100 °/s,
+  // clamped to 90° over the horizon (1 s: 90 °/s; 0.5 s: 180 °/s).
+  const double jump = TranslationTurnRateDps({1.0, 0.0, 0.0}, {0.0, 1.0, 0.0}, 1.0 / 90.0);
+  EXPECT_NEAR(jump, 8100.0, 1e-6);
+  EXPECT_EQ(ClampTurnRateDps(jump, 1.0), 90.0);
+  EXPECT_EQ(ClampTurnRateDps(-jump, 0.5), -180.0);
+  EXPECT_EQ(ClampTurnRateDps(20.0, 1.0), 20.0);
 }
 
 // A visitor walking a circle: speed 0.8 m/s, the direction turning at 20 °/s.
@@ -587,6 +602,14 @@ TEST(LookaheadPlanner, AsksTheExactSourceAtMostOncePerInterval) {
   LookaheadPlanner each_step(flat, &every, nullptr, o);
   for (int i = 0; i < 9; ++i) each_step.Step({{1.5, 1.0, 0.0}, i / 90.0}, {});
   EXPECT_EQ(every.calls, 9);
+  // Every other step at 90 Hz: t = k/90 accumulated in floating point must
+  // not slip a step past 1/45 s.
+  o.exact_interval_s = 1.0 / 45.0;
+  const CountingSource half(bowl);
+  LookaheadPlanner every_other(flat, &half, nullptr, o);
+  double t = 0.0;
+  for (int i = 0; i < 90; ++i, t += 1.0 / 90.0) every_other.Step({{1.5, 1.0, 0.0}, t}, {});
+  EXPECT_EQ(half.calls, 45);
 }
 
 // Φ = x, trusted only for x < 1.

@@ -546,8 +546,24 @@ TEST(OfflineBound, StaysInTheTubeOfTheWalksAndBeatsTheBestOfThem) {
     // knots that push: a few millimetres.
     EXPECT_LT(d, limits[k - 1] + 3e-3) << "knot " << k;
   }
-  // J of the bound (λ_dev = 0) is below that of the walk it started from.
-  EXPECT_LT(plan.cost_after, plan.cost_warm_start);
+  // Its J (λ_dev = 0, the tube) is below that of every walk's corrections on
+  // the same problem: the guided walk's (resampled) and no correction.
+  OfflineOptions bound = options;
+  bound.lambda_dev = 0.0;
+  bound.dt_knot_s = plan.dt_s;
+  const int n = static_cast<int>(plan.corrections.size());
+  std::vector<double> times;
+  std::vector<Velocity> applied;
+  for (const TrajectoryRow& r : walks[1].rows) {
+    times.push_back(r.t_s);
+    applied.push_back({r.output.vx_mps - r.input.vx_mps, r.output.vy_mps - r.input.vy_mps, 0.0});
+  }
+  const double j_walk = LookaheadCost(field, bound.CostOptions(), plan.problem,
+                                      ResampleCorrections(times, applied, plan.dt_s, n));
+  const double j_none = LookaheadCost(field, bound.CostOptions(), plan.problem, std::vector<Velocity>(n));
+  EXPECT_LT(plan.cost_after, j_walk);
+  EXPECT_LT(plan.cost_after, j_none);
+  EXPECT_LT(j_walk, j_none);  // the walk toward the centre was the better start
   EXPECT_THROW(OptimizeOfflineBound(field, scenario, {walks[0]}, options), InputError);
 }
 

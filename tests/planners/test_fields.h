@@ -23,20 +23,23 @@ inline FormulaField BowlField() {
       [](const Pose& p) { return PoseGradient{2.0 * (p.x_m - 2.0), 2.0 * (p.y_m - 1.0), 0.0}; });
 }
 
-// Checks LookaheadCostGradient's translation components against central
-// differences of LookaheadCost (step h), within tolerance × (1 + |numeric|).
+// Checks LookaheadCostGradient against central differences of LookaheadCost
+// (step h in m/s, and h·100 in °/s for the rotation), within tolerance × (1 + |numeric|).
 inline void ExpectCostGradientMatchesDifferences(const FieldSource& field, const LookaheadOptions& o,
                                                  const LookaheadProblem& problem, const std::vector<Velocity>& u,
                                                  double h, double tolerance) {
   const std::vector<Velocity> g = LookaheadCostGradient(field, o, problem, u);
   for (std::size_t k = 0; k < u.size(); ++k) {
-    for (int c = 0; c < 2; ++c) {
+    for (int c = 0; c < 3; ++c) {
+      const double step = c == 2 ? 100.0 * h : h;
+      auto component = [c](Velocity& v) -> double& { return c == 0 ? v.vx_mps : (c == 1 ? v.vy_mps : v.omega_dps); };
       std::vector<Velocity> up = u, down = u;
-      (c == 0 ? up[k].vx_mps : up[k].vy_mps) += h;
-      (c == 0 ? down[k].vx_mps : down[k].vy_mps) -= h;
-      const double numeric = (LookaheadCost(field, o, problem, up) - LookaheadCost(field, o, problem, down)) / (2 * h);
-      EXPECT_NEAR(c == 0 ? g[k].vx_mps : g[k].vy_mps, numeric, tolerance * (1.0 + std::fabs(numeric)))
-          << "knot " << k << " component " << c;
+      component(up[k]) += step;
+      component(down[k]) -= step;
+      const double numeric =
+          (LookaheadCost(field, o, problem, up) - LookaheadCost(field, o, problem, down)) / (2 * step);
+      Velocity gk = g[k];
+      EXPECT_NEAR(component(gk), numeric, tolerance * (1.0 + std::fabs(numeric))) << "knot " << k << " component " << c;
     }
   }
 }

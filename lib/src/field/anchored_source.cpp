@@ -20,8 +20,10 @@ AnchoredSource::AnchoredSource(const FieldSource& base, const Pose& anchor, cons
   for (double v : given) {
     if (!std::isfinite(v)) throw InputError("anchored source: the anchor pose and its exact answer must be finite");
   }
-  if (!std::isfinite(radius_m) || radius_m <= 0.0) {
-    throw InputError("anchored source: the radius must be a finite number > 0 m");
+  // Below half a turn in the pose metric, so that the heading's wrap (180°
+  // from the anchor) lies outside the correction and w stays smooth.
+  if (!std::isfinite(radius_m) || radius_m <= 0.0 || radius_m >= 180.0 / kPoseMetricDegreesPerMetre) {
+    throw InputError("anchored source: the radius must be a number in (0, 1.8) m");
   }
   anchor_.theta_deg = WrapDegrees(anchor_.theta_deg);
   const FieldGradient b = base_.Gradient(anchor_);

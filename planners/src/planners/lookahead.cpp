@@ -83,6 +83,11 @@ Velocity PredictConstantTurn(const Velocity& input, double turn_rate_dps, double
   return {c * input.vx_mps - s * input.vy_mps, s * input.vx_mps + c * input.vy_mps, input.omega_dps};
 }
 
+double ClampTurnRateDps(double turn_rate_dps, double horizon_s) {
+  const double limit = kMaxPredictedTurnDeg / horizon_s;
+  return std::clamp(turn_rate_dps, -limit, limit);
+}
+
 double TranslationTurnRateDps(const Velocity& before, const Velocity& now, double dt_s) {
   constexpr double kSlowMps = 1e-3;  // below this a direction means nothing
   if (!(dt_s > 0.0) || std::hypot(before.vx_mps, before.vy_mps) < kSlowMps ||
@@ -102,9 +107,11 @@ PredictionError MeasurePrediction(const Trajectory& walk, InputPrediction predic
   const int knots = std::max(1, static_cast<int>(std::lround(horizon_s / dt_plan_s)));
   std::size_t at = 0;  // the row at or before the time asked, advanced monotonically per row
   for (std::size_t i = 0; i < rows.size(); ++i) {
-    const double rate = prediction == InputPrediction::kConstantTurn && i > 0
-                            ? TranslationTurnRateDps(rows[i - 1].input, rows[i].input, rows[i].t_s - rows[i - 1].t_s)
-                            : 0.0;
+    const double rate =
+        prediction == InputPrediction::kConstantTurn && i > 0
+            ? ClampTurnRateDps(TranslationTurnRateDps(rows[i - 1].input, rows[i].input, rows[i].t_s - rows[i - 1].t_s),
+                               horizon_s)
+            : 0.0;
     at = i;
     for (int k = 1; k < knots; ++k) {
       const double t = rows[i].t_s + k * dt_plan_s;
@@ -148,8 +155,9 @@ void LookaheadOptions::Validate(const std::string& context) const {
   if (!std::isfinite(degrees_per_metre) || degrees_per_metre <= 0.0) {
     throw InputError(context + ": degrees_per_metre must be a finite number > 0");
   }
-  if (!std::isfinite(anchor_radius_m) || anchor_radius_m <= 0.0) {
-    throw InputError(context + ": the anchor radius must be a finite number > 0 m");
+  if (!std::isfinite(anchor_radius_m) || anchor_radius_m <= 0.0 || anchor_radius_m >= kMaxAnchorRadiusM) {
+    throw InputError(context + ": the anchor radius must be a number in (0, " + std::to_string(kMaxAnchorRadiusM) +
+                     ") m");
   }
   if (!std::isfinite(exact_interval_s) || exact_interval_s < 0.0) {
     throw InputError(context + ": the exact interval must be a finite number >= 0 s");
@@ -243,6 +251,7 @@ void LookaheadPlanner::Reset() {
   anchored_.reset();
   anchored_t_s_ = 0.0;
   has_history_ = false;
+  has_own_history_ = false;
   history_t_s_ = 0.0;
   last_input_ = last_own_input_ = {};
   turn_rate_dps_ = own_turn_rate_dps_ = 0.0;
@@ -377,8 +386,12 @@ PlannerOutput LookaheadPlanner::Step(const PlannerState& state, const Velocity& 
   if (has_history_) {
     const double since = state.t_s - history_t_s_;
     if (since > 0.0) {
-      turn_rate_dps_ = TranslationTurnRateDps(last_input_, input, since);
-      if (has_own) own_turn_rate_dps_ = TranslationTurnRateDps(last_own_input_, state.own_path->input, since);
+      turn_rate_dps_ = ClampTurnRateDps(TranslationTurnRateDps(last_input_, input, since), options_.horizon_s);
+      own_turn_rate_dps_ =
+          has_own && has_own_history_
+              ? ClampTurnRateDps(TranslationTurnRateDps(last_own_input_, state.own_path->input, since),
+                                 options_.horizon_s)
+              : 0.0;
     }
   }
   LookaheadProblem problem;
@@ -419,7 +432,8 @@ PlannerOutput LookaheadPlanner::Step(const PlannerState& state, const Velocity& 
   // exact one at this pose (refreshed every exact_interval_s).
   const FieldSource* plan_field = &field_;
   if (exact_ != nullptr) {
-    if (!anchored_ || state.t_s - anchored_t_s_ >= options_.exact_interval_s || state.t_s < anchored_t_s_) {
+    // The slack keeps t = k·dt, accumulated in floating point, on its step.
+    if (!anchored_ || state.t_s - anchored_t_s_ >= options_.exact_interval_s - 1e-9 || state.t_s < anchored_t_s_) {
       const FieldGradient exact_here = exact_->Gradient(state.pose);
       tally.Add(exact_here.cost, exact_here.confidence);
       anchored_ = std::make_shared<AnchoredSource>(field_, state.pose, exact_here, options_.anchor_radius_m);
@@ -470,6 +484,7 @@ PlannerOutput LookaheadPlanner::Step(const PlannerState& state, const Velocity& 
   has_history_ = true;
   history_t_s_ = state.t_s;
   last_input_ = input;
+  has_own_history_ = has_own;
   if (has_own) last_own_input_ = state.own_path->input;
   plan_ = plan;
   plan_t_s_ = state.t_s;

@@ -231,7 +231,7 @@ inline double CostOf(const FieldSource& field, const LookaheadOptions& o, const 
   for (std::size_t k = 0; k < states.size(); ++k) {
     const FieldValue v = field.Value(states[k]);
     tally.Add(v.cost, v.confidence);
-    j += v.phi * o.dt_plan_s;
+    j += std::max(v.phi, 0.0) * o.dt_plan_s;  // Φ ≥ 0, as the Ceres residual takes it
     if (!own_phi.empty()) {
       const double worse = std::max(0.0, v.phi - own_phi[k]);
       j += o.lambda_reversal * worse * worse;

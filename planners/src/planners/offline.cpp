@@ -370,8 +370,15 @@ std::vector<double> DeviationLimits(const Trajectory& unguided, const std::vecto
 }
 
 std::vector<Velocity> BestWarmStart(const FieldSource& field, const Scenario& scenario, const OfflineOptions& options,
-                                    const std::vector<Trajectory>& walks) {
-  const LookaheadProblem problem = MakeOfflineProblem(scenario, options);
+                                    const std::vector<Trajectory>& walks, const std::vector<double>& deviation_limit_m,
+                                    const ClearanceMap* walls) {
+  LookaheadProblem problem = MakeOfflineProblem(scenario, options);
+  if (!deviation_limit_m.empty() && deviation_limit_m.size() != problem.input.size()) {
+    throw InputError("offline: " + std::to_string(deviation_limit_m.size()) + " deviation limits for " +
+                     std::to_string(problem.input.size()) + " knots");
+  }
+  problem.deviation_limit_m = deviation_limit_m;
+  problem.walls = walls;
   const int knots = static_cast<int>(problem.input.size());
   std::vector<Velocity> best(problem.input.size());
   double best_cost = OfflineCost(field, options, problem, best);
@@ -410,13 +417,14 @@ OfflinePlan OptimizeOfflineBound(const FieldSource& field, const Scenario& scena
   // between them.
   OfflineOptions bound = options;
   bound.lambda_dev = 0.0;
-  bound.dt_knot_s = std::min(options.dt_knot_s, kOfflineBoundKnotS);
+  bound.dt_knot_s = std::min(options.dt_knot_s,
+                             std::max(kOfflineBoundKnotS, scenario.DurationS() / kMaxOfflineKnots * (1.0 + 1e-9)));
   bound.end_tolerance_m = 1e6;
   bound.end_tolerance_deg = 180.0;
   const std::vector<Trajectory> guided(earlier.begin() + 1, earlier.end());
   const int knots = static_cast<int>(MakeOfflineProblem(scenario, bound).input.size());
   const std::vector<double> limits = DeviationLimits(earlier.front(), guided, bound.dt_knot_s, knots);
-  const std::vector<Velocity> warm = BestWarmStart(field, scenario, bound, guided);
+  const std::vector<Velocity> warm = BestWarmStart(field, scenario, bound, guided, limits, walls);
   return OptimizeOffline(field, scenario, bound, warm, limits, walls);
 }
 

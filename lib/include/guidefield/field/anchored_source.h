@@ -33,8 +33,9 @@ namespace gf {
 class AnchoredSource final : public FieldSource {
  public:
   // `base` must outlive this source. `exact_at_anchor` is the exact answer at
-  // `anchor` (e.g. AnalyticField::Gradient(anchor)); `radius_m` (> 0,
-  // finite) the pose-metric radius of the correction. Throws InputError for
+  // `anchor` (e.g. AnalyticField::Gradient(anchor)); `radius_m` the
+  // pose-metric radius of the correction, in (0, 1.8) m (below half a turn
+  // at kPoseMetricDegreesPerMetre, so that the heading's wrap lies outside). Throws InputError for
   // a non-finite anchor or answer, or a bad radius.
   AnchoredSource(const FieldSource& base, const Pose& anchor, const FieldGradient& exact_at_anchor, double radius_m);
   std::string Name() const override;  // the base's name + "+anchored"

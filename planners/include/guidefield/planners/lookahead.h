@@ -95,13 +95,24 @@ const char* LookaheadSolverName(LookaheadSolver solver);  // "ceres", "sampling"
 // InputPredictor is given).
 //   kConstant      the input now, held.
 //   kConstantTurn  the speed now, its direction turning at the rate it
-//                  turned between the last two Steps, and the rotation rate
+//                  turned between the last two Steps (clamped to
+//                  ±kMaxPredictedTurnDeg over the horizon), and the rotation rate
 //                  now, held (a constant-turn-rate-and-speed model: exact
 //                  for a visitor walking a circle, and the same as kConstant
 //                  for one walking straight). The first Step after Reset has
 //                  no history and holds the input.
 enum class InputPrediction { kConstant, kConstantTurn };
+
+// The anchored correction's radius must stay below half a turn in the pose
+// metric (180° / kPoseMetricDegreesPerMetre = 1.8 m), or the heading's wrap
+// would fall inside it.
+inline constexpr double kMaxAnchorRadiusM = 180.0 / kPoseMetricDegreesPerMetre;
 const char* InputPredictionName(InputPrediction prediction);  // "constant", "constant-turn"
+// The constant-turn model turns the input by at most this much over the
+// horizon (a rate estimated from one step of a scripted or noisy input can
+// be thousands of °/s); ClampTurnRateDps clamps a rate to ±that / horizon_s.
+inline constexpr double kMaxPredictedTurnDeg = 90.0;
+double ClampTurnRateDps(double turn_rate_dps, double horizon_s);
 // The input predicted `ahead_s` seconds from now by the constant-turn model:
 // (vx, vy) of `input` rotated by turn_rate_dps·ahead_s, ω held.
 Velocity PredictConstantTurn(const Velocity& input, double turn_rate_dps, double ahead_s);
@@ -150,7 +161,7 @@ struct LookaheadOptions {
   // of the anchored correction (AnchoredSource), metres, and how often the
   // exact source is asked (0: every Step; otherwise at most once per this
   // many seconds, the last anchor kept in between).
-  double anchor_radius_m = 0.3;
+  double anchor_radius_m = 0.3;  // < kMaxAnchorRadiusM
   double exact_interval_s = 0.0;
   // The wall barrier (when the planner is given a ClearanceMap): per knot,
   // λ_wall·max(0, p(s_k) − p(s_k^input))², with p(s) = max(0, margin −
@@ -304,6 +315,7 @@ class LookaheadPlanner final : public Planner {
   Velocity applied_;  // the correction applied at the last Step
   // The constant-turn predictor's history: the last Step's inputs and time.
   bool has_history_ = false;
+  bool has_own_history_ = false;  // the last Step had an own path
   double history_t_s_ = 0.0;
   Velocity last_input_, last_own_input_;
   double turn_rate_dps_ = 0.0, own_turn_rate_dps_ = 0.0;

@@ -169,13 +169,18 @@ std::vector<double> DeviationLimits(const Trajectory& unguided, const std::vecto
 // ResampleCorrections and clipped to the bounds), whichever has the lowest
 // J (OfflineCost over `field`). Warm-started so, OptimizeOffline's plan is
 // never worse under J than any of those walks' corrections (open loop).
+// With `deviation_limit_m` and `walls` the candidates are scored on the
+// problem OptimizeOffline will solve with them (tube and barrier included).
 std::vector<Velocity> BestWarmStart(const FieldSource& field, const Scenario& scenario, const OfflineOptions& options,
-                                    const std::vector<Trajectory>& walks);
+                                    const std::vector<Trajectory>& walks,
+                                    const std::vector<double>& deviation_limit_m = {},
+                                    const ClearanceMap* walls = nullptr);
 
 // How firmly the offline bound's playback holds the visitor on its plan
 // (OfflinePlanner's tracking gain, per second).
 inline constexpr double kOfflineBoundTrackingGainPerS = 2.0;
-// The offline bound's knot spacing, seconds (see OptimizeOfflineBound).
+// The offline bound's knot spacing, seconds (see OptimizeOfflineBound); a
+// walk longer than kMaxOfflineKnots of them gets the spacing that fits.
 inline constexpr double kOfflineBoundKnotS = 1.0 / 30.0;
 
 // The offline bound of a comparison: the best mean Φ any planner could
@@ -184,10 +189,11 @@ inline constexpr double kOfflineBoundKnotS = 1.0 / 30.0;
 // (`earlier`: the unguided walk first, then each method's guided walk), it
 // optimises J with λ_dev = 0 and no end condition, within the deviation
 // tube of those walks (DeviationLimits: at no knot further from the own
-// path than the furthest of them), on knots at most kOfflineBoundKnotS
-// apart, paying the walls when given, warm-
-// started from the best of them (BestWarmStart, so that its J is never above
-// theirs, open loop). Play it back with OfflinePlanner(field, plan,
+// path than the furthest of them, measured between the simulated walks,
+// through the walls, and applied to the plan's open-loop rollout), on knots
+// at most kOfflineBoundKnotS apart, paying the walls when given, warm-
+// started from the best of them on the same problem (BestWarmStart, so that
+// its J is never above that of their corrections replayed open loop). Play it back with OfflinePlanner(field, plan,
 // kOfflineBoundTrackingGainPerS). Throws InputError for fewer than two
 // walks, or what OptimizeOffline rejects.
 OfflinePlan OptimizeOfflineBound(const FieldSource& field, const Scenario& scenario,
