@@ -424,7 +424,12 @@ OfflinePlan OptimizeOfflineBound(const FieldSource& field, const Scenario& scena
   const std::vector<Trajectory> guided(earlier.begin() + 1, earlier.end());
   const int knots = static_cast<int>(MakeOfflineProblem(scenario, bound).input.size());
   const std::vector<double> limits = DeviationLimits(earlier.front(), guided, bound.dt_knot_s, knots);
-  const std::vector<Velocity> warm = BestWarmStart(field, scenario, bound, guided, limits, walls);
+  // The start is scored without the tube and the walls. Replayed open loop
+  // (on inputs sampled along the unguided path, without walls), a walk's
+  // corrections leave the tube where the walk itself met walls. Scored with
+  // the tube, no correction at all wins too often. Measured on the reference
+  // batch (20 walks): bound 0.0717 scored so, 0.0685 scored without.
+  const std::vector<Velocity> warm = BestWarmStart(field, scenario, bound, guided);
   return OptimizeOffline(field, scenario, bound, warm, limits, walls);
 }
 

@@ -192,8 +192,10 @@ inline constexpr double kOfflineBoundKnotS = 1.0 / 30.0;
 // path than the furthest of them, measured between the simulated walks,
 // through the walls, and applied to the plan's open-loop rollout), on knots
 // at most kOfflineBoundKnotS apart, paying the walls when given, warm-
-// started from the best of them on the same problem (BestWarmStart, so that
-// its J is never above that of their corrections replayed open loop). Play it back with OfflinePlanner(field, plan,
+// started from the best of them under J without the tube and walls
+// (BestWarmStart; offline.cpp says why). So its J, tube and walls included,
+// is never above that warm start's, but it is not guaranteed below every
+// walk's. Play it back with OfflinePlanner(field, plan,
 // kOfflineBoundTrackingGainPerS). Throws InputError for fewer than two
 // walks, or what OptimizeOffline rejects.
 OfflinePlan OptimizeOfflineBound(const FieldSource& field, const Scenario& scenario,
