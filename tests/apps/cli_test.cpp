@@ -602,8 +602,13 @@ TEST_F(Cli, OptimizeWritesATrajectoryWithTheSimulateColumns) {
 
 TEST_F(Cli, CompareWritesEveryScenarioAndMethod) {
   const std::string dir = test::ScratchDir();
-  const Result r = RunCli(dir, "compare --scene " + Quote(scene_path_) + " --walks 1 --out " + Quote(dir + "/cmp"));
+  // Anchored to G itself (--plan-exact global): every path of the default
+  // (anchored planners, the offline bound after the others) at the price of
+  // the surrogate; on `analytic` the bound's 1/30 s knots took 289 s under ASan.
+  const Result r = RunCli(dir, "compare --scene " + Quote(scene_path_) + " --walks 1 --plan-exact global --out " +
+                                   Quote(dir + "/cmp"));
   ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(fs::exists(dir + "/cmp/input_prediction.json"));
   const json summary = json::parse(test::ReadFile(dir + "/cmp/summary.json"));
   for (const char* scenario : {"scene1", "scene2", "batch"}) {
     for (const char* method : {"none", "greedy", "planned-ceres", "planned-sampling", "offline"}) {

@@ -528,11 +528,13 @@ Trajectory Integrated(const ConstantInput& scenario, const std::vector<Velocity>
 
 TEST(OfflineBound, StaysInTheTubeOfTheWalksAndBeatsTheBestOfThem) {
   const FormulaField field = Bowl();
-  const ConstantInput scenario = PastTheCentre();
+  // 2 s along y = 0.5 up to the bowl's centre line x = 2 (60 bound knots: the
+  // dense solve grows as N³, and the 8 s walk took 21 s).
+  const ConstantInput scenario({1.03, 0.5, 60.0}, {0.5, 0.0, 5.0}, 2.0);
   const OfflineOptions options;
   const std::size_t knots = MakeOfflineProblem(scenario, options).input.size();
   std::vector<Velocity> toward(knots), none(knots);
-  for (std::size_t k = 0; k < knots; ++k) toward[k] = {0.0, k < 40 ? 0.05 : -0.05, 0.0};
+  for (std::size_t k = 0; k < knots; ++k) toward[k] = {0.0, k < 10 ? 0.05 : -0.05, 0.0};
   const std::vector<Trajectory> walks = {Integrated(scenario, none), Integrated(scenario, toward)};
   const OfflinePlan plan = OptimizeOfflineBound(field, scenario, walks, options);
   // On the bound's own knots (kOfflineBoundKnotS apart).
