@@ -357,6 +357,13 @@ TEST(FuzzCorpus, DISABLED_WriteContainerSeeds) {
   options.tolerance = 1e-3;
   GlobalSurrogate::Fit(samples, Bounds{0.0, 0.0, 0.6, 0.6}, options, kFingerprint)
       .Save(corpus + "/global_surrogate/two_levels.gfspline");
+  // Every seed written is a valid file of its loader (what the corpus check needs).
+  CachedField reread(field, kFingerprint);
+  reread.Load(corpus + "/cache/values.gfcache");  // throws on a file it refuses
+  EXPECT_EQ(reread.Size(), poses.size());
+  for (const char* file : {"/cache/gradients.gfcache", "/grid/grid.gfgrid", "/global_surrogate/two_levels.gfspline"}) {
+    EXPECT_GT(std::filesystem::file_size(corpus + file), 0u) << file;
+  }
 }
 
 }  // namespace
