@@ -559,14 +559,20 @@ int RunCompare(const CompareArgs& args) {
     for (std::size_t m = 0; m < methods.size(); ++m) {
       if (args.bound_tube == "all" || methods[m].name == args.bound_tube) tube_walks.push_back(m + 1);
     }
-    bound.make_after = [&store, exact = exact_method, offline, walls, tube_walks](
+    // "none": every walk starts it, and its deviation is priced instead.
+    const BoundDeviation deviation = args.bound_tube == "none" ? BoundDeviation::kPriced : BoundDeviation::kTube;
+    if (deviation == BoundDeviation::kPriced) {
+      for (std::size_t m = 0; m < methods.size(); ++m) tube_walks.push_back(m + 1);
+    }
+    bound.make_after = [&store, exact = exact_method, offline, walls, tube_walks, deviation](
                            const Scenario& scenario, const std::vector<Trajectory>& earlier) {
       std::vector<Trajectory> used;
       for (std::size_t i : tube_walks) used.push_back(earlier.at(i));
       return std::unique_ptr<Planner>(std::make_unique<OwningPlanner>(
           store.MakePrivateGradientSource(exact), [&](const FieldSource& s) {
-            return std::make_unique<OfflinePlanner>(s, OptimizeOfflineBound(s, scenario, used, offline, walls.get()),
-                                                    kOfflineBoundTrackingGainPerS);
+            return std::make_unique<OfflinePlanner>(
+                s, OptimizeOfflineBound(s, scenario, used, offline, walls.get(), deviation),
+                kOfflineBoundTrackingGainPerS);
           }));
     };
     methods.push_back(std::move(bound));

@@ -270,9 +270,10 @@ int main(int argc, char** argv) {
       ->capture_default_str()
       ->check(CLI::IsMember(gf::cli::GradientMethodChoices()));
   compare->add_option("--bound-tube", compare_args.bound_tube,
-                      "deviation the offline bound may use: all (the furthest online method) or greedy, planned-ceres, planned-sampling")
+                      "deviation the offline bound may use: all (the furthest online method), greedy, planned-ceres, "
+                      "planned-sampling, or none (no tube: deviation priced at --lambda-dev)")
       ->capture_default_str()
-      ->check(CLI::IsMember({"all", "greedy", "planned-ceres", "planned-sampling"}));
+      ->check(CLI::IsMember({"all", "greedy", "planned-ceres", "planned-sampling", "none"}));
   compare->add_option("--predict", compare_args.predict, "the planners' input prediction: constant or constant-turn")
       ->capture_default_str()
       ->check(CLI::IsMember({"constant", "constant-turn"}));

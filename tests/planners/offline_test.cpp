@@ -569,5 +569,39 @@ TEST(OfflineBound, StaysInTheTubeOfTheWalksAndBeatsTheBestOfThem) {
   EXPECT_THROW(OptimizeOfflineBound(field, scenario, {walks[0]}, options), InputError);
 }
 
+// Priced, the bound has no tube and pays options.lambda_dev: free (λ_dev 0)
+// it leaves the walks' 2.5 cm tube for the bowl's centre, and priced high it
+// stays on the own path.
+TEST(OfflineBound, PricedHasNoTubeAndPaysTheDeviationWeight) {
+  const FormulaField field = Bowl();
+  const ConstantInput scenario({1.03, 0.5, 60.0}, {0.5, 0.0, 5.0}, 2.0);
+  OfflineOptions options;
+  const std::size_t knots = MakeOfflineProblem(scenario, options).input.size();
+  std::vector<Velocity> toward(knots), none(knots);
+  for (std::size_t k = 0; k < knots; ++k) toward[k] = {0.0, k < 10 ? 0.05 : -0.05, 0.0};
+  const std::vector<Trajectory> walks = {Integrated(scenario, none), Integrated(scenario, toward)};
+  auto worst_deviation = [](const OfflinePlan& plan) {
+    double worst = 0.0;
+    for (std::size_t k = 1; k < plan.poses.size(); ++k) {
+      worst = std::max(worst, std::hypot(plan.poses[k].x_m - plan.input_poses[k].x_m,
+                                         plan.poses[k].y_m - plan.input_poses[k].y_m));
+    }
+    return worst;
+  };
+  options.lambda_dev = 0.0;
+  const OfflinePlan free_plan = OptimizeOfflineBound(field, scenario, walks, options, nullptr, BoundDeviation::kPriced);
+  EXPECT_TRUE(free_plan.problem.deviation_limit_m.empty());
+  // The toward walk is at most 10 knots × 0.05 m/s × 0.1 s = 5 cm off; the
+  // bowl's centre line x = 2 is 0.97 m from the start, and 2 s at the
+  // 0.2 m/s bound reach 0.4 m.
+  EXPECT_GT(worst_deviation(free_plan), 0.1);
+  options.lambda_dev = 1e4;
+  const OfflinePlan priced = OptimizeOfflineBound(field, scenario, walks, options, nullptr, BoundDeviation::kPriced);
+  EXPECT_DOUBLE_EQ(priced.options.lambda_dev, 1e4);
+  // A pull of at most |∇Φ|·dt ≈ 4 per m × 1/30 s per knot against a
+  // stiffness of 2·λ_dev = 2e4 per m, summed over 60 knots: below 1 mm.
+  EXPECT_LT(worst_deviation(priced), 1e-3);
+}
+
 }  // namespace
 }  // namespace gf

@@ -408,7 +408,7 @@ std::vector<Velocity> BestWarmStart(const FieldSource& field, const Scenario& sc
 
 OfflinePlan OptimizeOfflineBound(const FieldSource& field, const Scenario& scenario,
                                  const std::vector<Trajectory>& earlier, const OfflineOptions& options,
-                                 const ClearanceMap* walls) {
+                                 const ClearanceMap* walls, BoundDeviation deviation) {
   if (earlier.size() < 2) throw InputError("offline bound: needs the unguided walk and at least one guided walk");
   // Deviation is limited by the tube, not priced. Φ is sampled at the knots
   // only, and between them the ray-cast Φ has kinks at the centimetre
@@ -416,14 +416,16 @@ OfflinePlan OptimizeOfflineBound(const FieldSource& field, const Scenario& scena
   // 0.83 m/s) keep the plan from finding low Φ at the knots and high Φ
   // between them.
   OfflineOptions bound = options;
-  bound.lambda_dev = 0.0;
+  if (deviation == BoundDeviation::kTube) bound.lambda_dev = 0.0;
   bound.dt_knot_s = std::min(options.dt_knot_s,
                              std::max(kOfflineBoundKnotS, scenario.DurationS() / kMaxOfflineKnots * (1.0 + 1e-9)));
   bound.end_tolerance_m = 1e6;
   bound.end_tolerance_deg = 180.0;
   const std::vector<Trajectory> guided(earlier.begin() + 1, earlier.end());
   const int knots = static_cast<int>(MakeOfflineProblem(scenario, bound).input.size());
-  const std::vector<double> limits = DeviationLimits(earlier.front(), guided, bound.dt_knot_s, knots);
+  const std::vector<double> limits = deviation == BoundDeviation::kTube
+                                         ? DeviationLimits(earlier.front(), guided, bound.dt_knot_s, knots)
+                                         : std::vector<double>{};
   // The start is scored without the tube and the walls. Replayed open loop
   // (on inputs sampled along the unguided path, without walls), a walk's
   // corrections leave the tube where the walk itself met walls. Scored with

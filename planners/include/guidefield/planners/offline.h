@@ -198,9 +198,15 @@ inline constexpr double kOfflineBoundKnotS = 1.0 / 30.0;
 // walk's. Play it back with OfflinePlanner(field, plan,
 // kOfflineBoundTrackingGainPerS). Throws InputError for fewer than two
 // walks, or what OptimizeOffline rejects.
+//
+// With BoundDeviation::kPriced the deviation is priced instead, at
+// options.lambda_dev, and there is no tube: swept over λ_dev, the bound's
+// mean Φ against its mean deviation is the frontier a method's (Φ,
+// deviation) point can be set against (docs/planning.md).
+enum class BoundDeviation { kTube, kPriced };
 OfflinePlan OptimizeOfflineBound(const FieldSource& field, const Scenario& scenario,
                                  const std::vector<Trajectory>& earlier, const OfflineOptions& options,
-                                 const ClearanceMap* walls = nullptr);
+                                 const ClearanceMap* walls = nullptr, BoundDeviation deviation = BoundDeviation::kTube);
 
 // Throws InputError "scenario NAME: infeasible: the input's own walk ends at
 // (x, y), inside geometry or outside the walkable bounds" if the input alone
