@@ -519,6 +519,7 @@ int RunCompare(const CompareArgs& args) {
   LookaheadOptions planning = args.planning;
   planning.input_prediction =
       args.predict == "constant" ? InputPrediction::kConstant : InputPrediction::kConstantTurn;
+  planning.deviation_price = args.deviation_price == "linear" ? DeviationPrice::kLinear : DeviationPrice::kSquared;
   // The rollouts' free space, sampled once and shared (read-only) by every walk.
   const auto walls = std::make_shared<const ClearanceMap>(motion);
   for (LookaheadSolver solver : {LookaheadSolver::kCeres, LookaheadSolver::kSampling}) {

@@ -129,6 +129,7 @@ struct CompareArgs {
   std::string plan_exact = GradientMethodName(GradientMethod::kAnalytic);
   std::string greedy_gradient = GradientMethodName(GradientMethod::kAnalytic);
   std::string predict = "constant-turn";
+  std::string deviation_price = "squared";
   // Whose deviation the offline bound may use: "all" (the furthest of the
   // online methods at each time) or one method's name (e.g. "greedy").
   std::string bound_tube = "all";

@@ -290,6 +290,12 @@ int main(int argc, char** argv) {
                       "weight of a predicted view worse than the own path's (per Phi^2)");
   compare->add_option("--phi-reference", planning.deviation_phi_reference,
                       "scale the deviation weight by this over the own view's Phi (0 = fixed weight)");
+  compare->add_option("--deviation-price", compare_args.deviation_price,
+                      "how the planners price deviation: squared (lambda_dev*d^2) or linear (lambda_dev*d_ref*|d|)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"squared", "linear"}));
+  compare->add_option("--deviation-reference", planning.deviation_reference_m,
+                      "d_ref of the linear deviation price, m");
   compare->add_option("--plan-cap-mps", planning.max_correction_mps, "bound on the planners' correction, m/s");
   compare->add_option("--plan-cap-dps", planning.max_correction_dps, "bound on the planners' rotation correction, deg/s");
   compare->add_option("--degrees-per-metre", planning.degrees_per_metre,

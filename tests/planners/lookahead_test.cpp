@@ -153,6 +153,57 @@ TEST(LookaheadCost, OwnPathDeviationAndReversalByHand) {
   EXPECT_THROW(LookaheadCost(bowl, o, problem, u), InputError);
 }
 
+TEST(LookaheadCost, PositionDeviationWeightsByHand) {
+  // MatchesTheFormulaByHand's knot with a weight of 3 on the position
+  // deviation (0.1, −0.2): the heading's (10°) keeps weight 1.
+  LookaheadOptions o;
+  o.horizon_s = 0.5;
+  o.dt_plan_s = 0.5;
+  o.lambda_dev = 2.0;
+  o.lambda_u = 0.0;
+  o.lambda_smooth = 0.0;
+  o.lambda_reversal = 0.0;
+  o.degrees_per_metre = 100.0;
+  const FormulaField bowl = Bowl();
+  LookaheadProblem problem;
+  problem.start = {0.0, 0.0, 0.0};
+  problem.input = {{1.0, 0.0, 10.0}};
+  const double phi = (0.6 - 2.0) * (0.6 - 2.0) + (-0.2 - 1.0) * (-0.2 - 1.0);
+  const double theta2 = (10.0 / 100.0) * (10.0 / 100.0);
+  const std::vector<Velocity> u = {{0.2, -0.4, 20.0}};
+  problem.position_deviation_weight = {3.0};
+  EXPECT_NEAR(LookaheadCost(bowl, o, problem, u), phi * 0.5 + 2.0 * (3.0 * (0.01 + 0.04) + theta2), 1e-12);
+  test::ExpectCostGradientMatchesDifferences(bowl, o, problem, u, 1e-6, 1e-6);
+  problem.position_deviation_weight = {3.0, 1.0};  // two weights for one knot
+  EXPECT_THROW(LookaheadCost(bowl, o, problem, u), InputError);
+  problem.position_deviation_weight = {-1.0};
+  EXPECT_THROW(LookaheadCost(bowl, o, problem, u), InputError);
+}
+
+TEST(LookaheadPlanner, LinearPriceWeighsEachKnotByTheWarmStartsDeviation) {
+  // A constant field and the own path 0.05 m south, walking the same input:
+  // the first Step's warm start (no correction) is 0.05 m off at every knot,
+  // so each weight is d_ref / 0.05; on the own path it is d_ref / the floor.
+  const FormulaField field = Constant();
+  LookaheadOptions o = WithSolver(LookaheadSolver::kCeres);
+  o.deviation_price = DeviationPrice::kLinear;
+  o.deviation_reference_m = 0.1;
+  const Velocity input{0.5, 0.0, 0.0};
+  LookaheadPlanner off(field, o);
+  off.Step({{1.0, 2.05, 0.0}, 0.0, OwnPath{{1.0, 2.0, 0.0}, input}}, input);
+  ASSERT_EQ(off.Diagnostics().problem.position_deviation_weight.size(), static_cast<std::size_t>(o.Knots()));
+  for (double w : off.Diagnostics().problem.position_deviation_weight) EXPECT_NEAR(w, 0.1 / 0.05, 1e-9);
+  LookaheadPlanner on(field, o);
+  on.Step({{1.0, 2.0, 0.0}, 0.0, OwnPath{{1.0, 2.0, 0.0}, input}}, input);
+  for (double w : on.Diagnostics().problem.position_deviation_weight) EXPECT_NEAR(w, 0.1 / kLinearPriceFloorM, 1e-9);
+  // Squared (the default): no weights.
+  LookaheadPlanner squared(field, WithSolver(LookaheadSolver::kCeres));
+  squared.Step({{1.0, 2.05, 0.0}, 0.0, OwnPath{{1.0, 2.0, 0.0}, input}}, input);
+  EXPECT_TRUE(squared.Diagnostics().problem.position_deviation_weight.empty());
+  o.deviation_reference_m = 0.0;
+  EXPECT_THROW(LookaheadPlanner(field, o), InputError);
+}
+
 TEST(LookaheadPlanner, SteersBackTowardTheOwnPathOnAConstantField) {
   // Nothing to gain from Φ: the only reason to correct is the 0.4 m the
   // visitor has already been led east of their own path.

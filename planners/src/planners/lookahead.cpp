@@ -67,6 +67,10 @@ const char* LookaheadSolverName(LookaheadSolver solver) {
   return "unknown";
 }
 
+const char* DeviationPriceName(DeviationPrice price) {
+  return price == DeviationPrice::kLinear ? "linear" : "squared";
+}
+
 const char* InputPredictionName(InputPrediction prediction) {
   switch (prediction) {
     case InputPrediction::kConstant:
@@ -162,6 +166,12 @@ void LookaheadOptions::Validate(const std::string& context) const {
   if (!std::isfinite(exact_interval_s) || exact_interval_s < 0.0) {
     throw InputError(context + ": the exact interval must be a finite number >= 0 s");
   }
+  if (deviation_price != DeviationPrice::kSquared && deviation_price != DeviationPrice::kLinear) {
+    throw InputError(context + ": unknown deviation price");
+  }
+  if (!std::isfinite(deviation_reference_m) || deviation_reference_m <= 0.0) {
+    throw InputError(context + ": the deviation reference must be a finite number > 0 m");
+  }
   if (input_prediction != InputPrediction::kConstant && input_prediction != InputPrediction::kConstantTurn) {
     throw InputError(context + ": unknown input prediction");
   }
@@ -180,6 +190,13 @@ int LookaheadOptions::Knots() const { return std::max(1, static_cast<int>(std::l
 
 namespace {
 void RequireSizes(const LookaheadProblem& problem, const std::vector<Velocity>& corrections) {
+  if (!problem.position_deviation_weight.empty() && problem.position_deviation_weight.size() != problem.input.size()) {
+    throw InputError("lookahead: " + std::to_string(problem.position_deviation_weight.size()) +
+                     " deviation weights for " + std::to_string(problem.input.size()) + " knots");
+  }
+  for (double w : problem.position_deviation_weight) {
+    if (!std::isfinite(w) || w < 0.0) throw InputError("lookahead: the deviation weights must be finite and >= 0");
+  }
   if (!problem.deviation_limit_m.empty() && problem.deviation_limit_m.size() != problem.input.size()) {
     throw InputError("lookahead: " + std::to_string(problem.deviation_limit_m.size()) + " deviation limits for " +
                      std::to_string(problem.input.size()) + " knots");
@@ -423,6 +440,18 @@ PlannerOutput LookaheadPlanner::Step(const PlannerState& state, const Velocity& 
     u.vx_mps = std::clamp(u.vx_mps, -options_.max_correction_mps, options_.max_correction_mps);
     u.vy_mps = std::clamp(u.vy_mps, -options_.max_correction_mps, options_.max_correction_mps);
     u.omega_dps = std::clamp(u.omega_dps, -options_.max_correction_dps, options_.max_correction_dps);
+  }
+
+  if (options_.deviation_price == DeviationPrice::kLinear) {
+    // Reweighted least squares (LookaheadOptions::deviation_price): weights
+    // from the warm start's deviations.
+    const auto deviations = detail::PositionDeviations(options_, problem, Flatten(plan).data());
+    problem.position_deviation_weight.resize(deviations.size());
+    for (std::size_t k = 0; k < deviations.size(); ++k) {
+      problem.position_deviation_weight[k] =
+          options_.deviation_reference_m /
+          std::max(std::hypot(deviations[k][0], deviations[k][1]), kLinearPriceFloorM);
+    }
   }
 
   diagnostics_ = {};

@@ -119,6 +119,12 @@ inline void Rollout(const LookaheadProblem& problem, double dt, const double* x,
   Integrate(problem.start, problem.input, dt, x, states);
 }
 
+// The factor on λ_dev for component c (0 x, 1 y, 2 θ) of knot k's deviation.
+inline double PositionWeight(const LookaheadProblem& problem, int k, int c) {
+  if (c == 2 || problem.position_deviation_weight.empty()) return 1.0;
+  return problem.position_deviation_weight[static_cast<std::size_t>(k)];
+}
+
 // The quadratic terms of J (deviation, correction, smoothness) for `x`.
 inline double QuadraticTerms(const LookaheadOptions& o, const LookaheadProblem& problem, const double* x) {
   const int knots = static_cast<int>(problem.input.size());
@@ -133,7 +139,7 @@ inline double QuadraticTerms(const LookaheadOptions& o, const LookaheadProblem& 
       const double previous = k == 0 ? Component(problem.previous_correction, c) : x[3 * (k - 1) + c];
       deviation[c] += (InputDrift(problem, k, c) + u) * dt;  // s_{k+1} − s_{k+1}^input
       const double w2 = Scale(o, c) * Scale(o, c);
-      j += w2 * (lambda_dev * deviation[c] * deviation[c] + o.lambda_u * u * u +
+      j += w2 * (lambda_dev * PositionWeight(problem, k, c) * deviation[c] * deviation[c] + o.lambda_u * u * u +
                  o.lambda_smooth * (u - previous) * (u - previous));
     }
   }
@@ -354,11 +360,12 @@ class LookaheadCostFunction final : public ceres::CostFunction {
         const int row_dev = n + 3 * k + c;
         const int row_u = 4 * n + 3 * k + c;
         const int row_smooth = 7 * n + 3 * k + c;
-        residuals[row_dev] = a_dev * Scale(options_, c) * deviation[c];
+        const double a_dev_k = a_dev * std::sqrt(PositionWeight(problem_, k, c));
+        residuals[row_dev] = a_dev_k * Scale(options_, c) * deviation[c];
         residuals[row_u] = a_u * Scale(options_, c) * u;
         residuals[row_smooth] = a_smooth * Scale(options_, c) * (u - previous);
         if (jac != nullptr) {
-          for (int j = 0; j <= k; ++j) jac[row_dev * cols + 3 * j + c] = a_dev * Scale(options_, c) * dt;
+          for (int j = 0; j <= k; ++j) jac[row_dev * cols + 3 * j + c] = a_dev_k * Scale(options_, c) * dt;
           jac[row_u * cols + 3 * k + c] = a_u * Scale(options_, c);
           jac[row_smooth * cols + 3 * k + c] = a_smooth * Scale(options_, c);
           if (k > 0) jac[row_smooth * cols + 3 * (k - 1) + c] = -a_smooth * Scale(options_, c);

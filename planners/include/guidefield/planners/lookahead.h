@@ -103,6 +103,14 @@ const char* LookaheadSolverName(LookaheadSolver solver);  // "ceres", "sampling"
 //                  no history and holds the input.
 enum class InputPrediction { kConstant, kConstantTurn };
 
+// How the planner prices deviation from the own path (LookaheadOptions::
+// deviation_price).
+enum class DeviationPrice { kSquared, kLinear };
+const char* DeviationPriceName(DeviationPrice price);  // "squared", "linear"
+// Below this deviation the linear price turns quadratic (its reweighting
+// would divide by |d| → 0), metres.
+inline constexpr double kLinearPriceFloorM = 0.01;
+
 // The anchored correction's radius must stay below half a turn in the pose
 // metric (180° / kPoseMetricDegreesPerMetre = 1.8 m), or the heading's wrap
 // would fall inside it.
@@ -154,6 +162,17 @@ struct LookaheadOptions {
   // (Φ above Φ_ref) may be led further than one whose view is already good,
   // as greedy guidance's gain g(Φ) = α·|Φ| (Eq. 5) grows with Φ. 0: fixed λ_dev.
   double deviation_phi_reference = 0.0;
+  // How the position deviation d_k is priced per knot. kSquared:
+  // λ_dev·|d_k|². kLinear: λ_dev·d_ref·|d_k| (d_ref = deviation_reference_m),
+  // the price whose Lagrangian matches a budget on mean deviation (the
+  // figure compare reports): it lets deviation gather where Φ gains most
+  // per metre and pulls it back to 0 elsewhere, where a square spreads it.
+  // Solved as reweighted least squares: each Step weighs knot k's position
+  // deviation by d_ref / max(|d_k|, kLinearPriceFloorM), |d_k| that of the
+  // warm start (the last plan, shifted), so the price is linear at the
+  // plan the solves converge to over the Steps. The heading keeps its square.
+  DeviationPrice deviation_price = DeviationPrice::kSquared;
+  double deviation_reference_m = 0.1;  // d_ref, metres (> 0)
   // The input over the horizon (InputPrediction above); a predictor given to
   // the constructor overrides it.
   InputPrediction input_prediction = InputPrediction::kConstantTurn;
@@ -223,6 +242,10 @@ struct LookaheadProblem {
   std::vector<Velocity> own_input;
   // λ_dev of this problem = LookaheadOptions::lambda_dev × this (> 0).
   double deviation_weight_scale = 1.0;
+  // Per knot k = 1 … N, a further factor (≥ 0) on λ_dev for the position
+  // components of the deviation (DeviationPrice::kLinear's weights); empty
+  // for 1 at every knot.
+  std::vector<double> position_deviation_weight;
   // Where the rollout may go (the wall barrier), or null for anywhere. Not
   // owned; must outlive the problem's use.
   const ClearanceMap* walls = nullptr;
