@@ -79,9 +79,9 @@ TEST(LookaheadOptions, RejectsABadHorizonAndBadWeights) {
   EXPECT_THROW(o.Validate("test"), InputError);
 }
 
-TEST(LookaheadCost, MatchesTheFormulaByHand) {
-  // One knot of 0.5 s from (0, 0, 0) with input (1, 0, 10) and correction
-  // (0.2, −0.4, 20): s_1 = (0.6, −0.2, 15); deviation dt·u = (0.1, −0.2, 10°).
+// One knot of 0.5 s from (0, 0, 0) with input (1, 0, 10): λ_dev 2, λ_u 3,
+// λ_smooth 5, no reversal term, 100° per metre.
+LookaheadOptions OneKnotOptions() {
   LookaheadOptions o;
   o.horizon_s = 0.5;
   o.dt_plan_s = 0.5;
@@ -90,10 +90,21 @@ TEST(LookaheadCost, MatchesTheFormulaByHand) {
   o.lambda_smooth = 5.0;
   o.lambda_reversal = 0.0;
   o.degrees_per_metre = 100.0;
-  const FormulaField bowl = Bowl();
+  return o;
+}
+LookaheadProblem OneKnotProblem() {
   LookaheadProblem problem;
   problem.start = {0.0, 0.0, 0.0};
   problem.input = {{1.0, 0.0, 10.0}};
+  return problem;
+}
+
+TEST(LookaheadCost, MatchesTheFormulaByHand) {
+  // OneKnotProblem with correction (0.2, −0.4, 20): s_1 = (0.6, −0.2, 15);
+  // deviation dt·u = (0.1, −0.2, 10°).
+  const LookaheadOptions o = OneKnotOptions();
+  const FormulaField bowl = Bowl();
+  LookaheadProblem problem = OneKnotProblem();
   problem.previous_correction = {0.1, 0.0, 0.0};
   const double phi = (0.6 - 2.0) * (0.6 - 2.0) + (-0.2 - 1.0) * (-0.2 - 1.0);
   const double theta_m = 1.0 / 100.0;
@@ -156,18 +167,11 @@ TEST(LookaheadCost, OwnPathDeviationAndReversalByHand) {
 TEST(LookaheadCost, PositionDeviationWeightsByHand) {
   // MatchesTheFormulaByHand's knot with a weight of 3 on the position
   // deviation (0.1, −0.2): the heading's (10°) keeps weight 1.
-  LookaheadOptions o;
-  o.horizon_s = 0.5;
-  o.dt_plan_s = 0.5;
-  o.lambda_dev = 2.0;
+  LookaheadOptions o = OneKnotOptions();
   o.lambda_u = 0.0;
   o.lambda_smooth = 0.0;
-  o.lambda_reversal = 0.0;
-  o.degrees_per_metre = 100.0;
   const FormulaField bowl = Bowl();
-  LookaheadProblem problem;
-  problem.start = {0.0, 0.0, 0.0};
-  problem.input = {{1.0, 0.0, 10.0}};
+  LookaheadProblem problem = OneKnotProblem();
   const double phi = (0.6 - 2.0) * (0.6 - 2.0) + (-0.2 - 1.0) * (-0.2 - 1.0);
   const double theta2 = (10.0 / 100.0) * (10.0 / 100.0);
   const std::vector<Velocity> u = {{0.2, -0.4, 20.0}};
