@@ -491,7 +491,7 @@ int RunBatch(const BatchArgs& args) {
 
 int RunCompare(const CompareArgs& args) {
   // Bad settings fail before any model is built.
-  args.planning.Validate("--horizon/--lambda-*/--phi-reference/--plan-cap-*");
+  args.planning.Validate("--horizon/--lambda-*/--phi-reference/--deviation-reference/--plan-cap-*");
   GuidanceOptions greedy_options = MakeGuidanceOptions(args);
   const auto threads = LimitThreads(args.threads);
   const SceneField loaded(args.scene_path);

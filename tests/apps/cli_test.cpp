@@ -638,7 +638,9 @@ TEST_F(Cli, CompareRefusesBadPlannerSettingsBeforeWork) {
   } cases[] = {{"--horizon 0", "--horizon/--lambda-*"},
                {"--lambda-reversal -1", "--horizon/--lambda-*"},
                {"--phi-reference nan", "--phi-reference: 'nan' is not a finite number"},
-               {"--plan-cap-mps 0", "--horizon/--lambda-*"}};
+               {"--plan-cap-mps 0", "--horizon/--lambda-*"},
+               {"--deviation-reference 0", "the deviation reference must be a finite number > 0 m"},
+               {"--deviation-price cubic", "--deviation-price"}};
   for (const auto& c : cases) {
     SCOPED_TRACE(c.flags);
     const Result r = RunCli(dir, "compare --scene " + Quote(scene_path_) + " " + c.flags + " --out " + Quote(dir + "/cmp"));
