@@ -7,10 +7,14 @@
 #   OUT/tradeoff.csv   scenario,method,setting,mean_phi,mean_deviation_m,
 #                      reversal_fraction,mean_true_error (empty without a truth)
 #   OUT/tradeoff.gp    the gnuplot script, and OUT/tradeoff.png / .svg from it.
-# Usage: scripts/planning_tradeoff.sh SCENE_JSON OUT_DIR [WALKS]
-# Takes about 1 min per setting for 1 walk, 3 min for 5, on two cores (7 settings).
+# Usage: scripts/planning_tradeoff.sh SCENE_JSON OUT_DIR [WALKS, default 20]
+# Takes 1–4 min per setting for 1–4 walks on two cores, about 10 for 20 (7 settings).
+# Greedy's α = 11.51 is its default on the reference scene (scaled to the field);
+# the chart marks it and the target 0.9 × its Φ, which on another scene are
+# just one more setting. A scene where the paper's scenes cannot start has
+# the batch only.
 set -euo pipefail
-usage() { sed -n '2,11p' "$0" | sed 's/^# \{0,1\}//'; }
+usage() { sed -n '2,15p' "$0" | sed 's/^# \{0,1\}//'; }
 if [[ "${1:-}" == "-h" || "${1:-}" == "--help" ]]; then usage; exit 0; fi
 if [[ $# -lt 2 ]]; then usage >&2; exit 2; fi
 scene=$1
@@ -36,6 +40,8 @@ for i in "${!alphas[@]}"; do
 import json, sys
 summary = json.load(open(sys.argv[1]))
 for scenario in ("scene1", "scene2", "batch"):
+    if scenario not in summary:
+        continue  # the paper's scenes start outside this scene
     for method, setting in (("none", "-"), ("greedy", "alpha=" + sys.argv[2]),
                             ("planned-ceres", "lambda_dev=" + sys.argv[3]),
                             ("planned-sampling", "lambda_dev=" + sys.argv[3]),
@@ -47,12 +53,14 @@ for scenario in ("scene1", "scene2", "batch"):
 PY
 done
 mv "$csv" "$out/tradeoff.csv"
-cat > "$out/tradeoff.gp" <<'GP'
-# Re-plot with: gnuplot tradeoff.gp (reads tradeoff.csv beside it)
+{
+echo '# Re-plot with: gnuplot tradeoff.gp (reads tradeoff.csv beside it)'
+echo "walks = \"$walks\""
+cat <<'GP'
 set datafile separator ","
-set key inside top right noenhanced font ",9"
+set key inside top right noenhanced font ",8" spacing 0.9
 set grid
-set xrange [0:0.4]  # greedy at alpha 80 leaves Scene 1's chart (1.5 m): see tradeoff.csv
+set xrange [0:*]
 set xlabel "mean deviation from the visitor's own walk (m)"
 set ylabel "mean Phi of the rendered view"
 do for [fmt in "pngcairo svg"] {
@@ -60,18 +68,19 @@ do for [fmt in "pngcairo svg"] {
   else { set terminal pngcairo size 1500,500 noenhanced; set output "tradeoff.png" }
   set multiplot layout 1,3
   do for [s in "scene1 scene2 batch"] {
-    set title s
-    plot "< grep '^".s.",greedy,' tradeoff.csv" using 5:4 with linespoints pt 7 lc rgb "#d62728" title "greedy (alpha 2.5..80)", \
-         "< grep '^".s.",planned-ceres,' tradeoff.csv" using 5:4 with linespoints pt 5 lc rgb "#1f77b4" title "planned-ceres (lambda_dev 0.2..0.005)", \
+    set title (s eq "batch" ? "batch (".walks." walks)" : s)
+    plot "< grep '^".s.",greedy,' tradeoff.csv" using 5:4 with linespoints pt 7 lc rgb "#d62728" title "greedy, alpha 2.5..80", \
+         "< grep '^".s.",planned-ceres,' tradeoff.csv" using 5:4 with linespoints pt 5 lc rgb "#1f77b4" title "planned-ceres, lambda_dev 0.2..0.005", \
          "< grep '^".s.",planned-sampling,' tradeoff.csv" using 5:4 with linespoints pt 9 lc rgb "#2ca02c" title "planned-sampling", \
-         "< grep '^".s.",offline,' tradeoff.csv" using 5:4 with linespoints pt 13 dt 2 lc rgb "#9467bd" title "offline bound (priced, exact field)", \
+         "< grep '^".s.",offline,' tradeoff.csv" using 5:4 with linespoints pt 13 dt 2 lc rgb "#9467bd" title "offline bound, priced", \
          "< grep '^".s.",greedy,alpha=11.51' tradeoff.csv" using 5:4 with points pt 6 ps 3 lc rgb "#d62728" title "greedy default", \
-         "< grep '^".s.",greedy,alpha=11.51' tradeoff.csv" using 5:($4*0.9) with points pt 2 ps 2 lc rgb "#d62728" title "issue 14's target: 0.9 x greedy's Phi at its deviation", \
+         "< grep '^".s.",greedy,alpha=11.51' tradeoff.csv" using 5:($4*0.9) with points pt 2 ps 2 lc rgb "#d62728" title "target: 0.9 x greedy default", \
          "< grep '^".s.",none,' tradeoff.csv | head -1" using 5:4 with points pt 3 ps 2 lc rgb "black" title "none"
   }
   unset multiplot
 }
 GP
+} > "$out/tradeoff.gp"
 if command -v gnuplot > /dev/null; then
   (cd "$out" && gnuplot tradeoff.gp)
   echo "wrote $out/tradeoff.csv, tradeoff.gp, tradeoff.png, tradeoff.svg"

@@ -492,6 +492,12 @@ int RunBatch(const BatchArgs& args) {
 int RunCompare(const CompareArgs& args) {
   // Bad settings fail before any model is built.
   args.planning.Validate("--horizon/--lambda-*/--phi-reference/--deviation-reference/--plan-cap-*");
+  if (args.plan_exact == "none" && args.bound_tube != "all") {
+    throw InputError("--bound-tube " + args.bound_tube + ": the bound plans on the exact source: not with --plan-exact none");
+  }
+  if (args.bound_tube == "none" && args.deviation_price == "linear") {
+    throw InputError("--bound-tube none prices the bound's deviation by its square only: not with --deviation-price linear");
+  }
   GuidanceOptions greedy_options = MakeGuidanceOptions(args);
   const auto threads = LimitThreads(args.threads);
   const SceneField loaded(args.scene_path);

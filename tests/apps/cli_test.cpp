@@ -639,8 +639,11 @@ TEST_F(Cli, CompareRefusesBadPlannerSettingsBeforeWork) {
                {"--lambda-reversal -1", "--horizon/--lambda-*"},
                {"--phi-reference nan", "--phi-reference: 'nan' is not a finite number"},
                {"--plan-cap-mps 0", "--horizon/--lambda-*"},
-               {"--deviation-reference 0", "the deviation reference must be a finite number > 0 m"},
-               {"--deviation-price cubic", "--deviation-price"}};
+               {"--deviation-reference 0", "the deviation reference must be a number in (0, 1000] m"},
+               {"--deviation-reference 1e300", "the deviation reference must be a number in (0, 1000] m"},
+               {"--deviation-price cubic", "--deviation-price"},
+               {"--plan-exact none --bound-tube greedy", "--bound-tube greedy: the bound plans on the exact source"},
+               {"--bound-tube none --deviation-price linear", "--bound-tube none prices the bound's deviation by its square"}};
   for (const auto& c : cases) {
     SCOPED_TRACE(c.flags);
     const Result r = RunCli(dir, "compare --scene " + Quote(scene_path_) + " " + c.flags + " --out " + Quote(dir + "/cmp"));

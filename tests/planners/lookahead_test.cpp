@@ -185,27 +185,33 @@ TEST(LookaheadCost, PositionDeviationWeightsByHand) {
 }
 
 TEST(LookaheadPlanner, LinearPriceWeighsEachKnotByTheWarmStartsDeviation) {
-  // A constant field and the own path 0.05 m south, walking the same input:
-  // the first Step's warm start (no correction) is 0.05 m off at every knot,
-  // so each weight is d_ref / 0.05; on the own path it is d_ref / the floor.
+  // A constant field; the visitor 0.05 m north of their own path, which
+  // walks 0.1 m/s further north than the visitor's input. The first Step's
+  // warm start (no correction) is then d_k = 0.05 − 0.1·k·dt_plan off at
+  // knot k = 1 … N (0.04, 0.03, …, then through 0 and south), and each weight
+  // is d_ref / (2·max(|d_k|, floor)).
   const FormulaField field = Constant();
   LookaheadOptions o = WithSolver(LookaheadSolver::kCeres);
   o.deviation_price = DeviationPrice::kLinear;
   o.deviation_reference_m = 0.1;
-  const Velocity input{0.5, 0.0, 0.0};
-  LookaheadPlanner off(field, o);
-  off.Step({{1.0, 2.05, 0.0}, 0.0, OwnPath{{1.0, 2.0, 0.0}, input}}, input);
-  ASSERT_EQ(off.Diagnostics().problem.position_deviation_weight.size(), static_cast<std::size_t>(o.Knots()));
-  for (double w : off.Diagnostics().problem.position_deviation_weight) EXPECT_NEAR(w, 0.1 / 0.05, 1e-9);
-  LookaheadPlanner on(field, o);
-  on.Step({{1.0, 2.0, 0.0}, 0.0, OwnPath{{1.0, 2.0, 0.0}, input}}, input);
-  for (double w : on.Diagnostics().problem.position_deviation_weight) EXPECT_NEAR(w, 0.1 / kLinearPriceFloorM, 1e-9);
+  const Velocity input{0.5, 0.0, 0.0}, own_input{0.5, 0.1, 0.0};
+  LookaheadPlanner planner(field, o);
+  planner.Step({{1.0, 2.05, 0.0}, 0.0, OwnPath{{1.0, 2.0, 0.0}, own_input}}, input);
+  const std::vector<double>& weights = planner.Diagnostics().problem.position_deviation_weight;
+  ASSERT_EQ(weights.size(), static_cast<std::size_t>(o.Knots()));
+  for (int k = 1; k <= o.Knots(); ++k) {
+    const double d = std::fabs(0.05 - 0.1 * k * o.dt_plan_s);
+    EXPECT_NEAR(weights[static_cast<std::size_t>(k - 1)], 0.1 / (2.0 * std::max(d, kLinearPriceFloorM)), 1e-9)
+        << "knot " << k;
+  }
   // Squared (the default): no weights.
   LookaheadPlanner squared(field, WithSolver(LookaheadSolver::kCeres));
-  squared.Step({{1.0, 2.05, 0.0}, 0.0, OwnPath{{1.0, 2.0, 0.0}, input}}, input);
+  squared.Step({{1.0, 2.05, 0.0}, 0.0, OwnPath{{1.0, 2.0, 0.0}, own_input}}, input);
   EXPECT_TRUE(squared.Diagnostics().problem.position_deviation_weight.empty());
-  o.deviation_reference_m = 0.0;
-  EXPECT_THROW(LookaheadPlanner(field, o), InputError);
+  for (double bad : {0.0, -1.0, 1e300}) {
+    o.deviation_reference_m = bad;
+    EXPECT_THROW(LookaheadPlanner(field, o), InputError) << bad;
+  }
 }
 
 TEST(LookaheadPlanner, SteersBackTowardTheOwnPathOnAConstantField) {

@@ -592,14 +592,15 @@ TEST(OfflineBound, PricedHasNoTubeAndPaysTheDeviationWeight) {
   const OfflinePlan free_plan = OptimizeOfflineBound(field, scenario, walks, options, nullptr, BoundDeviation::kPriced);
   EXPECT_TRUE(free_plan.problem.deviation_limit_m.empty());
   // The toward walk is at most 10 knots × 0.05 m/s × 0.1 s = 5 cm off; the
-  // bowl's centre line x = 2 is 0.97 m from the start, and 2 s at the
-  // 0.2 m/s bound reach 0.4 m.
+  // bowl's minimum (2, 1) lies 0.5 m north of the walk's line y = 0.5, and
+  // 2 s at the 0.2 m/s bound reach 0.4 m.
   EXPECT_GT(worst_deviation(free_plan), 0.1);
   options.lambda_dev = 1e4;
   const OfflinePlan priced = OptimizeOfflineBound(field, scenario, walks, options, nullptr, BoundDeviation::kPriced);
   EXPECT_DOUBLE_EQ(priced.options.lambda_dev, 1e4);
-  // A pull of at most |∇Φ|·dt ≈ 4 per m × 1/30 s per knot against a
-  // stiffness of 2·λ_dev = 2e4 per m, summed over 60 knots: below 1 mm.
+  // A pull of at most |∇Φ|·dt (|∇Φ| ≤ 2.3 per m on the walk) × 1/30 s per
+  // knot against a stiffness of 2·λ_dev = 2e4 per m, summed over 60 knots:
+  // below 1 mm.
   EXPECT_LT(worst_deviation(priced), 1e-3);
 }
 

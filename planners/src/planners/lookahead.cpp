@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <numeric>
 
@@ -169,8 +170,11 @@ void LookaheadOptions::Validate(const std::string& context) const {
   if (deviation_price != DeviationPrice::kSquared && deviation_price != DeviationPrice::kLinear) {
     throw InputError(context + ": unknown deviation price");
   }
-  if (!std::isfinite(deviation_reference_m) || deviation_reference_m <= 0.0) {
-    throw InputError(context + ": the deviation reference must be a finite number > 0 m");
+  if (!std::isfinite(deviation_reference_m) || deviation_reference_m <= 0.0 ||
+      deviation_reference_m > kMaxDeviationReferenceM) {
+    char text[80];
+    std::snprintf(text, sizeof text, ": the deviation reference must be a number in (0, %g] m", kMaxDeviationReferenceM);
+    throw InputError(context + text);
   }
   if (input_prediction != InputPrediction::kConstant && input_prediction != InputPrediction::kConstantTurn) {
     throw InputError(context + ": unknown input prediction");
@@ -444,13 +448,14 @@ PlannerOutput LookaheadPlanner::Step(const PlannerState& state, const Velocity& 
 
   if (options_.deviation_price == DeviationPrice::kLinear) {
     // Reweighted least squares (LookaheadOptions::deviation_price): weights
-    // from the warm start's deviations.
+    // from the warm start's deviations d⁰, by the tangent majorizer
+    // |d| ≤ d²/(2|d⁰|) + |d⁰|/2, so that at d = d⁰ the slope is λ·d_ref.
     const auto deviations = detail::PositionDeviations(options_, problem, Flatten(plan).data());
     problem.position_deviation_weight.resize(deviations.size());
     for (std::size_t k = 0; k < deviations.size(); ++k) {
       problem.position_deviation_weight[k] =
           options_.deviation_reference_m /
-          std::max(std::hypot(deviations[k][0], deviations[k][1]), kLinearPriceFloorM);
+          (2.0 * std::max(std::hypot(deviations[k][0], deviations[k][1]), kLinearPriceFloorM));
     }
   }
 

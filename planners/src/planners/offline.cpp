@@ -410,7 +410,7 @@ OfflinePlan OptimizeOfflineBound(const FieldSource& field, const Scenario& scena
                                  const std::vector<Trajectory>& earlier, const OfflineOptions& options,
                                  const ClearanceMap* walls, BoundDeviation deviation) {
   if (earlier.size() < 2) throw InputError("offline bound: needs the unguided walk and at least one guided walk");
-  // Deviation is limited by the tube, not priced. Φ is sampled at the knots
+  // Deviation is limited by the tube (or, kPriced, priced at λ_dev). Φ is sampled at the knots
   // only, and between them the ray-cast Φ has kinks at the centimetre
   // scale (docs/method.md): knots kOfflineBoundKnotS apart (2.8 cm at
   // 0.83 m/s) keep the plan from finding low Φ at the knots and high Φ

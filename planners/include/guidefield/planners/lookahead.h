@@ -110,6 +110,9 @@ const char* DeviationPriceName(DeviationPrice price);  // "squared", "linear"
 // Below this deviation the linear price turns quadratic (its reweighting
 // would divide by |d| → 0), metres.
 inline constexpr double kLinearPriceFloorM = 0.01;
+// The largest d_ref (LookaheadOptions::deviation_reference_m), metres: far
+// beyond any walk, and small enough that d_ref / kLinearPriceFloorM stays finite.
+inline constexpr double kMaxDeviationReferenceM = 1000.0;
 
 // The anchored correction's radius must stay below half a turn in the pose
 // metric (180° / kPoseMetricDegreesPerMetre = 1.8 m), or the heading's wrap
@@ -168,11 +171,12 @@ struct LookaheadOptions {
   // figure compare reports): it lets deviation gather where Φ gains most
   // per metre and pulls it back to 0 elsewhere, where a square spreads it.
   // Solved as reweighted least squares: each Step weighs knot k's position
-  // deviation by d_ref / max(|d_k|, kLinearPriceFloorM), |d_k| that of the
-  // warm start (the last plan, shifted), so the price is linear at the
-  // plan the solves converge to over the Steps. The heading keeps its square.
+  // deviation by d_ref / (2·max(|d_k|, kLinearPriceFloorM)), |d_k| that of
+  // the warm start (the last plan, shifted): the tangent majorizer of
+  // λ_dev·d_ref·|d|, so the price's slope is λ_dev·d_ref at the plan the
+  // solves converge to over the Steps. The heading keeps its square.
   DeviationPrice deviation_price = DeviationPrice::kSquared;
-  double deviation_reference_m = 0.1;  // d_ref, metres (> 0)
+  double deviation_reference_m = 0.1;  // d_ref, metres, in (0, kMaxDeviationReferenceM]
   // The input over the horizon (InputPrediction above); a predictor given to
   // the constructor overrides it.
   InputPrediction input_prediction = InputPrediction::kConstantTurn;

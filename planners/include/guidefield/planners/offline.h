@@ -200,9 +200,12 @@ inline constexpr double kOfflineBoundKnotS = 1.0 / 30.0;
 // walks, or what OptimizeOffline rejects.
 //
 // With BoundDeviation::kPriced the deviation is priced instead, at
-// options.lambda_dev, and there is no tube: swept over λ_dev, the bound's
-// mean Φ against its mean deviation is the frontier a method's (Φ,
-// deviation) point can be set against (docs/planning.md).
+// options.lambda_dev·|d|² per knot (so at 30 knots a second it weighs about
+// 3× what the same λ_dev weighs in a planner's 0.1 s knots), and there is no
+// tube: swept over λ_dev, the bound's mean Φ against its mean deviation is
+// a front a method's (Φ, deviation) point can be set against
+// (docs/planning.md). It is the best this local solve finds per squared
+// price, not a proven optimum per mean deviation.
 enum class BoundDeviation { kTube, kPriced };
 OfflinePlan OptimizeOfflineBound(const FieldSource& field, const Scenario& scenario,
                                  const std::vector<Trajectory>& earlier, const OfflineOptions& options,
