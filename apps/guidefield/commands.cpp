@@ -561,15 +561,13 @@ int RunCompare(const CompareArgs& args) {
     // the online methods' deviation, played back in closed loop.
     GuidanceMethod bound{"offline", nullptr, nullptr};
     // The walks whose deviation it may use: the unguided one, then every
-    // online method's, or the one --bound-tube names.
+    // online method's, or the one --bound-tube names. "none": no tube, its
+    // deviation priced instead, warm-started from every walk.
+    const BoundDeviation deviation = args.bound_tube == "none" ? BoundDeviation::kPriced : BoundDeviation::kTube;
+    const bool every_walk = args.bound_tube == "all" || deviation == BoundDeviation::kPriced;
     std::vector<std::size_t> tube_walks = {0};
     for (std::size_t m = 0; m < methods.size(); ++m) {
-      if (args.bound_tube == "all" || methods[m].name == args.bound_tube) tube_walks.push_back(m + 1);
-    }
-    // "none": every walk starts it, and its deviation is priced instead.
-    const BoundDeviation deviation = args.bound_tube == "none" ? BoundDeviation::kPriced : BoundDeviation::kTube;
-    if (deviation == BoundDeviation::kPriced) {
-      for (std::size_t m = 0; m < methods.size(); ++m) tube_walks.push_back(m + 1);
+      if (every_walk || methods[m].name == args.bound_tube) tube_walks.push_back(m + 1);
     }
     bound.make_after = [&store, exact = exact_method, offline, walls, tube_walks, deviation](
                            const Scenario& scenario, const std::vector<Trajectory>& earlier) {

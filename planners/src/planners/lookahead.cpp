@@ -68,10 +68,6 @@ const char* LookaheadSolverName(LookaheadSolver solver) {
   return "unknown";
 }
 
-const char* DeviationPriceName(DeviationPrice price) {
-  return price == DeviationPrice::kLinear ? "linear" : "squared";
-}
-
 const char* InputPredictionName(InputPrediction prediction) {
   switch (prediction) {
     case InputPrediction::kConstant:

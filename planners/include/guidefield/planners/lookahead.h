@@ -106,7 +106,6 @@ enum class InputPrediction { kConstant, kConstantTurn };
 // How the planner prices deviation from the own path (LookaheadOptions::
 // deviation_price).
 enum class DeviationPrice { kSquared, kLinear };
-const char* DeviationPriceName(DeviationPrice price);  // "squared", "linear"
 // Below this deviation the linear price turns quadratic (its reweighting
 // would divide by |d| → 0), metres.
 inline constexpr double kLinearPriceFloorM = 0.01;
