@@ -498,6 +498,19 @@ int RunCompare(const CompareArgs& args) {
   if (args.bound_tube == "none" && args.deviation_price == "linear") {
     throw InputError("--bound-tube none prices the bound's deviation by its square only: not with --deviation-price linear");
   }
+  const auto runs = [&args](const std::string& name) {
+    return std::find(args.methods.begin(), args.methods.end(), name) != args.methods.end();
+  };
+  const bool runs_planners = runs("planned-ceres") || runs("planned-sampling");
+  if (runs("offline") && !runs("greedy") && !runs_planners) {
+    throw InputError("--methods offline: the bound needs an online method's walk (greedy, planned-ceres or planned-sampling)");
+  }
+  if (args.bound_tube != "all" && !runs("offline")) {
+    throw InputError("--bound-tube " + args.bound_tube + ": the offline bound is not among --methods");
+  }
+  if (args.bound_tube != "all" && args.bound_tube != "none" && !runs(args.bound_tube)) {
+    throw InputError("--bound-tube " + args.bound_tube + ": " + args.bound_tube + " is not among --methods");
+  }
   GuidanceOptions greedy_options = MakeGuidanceOptions(args);
   const auto threads = LimitThreads(args.threads);
   const SceneField loaded(args.scene_path);
@@ -511,10 +524,14 @@ int RunCompare(const CompareArgs& args) {
   const GradientMethod greedy_method = GradientArg(args.greedy_gradient);
   const bool anchored = args.plan_exact != "none";
   const GradientMethod exact_method = anchored ? GradientArg(args.plan_exact) : method;
-  store.MakeGradientSource(method);  // build or load a shared model once
-  store.MakeGradientSource(greedy_method);
+  // Build or load each shared model once, and only those the methods run use.
+  if (runs_planners || (runs("offline") && !anchored)) store.MakeGradientSource(method);
+  if (runs("greedy")) store.MakeGradientSource(greedy_method);
   const MotionModel motion(scene, field.GetRaycaster());
-  ScaleAlphaToField(args, scene, field.GetRaycaster(), *store.MakePrivateGradientSource(greedy_method), &greedy_options);
+  if (runs("greedy")) {
+    ScaleAlphaToField(args, scene, field.GetRaycaster(), *store.MakePrivateGradientSource(greedy_method),
+                      &greedy_options);
+  }
   auto per_walk = [&](GradientMethod source, PlannerBuilder build) {
     return [make = PrivatePlanners(store, source, std::move(build))](const Scenario&) { return make(); };
   };
@@ -546,9 +563,12 @@ int RunCompare(const CompareArgs& args) {
                              });
                        }});
   }
+  // Only the methods asked for, in this order (the bound's tube indexes them).
+  methods.erase(std::remove_if(methods.begin(), methods.end(), [&](const GuidanceMethod& m) { return !runs(m.name); }),
+                methods.end());
   OfflineOptions offline = OfflineOptions{}.WithCostOf(planning);
   offline.Validate("offline options");
-  if (!anchored) {
+  if (runs("offline") && !anchored) {
     // The offline optimum knows the whole input: it plans when it is made.
     methods.push_back({"offline", [&store, method, offline](const Scenario& scenario) -> std::unique_ptr<Planner> {
                          return std::make_unique<OwningPlanner>(
@@ -556,7 +576,7 @@ int RunCompare(const CompareArgs& args) {
                                return std::make_unique<OfflinePlanner>(s, OptimizeOffline(s, scenario, offline));
                              });
                        }});
-  } else {
+  } else if (runs("offline")) {
     // The bound (offline.h): the exact field, the whole input known, within
     // the online methods' deviation, played back in closed loop.
     GuidanceMethod bound{"offline", nullptr, nullptr};

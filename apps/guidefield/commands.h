@@ -133,6 +133,10 @@ struct CompareArgs {
   // Whose deviation the offline bound may use: "all" (the furthest of the
   // online methods at each time) or one method's name (e.g. "greedy").
   std::string bound_tube = "all";
+  // The guided methods run (each once; the unguided walk always runs):
+  // "offline" is the bound (the first version's optimum with --plan-exact
+  // none) and needs an online method's walk.
+  std::vector<std::string> methods = {"greedy", "planned-ceres", "planned-sampling", "offline"};
   std::string cache_dir;
   std::string out_dir;
   int threads = 0;

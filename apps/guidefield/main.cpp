@@ -274,6 +274,12 @@ int main(int argc, char** argv) {
                       "planned-sampling, or none (no tube: deviation priced at --lambda-dev)")
       ->capture_default_str()
       ->check(CLI::IsMember({"all", "greedy", "planned-ceres", "planned-sampling", "none"}));
+  compare->add_option("--methods", compare_args.methods,
+                      "the guided methods to run, comma-separated: greedy, planned-ceres, planned-sampling, offline "
+                      "(the unguided walk always runs)")
+      ->delimiter(',')
+      ->capture_default_str()
+      ->check(CLI::IsMember({"greedy", "planned-ceres", "planned-sampling", "offline"}));
   compare->add_option("--predict", compare_args.predict, "the planners' input prediction: constant or constant-turn")
       ->capture_default_str()
       ->check(CLI::IsMember({"constant", "constant-turn"}));

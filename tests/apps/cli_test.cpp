@@ -628,6 +628,31 @@ TEST_F(Cli, CompareWritesEveryScenarioAndMethod) {
   EXPECT_TRUE(fs::exists(dir + "/cmp/paths_scene2.png"));
 }
 
+TEST_F(Cli, CompareRunsOnlyTheMethodsAskedFor) {
+  const std::string dir = test::ScratchDir();
+  const auto summary_of = [&](const std::string& methods, const std::string& out) {
+    const Result r = RunCli(dir, "compare --scene " + Quote(scene_path_) + " --walks 1 --plan-exact global --methods " +
+                                     methods + " --out " + Quote(dir + "/" + out));
+    EXPECT_EQ(r.code, 0) << r.err;
+    return json::parse(test::ReadFile(dir + "/" + out + "/summary.json"));
+  };
+  const json greedy = summary_of("greedy", "g");
+  const json both = summary_of("planned-ceres,greedy", "gc");
+  for (const char* scenario : {"scene1", "scene2", "batch"}) {
+    SCOPED_TRACE(scenario);
+    std::vector<std::string> names, names_both;
+    for (const auto& [name, row] : greedy[scenario].items()) names.push_back(name);
+    for (const auto& [name, row] : both[scenario].items()) names_both.push_back(name);
+    EXPECT_EQ(names, (std::vector<std::string>{"greedy", "none"}));
+    EXPECT_EQ(names_both, (std::vector<std::string>{"greedy", "none", "planned-ceres"}));
+    // Each walk depends on its own method alone: greedy's is the same walk
+    // whether or not a planner ran beside it.
+    for (const char* key : {"mean_phi", "mean_deviation_m", "reversal_fraction"}) {
+      EXPECT_EQ(greedy[scenario]["greedy"][key].get<double>(), both[scenario]["greedy"][key].get<double>()) << key;
+    }
+  }
+}
+
 TEST_F(Cli, CompareRefusesBadPlannerSettingsBeforeWork) {
   const std::string dir = test::ScratchDir();
   // A non-finite value is refused by the number grammar, naming its flag;
@@ -643,7 +668,12 @@ TEST_F(Cli, CompareRefusesBadPlannerSettingsBeforeWork) {
                {"--deviation-reference 1e300", "the deviation reference must be a number in (0, 1000] m"},
                {"--deviation-price cubic", "--deviation-price"},
                {"--plan-exact none --bound-tube greedy", "--bound-tube greedy: the bound plans on the exact source"},
-               {"--bound-tube none --deviation-price linear", "--bound-tube none prices the bound's deviation by its square"}};
+               {"--bound-tube none --deviation-price linear", "--bound-tube none prices the bound's deviation by its square"},
+               {"--methods greedy,astar", "--methods"},
+               {"--methods offline", "--methods offline: the bound needs an online method's walk"},
+               {"--methods greedy --bound-tube greedy", "--bound-tube greedy: the offline bound is not among --methods"},
+               {"--methods greedy,offline --bound-tube planned-ceres",
+                "--bound-tube planned-ceres: planned-ceres is not among --methods"}};
   for (const auto& c : cases) {
     SCOPED_TRACE(c.flags);
     const Result r = RunCli(dir, "compare --scene " + Quote(scene_path_) + " " + c.flags + " --out " + Quote(dir + "/cmp"));
