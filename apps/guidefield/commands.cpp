@@ -495,9 +495,6 @@ int RunCompare(const CompareArgs& args) {
   if (args.plan_exact == "none" && args.bound_tube != "all") {
     throw InputError("--bound-tube " + args.bound_tube + ": the bound plans on the exact source: not with --plan-exact none");
   }
-  if (args.bound_tube == "none" && args.deviation_price == "linear") {
-    throw InputError("--bound-tube none prices the bound's deviation by its square only: not with --deviation-price linear");
-  }
   const auto runs = [&args](const std::string& name) {
     return std::find(args.methods.begin(), args.methods.end(), name) != args.methods.end();
   };

@@ -668,7 +668,6 @@ TEST_F(Cli, CompareRefusesBadPlannerSettingsBeforeWork) {
                {"--deviation-reference 1e300", "the deviation reference must be a number in (0, 1000] m"},
                {"--deviation-price cubic", "--deviation-price"},
                {"--plan-exact none --bound-tube greedy", "--bound-tube greedy: the bound plans on the exact source"},
-               {"--bound-tube none --deviation-price linear", "--bound-tube none prices the bound's deviation by its square"},
                {"--methods greedy,astar", "--methods"},
                {"--methods offline", "--methods offline: the bound needs an online method's walk"},
                {"--methods greedy --bound-tube greedy", "--bound-tube greedy: the offline bound is not among --methods"},

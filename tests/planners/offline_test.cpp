@@ -104,6 +104,8 @@ TEST(OfflineOptions, TakesTheLookaheadCostAndGivesItBack) {
   lookahead.degrees_per_metre = 150.0;
   lookahead.max_correction_mps = 0.4;
   lookahead.max_correction_dps = 12.0;
+  lookahead.deviation_price = DeviationPrice::kLinear;
+  lookahead.deviation_reference_m = 0.25;
   OfflineOptions base;
   base.end_tolerance_m = 0.3;
   const OfflineOptions offline = base.WithCostOf(lookahead);
@@ -116,6 +118,8 @@ TEST(OfflineOptions, TakesTheLookaheadCostAndGivesItBack) {
   EXPECT_EQ(back.degrees_per_metre, 150.0);
   EXPECT_EQ(back.max_correction_mps, 0.4);
   EXPECT_EQ(back.max_correction_dps, 12.0);
+  EXPECT_EQ(back.deviation_price, DeviationPrice::kLinear);
+  EXPECT_EQ(back.deviation_reference_m, 0.25);
   EXPECT_EQ(back.horizon_s, offline.dt_knot_s);
 }
 
@@ -150,6 +154,14 @@ TEST(OfflineOptions, RejectsBadSettings) {
   EXPECT_THROW(o.Validate("test"), InputError);
   o = {};
   o.max_correction_dps = 0.0;
+  EXPECT_THROW(o.Validate("test"), InputError);
+  o = {};
+  o.linear_price_solves = 0;
+  EXPECT_THROW(o.Validate("test"), InputError);
+  o = {};
+  o.deviation_reference_m = 0.0;
+  EXPECT_THROW(o.Validate("test"), InputError);
+  o.deviation_reference_m = 2.0 * kMaxDeviationReferenceM;
   EXPECT_THROW(o.Validate("test"), InputError);
 }
 
@@ -602,6 +614,38 @@ TEST(OfflineBound, PricedHasNoTubeAndPaysTheDeviationWeight) {
   // knot against a stiffness of 2·λ_dev = 2e4 per m, summed over 60 knots:
   // below 1 mm.
   EXPECT_LT(worst_deviation(priced), 1e-3);
+}
+
+// Φ = 1 − a·y: every metre north is worth a·dt of J per knot. A squared price
+// λ_dev·d² meets that slope at d = a·dt/(2λ_dev) at every knot; a linear
+// price λ_dev·d_ref·|d| never meets it: below a·dt/d_ref it pays to go as far
+// as the bounds allow, above it not at all (down to the 1 cm where the price
+// turns quadratic: d = a·dt·kLinearPriceFloorM/(λ_dev·d_ref)).
+TEST(OfflineOptimizer, LinearPriceGoesAllTheWayOrNotAtAll) {
+  const double a = 0.5;  // per metre
+  const FormulaField field(
+      "tilted", [a](const Pose& p) { return 1.0 - a * p.y_m; },
+      [a](const Pose&) { return PoseGradient{0.0, -a, 0.0}; });
+  const ConstantInput scenario({0.0, 0.0, 0.0}, {0.5, 0.0, 0.0}, 2.0);
+  OfflineOptions options;
+  options.end_tolerance_m = 1e6;  // no end condition
+  options.end_tolerance_deg = 180.0;
+  const double a_dt = a * options.dt_knot_s;  // 0.05 per knot
+  auto final_deviation = [&](DeviationPrice price, double lambda_dev) {
+    OfflineOptions o = options;
+    o.deviation_price = price;
+    o.lambda_dev = lambda_dev;
+    const OfflinePlan plan = OptimizeOffline(field, scenario, o);
+    return plan.poses.back().y_m - plan.input_poses.back().y_m;
+  };
+  // λ_dev = 1: the linear price's slope λ·d_ref = 0.1 is above a·dt = 0.05.
+  EXPECT_NEAR(final_deviation(DeviationPrice::kSquared, 1.0), a_dt / 2.0, 0.005);
+  EXPECT_LT(final_deviation(DeviationPrice::kLinear, 1.0), kLinearPriceFloorM);
+  EXPECT_GT(final_deviation(DeviationPrice::kLinear, 1.0), 0.0);
+  // λ_dev = 0.2: the linear slope 0.02 is below a·dt; the square stops at
+  // a·dt/0.4 = 0.125 m, the linear price goes on toward the bound's 0.4 m.
+  EXPECT_NEAR(final_deviation(DeviationPrice::kSquared, 0.2), a_dt / 0.4, 0.02);
+  EXPECT_GT(final_deviation(DeviationPrice::kLinear, 0.2), 0.25);
 }
 
 }  // namespace

@@ -444,15 +444,8 @@ PlannerOutput LookaheadPlanner::Step(const PlannerState& state, const Velocity& 
 
   if (options_.deviation_price == DeviationPrice::kLinear) {
     // Reweighted least squares (LookaheadOptions::deviation_price): weights
-    // from the warm start's deviations d⁰, by the tangent majorizer
-    // |d| ≤ d²/(2|d⁰|) + |d⁰|/2, so that at d = d⁰ the slope is λ·d_ref.
-    const auto deviations = detail::PositionDeviations(options_, problem, Flatten(plan).data());
-    problem.position_deviation_weight.resize(deviations.size());
-    for (std::size_t k = 0; k < deviations.size(); ++k) {
-      problem.position_deviation_weight[k] =
-          options_.deviation_reference_m /
-          (2.0 * std::max(std::hypot(deviations[k][0], deviations[k][1]), kLinearPriceFloorM));
-    }
+    // from the warm start's deviations.
+    problem.position_deviation_weight = detail::LinearPriceWeights(options_, problem, Flatten(plan).data());
   }
 
   diagnostics_ = {};

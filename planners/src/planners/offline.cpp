@@ -114,6 +114,13 @@ void OfflineOptions::Validate(const std::string& context) const {
   if (!std::isfinite(degrees_per_metre) || degrees_per_metre <= 0.0) {
     throw InputError(context + ": degrees_per_metre must be a finite number > 0");
   }
+  if (linear_price_solves < 1) throw InputError(context + ": linear_price_solves must be at least 1");
+  if (!std::isfinite(deviation_reference_m) || deviation_reference_m <= 0.0 ||
+      deviation_reference_m > kMaxDeviationReferenceM) {
+    char text[80];
+    std::snprintf(text, sizeof text, ": the deviation reference must be a number in (0, %g] m", kMaxDeviationReferenceM);
+    throw InputError(context + text);
+  }
   if (!std::isfinite(end_margin) || end_margin < 0.0 || end_margin >= 1.0) {
     throw InputError(context + ": the end margin must be in [0, 1)");
   }
@@ -137,6 +144,8 @@ LookaheadOptions OfflineOptions::CostOptions() const {
   o.max_correction_dps = max_correction_dps;
   o.max_iterations = max_iterations;
   o.check_gradients = check_gradients;
+  o.deviation_price = deviation_price;
+  o.deviation_reference_m = deviation_reference_m;
   return o;
 }
 
@@ -152,6 +161,8 @@ OfflineOptions OfflineOptions::WithCostOf(const LookaheadOptions& lookahead) con
   o.wall_margin_m = lookahead.wall_margin_m;
   o.max_correction_mps = lookahead.max_correction_mps;
   o.max_correction_dps = lookahead.max_correction_dps;
+  o.deviation_price = lookahead.deviation_price;
+  o.deviation_reference_m = lookahead.deviation_reference_m;
   return o;
 }
 
@@ -218,45 +229,15 @@ std::vector<Velocity> ResampleCorrections(const std::vector<double>& times, cons
   return out;
 }
 
-OfflinePlan OptimizeOffline(const FieldSource& field, const Scenario& scenario, const OfflineOptions& options,
-                            const std::vector<Velocity>& warm_start, const std::vector<double>& deviation_limit_m,
-                            const ClearanceMap* walls) {
-  OfflinePlan plan;
-  plan.problem = MakeOfflineProblem(scenario, options);  // validates the options
-  plan.problem.walls = walls;
-  if (!deviation_limit_m.empty()) {
-    if (deviation_limit_m.size() != plan.problem.input.size()) {
-      throw InputError("offline: " + std::to_string(deviation_limit_m.size()) + " deviation limits for " +
-                       std::to_string(plan.problem.input.size()) + " knots");
-    }
-    for (double d : deviation_limit_m) {
-      if (!std::isfinite(d) || d < 0.0) throw InputError("offline: the deviation limits must be finite and >= 0 m");
-    }
-    plan.problem.deviation_limit_m = deviation_limit_m;
-  }
-  plan.scenario = scenario.Name();
-  plan.options = options;
-  plan.dt_s = options.dt_knot_s;
+namespace {
+// One solve of J + P over `problem` from `warm` (in the bounds, finite), never
+// returning worse than the warm start: fills plan's costs, history, iterations,
+// solver message and corrections.
+void SolveOfflineOnce(const FieldSource& field, const OfflineOptions& options, const LookaheadProblem& problem,
+                      const std::vector<Velocity>& warm, OfflinePlan& plan) {
   const LookaheadOptions cost_options = options.CostOptions();
-  const LookaheadProblem& problem = plan.problem;
   const int n = static_cast<int>(problem.input.size());
-  const double dt = options.dt_knot_s;
-  for (int k = 0; k < n; ++k) plan.knot_times.push_back(k * dt);
-
-  std::vector<Velocity> warm(static_cast<std::size_t>(n));
-  if (!warm_start.empty()) {
-    if (warm_start.size() != warm.size()) {
-      throw InputError("offline: the warm start has " + std::to_string(warm_start.size()) + " corrections for " +
-                       std::to_string(n) + " knots");
-    }
-    for (std::size_t k = 0; k < warm.size(); ++k) {
-      const Velocity& u = warm_start[k];
-      if (!Finite(u)) throw InputError("offline: the warm start must be finite");
-      warm[k] = {std::clamp(u.vx_mps, -options.max_correction_mps, options.max_correction_mps),
-                 std::clamp(u.vy_mps, -options.max_correction_mps, options.max_correction_mps),
-                 std::clamp(u.omega_dps, -options.max_correction_dps, options.max_correction_dps)};
-    }
-  }
+  plan.cost_history.clear();
   plan.cost_before = LookaheadCost(field, cost_options, problem, std::vector<Velocity>(warm.size()));
   plan.cost_warm_start = LookaheadCost(field, cost_options, problem, warm);
   const std::vector<double> x_warm = detail::Flatten(warm);
@@ -300,6 +281,63 @@ OfflinePlan OptimizeOffline(const FieldSource& field, const Scenario& scenario, 
   plan.corrections = std::move(corrections);
   plan.cost_after = cost_after;
   plan.end_penalty = penalty;
+}
+
+}  // namespace
+
+OfflinePlan OptimizeOffline(const FieldSource& field, const Scenario& scenario, const OfflineOptions& options,
+                            const std::vector<Velocity>& warm_start, const std::vector<double>& deviation_limit_m,
+                            const ClearanceMap* walls) {
+  OfflinePlan plan;
+  plan.problem = MakeOfflineProblem(scenario, options);  // validates the options
+  plan.problem.walls = walls;
+  if (!deviation_limit_m.empty()) {
+    if (deviation_limit_m.size() != plan.problem.input.size()) {
+      throw InputError("offline: " + std::to_string(deviation_limit_m.size()) + " deviation limits for " +
+                       std::to_string(plan.problem.input.size()) + " knots");
+    }
+    for (double d : deviation_limit_m) {
+      if (!std::isfinite(d) || d < 0.0) throw InputError("offline: the deviation limits must be finite and >= 0 m");
+    }
+    plan.problem.deviation_limit_m = deviation_limit_m;
+  }
+  plan.scenario = scenario.Name();
+  plan.options = options;
+  plan.dt_s = options.dt_knot_s;
+  const LookaheadOptions cost_options = options.CostOptions();
+  const LookaheadProblem& problem = plan.problem;
+  const int n = static_cast<int>(problem.input.size());
+  const double dt = options.dt_knot_s;
+  for (int k = 0; k < n; ++k) plan.knot_times.push_back(k * dt);
+
+  std::vector<Velocity> warm(static_cast<std::size_t>(n));
+  if (!warm_start.empty()) {
+    if (warm_start.size() != warm.size()) {
+      throw InputError("offline: the warm start has " + std::to_string(warm_start.size()) + " corrections for " +
+                       std::to_string(n) + " knots");
+    }
+    for (std::size_t k = 0; k < warm.size(); ++k) {
+      const Velocity& u = warm_start[k];
+      if (!Finite(u)) throw InputError("offline: the warm start must be finite");
+      warm[k] = {std::clamp(u.vx_mps, -options.max_correction_mps, options.max_correction_mps),
+                 std::clamp(u.vy_mps, -options.max_correction_mps, options.max_correction_mps),
+                 std::clamp(u.omega_dps, -options.max_correction_dps, options.max_correction_dps)};
+    }
+  }
+  if (options.deviation_price == DeviationPrice::kLinear && options.lambda_dev > 0.0) {
+    // Reweighted least squares (OfflineOptions::deviation_price): the first
+    // solve weighted at the warm start, each next at the plan before.
+    std::vector<Velocity> start = warm;
+    for (int solve = 0; solve < options.linear_price_solves; ++solve) {
+      plan.problem.position_deviation_weight =
+          detail::LinearPriceWeights(cost_options, plan.problem, detail::Flatten(start).data());
+      SolveOfflineOnce(field, options, plan.problem, start, plan);
+      start = plan.corrections;
+    }
+  } else {
+    SolveOfflineOnce(field, options, plan.problem, warm, plan);
+  }
+  const std::vector<double> x = detail::Flatten(plan.corrections);
   plan.poses = RolloutWithStart(problem, dt, x);
   plan.input_poses = RolloutWithStart(problem, dt, std::vector<double>(x.size(), 0.0));
   const Pose& end = plan.poses.back();

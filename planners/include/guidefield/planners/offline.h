@@ -69,6 +69,14 @@ struct OfflineOptions {
   double lambda_tube = LookaheadOptions{}.lambda_tube;  // with deviation limits (OptimizeOffline)
   double lambda_wall = LookaheadOptions{}.lambda_wall;  // with walls (OptimizeOffline)
   double wall_margin_m = LookaheadOptions{}.wall_margin_m;
+  // How deviation is priced, as LookaheadOptions::deviation_price. With
+  // kLinear (and λ_dev > 0) OptimizeOffline solves linear_price_solves
+  // reweighted problems in turn: the first weighted at the warm start's
+  // deviations, each next at the plan of the one before, warm-started from
+  // it (LookaheadOptions documents the weights).
+  DeviationPrice deviation_price = LookaheadOptions{}.deviation_price;
+  double deviation_reference_m = LookaheadOptions{}.deviation_reference_m;  // d_ref, metres
+  int linear_price_solves = 4;
   // The end condition: within end_tolerance_m (position) and
   // end_tolerance_deg (heading) of where the input alone ends, enforced by
   // the dead-zone penalty P above with weight end_weight per m² (heading in
@@ -84,7 +92,8 @@ struct OfflineOptions {
   // and > 0, a weight that is not finite and ≥ 0, an end weight that is not
   // finite and > 0, a tolerance that is not finite and ≥ 0, a bound that is
   // not finite and > 0 (degrees_per_metre too), an end margin outside
-  // [0, 1), or max_iterations < 1.
+  // [0, 1), max_iterations or linear_price_solves < 1, or a deviation
+  // reference outside (0, kMaxDeviationReferenceM].
   void Validate(const std::string& context) const;
   // The same weights and bounds as LookaheadOptions (horizon = dt = dt_knot),
   // for LookaheadCost.
@@ -109,6 +118,9 @@ struct OfflinePlan {
   double cost_after = 0.0;          // J at the plan
   double end_penalty = 0.0;         // P at the plan
   // J + P at the warm start, then after each Ceres iteration (never increasing).
+  // With DeviationPrice::kLinear, cost_warm_start, cost_after and this are
+  // those of the last reweighted solve (its J, its warm start the plan of
+  // the solve before), and cost_before is J at zero under its weights.
   std::vector<double> cost_history;
   double end_error_m = 0.0;    // |position of s_N − that of s_N^input|
   double end_error_deg = 0.0;  // |heading difference|, wrapped to [0, 180]
@@ -200,12 +212,14 @@ inline constexpr double kOfflineBoundKnotS = 1.0 / 30.0;
 // walks, or what OptimizeOffline rejects.
 //
 // With BoundDeviation::kPriced the deviation is priced instead, at
-// options.lambda_dev·|d|² per knot (so at 30 knots a second it weighs about
+// options.lambda_dev·|d|² per knot, or λ_dev·d_ref·|d| with
+// options.deviation_price kLinear (so at 30 knots a second it weighs about
 // 3× what the same λ_dev weighs in a planner's 0.1 s knots), and there is no
 // tube: swept over λ_dev, the bound's mean Φ against its mean deviation is
 // a front a method's (Φ, deviation) point can be set against
-// (docs/planning.md). It is the best this local solve finds per squared
-// price, not a proven optimum per mean deviation.
+// (docs/planning.md). It is the best this local solve finds per price, not
+// a proven optimum per mean deviation; the linear price is the one whose
+// Lagrangian matches a budget on mean deviation.
 enum class BoundDeviation { kTube, kPriced };
 OfflinePlan OptimizeOfflineBound(const FieldSource& field, const Scenario& scenario,
                                  const std::vector<Trajectory>& earlier, const OfflineOptions& options,
