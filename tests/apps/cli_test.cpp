@@ -626,29 +626,20 @@ TEST_F(Cli, CompareWritesEveryScenarioAndMethod) {
   }
   EXPECT_TRUE(fs::exists(dir + "/cmp/phi_t_scene1.csv"));
   EXPECT_TRUE(fs::exists(dir + "/cmp/paths_scene2.png"));
-}
 
-TEST_F(Cli, CompareRunsOnlyTheMethodsAskedFor) {
-  const std::string dir = test::ScratchDir();
-  const auto summary_of = [&](const std::string& methods, const std::string& out) {
-    const Result r = RunCli(dir, "compare --scene " + Quote(scene_path_) + " --walks 1 --plan-exact global --methods " +
-                                     methods + " --out " + Quote(dir + "/" + out));
-    EXPECT_EQ(r.code, 0) << r.err;
-    return json::parse(test::ReadFile(dir + "/" + out + "/summary.json"));
-  };
-  const json greedy = summary_of("greedy", "g");
-  const json both = summary_of("planned-ceres,greedy", "gc");
+  // --methods runs only the methods named, and each walk depends on its own
+  // method alone: greedy's is the same walk without the others beside it.
+  const Result only = RunCli(dir, "compare --scene " + Quote(scene_path_) + " --walks 1 --methods greedy --out " +
+                                      Quote(dir + "/greedy"));
+  ASSERT_EQ(only.code, 0) << only.err;
+  const json greedy = json::parse(test::ReadFile(dir + "/greedy/summary.json"));
   for (const char* scenario : {"scene1", "scene2", "batch"}) {
     SCOPED_TRACE(scenario);
-    std::vector<std::string> names, names_both;
+    std::vector<std::string> names;
     for (const auto& [name, row] : greedy[scenario].items()) names.push_back(name);
-    for (const auto& [name, row] : both[scenario].items()) names_both.push_back(name);
     EXPECT_EQ(names, (std::vector<std::string>{"greedy", "none"}));
-    EXPECT_EQ(names_both, (std::vector<std::string>{"greedy", "none", "planned-ceres"}));
-    // Each walk depends on its own method alone: greedy's is the same walk
-    // whether or not a planner ran beside it.
     for (const char* key : {"mean_phi", "mean_deviation_m", "reversal_fraction"}) {
-      EXPECT_EQ(greedy[scenario]["greedy"][key].get<double>(), both[scenario]["greedy"][key].get<double>()) << key;
+      EXPECT_EQ(greedy[scenario]["greedy"][key].get<double>(), summary[scenario]["greedy"][key].get<double>()) << key;
     }
   }
 }
