@@ -134,6 +134,28 @@ void BM_Step_PlannedSamplingAnchored(benchmark::State& state) {
   StepAlongWalks(state, planner);
 }
 
+// The linear deviation price (compare --deviation-price linear --lambda-dev
+// 0.12): the same step plus one pass over the knots for the weights.
+gf::LookaheadOptions LinearPrice(gf::LookaheadSolver solver) {
+  gf::LookaheadOptions options;
+  options.solver = solver;
+  options.deviation_price = gf::DeviationPrice::kLinear;
+  options.lambda_dev = 0.12;
+  return options;
+}
+
+void BM_Step_PlannedCeresAnchoredLinear(benchmark::State& state) {
+  gf::LookaheadPlanner planner(*Get().global, Get().analytic.get(), Get().walls.get(),
+                               LinearPrice(gf::LookaheadSolver::kCeres));
+  StepAlongWalks(state, planner);
+}
+
+void BM_Step_PlannedSamplingAnchoredLinear(benchmark::State& state) {
+  gf::LookaheadPlanner planner(*Get().global, Get().analytic.get(), Get().walls.get(),
+                               LinearPrice(gf::LookaheadSolver::kSampling));
+  StepAlongWalks(state, planner);
+}
+
 }  // namespace
 
 BENCHMARK(BM_Step_Greedy)->Unit(benchmark::kMicrosecond);
@@ -142,4 +164,6 @@ BENCHMARK(BM_Step_PlannedCeres)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Step_PlannedSampling)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Step_PlannedCeresAnchored)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Step_PlannedSamplingAnchored)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Step_PlannedCeresAnchoredLinear)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Step_PlannedSamplingAnchoredLinear)->Unit(benchmark::kMicrosecond);
 BENCHMARK_MAIN();
