@@ -2,7 +2,8 @@
 // Eq. 4–5 against the look-ahead planner (Ceres and sampling solvers, the
 // default H = 1 s, 10 knots), on the global surrogate of the reference
 // bathhouse scene and, as `compare` runs them, anchored each step to the
-// exact gradient with the wall barrier (…Anchored), one thread. Besides
+// exact gradient with the wall barrier (…Anchored; …AnchoredLinear with
+// the linear deviation price at λ_dev 0.12), one thread. Besides
 // the mean, each reports the median and p99 of its steps (counters
 // median_us, p99_us), the figures the 90 Hz budget is stated in. Each iteration is one step of a walk at
 // 0.83 m/s along the heading, warm-started from the step before, with the

@@ -499,8 +499,9 @@ int RunCompare(const CompareArgs& args) {
     return std::find(args.methods.begin(), args.methods.end(), name) != args.methods.end();
   };
   const bool runs_planners = runs("planned-ceres") || runs("planned-sampling");
-  if (runs("offline") && !runs("greedy") && !runs_planners) {
-    throw InputError("--methods offline: the bound needs an online method's walk (greedy, planned-ceres or planned-sampling)");
+  if (runs("offline") && args.plan_exact != "none" && !runs("greedy") && !runs_planners) {
+    throw InputError("--methods offline: the offline bound needs an online method's walk (greedy, planned-ceres or "
+                     "planned-sampling)");
   }
   if (args.bound_tube != "all" && !runs("offline")) {
     throw InputError("--bound-tube " + args.bound_tube + ": the offline bound is not among --methods");
@@ -541,7 +542,8 @@ int RunCompare(const CompareArgs& args) {
       args.predict == "constant" ? InputPrediction::kConstant : InputPrediction::kConstantTurn;
   planning.deviation_price = args.deviation_price == "linear" ? DeviationPrice::kLinear : DeviationPrice::kSquared;
   // The rollouts' free space, sampled once and shared (read-only) by every walk.
-  const auto walls = std::make_shared<const ClearanceMap>(motion);
+  const auto walls = runs_planners || (runs("offline") && anchored) ? std::make_shared<const ClearanceMap>(motion)
+                                                                     : std::shared_ptr<const ClearanceMap>();
   for (LookaheadSolver solver : {LookaheadSolver::kCeres, LookaheadSolver::kSampling}) {
     LookaheadOptions lookahead = planning;
     lookahead.solver = solver;

@@ -134,8 +134,8 @@ struct CompareArgs {
   // online methods at each time) or one method's name (e.g. "greedy").
   std::string bound_tube = "all";
   // The guided methods run (each once; the unguided walk always runs):
-  // "offline" is the bound (the first version's optimum with --plan-exact
-  // none) and needs an online method's walk.
+  // "offline" is the bound, which needs an online method's walk, or with
+  // --plan-exact none the first version's optimum, which needs none.
   std::vector<std::string> methods = {"greedy", "planned-ceres", "planned-sampling", "offline"};
   std::string cache_dir;
   std::string out_dir;

@@ -297,7 +297,7 @@ int main(int argc, char** argv) {
   compare->add_option("--phi-reference", planning.deviation_phi_reference,
                       "scale the deviation weight by this over the own view's Phi (0 = fixed weight)");
   compare->add_option("--deviation-price", compare_args.deviation_price,
-                      "how the planners and the priced bound price deviation: squared (lambda_dev*d^2) or linear (lambda_dev*d_ref*|d|)")
+                      "how the planners and the offline optimum price deviation: squared (lambda_dev*d^2) or linear (lambda_dev*d_ref*|d|)")
       ->capture_default_str()
       ->check(CLI::IsMember({"squared", "linear"}));
   compare->add_option("--deviation-reference", planning.deviation_reference_m,

@@ -660,7 +660,7 @@ TEST_F(Cli, CompareRefusesBadPlannerSettingsBeforeWork) {
                {"--deviation-price cubic", "--deviation-price"},
                {"--plan-exact none --bound-tube greedy", "--bound-tube greedy: the bound plans on the exact source"},
                {"--methods greedy,astar", "--methods"},
-               {"--methods offline", "--methods offline: the bound needs an online method's walk"},
+               {"--methods offline", "--methods offline: the offline bound needs an online method's walk"},
                {"--methods greedy --bound-tube greedy", "--bound-tube greedy: the offline bound is not among --methods"},
                {"--methods greedy,offline --bound-tube planned-ceres",
                 "--bound-tube planned-ceres: planned-ceres is not among --methods"}};

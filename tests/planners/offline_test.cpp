@@ -163,6 +163,8 @@ TEST(OfflineOptions, RejectsBadSettings) {
   EXPECT_THROW(o.Validate("test"), InputError);
   o.deviation_reference_m = 2.0 * kMaxDeviationReferenceM;
   EXPECT_THROW(o.Validate("test"), InputError);
+  o.deviation_reference_m = std::nan("");
+  EXPECT_THROW(o.Validate("test"), InputError);
 }
 
 TEST(OfflineOptimizer, RejectsAZeroDurationAndAZeroKnotSpacing) {
@@ -643,9 +645,10 @@ TEST(OfflineOptimizer, LinearPriceGoesAllTheWayOrNotAtAll) {
   EXPECT_LT(final_deviation(DeviationPrice::kLinear, 1.0), kLinearPriceFloorM);
   EXPECT_GT(final_deviation(DeviationPrice::kLinear, 1.0), 0.0);
   // λ_dev = 0.2: the linear slope 0.02 is below a·dt; the square stops at
-  // a·dt/0.4 = 0.125 m, the linear price goes on toward the bound's 0.4 m.
+  // a·dt/0.4 = 0.125 m, the linear price goes as far as the bound allows:
+  // 2 s at 0.2 m/s.
   EXPECT_NEAR(final_deviation(DeviationPrice::kSquared, 0.2), a_dt / 0.4, 0.02);
-  EXPECT_GT(final_deviation(DeviationPrice::kLinear, 0.2), 0.25);
+  EXPECT_NEAR(final_deviation(DeviationPrice::kLinear, 0.2), 2.0 * options.max_correction_mps, 0.005);
 }
 
 }  // namespace

@@ -114,6 +114,9 @@ void OfflineOptions::Validate(const std::string& context) const {
   if (!std::isfinite(degrees_per_metre) || degrees_per_metre <= 0.0) {
     throw InputError(context + ": degrees_per_metre must be a finite number > 0");
   }
+  if (deviation_price != DeviationPrice::kSquared && deviation_price != DeviationPrice::kLinear) {
+    throw InputError(context + ": unknown deviation price");
+  }
   if (linear_price_solves < 1) throw InputError(context + ": linear_price_solves must be at least 1");
   if (!std::isfinite(deviation_reference_m) || deviation_reference_m <= 0.0 ||
       deviation_reference_m > kMaxDeviationReferenceM) {
@@ -231,14 +234,13 @@ std::vector<Velocity> ResampleCorrections(const std::vector<double>& times, cons
 
 namespace {
 // One solve of J + P over `problem` from `warm` (in the bounds, finite), never
-// returning worse than the warm start: fills plan's costs, history, iterations,
-// solver message and corrections.
+// returning worse than the warm start: fills plan's warm-start and final
+// costs, history, iterations, solver message and corrections.
 void SolveOfflineOnce(const FieldSource& field, const OfflineOptions& options, const LookaheadProblem& problem,
                       const std::vector<Velocity>& warm, OfflinePlan& plan) {
   const LookaheadOptions cost_options = options.CostOptions();
   const int n = static_cast<int>(problem.input.size());
   plan.cost_history.clear();
-  plan.cost_before = LookaheadCost(field, cost_options, problem, std::vector<Velocity>(warm.size()));
   plan.cost_warm_start = LookaheadCost(field, cost_options, problem, warm);
   const std::vector<double> x_warm = detail::Flatten(warm);
   const double objective_warm = plan.cost_warm_start + EndPenalty(options, x_warm.data(), n);
@@ -324,14 +326,23 @@ OfflinePlan OptimizeOffline(const FieldSource& field, const Scenario& scenario, 
                  std::clamp(u.omega_dps, -options.max_correction_dps, options.max_correction_dps)};
     }
   }
+  plan.cost_before = LookaheadCost(field, cost_options, problem, std::vector<Velocity>(warm.size()));
   if (options.deviation_price == DeviationPrice::kLinear && options.lambda_dev > 0.0) {
     // Reweighted least squares (OfflineOptions::deviation_price): the first
-    // solve weighted at the warm start, each next at the plan before.
+    // solve weighted at the warm start, each next at the plan before, until
+    // the deviations settle.
     std::vector<Velocity> start = warm;
     for (int solve = 0; solve < options.linear_price_solves; ++solve) {
-      plan.problem.position_deviation_weight =
-          detail::LinearPriceWeights(cost_options, plan.problem, detail::Flatten(start).data());
+      const std::vector<double> x_start = detail::Flatten(start);
+      plan.problem.position_deviation_weight = detail::LinearPriceWeights(cost_options, plan.problem, x_start.data());
       SolveOfflineOnce(field, options, plan.problem, start, plan);
+      const auto before = detail::PositionDeviations(cost_options, plan.problem, x_start.data());
+      const auto after = detail::PositionDeviations(cost_options, plan.problem, detail::Flatten(plan.corrections).data());
+      double moved_m = 0.0;
+      for (std::size_t k = 0; k < before.size(); ++k) {
+        moved_m = std::max(moved_m, std::hypot(after[k][0] - before[k][0], after[k][1] - before[k][1]));
+      }
+      if (moved_m <= kLinearPriceSettledM) break;
       start = plan.corrections;
     }
   } else {
@@ -407,6 +418,23 @@ std::vector<double> DeviationLimits(const Trajectory& unguided, const std::vecto
   return limit;
 }
 
+namespace {
+// J of `corrections` under the options' deviation price. The linear price is
+// λ_dev·d_ref·|d| per knot exactly: twice LinearPriceWeights at these
+// corrections makes the weighted square equal to it (above
+// kLinearPriceFloorM; below, the quadratic that meets it there).
+double PricedCost(const FieldSource& field, const OfflineOptions& options, LookaheadProblem problem,
+                  const std::vector<Velocity>& corrections) {
+  const LookaheadOptions cost_options = options.CostOptions();
+  if (options.deviation_price == DeviationPrice::kLinear && options.lambda_dev > 0.0) {
+    problem.position_deviation_weight =
+        detail::LinearPriceWeights(cost_options, problem, detail::Flatten(corrections).data());
+    for (double& w : problem.position_deviation_weight) w *= 2.0;
+  }
+  return LookaheadCost(field, cost_options, problem, corrections);
+}
+}  // namespace
+
 std::vector<Velocity> BestWarmStart(const FieldSource& field, const Scenario& scenario, const OfflineOptions& options,
                                     const std::vector<Trajectory>& walks, const std::vector<double>& deviation_limit_m,
                                     const ClearanceMap* walls) {
@@ -419,7 +447,7 @@ std::vector<Velocity> BestWarmStart(const FieldSource& field, const Scenario& sc
   problem.walls = walls;
   const int knots = static_cast<int>(problem.input.size());
   std::vector<Velocity> best(problem.input.size());
-  double best_cost = OfflineCost(field, options, problem, best);
+  double best_cost = PricedCost(field, options, problem, best);
   for (const Trajectory& walk : walks) {
     if (walk.rows.empty()) continue;
     std::vector<double> times;
@@ -435,7 +463,7 @@ std::vector<Velocity> BestWarmStart(const FieldSource& field, const Scenario& sc
       u.vy_mps = std::clamp(u.vy_mps, -options.max_correction_mps, options.max_correction_mps);
       u.omega_dps = std::clamp(u.omega_dps, -options.max_correction_dps, options.max_correction_dps);
     }
-    const double cost = OfflineCost(field, options, problem, warm);
+    const double cost = PricedCost(field, options, problem, warm);
     if (cost < best_cost) {
       best_cost = cost;
       best = std::move(warm);

@@ -54,6 +54,9 @@
 namespace gf {
 
 inline constexpr int kMaxOfflineKnots = 600;
+// The linear price's reweighted solves stop when no knot's deviation moved
+// more than this in one solve, metres (OfflineOptions::deviation_price).
+inline constexpr double kLinearPriceSettledM = 1e-3;
 
 struct OfflineOptions {
   double dt_knot_s = 0.1;  // knot spacing
@@ -70,13 +73,14 @@ struct OfflineOptions {
   double lambda_wall = LookaheadOptions{}.lambda_wall;  // with walls (OptimizeOffline)
   double wall_margin_m = LookaheadOptions{}.wall_margin_m;
   // How deviation is priced, as LookaheadOptions::deviation_price. With
-  // kLinear (and λ_dev > 0) OptimizeOffline solves linear_price_solves
-  // reweighted problems in turn: the first weighted at the warm start's
-  // deviations, each next at the plan of the one before, warm-started from
-  // it (LookaheadOptions documents the weights).
+  // kLinear (and λ_dev > 0) OptimizeOffline solves reweighted problems in
+  // turn: the first weighted at the warm start's deviations, each next at
+  // the plan of the one before and warm-started from it (LookaheadOptions
+  // documents the weights), until no knot's deviation moved more than
+  // kLinearPriceSettledM in a solve, or after linear_price_solves solves.
   DeviationPrice deviation_price = LookaheadOptions{}.deviation_price;
   double deviation_reference_m = LookaheadOptions{}.deviation_reference_m;  // d_ref, metres
-  int linear_price_solves = 4;
+  int linear_price_solves = 20;
   // The end condition: within end_tolerance_m (position) and
   // end_tolerance_deg (heading) of where the input alone ends, enforced by
   // the dead-zone penalty P above with weight end_weight per m² (heading in
@@ -92,14 +96,16 @@ struct OfflineOptions {
   // and > 0, a weight that is not finite and ≥ 0, an end weight that is not
   // finite and > 0, a tolerance that is not finite and ≥ 0, a bound that is
   // not finite and > 0 (degrees_per_metre too), an end margin outside
-  // [0, 1), max_iterations or linear_price_solves < 1, or a deviation
-  // reference outside (0, kMaxDeviationReferenceM].
+  // [0, 1), max_iterations or linear_price_solves < 1, an unknown
+  // deviation price, or a deviation reference outside (0,
+  // kMaxDeviationReferenceM].
   void Validate(const std::string& context) const;
-  // The same weights and bounds as LookaheadOptions (horizon = dt = dt_knot),
-  // for LookaheadCost.
+  // The same weights, bounds and deviation price as LookaheadOptions
+  // (horizon = dt = dt_knot), for LookaheadCost.
   LookaheadOptions CostOptions() const;
-  // These options with J's weights, degrees_per_metre and the correction
-  // bounds taken from `lookahead` (the inverse of CostOptions), so that the
+  // These options with J's weights, degrees_per_metre, the correction
+  // bounds and the deviation price (and d_ref) taken from `lookahead` (the
+  // inverse of CostOptions), so that the
   // offline optimum minimises the same J as a look-ahead planner.
   OfflineOptions WithCostOf(const LookaheadOptions& lookahead) const;
 };
@@ -114,13 +120,14 @@ struct OfflinePlan {
   std::vector<Pose> poses;          // N + 1: the rollout s_0 … s_N under input + corrections
   std::vector<Pose> input_poses;    // N + 1: the rollout of the input alone
   double cost_before = 0.0;         // J at zero correction
-  double cost_warm_start = 0.0;     // J at the warm start (= cost_before without one)
+  double cost_warm_start = 0.0;     // J at the warm start (= cost_before without one; see below)
   double cost_after = 0.0;          // J at the plan
   double end_penalty = 0.0;         // P at the plan
   // J + P at the warm start, then after each Ceres iteration (never increasing).
-  // With DeviationPrice::kLinear, cost_warm_start, cost_after and this are
-  // those of the last reweighted solve (its J, its warm start the plan of
-  // the solve before), and cost_before is J at zero under its weights.
+  // With DeviationPrice::kLinear, cost_warm_start, cost_after, end_penalty,
+  // this, iterations and solver_message are those of the last reweighted
+  // solve (its J: problem keeps its weights; its warm start: the plan of
+  // the solve before), so cost_warm_start is then not cost_before.
   std::vector<double> cost_history;
   double end_error_m = 0.0;    // |position of s_N − that of s_N^input|
   double end_error_deg = 0.0;  // |heading difference|, wrapped to [0, 180]
@@ -179,8 +186,11 @@ std::vector<double> DeviationLimits(const Trajectory& unguided, const std::vecto
 // methods walked `scenario`: zero, or the corrections one of `walks`
 // applied (output − input of its rows, resampled to the knots by
 // ResampleCorrections and clipped to the bounds), whichever has the lowest
-// J (OfflineCost over `field`). Warm-started so, OptimizeOffline's plan is
-// never worse under J than any of those walks' corrections (open loop).
+// J over `field` under the options' deviation price (the linear price
+// exactly, λ_dev·d_ref·|d| per knot). Warm-started so, OptimizeOffline's
+// plan is never worse under the squared price's J than any of those walks'
+// corrections (open loop); under the linear price each reweighted solve is
+// never worse than its own warm start under its own weights.
 // With `deviation_limit_m` and `walls` the candidates are scored on the
 // problem OptimizeOffline will solve with them (tube and barrier included).
 std::vector<Velocity> BestWarmStart(const FieldSource& field, const Scenario& scenario, const OfflineOptions& options,
