@@ -36,6 +36,13 @@ FormulaField Smooth() {
       });
 }
 
+// Φ = 1 − a·y: every metre north lowers Φ by a.
+FormulaField Tilted(double a) {
+  return FormulaField(
+      "tilted", [a](const Pose& p) { return 1.0 - a * p.y_m; },
+      [a](const Pose&) { return PoseGradient{0.0, -a, 0.0}; });
+}
+
 // A scripted input: `input` held for `duration_s` from `start`.
 class ConstantInput final : public Scenario {
  public:
@@ -410,6 +417,33 @@ TEST(OfflineWarmStart, TakesTheWalkWithTheLowestCostOrZero) {
   for (const Velocity& u : BestWarmStart(field, scenario, options, {walks[0]})) EXPECT_EQ(u.vy_mps, 0.0);
 }
 
+// Two walks that step north at once and hold: `near` 0.0625 m, `far` 0.15 m
+// from the own path at every knot. With Φ = 1 − 0.5·y (a·dt = 0.05 per m
+// per knot) and only the deviation priced, each knot costs
+//   squared, λ_dev 0.4:  −0.05·d + 0.4·d²   near −0.0015625, far +0.0015;
+//   linear, d_ref 0.1:   (−0.05 + 0.04)·d   near −0.000625,  far −0.0015;
+// so the square takes near and the linear price far (zero costs 0).
+TEST(OfflineWarmStart, ScoresTheCandidatesByTheDeviationPriceAskedFor) {
+  const FormulaField field = Tilted(0.5);
+  const ConstantInput scenario({0.0, 0.0, 0.0}, {0.5, 0.0, 0.0}, 2.0);
+  OfflineOptions options;
+  options.lambda_dev = 0.4;
+  options.lambda_u = 0.0;
+  options.lambda_smooth = 0.0;
+  options.lambda_reversal = 0.0;
+  options.max_correction_mps = 2.0;  // the step north in one knot
+  const LookaheadProblem problem = MakeOfflineProblem(scenario, options);
+  const std::size_t knots = problem.input.size();
+  std::vector<Velocity> near(knots), far(knots);
+  near[0].vy_mps = 0.0625 / options.dt_knot_s;
+  far[0].vy_mps = 0.15 / options.dt_knot_s;
+  const std::vector<Trajectory> walks = {WalkApplying(near, problem.input[0], scenario.DurationS()),
+                                         WalkApplying(far, problem.input[0], scenario.DurationS())};
+  EXPECT_NEAR(BestWarmStart(field, scenario, options, walks)[0].vy_mps, near[0].vy_mps, 1e-9);
+  options.deviation_price = DeviationPrice::kLinear;
+  EXPECT_NEAR(BestWarmStart(field, scenario, options, walks)[0].vy_mps, far[0].vy_mps, 1e-9);
+}
+
 }  // namespace
 }  // namespace gf
 
@@ -625,9 +659,7 @@ TEST(OfflineBound, PricedHasNoTubeAndPaysTheDeviationWeight) {
 // turns quadratic: d = a·dt·kLinearPriceFloorM/(λ_dev·d_ref)).
 TEST(OfflineOptimizer, LinearPriceGoesAllTheWayOrNotAtAll) {
   const double a = 0.5;  // per metre
-  const FormulaField field(
-      "tilted", [a](const Pose& p) { return 1.0 - a * p.y_m; },
-      [a](const Pose&) { return PoseGradient{0.0, -a, 0.0}; });
+  const FormulaField field = Tilted(a);
   const ConstantInput scenario({0.0, 0.0, 0.0}, {0.5, 0.0, 0.0}, 2.0);
   OfflineOptions options;
   options.end_tolerance_m = 1e6;  // no end condition
