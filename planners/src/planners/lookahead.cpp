@@ -445,7 +445,8 @@ PlannerOutput LookaheadPlanner::Step(const PlannerState& state, const Velocity& 
   if (options_.deviation_price == DeviationPrice::kLinear) {
     // Reweighted least squares (LookaheadOptions::deviation_price): weights
     // from the warm start's deviations.
-    problem.position_deviation_weight = detail::LinearPriceWeights(options_, problem, Flatten(plan).data());
+    problem.position_deviation_weight =
+        detail::LinearPriceWeights(options_, detail::PositionDeviations(options_, problem, Flatten(plan).data()));
   }
 
   diagnostics_ = {};

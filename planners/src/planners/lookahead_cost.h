@@ -163,12 +163,11 @@ inline std::vector<std::array<double, 2>> PositionDeviations(const LookaheadOpti
 }
 
 // DeviationPrice::kLinear's per-knot weights on λ_dev (LookaheadProblem::
-// position_deviation_weight) at corrections x: d_ref / (2·max(|d_k|,
-// kLinearPriceFloorM)), the tangent majorizer |d| ≤ d²/(2|d⁰|) + |d⁰|/2 of
-// λ_dev·d_ref·|d| at the deviations d⁰ of x, so that there the slope is λ_dev·d_ref.
-inline std::vector<double> LinearPriceWeights(const LookaheadOptions& o, const LookaheadProblem& problem,
-                                              const double* x) {
-  const auto deviations = PositionDeviations(o, problem, x);
+// position_deviation_weight) at position deviations d⁰ (PositionDeviations):
+// d_ref / (2·max(|d⁰_k|, kLinearPriceFloorM)), the tangent majorizer
+// |d| ≤ d²/(2|d⁰|) + |d⁰|/2 of λ_dev·d_ref·|d|, so that at d⁰ the slope is λ_dev·d_ref.
+inline std::vector<double> LinearPriceWeights(const LookaheadOptions& o,
+                                              const std::vector<std::array<double, 2>>& deviations) {
   std::vector<double> w(deviations.size());
   for (std::size_t k = 0; k < deviations.size(); ++k) {
     w[k] = o.deviation_reference_m / (2.0 * std::max(std::hypot(deviations[k][0], deviations[k][1]), kLinearPriceFloorM));

@@ -332,11 +332,10 @@ OfflinePlan OptimizeOffline(const FieldSource& field, const Scenario& scenario, 
     // solve weighted at the warm start, each next at the plan before, until
     // the deviations settle.
     std::vector<Velocity> start = warm;
+    auto before = detail::PositionDeviations(cost_options, plan.problem, detail::Flatten(start).data());
     for (int solve = 0; solve < options.linear_price_solves; ++solve) {
-      const std::vector<double> x_start = detail::Flatten(start);
-      plan.problem.position_deviation_weight = detail::LinearPriceWeights(cost_options, plan.problem, x_start.data());
+      plan.problem.position_deviation_weight = detail::LinearPriceWeights(cost_options, before);
       SolveOfflineOnce(field, options, plan.problem, start, plan);
-      const auto before = detail::PositionDeviations(cost_options, plan.problem, x_start.data());
       const auto after = detail::PositionDeviations(cost_options, plan.problem, detail::Flatten(plan.corrections).data());
       double moved_m = 0.0;
       for (std::size_t k = 0; k < before.size(); ++k) {
@@ -344,6 +343,7 @@ OfflinePlan OptimizeOffline(const FieldSource& field, const Scenario& scenario, 
       }
       if (moved_m <= kLinearPriceSettledM) break;
       start = plan.corrections;
+      before = after;
     }
   } else {
     SolveOfflineOnce(field, options, plan.problem, warm, plan);
@@ -425,13 +425,13 @@ namespace {
 // kLinearPriceFloorM; below, the quadratic that meets it there).
 double PricedCost(const FieldSource& field, const OfflineOptions& options, LookaheadProblem problem,
                   const std::vector<Velocity>& corrections) {
-  const LookaheadOptions cost_options = options.CostOptions();
   if (options.deviation_price == DeviationPrice::kLinear && options.lambda_dev > 0.0) {
-    problem.position_deviation_weight =
-        detail::LinearPriceWeights(cost_options, problem, detail::Flatten(corrections).data());
+    const LookaheadOptions cost_options = options.CostOptions();
+    problem.position_deviation_weight = detail::LinearPriceWeights(
+        cost_options, detail::PositionDeviations(cost_options, problem, detail::Flatten(corrections).data()));
     for (double& w : problem.position_deviation_weight) w *= 2.0;
   }
-  return LookaheadCost(field, cost_options, problem, corrections);
+  return OfflineCost(field, options, problem, corrections);
 }
 }  // namespace
 
