@@ -503,6 +503,13 @@ int RunCompare(const CompareArgs& args) {
     throw InputError("--methods offline: the offline bound needs an online method's walk (greedy, planned-ceres or "
                      "planned-sampling)");
   }
+  if (args.plan_exact == "none" && args.bound_starts != "best") {
+    throw InputError("--bound-starts " + args.bound_starts +
+                     ": the bound plans on the exact source: not with --plan-exact none");
+  }
+  if (args.bound_starts != "best" && !runs("offline")) {
+    throw InputError("--bound-starts " + args.bound_starts + ": the offline bound is not among --methods");
+  }
   if (args.bound_tube != "all" && !runs("offline")) {
     throw InputError("--bound-tube " + args.bound_tube + ": the offline bound is not among --methods");
   }
@@ -588,14 +595,15 @@ int RunCompare(const CompareArgs& args) {
     for (std::size_t m = 0; m < methods.size(); ++m) {
       if (every_walk || methods[m].name == args.bound_tube) tube_walks.push_back(m + 1);
     }
-    bound.make_after = [&store, exact = exact_method, offline, walls, tube_walks, deviation](
+    const BoundStarts starts = args.bound_starts == "every" ? BoundStarts::kEvery : BoundStarts::kBest;
+    bound.make_after = [&store, exact = exact_method, offline, walls, tube_walks, deviation, starts](
                            const Scenario& scenario, const std::vector<Trajectory>& earlier) {
       std::vector<Trajectory> used;
       for (std::size_t i : tube_walks) used.push_back(earlier.at(i));
       return std::unique_ptr<Planner>(std::make_unique<OwningPlanner>(
           store.MakePrivateGradientSource(exact), [&](const FieldSource& s) {
             return std::make_unique<OfflinePlanner>(
-                s, OptimizeOfflineBound(s, scenario, used, offline, walls.get(), deviation),
+                s, OptimizeOfflineBound(s, scenario, used, offline, walls.get(), deviation, starts),
                 kOfflineBoundTrackingGainPerS);
           }));
     };

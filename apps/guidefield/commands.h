@@ -133,6 +133,9 @@ struct CompareArgs {
   // Whose deviation the offline bound may use: "all" (the furthest of the
   // online methods at each time) or one method's name (e.g. "greedy").
   std::string bound_tube = "all";
+  // Where the bound's solve starts: "best" (the best-scored walk or zero) or
+  // "every" (from each of them, keeping the lowest J).
+  std::string bound_starts = "best";
   // The guided methods run (each once; the unguided walk always runs):
   // "offline" is the bound, which needs an online method's walk, or with
   // --plan-exact none the first version's optimum, which needs none.

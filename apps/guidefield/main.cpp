@@ -274,6 +274,11 @@ int main(int argc, char** argv) {
                       "planned-sampling, or none (no tube: deviation priced at --lambda-dev)")
       ->capture_default_str()
       ->check(CLI::IsMember({"all", "greedy", "planned-ceres", "planned-sampling", "none"}));
+  compare->add_option("--bound-starts", compare_args.bound_starts,
+                      "where the offline bound's solve starts: best (the best-scored of zero and the walks) or "
+                      "every (from each of them, keeping the lowest cost; one solve per walk more)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"best", "every"}));
   compare->add_option("--methods", compare_args.methods,
                       "the guided methods to run, comma-separated: greedy, planned-ceres, planned-sampling, offline "
                       "(the unguided walk always runs)")

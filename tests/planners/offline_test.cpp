@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -650,6 +652,76 @@ TEST(OfflineBound, PricedHasNoTubeAndPaysTheDeviationWeight) {
   // knot against a stiffness of 2·λ_dev = 2e4 per m, summed over 60 knots:
   // below 1 mm.
   EXPECT_LT(worst_deviation(priced), 1e-3);
+}
+
+// Two wells across a walk along y = 0, on a plateau Φ = 1: a shallow one
+// 5 cm north (depth 0.02, width 3 cm) and a deep one 0.3 m south (depth 0.5,
+// width 5 cm).
+FormulaField TwoWells() {
+  auto well = [](double y, double centre, double width, double depth) {
+    const double z = (y - centre) / width;
+    return std::pair<double, double>{depth * std::exp(-z * z), depth * std::exp(-z * z) * 2.0 * z / width};
+  };
+  return FormulaField(
+      "two-wells",
+      [well](const Pose& p) { return 1.0 - well(p.y_m, 0.05, 0.03, 0.02).first - well(p.y_m, -0.3, 0.05, 0.5).first; },
+      [well](const Pose& p) {
+        return PoseGradient{0.0, well(p.y_m, 0.05, 0.03, 0.02).second + well(p.y_m, -0.3, 0.05, 0.5).second, 0.0};
+      });
+}
+
+// Started from every walk, the bound keeps the plan of least J among the
+// solves from each start, made here one by one. The walk into the shallow
+// well is the best-scored start (Φ 0.98 from 0.5 s on, against 0.99 at
+// −0.2 m from 1 s on, and 0.9988 for none), but a local solve's end depends
+// on where it starts: the solve from it ends above the one from zero, so
+// the best start alone is not the best plan.
+TEST(OfflineBound, EveryStartKeepsTheLeastCostOfTheSolvesFromEachStart) {
+  const FormulaField field = TwoWells();
+  const ConstantInput scenario({0.0, 0.0, 0.0}, {0.5, 0.0, 0.0}, 2.0);
+  OfflineOptions options;
+  options.lambda_dev = 0.0;
+  const std::size_t knots = MakeOfflineProblem(scenario, options).input.size();
+  std::vector<Velocity> none(knots), north(knots), south(knots);
+  for (std::size_t k = 0; k < knots; ++k) {
+    north[k].vy_mps = k < 5 ? 0.1 : 0.0;     // to +0.05 m by 0.5 s
+    south[k].vy_mps = k < 10 ? -0.2 : 0.0;  // to −0.2 m by 1 s
+  }
+  const std::vector<Trajectory> walks = {Integrated(scenario, none), Integrated(scenario, north),
+                                         Integrated(scenario, south)};
+  const OfflinePlan best = OptimizeOfflineBound(field, scenario, walks, options, nullptr, BoundDeviation::kPriced);
+  const OfflinePlan every = OptimizeOfflineBound(field, scenario, walks, options, nullptr, BoundDeviation::kPriced,
+                                                 BoundStarts::kEvery);
+
+  // The reference: the same solve (the bound's options) from each start:
+  // zero, then each guided walk's corrections resampled to the knots.
+  const OfflineOptions bound = every.options;
+  ASSERT_NEAR(bound.dt_knot_s, kOfflineBoundKnotS, 1e-12);
+  const int n = static_cast<int>(every.corrections.size());
+  std::vector<std::vector<Velocity>> starts = {std::vector<Velocity>(static_cast<std::size_t>(n))};
+  for (std::size_t w = 1; w < walks.size(); ++w) {
+    std::vector<double> times;
+    std::vector<Velocity> applied;
+    for (const TrajectoryRow& r : walks[w].rows) {
+      times.push_back(r.t_s);
+      applied.push_back({r.output.vx_mps - r.input.vx_mps, r.output.vy_mps - r.input.vy_mps, 0.0});
+    }
+    starts.push_back(ResampleCorrections(times, applied, bound.dt_knot_s, n));
+  }
+  std::vector<double> warm_cost, solved_cost;
+  for (const std::vector<Velocity>& start : starts) {
+    const OfflinePlan plan = OptimizeOffline(field, scenario, bound, start);
+    warm_cost.push_back(plan.cost_warm_start);
+    solved_cost.push_back(plan.cost_after);
+  }
+  // The premise: the north walk scores best, and its solve is not the least.
+  ASSERT_LT(warm_cost[1], std::min(warm_cost[0], warm_cost[2]));
+  const double least = *std::min_element(solved_cost.begin(), solved_cost.end());
+  ASSERT_GT(solved_cost[1], least);
+
+  EXPECT_DOUBLE_EQ(best.cost_after, solved_cost[1]);
+  EXPECT_DOUBLE_EQ(every.cost_after, least);
+  EXPECT_LT(every.cost_after, best.cost_after);
 }
 
 // Φ = 1 − a·y: every metre north is worth a·dt of J per knot. A squared price

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <optional>
 #include <sstream>
 #include <utility>
 
@@ -435,9 +436,11 @@ double PricedCost(const FieldSource& field, const OfflineOptions& options, Looka
 }
 }  // namespace
 
-std::vector<Velocity> BestWarmStart(const FieldSource& field, const Scenario& scenario, const OfflineOptions& options,
-                                    const std::vector<Trajectory>& walks, const std::vector<double>& deviation_limit_m,
-                                    const ClearanceMap* walls) {
+namespace {
+// The problem OptimizeOffline solves for these limits and walls, checked as
+// it checks them.
+LookaheadProblem SolvedProblem(const Scenario& scenario, const OfflineOptions& options,
+                               const std::vector<double>& deviation_limit_m, const ClearanceMap* walls) {
   LookaheadProblem problem = MakeOfflineProblem(scenario, options);
   if (!deviation_limit_m.empty() && deviation_limit_m.size() != problem.input.size()) {
     throw InputError("offline: " + std::to_string(deviation_limit_m.size()) + " deviation limits for " +
@@ -445,9 +448,15 @@ std::vector<Velocity> BestWarmStart(const FieldSource& field, const Scenario& sc
   }
   problem.deviation_limit_m = deviation_limit_m;
   problem.walls = walls;
-  const int knots = static_cast<int>(problem.input.size());
-  std::vector<Velocity> best(problem.input.size());
-  double best_cost = PricedCost(field, options, problem, best);
+  return problem;
+}
+
+// The places an offline solve may start from, knowing `walks`: zero, then
+// the corrections each walk with rows applied (output − input, resampled to
+// the knots, clipped to the bounds), in the walks' order.
+std::vector<std::vector<Velocity>> WarmStartCandidates(const OfflineOptions& options, int knots,
+                                                       const std::vector<Trajectory>& walks) {
+  std::vector<std::vector<Velocity>> candidates = {std::vector<Velocity>(static_cast<std::size_t>(knots))};
   for (const Trajectory& walk : walks) {
     if (walk.rows.empty()) continue;
     std::vector<double> times;
@@ -463,18 +472,33 @@ std::vector<Velocity> BestWarmStart(const FieldSource& field, const Scenario& sc
       u.vy_mps = std::clamp(u.vy_mps, -options.max_correction_mps, options.max_correction_mps);
       u.omega_dps = std::clamp(u.omega_dps, -options.max_correction_dps, options.max_correction_dps);
     }
-    const double cost = PricedCost(field, options, problem, warm);
+    candidates.push_back(std::move(warm));
+  }
+  return candidates;
+}
+}  // namespace
+
+std::vector<Velocity> BestWarmStart(const FieldSource& field, const Scenario& scenario, const OfflineOptions& options,
+                                    const std::vector<Trajectory>& walks, const std::vector<double>& deviation_limit_m,
+                                    const ClearanceMap* walls) {
+  const LookaheadProblem problem = SolvedProblem(scenario, options, deviation_limit_m, walls);
+  std::vector<std::vector<Velocity>> candidates =
+      WarmStartCandidates(options, static_cast<int>(problem.input.size()), walks);
+  std::size_t best = 0;
+  double best_cost = PricedCost(field, options, problem, candidates[0]);
+  for (std::size_t i = 1; i < candidates.size(); ++i) {
+    const double cost = PricedCost(field, options, problem, candidates[i]);
     if (cost < best_cost) {
       best_cost = cost;
-      best = std::move(warm);
+      best = i;
     }
   }
-  return best;
+  return std::move(candidates[best]);
 }
 
 OfflinePlan OptimizeOfflineBound(const FieldSource& field, const Scenario& scenario,
                                  const std::vector<Trajectory>& earlier, const OfflineOptions& options,
-                                 const ClearanceMap* walls, BoundDeviation deviation) {
+                                 const ClearanceMap* walls, BoundDeviation deviation, BoundStarts starts) {
   if (earlier.size() < 2) throw InputError("offline bound: needs the unguided walk and at least one guided walk");
   // Deviation is limited by the tube (or, kPriced, priced at λ_dev). Φ is sampled at the knots
   // only, and between them the ray-cast Φ has kinks at the centimetre
@@ -497,8 +521,24 @@ OfflinePlan OptimizeOfflineBound(const FieldSource& field, const Scenario& scena
   // corrections leave the tube where the walk itself met walls. Scored with
   // the tube, no correction at all wins too often. Measured on the reference
   // batch (20 walks): bound 0.0717 scored so, 0.0685 scored without.
-  const std::vector<Velocity> warm = BestWarmStart(field, scenario, bound, guided);
-  return OptimizeOffline(field, scenario, bound, warm, limits, walls);
+  if (starts == BoundStarts::kBest) {
+    const std::vector<Velocity> warm = BestWarmStart(field, scenario, bound, guided);
+    return OptimizeOffline(field, scenario, bound, warm, limits, walls);
+  }
+  // Every start, judged on the problem the solves share (tube and walls
+  // included): what each solve minimises.
+  const LookaheadProblem solved = SolvedProblem(scenario, bound, limits, walls);
+  std::optional<OfflinePlan> best;
+  double best_cost = 0.0;
+  for (const std::vector<Velocity>& warm : WarmStartCandidates(bound, knots, guided)) {
+    OfflinePlan plan = OptimizeOffline(field, scenario, bound, warm, limits, walls);
+    const double cost = PricedCost(field, bound, solved, plan.corrections);
+    if (!best || cost < best_cost) {
+      best_cost = cost;
+      best = std::move(plan);
+    }
+  }
+  return std::move(*best);
 }
 
 OfflinePlan OptimizeOffline(const FieldSource& field, const Scenario& scenario, const MotionModel& motion,

@@ -230,10 +230,22 @@ inline constexpr double kOfflineBoundKnotS = 1.0 / 30.0;
 // (docs/planning.md). It is the best this local solve finds per price, not
 // a proven optimum per mean deviation; the linear price is the one whose
 // Lagrangian matches a budget on mean deviation.
+//
+// With BoundStarts::kEvery the local solve starts from every candidate
+// BestWarmStart weighs (zero, then each guided walk's corrections), not
+// only from the best of them, and the plan of lowest J on the problem
+// solved (the options' deviation price, tube and walls included) is kept,
+// the first on a tie. So its J is never above kBest's (kBest's start is
+// among them, and each solve is deterministic), at 1 + (walks) solves
+// instead of one. A solve that stalls in the basin its start lies in, as a
+// start scored best without the tube can, is then outvoted by one that
+// does not.
 enum class BoundDeviation { kTube, kPriced };
+enum class BoundStarts { kBest, kEvery };
 OfflinePlan OptimizeOfflineBound(const FieldSource& field, const Scenario& scenario,
                                  const std::vector<Trajectory>& earlier, const OfflineOptions& options,
-                                 const ClearanceMap* walls = nullptr, BoundDeviation deviation = BoundDeviation::kTube);
+                                 const ClearanceMap* walls = nullptr, BoundDeviation deviation = BoundDeviation::kTube,
+                                 BoundStarts starts = BoundStarts::kBest);
 
 // Throws InputError "scenario NAME: infeasible: the input's own walk ends at
 // (x, y), inside geometry or outside the walkable bounds" if the input alone
