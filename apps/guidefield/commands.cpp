@@ -572,6 +572,12 @@ int RunCompare(const CompareArgs& args) {
   // Only the methods asked for, in this order (the bound's tube indexes them).
   methods.erase(std::remove_if(methods.begin(), methods.end(), [&](const GuidanceMethod& m) { return !runs(m.name); }),
                 methods.end());
+  ComparisonOptions comparison;
+  comparison.progress = TerminalProgress();
+  comparison.walks = args.walks;
+  comparison.seed = args.seed;
+  comparison.prediction_horizon_s = planning.horizon_s;
+  comparison.prediction_dt_s = planning.dt_plan_s;
   OfflineOptions offline = OfflineOptions{}.WithCostOf(planning);
   offline.Validate("offline options");
   if (runs("offline") && !anchored) {
@@ -596,25 +602,21 @@ int RunCompare(const CompareArgs& args) {
       if (every_walk || methods[m].name == args.bound_tube) tube_walks.push_back(m + 1);
     }
     const BoundStarts starts = args.bound_starts == "every" ? BoundStarts::kEvery : BoundStarts::kBest;
-    bound.make_after = [&store, exact = exact_method, offline, walls, tube_walks, deviation, starts](
+    // Every start's plan is judged by its walk, played back as the comparison plays it.
+    const BoundPlayback playback{&motion, &field, GuidedSimulationOptions(comparison)};
+    bound.make_after = [&store, exact = exact_method, offline, walls, tube_walks, deviation, starts, playback](
                            const Scenario& scenario, const std::vector<Trajectory>& earlier) {
       std::vector<Trajectory> used;
       for (std::size_t i : tube_walks) used.push_back(earlier.at(i));
       return std::unique_ptr<Planner>(std::make_unique<OwningPlanner>(
           store.MakePrivateGradientSource(exact), [&](const FieldSource& s) {
             return std::make_unique<OfflinePlanner>(
-                s, OptimizeOfflineBound(s, scenario, used, offline, walls.get(), deviation, starts),
+                s, OptimizeOfflineBound(s, scenario, used, offline, walls.get(), deviation, starts, &playback),
                 kOfflineBoundTrackingGainPerS);
           }));
     };
     methods.push_back(std::move(bound));
   }
-  ComparisonOptions comparison;
-  comparison.progress = TerminalProgress();
-  comparison.walks = args.walks;
-  comparison.seed = args.seed;
-  comparison.prediction_horizon_s = planning.horizon_s;
-  comparison.prediction_dt_s = planning.dt_plan_s;
   // The paper's Scene 1 and Scene 2 start where the reference scene lets them.
   comparison.paper_scenes = IsWalkable(scene, field.GetRaycaster(), kScene1Start.x_m, kScene1Start.y_m) &&
                             IsWalkable(scene, field.GetRaycaster(), kScene2Start.x_m, kScene2Start.y_m);

@@ -134,7 +134,8 @@ struct CompareArgs {
   // online methods at each time) or one method's name (e.g. "greedy").
   std::string bound_tube = "all";
   // Where the bound's solve starts: "best" (the best-scored walk or zero) or
-  // "every" (from each of them, keeping the lowest J).
+  // "every" (from each of them, keeping the walk of least mean Φ played
+  // back; priced, the least J).
   std::string bound_starts = "best";
   // The guided methods run (each once; the unguided walk always runs):
   // "offline" is the bound, which needs an online method's walk, or with

@@ -276,7 +276,8 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"all", "greedy", "planned-ceres", "planned-sampling", "none"}));
   compare->add_option("--bound-starts", compare_args.bound_starts,
                       "where the offline bound's solve starts: best (the best-scored of zero and the walks) or "
-                      "every (from each of them, keeping the lowest cost; one solve per walk more)")
+                      "every (from each of them, keeping the walk of least mean phi played back, or with "
+                      "--bound-tube none the least cost; one solve per walk more)")
       ->capture_default_str()
       ->check(CLI::IsMember({"best", "every"}));
   compare->add_option("--methods", compare_args.methods,

@@ -14,6 +14,7 @@
 #include "guidefield/planners/motion.h"
 #include "guidefield/raycast/raycaster.h"
 #include "guidefield/sources/direct_field.h"
+#include "guidefield/scenes/bathhouse.h"
 #include "scene_fixtures.h"
 #include "test_fields.h"
 
@@ -654,20 +655,52 @@ TEST(OfflineBound, PricedHasNoTubeAndPaysTheDeviationWeight) {
   EXPECT_LT(worst_deviation(priced), 1e-3);
 }
 
+// Φ = 1 − Σ depth·exp(−((y − centre)/width)²): wells across a walk along x
+// (a negative depth is a ridge).
+struct Well {
+  double centre_m, width_m, depth;
+};
+FormulaField Wells(std::vector<Well> wells) {
+  return FormulaField(
+      "wells",
+      [wells](const Pose& p) {
+        double phi = 1.0;
+        for (const Well& w : wells) {
+          const double z = (p.y_m - w.centre_m) / w.width_m;
+          phi -= w.depth * std::exp(-z * z);
+        }
+        return phi;
+      },
+      [wells](const Pose& p) {
+        PoseGradient g{};
+        for (const Well& w : wells) {
+          const double z = (p.y_m - w.centre_m) / w.width_m;
+          g.d_dy += w.depth * std::exp(-z * z) * 2.0 * z / w.width_m;
+        }
+        return g;
+      });
+}
+
 // Two wells across a walk along y = 0, on a plateau Φ = 1: a shallow one
 // 5 cm north (depth 0.02, width 3 cm) and a deep one 0.3 m south (depth 0.5,
 // width 5 cm).
-FormulaField TwoWells() {
-  auto well = [](double y, double centre, double width, double depth) {
-    const double z = (y - centre) / width;
-    return std::pair<double, double>{depth * std::exp(-z * z), depth * std::exp(-z * z) * 2.0 * z / width};
-  };
-  return FormulaField(
-      "two-wells",
-      [well](const Pose& p) { return 1.0 - well(p.y_m, 0.05, 0.03, 0.02).first - well(p.y_m, -0.3, 0.05, 0.5).first; },
-      [well](const Pose& p) {
-        return PoseGradient{0.0, well(p.y_m, 0.05, 0.03, 0.02).second + well(p.y_m, -0.3, 0.05, 0.5).second, 0.0};
-      });
+FormulaField TwoWells() { return Wells({{0.05, 0.03, 0.02}, {-0.3, 0.05, 0.5}}); }
+
+// The bound's starts, made by hand: zero, then each guided walk's applied
+// corrections (output − input; walks[0] is the unguided one) resampled to
+// `knots` knots `dt_s` apart.
+std::vector<std::vector<Velocity>> StartsOf(const std::vector<Trajectory>& walks, double dt_s, int knots) {
+  std::vector<std::vector<Velocity>> starts = {std::vector<Velocity>(static_cast<std::size_t>(knots))};
+  for (std::size_t w = 1; w < walks.size(); ++w) {
+    std::vector<double> times;
+    std::vector<Velocity> applied;
+    for (const TrajectoryRow& r : walks[w].rows) {
+      times.push_back(r.t_s);
+      applied.push_back({r.output.vx_mps - r.input.vx_mps, r.output.vy_mps - r.input.vy_mps, 0.0});
+    }
+    starts.push_back(ResampleCorrections(times, applied, dt_s, knots));
+  }
+  return starts;
 }
 
 // Started from every walk, the bound keeps the plan of least J among the
@@ -697,17 +730,8 @@ TEST(OfflineBound, EveryStartKeepsTheLeastCostOfTheSolvesFromEachStart) {
   // zero, then each guided walk's corrections resampled to the knots.
   const OfflineOptions bound = every.options;
   ASSERT_NEAR(bound.dt_knot_s, kOfflineBoundKnotS, 1e-12);
-  const int n = static_cast<int>(every.corrections.size());
-  std::vector<std::vector<Velocity>> starts = {std::vector<Velocity>(static_cast<std::size_t>(n))};
-  for (std::size_t w = 1; w < walks.size(); ++w) {
-    std::vector<double> times;
-    std::vector<Velocity> applied;
-    for (const TrajectoryRow& r : walks[w].rows) {
-      times.push_back(r.t_s);
-      applied.push_back({r.output.vx_mps - r.input.vx_mps, r.output.vy_mps - r.input.vy_mps, 0.0});
-    }
-    starts.push_back(ResampleCorrections(times, applied, bound.dt_knot_s, n));
-  }
+  const std::vector<std::vector<Velocity>> starts =
+      StartsOf(walks, bound.dt_knot_s, static_cast<int>(every.corrections.size()));
   std::vector<double> warm_cost, solved_cost;
   for (const std::vector<Velocity>& start : starts) {
     const OfflinePlan plan = OptimizeOffline(field, scenario, bound, start);
@@ -722,6 +746,93 @@ TEST(OfflineBound, EveryStartKeepsTheLeastCostOfTheSolvesFromEachStart) {
   EXPECT_DOUBLE_EQ(best.cost_after, solved_cost[1]);
   EXPECT_DOUBLE_EQ(every.cost_after, least);
   EXPECT_LT(every.cost_after, best.cost_after);
+}
+
+// What the view shows: `field`'s Φ for every texture (one camera).
+class FieldJudge final : public ViewJudge {
+ public:
+  explicit FieldJudge(const FieldSource& field) : field_(field) {}
+  ViewScore JudgeView(const Pose& pose, TextureSelection) const override {
+    const double phi = field_.Value(pose).phi;
+    return ViewScore{phi, 0, phi};
+  }
+
+ private:
+  const FieldSource& field_;
+};
+
+// Played back, the bound from every start keeps the walk of least mean Φ as
+// the judge sees it, within the tube of the walks, which need not be the
+// plan of least J. The field it plans on has a deep well 0.3 m south,
+// behind a ridge, that the judge does not see (as a surrogate's error
+// would be): the solves that cross the ridge have the least J and the worst
+// walks. The walk along x = 2.5 … 3.5,
+// y = 3 crosses open floor of the bathhouse (checked).
+TEST(OfflineBound, EveryStartPlayedBackKeepsTheWalkOfLeastMeanPhi) {
+  const Scene scene = MakeBathhouse();
+  const Raycaster raycaster(scene.GetMesh());
+  const MotionModel motion(scene, raycaster);
+  for (double x = 2.4; x <= 3.61; x += 0.1) {
+    for (double y = 2.5; y <= 3.51; y += 0.1) ASSERT_TRUE(motion.IsWalkable(x, y)) << x << ", " << y;
+  }
+  const double y0 = 3.0;
+  const FormulaField planned = Wells({{y0 + 0.05, 0.03, 0.02}, {y0 - 0.3, 0.08, 0.5}, {y0 - 0.04, 0.025, -0.05}});
+  const FormulaField seen = Wells({{y0 + 0.05, 0.03, 0.02}, {y0 - 0.04, 0.025, -0.05}});
+  const FieldJudge judge(seen);
+  const ConstantInput scenario({2.5, y0, 0.0}, {0.5, 0.0, 0.0}, 2.0);
+  const OfflineOptions options;
+  const std::size_t knots = MakeOfflineProblem(scenario, options).input.size();
+  std::vector<Velocity> none(knots), north(knots), south(knots);
+  for (std::size_t k = 0; k < knots; ++k) {
+    north[k].vy_mps = k < 5 ? 0.1 : 0.0;    // to +0.05 m by 0.5 s
+    south[k].vy_mps = k < 15 ? -0.2 : 0.0;  // over the ridge to the deep well, −0.3 m, by 1.5 s
+  }
+  BoundPlayback playback{&motion, &judge, SimulationOptions{}};
+  NoGuidance unguided_planner(planned);
+  SimulationOptions unguided_options = playback.simulation;
+  unguided_options.texture = TextureSelection::kNearest;
+  const Trajectory unguided = Simulate(scenario, unguided_planner, motion, judge, unguided_options);
+  const std::vector<Trajectory> walks = {unguided, Integrated(scenario, north), Integrated(scenario, south)};
+  auto played_back_phi = [&](const OfflinePlan& plan) {
+    OfflinePlanner planner(planned, plan, kOfflineBoundTrackingGainPerS);
+    return CompareWalks(Simulate(scenario, planner, motion, judge, playback.simulation), unguided).mean_phi;
+  };
+
+  // The reference: each start solved (the bound's options) and played back.
+  const OfflinePlan best = OptimizeOfflineBound(planned, scenario, walks, options);
+  const OfflineOptions bound = best.options;
+  const std::vector<std::vector<Velocity>> starts =
+      StartsOf(walks, bound.dt_knot_s, static_cast<int>(best.corrections.size()));
+  std::vector<double> cost, phi;
+  for (const std::vector<Velocity>& start : starts) {
+    const OfflinePlan plan = OptimizeOffline(planned, scenario, bound, start, best.problem.deviation_limit_m);
+    cost.push_back(plan.cost_after);
+    phi.push_back(played_back_phi(plan));
+  }
+  const auto least_cost = std::min_element(cost.begin(), cost.end()) - cost.begin();
+  const auto least_phi = std::min_element(phi.begin(), phi.end()) - phi.begin();
+  // The premise: the plan of least J is not the walk of least mean Φ.
+  ASSERT_NE(least_cost, least_phi);
+
+  const OfflinePlan by_cost =
+      OptimizeOfflineBound(planned, scenario, walks, options, nullptr, BoundDeviation::kTube, BoundStarts::kEvery);
+  const OfflinePlan by_phi = OptimizeOfflineBound(planned, scenario, walks, options, nullptr, BoundDeviation::kTube,
+                                                  BoundStarts::kEvery, &playback);
+  EXPECT_DOUBLE_EQ(by_cost.cost_after, cost[static_cast<std::size_t>(least_cost)]);
+  EXPECT_DOUBLE_EQ(played_back_phi(by_phi), phi[static_cast<std::size_t>(least_phi)]);
+  EXPECT_LT(played_back_phi(by_phi), played_back_phi(best));
+  EXPECT_LT(played_back_phi(by_phi), played_back_phi(by_cost));
+  // Priced, the playback is not used: the price decides.
+  const OfflinePlan priced = OptimizeOfflineBound(planned, scenario, walks, options, nullptr,
+                                                  BoundDeviation::kPriced, BoundStarts::kEvery, &playback);
+  const OfflinePlan priced_by_cost =
+      OptimizeOfflineBound(planned, scenario, walks, options, nullptr, BoundDeviation::kPriced, BoundStarts::kEvery);
+  EXPECT_DOUBLE_EQ(priced.cost_after, priced_by_cost.cost_after);
+  // A playback without a judge is refused.
+  BoundPlayback blind{&motion, nullptr, SimulationOptions{}};
+  EXPECT_THROW(OptimizeOfflineBound(planned, scenario, walks, options, nullptr, BoundDeviation::kTube,
+                                    BoundStarts::kEvery, &blind),
+               InputError);
 }
 
 // Φ = 1 − a·y: every metre north is worth a·dt of J per knot. A squared price

@@ -80,16 +80,21 @@ WalkComparison MeanOf(const std::vector<WalkComparison>& runs, const std::vector
 
 }  // namespace
 
+SimulationOptions GuidedSimulationOptions(const ComparisonOptions& options) {
+  SimulationOptions guided;
+  guided.dt_s = options.dt_s;
+  guided.texture = TextureSelection::kBest;
+  return guided;
+}
+
 ComparisonResult RunComparison(const std::vector<GuidanceMethod>& methods, const FieldSource& values,
                                const MotionModel& motion, const ViewJudge& judge,
                                const ComparisonOptions& options) {
   if (options.walks < 1) throw InputError("comparison: walks must be at least 1 (got " + std::to_string(options.walks) + ")");
   ComparisonResult result;
-  SimulationOptions unguided_options;
-  unguided_options.dt_s = options.dt_s;
+  const SimulationOptions guided_options = GuidedSimulationOptions(options);
+  SimulationOptions unguided_options = guided_options;
   unguided_options.texture = TextureSelection::kNearest;
-  SimulationOptions guided_options = unguided_options;
-  guided_options.texture = TextureSelection::kBest;
   // The paper's two scenes, one method at a time (timings undisturbed).
   std::vector<std::pair<std::string, std::shared_ptr<Scenario>>> paper;
   if (options.paper_scenes) paper = {{"scene1", MakeScene1Scenario()}, {"scene2", MakeScene2Scenario()}};

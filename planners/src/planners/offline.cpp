@@ -498,8 +498,12 @@ std::vector<Velocity> BestWarmStart(const FieldSource& field, const Scenario& sc
 
 OfflinePlan OptimizeOfflineBound(const FieldSource& field, const Scenario& scenario,
                                  const std::vector<Trajectory>& earlier, const OfflineOptions& options,
-                                 const ClearanceMap* walls, BoundDeviation deviation, BoundStarts starts) {
+                                 const ClearanceMap* walls, BoundDeviation deviation, BoundStarts starts,
+                                 const BoundPlayback* playback) {
   if (earlier.size() < 2) throw InputError("offline bound: needs the unguided walk and at least one guided walk");
+  if (starts == BoundStarts::kEvery && playback != nullptr && (playback->motion == nullptr || playback->judge == nullptr)) {
+    throw InputError("offline bound: the playback needs a motion model and a judge");
+  }
   // Deviation is limited by the tube (or, kPriced, priced at λ_dev). Φ is sampled at the knots
   // only, and between them the ray-cast Φ has kinks at the centimetre
   // scale (docs/method.md): knots kOfflineBoundKnotS apart (2.8 cm at
@@ -525,14 +529,23 @@ OfflinePlan OptimizeOfflineBound(const FieldSource& field, const Scenario& scena
     const std::vector<Velocity> warm = BestWarmStart(field, scenario, bound, guided);
     return OptimizeOffline(field, scenario, bound, warm, limits, walls);
   }
-  // Every start, judged on the problem the solves share (tube and walls
-  // included): what each solve minimises.
+  // Every start, judged by its walk's mean Φ played back (within the tube,
+  // mean Φ is what the bound is for), or else on the problem the solves
+  // share (tube and walls included): what each solve minimises. Priced,
+  // the price is the point: mean Φ alone would take the most deviation.
   const LookaheadProblem solved = SolvedProblem(scenario, bound, limits, walls);
+  const bool played_back = playback != nullptr && deviation == BoundDeviation::kTube;
+  const auto score = [&](const OfflinePlan& plan) {
+    if (!played_back) return PricedCost(field, bound, solved, plan.corrections);
+    OfflinePlanner planner(field, plan, kOfflineBoundTrackingGainPerS);
+    const Trajectory walk = Simulate(scenario, planner, *playback->motion, *playback->judge, playback->simulation);
+    return CompareWalks(walk, earlier.front()).mean_phi;
+  };
   std::optional<OfflinePlan> best;
   double best_cost = 0.0;
   for (const std::vector<Velocity>& warm : WarmStartCandidates(bound, knots, guided)) {
     OfflinePlan plan = OptimizeOffline(field, scenario, bound, warm, limits, walls);
-    const double cost = PricedCost(field, bound, solved, plan.corrections);
+    const double cost = score(plan);
     if (!best || cost < best_cost) {
       best_cost = cost;
       best = std::move(plan);

@@ -69,6 +69,11 @@ struct ComparisonResult {
   std::map<std::string, std::map<std::string, PredictionError>> prediction;
 };
 
+// How RunComparison simulates every guided walk: at options.dt_s, the view
+// of the best texture (TextureSelection::kBest); the unguided walk is the
+// same at the nearest camera's (kNearest).
+SimulationOptions GuidedSimulationOptions(const ComparisonOptions& options);
+
 ComparisonResult RunComparison(const std::vector<GuidanceMethod>& methods, const FieldSource& values,
                                const MotionModel& motion, const ViewJudge& judge,
                                const ComparisonOptions& options);

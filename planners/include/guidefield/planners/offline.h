@@ -233,19 +233,34 @@ inline constexpr double kOfflineBoundKnotS = 1.0 / 30.0;
 //
 // With BoundStarts::kEvery the local solve starts from every candidate
 // BestWarmStart weighs (zero, then each guided walk's corrections), not
-// only from the best of them, and the plan of lowest J on the problem
-// solved (the options' deviation price, tube and walls included) is kept,
-// the first on a tie. So its J is never above kBest's (kBest's start is
-// among them, and each solve is deterministic), at 1 + (walks) solves
-// instead of one. A solve that stalls in the basin its start lies in, as a
-// start scored best without the tube can, is then outvoted by one that
-// does not.
+// only from the best of them, at 1 + (walks) solves instead of one; each
+// solve is deterministic, so kBest's plan is among those made. Of them it
+// keeps, the first on a tie:
+// - without `playback`, or priced (BoundDeviation::kPriced: the price is
+//   the point, and mean Φ alone would take the most deviation), the plan of
+//   least J on the problem solved (the options' deviation price, tube and
+//   walls included): its J is never above kBest's;
+// - with `playback`, within the tube, the plan whose walk, played back as the comparison
+//   plays it (OfflinePlanner with kOfflineBoundTrackingGainPerS through
+//   gf::Simulate with playback's motion, judge and options), has the least
+//   mean Φ: so that walk's mean Φ is never above kBest's. Least J is not
+//   least mean Φ: J is summed on the open-loop rollout, through the wall
+//   barrier instead of the motion model's walls (docs/planning.md).
+// A solve that stalls in the basin its start lies in, as a start scored
+// best without the tube can, is then outvoted by one that does not.
+// `playback` is ignored with kBest; with it, its motion and judge must not
+// be null (InputError).
 enum class BoundDeviation { kTube, kPriced };
 enum class BoundStarts { kBest, kEvery };
+struct BoundPlayback {
+  const MotionModel* motion = nullptr;
+  const ViewJudge* judge = nullptr;
+  SimulationOptions simulation;
+};
 OfflinePlan OptimizeOfflineBound(const FieldSource& field, const Scenario& scenario,
                                  const std::vector<Trajectory>& earlier, const OfflineOptions& options,
                                  const ClearanceMap* walls = nullptr, BoundDeviation deviation = BoundDeviation::kTube,
-                                 BoundStarts starts = BoundStarts::kBest);
+                                 BoundStarts starts = BoundStarts::kBest, const BoundPlayback* playback = nullptr);
 
 // Throws InputError "scenario NAME: infeasible: the input's own walk ends at
 // (x, y), inside geometry or outside the walkable bounds" if the input alone
