@@ -503,11 +503,11 @@ int RunCompare(const CompareArgs& args) {
     throw InputError("--methods offline: the offline bound needs an online method's walk (greedy, planned-ceres or "
                      "planned-sampling)");
   }
-  if (args.plan_exact == "none" && args.bound_starts != "best") {
+  if (args.plan_exact == "none" && args.bound_starts != "every") {
     throw InputError("--bound-starts " + args.bound_starts +
                      ": the bound plans on the exact source: not with --plan-exact none");
   }
-  if (args.bound_starts != "best" && !runs("offline")) {
+  if (args.bound_starts != "every" && !runs("offline")) {
     throw InputError("--bound-starts " + args.bound_starts + ": the offline bound is not among --methods");
   }
   if (args.bound_tube != "all" && !runs("offline")) {

@@ -133,10 +133,10 @@ struct CompareArgs {
   // Whose deviation the offline bound may use: "all" (the furthest of the
   // online methods at each time) or one method's name (e.g. "greedy").
   std::string bound_tube = "all";
-  // Where the bound's solve starts: "best" (the best-scored walk or zero) or
-  // "every" (from each of them, keeping the walk of least mean Φ played
-  // back; priced, the least J).
-  std::string bound_starts = "best";
+  // Where the bound's solve starts: "every" (from zero and each walk,
+  // keeping the walk of least mean Φ played back; priced, the least J) or
+  // "best" (the best-scored of them only: one solve).
+  std::string bound_starts = "every";
   // The guided methods run (each once; the unguided walk always runs):
   // "offline" is the bound, which needs an online method's walk, or with
   // --plan-exact none the first version's optimum, which needs none.

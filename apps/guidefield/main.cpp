@@ -275,9 +275,9 @@ int main(int argc, char** argv) {
       ->capture_default_str()
       ->check(CLI::IsMember({"all", "greedy", "planned-ceres", "planned-sampling", "none"}));
   compare->add_option("--bound-starts", compare_args.bound_starts,
-                      "where the offline bound's solve starts: best (the best-scored of zero and the walks) or "
-                      "every (from each of them, keeping the walk of least mean phi played back, or with "
-                      "--bound-tube none the least cost; one solve per walk more)")
+                      "where the offline bound's solve starts: every (from zero and each walk, keeping the walk "
+                      "of least mean phi played back, or with --bound-tube none the least cost) or best (the "
+                      "best-scored of them only: one solve instead of one per walk)")
       ->capture_default_str()
       ->check(CLI::IsMember({"best", "every"}));
   compare->add_option("--methods", compare_args.methods,

@@ -665,8 +665,9 @@ TEST_F(Cli, CompareRefusesBadPlannerSettingsBeforeWork) {
                {"--methods greedy,offline --bound-tube planned-ceres",
                 "--bound-tube planned-ceres: planned-ceres is not among --methods"},
                {"--bound-starts some", "--bound-starts"},
-               {"--methods greedy --bound-starts every", "--bound-starts every: the offline bound is not among --methods"},
-               {"--plan-exact none --bound-starts every", "--bound-starts every: the bound plans on the exact source"}};
+               {"--methods greedy --bound-starts best",
+                "--bound-starts best: the offline bound is not among --methods"},
+               {"--plan-exact none --bound-starts best", "--bound-starts best: the bound plans on the exact source"}};
   for (const auto& c : cases) {
     SCOPED_TRACE(c.flags);
     const Result r = RunCli(dir, "compare --scene " + Quote(scene_path_) + " " + c.flags + " --out " + Quote(dir + "/cmp"));

@@ -501,7 +501,8 @@ OfflinePlan OptimizeOfflineBound(const FieldSource& field, const Scenario& scena
                                  const ClearanceMap* walls, BoundDeviation deviation, BoundStarts starts,
                                  const BoundPlayback* playback) {
   if (earlier.size() < 2) throw InputError("offline bound: needs the unguided walk and at least one guided walk");
-  if (starts == BoundStarts::kEvery && playback != nullptr && (playback->motion == nullptr || playback->judge == nullptr)) {
+  if (starts == BoundStarts::kEvery && playback != nullptr &&
+      (playback->motion == nullptr || playback->judge == nullptr)) {
     throw InputError("offline bound: the playback needs a motion model and a judge");
   }
   // Deviation is limited by the tube (or, kPriced, priced at λ_dev). Φ is sampled at the knots

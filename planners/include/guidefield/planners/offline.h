@@ -236,26 +236,28 @@ inline constexpr double kOfflineBoundKnotS = 1.0 / 30.0;
 // only from the best of them, at 1 + (walks) solves instead of one; each
 // solve is deterministic, so kBest's plan is among those made. Of them it
 // keeps, the first on a tie:
+// - within the tube, with `playback`: the plan whose walk, played back as
+//   the comparison plays it (OfflinePlanner with
+//   kOfflineBoundTrackingGainPerS through gf::Simulate with playback's
+//   motion, judge and options), has the least mean Φ, so that walk's mean Φ
+//   is never above kBest's. Least J is not least mean Φ: J is summed on the
+//   open-loop rollout, through the wall barrier instead of the motion
+//   model's walls (docs/planning.md).
 // - without `playback`, or priced (BoundDeviation::kPriced: the price is
-//   the point, and mean Φ alone would take the most deviation), the plan of
+//   the point, and mean Φ alone would take the most deviation): the plan of
 //   least J on the problem solved (the options' deviation price, tube and
-//   walls included): its J is never above kBest's;
-// - with `playback`, within the tube, the plan whose walk, played back as the comparison
-//   plays it (OfflinePlanner with kOfflineBoundTrackingGainPerS through
-//   gf::Simulate with playback's motion, judge and options), has the least
-//   mean Φ: so that walk's mean Φ is never above kBest's. Least J is not
-//   least mean Φ: J is summed on the open-loop rollout, through the wall
-//   barrier instead of the motion model's walls (docs/planning.md).
+//   walls included), so its J is never above kBest's.
 // A solve that stalls in the basin its start lies in, as a start scored
-// best without the tube can, is then outvoted by one that does not.
-// `playback` is ignored with kBest; with it, its motion and judge must not
-// be null (InputError).
+// best without the tube can, is then outvoted by one that does not. With
+// kEvery, a `playback` whose motion or judge is null is refused
+// (InputError); with kBest it is not used.
 enum class BoundDeviation { kTube, kPriced };
 enum class BoundStarts { kBest, kEvery };
+// How a comparison plays a bound's plan back (RunComparison's guided walks).
 struct BoundPlayback {
-  const MotionModel* motion = nullptr;
-  const ViewJudge* judge = nullptr;
-  SimulationOptions simulation;
+  const MotionModel* motion = nullptr;  // not owned; outlives the call
+  const ViewJudge* judge = nullptr;     // not owned; judges the played-back views
+  SimulationOptions simulation;         // e.g. GuidedSimulationOptions (comparison.h)
 };
 OfflinePlan OptimizeOfflineBound(const FieldSource& field, const Scenario& scenario,
                                  const std::vector<Trajectory>& earlier, const OfflineOptions& options,
