@@ -707,8 +707,9 @@ std::vector<std::vector<Velocity>> StartsOf(const std::vector<Trajectory>& walks
 // solves from each start, made here one by one. The walk into the shallow
 // well is the best-scored start (Φ 0.98 from 0.5 s on, against 0.99 at
 // −0.2 m from 1 s on, and 0.9988 for none), but a local solve's end depends
-// on where it starts: the solve from it ends above the one from zero, so
-// the best start alone is not the best plan.
+// on where it starts (Levenberg–Marquardt's trial steps reach the deep well
+// from all three): the solve from it ends above another start's, so the
+// best start alone is not the best plan.
 TEST(OfflineBound, EveryStartKeepsTheLeastCostOfTheSolvesFromEachStart) {
   const FormulaField field = TwoWells();
   const ConstantInput scenario({0.0, 0.0, 0.0}, {0.5, 0.0, 0.0}, 2.0);
