@@ -17,12 +17,14 @@
 #include "guidefield/core/error.h"
 #include "guidefield/experiments/write_comparison.h"
 #include "guidefield/experiments/write_experiment.h"
+#include "guidefield/experiments/write_lattice.h"
 #include "guidefield/field/field.h"
 #include "guidefield/field/slice.h"
 #include "guidefield/planners/clearance.h"
 #include "guidefield/planners/comparison.h"
 #include "guidefield/planners/experiment.h"
 #include "guidefield/planners/guidance.h"
+#include "guidefield/planners/lattice.h"
 #include "guidefield/planners/lookahead.h"
 #include "guidefield/planners/motion.h"
 #include "guidefield/planners/offline.h"
@@ -31,6 +33,7 @@
 #include "guidefield/raycast/walkable.h"
 #include "guidefield/scenes/bathhouse.h"
 #include "guidefield/scenes/truth.h"
+#include "guidefield/sources/direct_field.h"
 #include "guidefield/store/field_store.h"
 #include "guidefield/store/fingerprint.h"
 #include "guidefield/study/gradient_study.h"
@@ -678,6 +681,55 @@ int RunOptimize(const OptimizeArgs& args) {
   std::printf("mean phi: %.4f optimised, %.4f without guidance; mean deviation %.3f m\n", result.comparison.mean_phi,
               result.comparison.mean_phi_unguided, result.comparison.mean_deviation_m);
   std::cout << "wrote " << args.out_dir << "/trajectory.csv, phi_t.*, paths.png, views_*.png, comparison.json\n";
+  return 0;
+}
+
+int RunLattice(const LatticeArgs& args) {
+  const std::unique_ptr<Scenario> scenario = MakeScenario(args.scenario, args.start);
+  LatticeOptions options;
+  options.dt_knot_s = args.knot_s;
+  options.max_deviation_m = args.max_deviation_m;
+  options.max_heading_deviation_deg = args.max_heading_deg;
+  if (args.cap_mps != 0.0) options.max_correction_mps = args.cap_mps;
+  if (args.cap_dps != 0.0) options.max_correction_dps = args.cap_dps;
+  options.forbid_reversal = args.no_reversal;
+  options.Validate("--knot/--max-deviation/--max-heading/--cap-*");
+  for (double price : args.prices) {
+    if (price < 0.0) throw InputError("--prices: every price must be a number >= 0 (phi per metre)");
+  }
+  if (args.at_deviation_m && *args.at_deviation_m < 0.0) throw InputError("--at-deviation: must be >= 0 m");
+  const auto threads = LimitThreads(args.threads);
+  const SceneField loaded(args.scene_path);
+  const Scene& scene = loaded.scene;
+  RequireWalkableStart(scene, loaded.field.GetRaycaster(), *scenario, args.scenario, args.scene_path);
+  const MotionModel motion(scene, loaded.field.GetRaycaster());
+  OfflineOptions knots;
+  knots.dt_knot_s = args.knot_s;
+  ForFlag("--scenario", [&] { RequireReachableGoal(*scenario, motion, knots); });
+  options.progress = TerminalProgress();
+  const auto start = Clock::now();
+  const LatticeSearch search = ForFlag("--scenario", [&] { return LatticeSearch(loaded.field, *scenario, &motion, options); });
+  const double search_s = SecondsSince(start);
+  const DirectField values(loaded.field);
+  const std::vector<LatticePoint> points =
+      SweepLattice(search, args.prices, *scenario, values, motion, loaded.field, 1.0 / 90.0);
+  StagedFolder out(args.out_dir);
+  WriteLatticeFront(out.Dir(), search, points, {args.at_deviation_m, args.at_phi});
+  out.Commit();
+  std::printf("%s: %d knots, %zu states evaluated in %.1f s (spacing %.4f m, %.3f deg)%s\n", scenario->Name().c_str(),
+              search.Knots(), search.EvaluatedStates(), search_s, search.PositionSpacingM(), search.HeadingSpacingDeg(),
+              args.no_reversal ? ", reversal forbidden" : "");
+  std::printf("%10s %12s %12s %12s %12s %10s\n", "price", "lattice_phi", "lattice_dev", "walk_phi", "walk_dev",
+              "reversal");
+  for (const LatticePoint& p : points) {
+    if (!p.played) {
+      std::printf("%10.4f   infeasible\n", p.lattice.price);
+      continue;
+    }
+    std::printf("%10.4f %12.5f %12.4f %12.5f %12.4f %10.4f\n", p.lattice.price, p.lattice.mean_phi,
+                p.lattice.mean_deviation_m, p.walk.mean_phi, p.walk.mean_deviation_m, p.walk.reversal_fraction);
+  }
+  std::cout << "wrote " << args.out_dir << "/front.csv, front.{gp,svg,png}, summary.json\n";
   return 0;
 }
 

@@ -332,6 +332,31 @@ int main(int argc, char** argv) {
   optimize->add_option("--out", optimize_args.out_dir, "output folder")->required();
   optimize->add_option("--threads", optimize_args.threads, "worker threads (0 = all cores)")->check(CLI::Range(0, 1024));
 
+  gf::cli::LatticeArgs lattice_args;
+  CLI::App* lattice = app.add_subcommand(
+      "lattice", "the whole walk searched globally on a lattice of offsets, knowing the future input, over prices of deviation");
+  lattice->add_option("--scene", lattice_args.scene_path, "scene.json")->required();
+  lattice->add_option("--scenario", lattice_args.scenario, "scene1, scene2, or a CSV with columns t,vx,vy,omega")
+      ->capture_default_str();
+  lattice->add_option("--start", lattice_args.start, "start pose X,Y,THETA of a CSV scenario");
+  lattice->add_option("--knot", lattice_args.knot_s, "time between the lattice's layers, s")->capture_default_str();
+  lattice->add_option("--max-deviation", lattice_args.max_deviation_m, "the lattice's half-width per position axis, m")
+      ->capture_default_str();
+  lattice->add_option("--max-heading", lattice_args.max_heading_deg, "the lattice's half-width in heading, deg")
+      ->capture_default_str();
+  lattice->add_option("--cap-mps", lattice_args.cap_mps, "bound on each position component of the correction, m/s (default 0.2)");
+  lattice->add_option("--cap-dps", lattice_args.cap_dps, "bound on the rotation correction, deg/s (default 15)");
+  lattice->add_option("--prices", lattice_args.prices, "prices of mean deviation, phi per metre, comma-separated")
+      ->delimiter(',')
+      ->capture_default_str();
+  lattice->add_flag("--no-reversal", lattice_args.no_reversal,
+                    "forbid every state whose view is worse than the unguided view at the same knot");
+  lattice->add_option("--at-deviation", lattice_args.at_deviation_m,
+                      "also bound the mean phi reachable within this mean deviation, m");
+  lattice->add_option("--at-phi", lattice_args.at_phi, "also bound the mean deviation needed to reach this mean phi");
+  lattice->add_option("--out", lattice_args.out_dir, "output folder")->required();
+  lattice->add_option("--threads", lattice_args.threads, "worker threads (0 = all cores)")->check(CLI::Range(0, 1024));
+
   gf::cli::DemoArgs demo_args;
   CLI::App* demo = app.add_subcommand("demo", "make the reference scene and write pictures and a summary");
   demo->add_option("--out", demo_args.out_dir, "output folder");
@@ -370,6 +395,7 @@ int main(int argc, char** argv) {
       return gf::cli::RunCompare(compare_args);
     }
     if (*optimize) return gf::cli::RunOptimize(optimize_args);
+    if (*lattice) return gf::cli::RunLattice(lattice_args);
     if (*batch) {
       ApplyGuidanceOverrides(batch_flags, &batch_args);
       return gf::cli::RunBatch(batch_args);

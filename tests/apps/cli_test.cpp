@@ -64,7 +64,8 @@ TEST(CliHelp, EverySubcommandHasHelp) {
   const std::string dir = test::ScratchDir();
   const std::pair<const char*, const char*> commands[] = {
       {"scene", "--out"}, {"eval", "--pose"}, {"view", "--texture"}, {"slice", "--min-theta"}, {"demo", "--out"},
-      {"render", "--with-truth"}, {"truth", "--leave-one-out"}, {"rephoto", "--rescaled-photos"}};
+      {"render", "--with-truth"}, {"truth", "--leave-one-out"}, {"rephoto", "--rescaled-photos"},
+      {"lattice", "--no-reversal"}};
   for (const auto& [command, option] : commands) {
     SCOPED_TRACE(command);
     const Result r = RunCli(dir, std::string(command) + " --help");
@@ -674,6 +675,44 @@ TEST_F(Cli, CompareRefusesBadPlannerSettingsBeforeWork) {
     EXPECT_CLEAN_FAILURE(r);
     EXPECT_CONTAINS(r.err, c.names);
     EXPECT_FALSE(fs::exists(dir + "/cmp/summary.json"));
+  }
+}
+
+TEST_F(Cli, LatticeWritesItsFrontAndRefusesBadArgumentsBeforeWork) {
+  const std::string dir = test::ScratchDir();
+  // 0.4 s along +x from (3, 3): 2 knots of 0.2 s, one step (0.04 m, 3°)
+  // each way: 2 × 27 states.
+  const std::string csv = test::WriteFile(dir, "walk.csv", "t,vx,vy,omega\n0,0.5,0,0\n0.4,0,0,0\n");
+  const std::string base = "lattice --scene " + Quote(scene_path_) + " --scenario " + Quote(csv) + " --start 3,3,0";
+  const std::string small = " --max-deviation 0.04 --max-heading 3";
+  const Result r = RunCli(dir, base + " --knot 0.2" + small + " --prices 0,0.5,100 --at-deviation 0.01 --at-phi 0.5 --out " + Quote(dir + "/lat"));
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::vector<std::string> rows = Lines(test::ReadFile(dir + "/lat/front.csv"));
+  ASSERT_EQ(rows.size(), 1u + 3u);
+  EXPECT_EQ(rows[0].rfind("price_phi_per_m,lattice_mean_phi,lattice_mean_deviation_m,walk_mean_phi", 0), 0u);
+  const json summary = json::parse(test::ReadFile(dir + "/lat/summary.json"));
+  EXPECT_EQ(summary["lattice"]["knots"], 2);
+  EXPECT_EQ(summary["lattice"]["evaluated_states"], 54);
+  ASSERT_EQ(summary["front"].size(), 3u);
+  // At a price of 100 Φ per metre no step is worth it: the walk stays on its own path.
+  EXPECT_EQ(summary["front"][2]["lattice_mean_deviation_m"], 0.0);
+  EXPECT_TRUE(summary["deviation_budget"].contains("lower_bound_mean_phi"));
+  EXPECT_TRUE(summary["phi_target"].contains("lower_bound_deviation_m"));
+  const struct {
+    const char* flags;
+    const char* names;
+  } cases[] = {{"--knot 0 --max-deviation 0.04", "--knot/--max-deviation"},
+               {"--knot 0.2 --max-heading -1", "--knot/--max-deviation"},
+               {"--knot 0.2 --max-deviation 0.04 --prices 0,-1", "--prices"},
+               {"--knot 0.2 --max-deviation 0.04 --prices 0,inf", "'inf' is not a finite number"},
+               {"--knot 0.2 --max-deviation 0.04 --at-deviation -0.1", "--at-deviation"},
+               {"--knot 0.0001", "more than 600 knots"}};
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.flags);
+    const Result bad = RunCli(dir, base + " " + c.flags + " --out " + Quote(dir + "/bad"));
+    EXPECT_CLEAN_FAILURE(bad);
+    EXPECT_CONTAINS(bad.err, c.names);
+    EXPECT_FALSE(fs::exists(dir + "/bad/summary.json"));
   }
 }
 

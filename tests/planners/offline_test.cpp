@@ -46,21 +46,7 @@ FormulaField Tilted(double a) {
       [a](const Pose&) { return PoseGradient{0.0, -a, 0.0}; });
 }
 
-// A scripted input: `input` held for `duration_s` from `start`.
-class ConstantInput final : public Scenario {
- public:
-  ConstantInput(Pose start, Velocity input, double duration_s)
-      : start_(start), input_(input), duration_s_(duration_s) {}
-  std::string Name() const override { return "constant-input"; }
-  Pose Start() const override { return start_; }
-  double DurationS() const override { return duration_s_; }
-  Velocity Input(double, const Pose&) const override { return input_; }
-
- private:
-  Pose start_;
-  Velocity input_;
-  double duration_s_;
-};
+using test::ConstantInput;
 
 // Walks along y = 0.5 from x = 0.03 to x = 4.03 in 8 s, passing 0.5 m from
 // the bowl's centre, turning slowly (starting off x = 0 keeps the knots off

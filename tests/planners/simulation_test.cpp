@@ -16,25 +16,13 @@
 #include "guidefield/sources/sampling.h"
 #include "guidefield/store/fingerprint.h"
 #include "scene_fixtures.h"
+#include "test_fields.h"
 #include "test_util.h"
 
 namespace gf {
 namespace {
 
-// A constant input for `duration` seconds from `start`.
-class ConstantInput final : public Scenario {
- public:
-  ConstantInput(Pose start, Velocity v, double duration) : start_(start), v_(v), duration_(duration) {}
-  std::string Name() const override { return "constant"; }
-  Pose Start() const override { return start_; }
-  double DurationS() const override { return duration_; }
-  Velocity Input(double, const Pose&) const override { return v_; }
-
- private:
-  Pose start_;
-  Velocity v_;
-  double duration_;
-};
+using test::ConstantInput;
 
 struct Room {
   Scene scene = test::MakeBoxRoom(6, {test::Omni(1.0, 1.0, 1.5), test::Omni(3.0, 1.2, 1.5), test::Omni(1.2, 3.2, 1.5)},

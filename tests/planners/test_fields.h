@@ -2,14 +2,32 @@
 #pragma once
 
 #include <cmath>
+#include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
 
 #include "guidefield/planners/lookahead.h"
+#include "guidefield/planners/scenario.h"
 #include "guidefield/sources/direct_field.h"
 
 namespace gf::test {
+
+// A scripted input: `input` held for `duration_s` from `start`.
+class ConstantInput final : public Scenario {
+ public:
+  ConstantInput(Pose start, Velocity input, double duration_s)
+      : start_(start), input_(input), duration_s_(duration_s) {}
+  std::string Name() const override { return "constant-input"; }
+  Pose Start() const override { return start_; }
+  double DurationS() const override { return duration_s_; }
+  Velocity Input(double, const Pose&) const override { return input_; }
+
+ private:
+  Pose start_;
+  Velocity input_;
+  double duration_s_;
+};
 
 // Φ = 0.05 everywhere, zero gradient.
 inline FormulaField ConstantField() {

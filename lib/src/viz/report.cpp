@@ -103,7 +103,7 @@ void WriteLineChart(const std::string& directory, const std::string& name, const
   std::ostringstream plot;
   plot << "plot ";
   for (std::size_t k = 0; k < series.size(); ++k) {
-    plot << (k ? ", " : "") << "'" << csv_name << "' using 1:" << series[k].column << " every ::1 with lines lw 2 title '"
+    plot << (k ? ", " : "") << "'" << csv_name << "' using " << series[k].x_column << ":" << series[k].column << " every ::1 with lines lw 2 title '"
          << series[k].title << "'";
   }
   // noenhanced: titles are shown as written (gnuplot would make "_t" a subscript).

@@ -34,11 +34,13 @@ void WriteSliceWithPathsPng(const std::string& path, const FieldSlice& slice, co
                             const std::string& title, const std::vector<PathOverlay>& paths);
 
 // A line chart drawn by gnuplot from `directory`/`csv_name` (kept for
-// re-plotting): x from column 1, one line per named column (1-based index).
+// re-plotting): one line per series, y from its column and x from its
+// x_column (1-based indices; x from column 1 unless told).
 // Writes `name`.gp, and `name`.svg and `name`.png if gnuplot is present.
 struct ChartSeries {
   int column;
   std::string title;
+  int x_column = 1;
 };
 void WriteLineChart(const std::string& directory, const std::string& name, const std::string& csv_name,
                     const std::string& title, const std::string& xlabel, const std::string& ylabel,

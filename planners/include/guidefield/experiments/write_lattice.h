@@ -1,0 +1,35 @@
+// guidefield — the files and chart of a lattice search's front of prices
+// (planners/lattice.h runs it).
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "guidefield/planners/lattice.h"
+
+namespace gf {
+
+// What a front is asked about: the lower bounds at a deviation budget and
+// at a mean Φ (LatticeLowerBoundPhi, LatticeLowerBoundDeviation).
+struct LatticeQuestions {
+  std::optional<double> at_deviation_m;
+  std::optional<double> at_mean_phi;
+};
+
+// Writes into `directory`: front.csv (one row per price: price_phi_per_m,
+// lattice_mean_phi, lattice_mean_deviation_m, walk_mean_phi,
+// walk_mean_deviation_m, walk_reversal_fraction, feasible), front.gp with
+// front.svg/png (mean Φ against mean deviation, the lattice's and the
+// played-back walks'; not drawn if no price found a path), and summary.json:
+// the lattice (knots, spacings,
+// steps, evaluated_states, forbid_reversal), unguided_mean_phi (its knots
+// 1 … N), the front (each path's furthest offset per position axis and in
+// heading too: at the half-widths they bind), and for each question asked lower_bound_mean_phi
+// (with at_deviation_m and best_walk_within: the least played-back mean Φ
+// among the walks within that deviation, if any) or lower_bound_deviation_m
+// (with at_mean_phi).
+void WriteLatticeFront(const std::string& directory, const LatticeSearch& search,
+                       const std::vector<LatticePoint>& points, const LatticeQuestions& questions);
+
+}  // namespace gf
