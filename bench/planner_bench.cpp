@@ -135,6 +135,27 @@ void BM_Step_PlannedSamplingAnchored(benchmark::State& state) {
   StepAlongWalks(state, planner);
 }
 
+// The same at 300 °/m, the default before issue 14's fifth session, side by
+// side with the default now (200 °/m): heading three halves as cheap.
+gf::LookaheadOptions OldHeadingPrice(gf::LookaheadSolver solver) {
+  gf::LookaheadOptions options;
+  options.solver = solver;
+  options.degrees_per_metre = 300.0;
+  return options;
+}
+
+void BM_Step_PlannedCeresAnchored300(benchmark::State& state) {
+  gf::LookaheadPlanner planner(*Get().global, Get().analytic.get(), Get().walls.get(),
+                               OldHeadingPrice(gf::LookaheadSolver::kCeres));
+  StepAlongWalks(state, planner);
+}
+
+void BM_Step_PlannedSamplingAnchored300(benchmark::State& state) {
+  gf::LookaheadPlanner planner(*Get().global, Get().analytic.get(), Get().walls.get(),
+                               OldHeadingPrice(gf::LookaheadSolver::kSampling));
+  StepAlongWalks(state, planner);
+}
+
 // The linear deviation price (compare --deviation-price linear --lambda-dev
 // 0.12): the same step plus one pass over the knots for the weights.
 gf::LookaheadOptions LinearPrice(gf::LookaheadSolver solver) {
@@ -165,6 +186,8 @@ BENCHMARK(BM_Step_PlannedCeres)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Step_PlannedSampling)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Step_PlannedCeresAnchored)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Step_PlannedSamplingAnchored)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Step_PlannedCeresAnchored300)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Step_PlannedSamplingAnchored300)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Step_PlannedCeresAnchoredLinear)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Step_PlannedSamplingAnchoredLinear)->Unit(benchmark::kMicrosecond);
 BENCHMARK_MAIN();

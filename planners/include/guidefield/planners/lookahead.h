@@ -28,10 +28,11 @@
 //
 // Units. |·|² over (x, y, θ) counts θ in metres through degrees_per_metre:
 // |(a, b, c)|² = a² + b² + (c / degrees_per_metre)², so with the default
-// 300 °/m, 1 m of deviation weighs as much as 300° and 1 m/s of correction as
-// much as 300 °/s (heading is cheaper than in the cache's metric, 100 °/m,
-// because the deviation a visitor feels is mostly where they stand; see
-// docs/planning.md). The Φ term is per second (Φ·dt); the other terms are
+// 200 °/m, 1 m of deviation weighs as much as 200° and 1 m/s of correction as
+// much as 200 °/s (heading is cheaper than in the cache's metric, 100 °/m,
+// because the deviation a visitor feels is mostly where they stand; dearer
+// than the 300 °/m of the first defaults, because turning the view cheaply
+// lowered Φ but not the true views' error; see docs/planning.md). The Φ term is per second (Φ·dt); the other terms are
 // per knot.
 //
 // Only u_0 is applied; the next Step re-plans, warm-started from the last
@@ -146,7 +147,7 @@ struct LookaheadOptions {
   // Guidance exists to lower Φ; this term keeps it from trading a worse view
   // now for a better one later. 0 turns it off (no own-path evaluations).
   double lambda_reversal = 10.0;
-  double degrees_per_metre = 300.0;  // how |·|² counts heading (see Units above)
+  double degrees_per_metre = 200.0;  // how |·|² counts heading (see Units above)
   // Bounds on the correction: by default the perceptual limits greedy
   // guidance is capped at (planner.h). Before issue 12 they were 0.5 m/s
   // and 30 °/s; docs/planning.md's first tables were measured so.
