@@ -690,8 +690,8 @@ int RunLattice(const LatticeArgs& args) {
   options.dt_knot_s = args.knot_s;
   options.max_deviation_m = args.max_deviation_m;
   options.max_heading_deviation_deg = args.max_heading_deg;
-  if (args.cap_mps != 0.0) options.max_correction_mps = args.cap_mps;
-  if (args.cap_dps != 0.0) options.max_correction_dps = args.cap_dps;
+  if (args.cap_mps) options.max_correction_mps = *args.cap_mps;
+  if (args.cap_dps) options.max_correction_dps = *args.cap_dps;
   options.forbid_reversal = args.no_reversal;
   options.Validate("--knot/--max-deviation/--max-heading/--cap-*");
   for (double price : args.prices) {

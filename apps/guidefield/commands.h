@@ -168,7 +168,7 @@ struct LatticeArgs {
   double knot_s = 0.1;
   double max_deviation_m = 0.2;
   double max_heading_deg = 30.0;
-  double cap_mps = 0.0, cap_dps = 0.0;  // 0: the perceptual caps
+  std::optional<double> cap_mps, cap_dps;  // unset: the perceptual caps
   std::vector<double> prices = {0.0, 0.02, 0.04, 0.06, 0.08, 0.1, 0.12, 0.15, 0.2, 0.25, 0.3, 0.4, 0.5, 0.7, 1.0};
   bool no_reversal = false;
   std::optional<double> at_deviation_m, at_phi;

@@ -706,6 +706,7 @@ TEST_F(Cli, LatticeWritesItsFrontAndRefusesBadArgumentsBeforeWork) {
                {"--knot 0.2 --max-deviation 0.04 --prices 0,-1", "--prices"},
                {"--knot 0.2 --max-deviation 0.04 --prices 0,inf", "'inf' is not a finite number"},
                {"--knot 0.2 --max-deviation 0.04 --at-deviation -0.1", "--at-deviation"},
+               {"--knot 0.2 --max-deviation 0.04 --cap-mps 0", "--knot/--max-deviation/--max-heading/--cap-*"},
                {"--knot 0.0001", "more than 600 knots"}};
   for (const auto& c : cases) {
     SCOPED_TRACE(c.flags);

@@ -198,12 +198,13 @@ TEST(Lattice, LowerBoundsHoldForEveryPathAndAreTightOnTheFront) {
     }
     EXPECT_LE(LatticeLowerBoundPhi(front, budget), least + 1e-12);
   }
-  for (double target : {0.03, 0.04, 0.05, 0.06}) {
+  for (double target : {0.04, 0.045, 0.05, 0.06}) {
     SCOPED_TRACE(target);
     double least = kInf;
     for (const Enumerated& p : paths) {
       if (p.mean_phi <= target) least = std::min(least, p.mean_deviation_m);
     }
+    ASSERT_LT(least, kInf);  // some path reaches the target
     EXPECT_LE(LatticeLowerBoundDeviation(front, target), least + 1e-12);
   }
   // At a front walk's own deviation the bound is that walk's Φ, which some
@@ -275,8 +276,9 @@ TEST(Lattice, RefusesBadOptionsAndTooManyStates) {
   bad = OneStepLattice();
   bad.max_deviation_m = std::nan("");
   EXPECT_THROW(LatticeSearch(judge, scenario, nullptr, bad), InputError);
-  // 4 s at 0.1 s with 100 m of lattice each way: Σ (2k + 1)^3 over 40 knots
-  // is 5,649,840 states, above kMaxLatticeStates.
+  // 4 s at 0.1 s with 100 m and 180° of lattice each way: the steps are
+  // held to the 40 knots, and 40 × 81² × 81 = 21,257,640 states are still
+  // above kMaxLatticeStates (without the hold, 5000 steps would not fit an int's box).
   LatticeOptions huge = OneStepLattice();
   huge.max_deviation_m = 100.0;
   huge.max_heading_deviation_deg = 180.0;

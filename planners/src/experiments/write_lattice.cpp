@@ -70,6 +70,13 @@ void WriteLatticeFront(const std::string& directory, const LatticeSearch& search
   summary["unguided_mean_phi"] = unguided;
   summary["front"] = front;
   const bool any_feasible = std::any_of(walks.begin(), walks.end(), [](const LatticeWalk& w) { return w.feasible; });
+  // A question asked of a lattice with no path is answered as such.
+  if (questions.at_deviation_m && !any_feasible) {
+    summary["deviation_budget"] = {{"at_deviation_m", *questions.at_deviation_m}, {"infeasible", true}};
+  }
+  if (questions.at_mean_phi && !any_feasible) {
+    summary["phi_target"] = {{"at_mean_phi", *questions.at_mean_phi}, {"infeasible", true}};
+  }
   if (questions.at_deviation_m && any_feasible) {
     const double d = *questions.at_deviation_m;
     nlohmann::ordered_json answer = {{"at_deviation_m", d}, {"lower_bound_mean_phi", LatticeLowerBoundPhi(walks, d)}};

@@ -20,8 +20,12 @@ namespace {
 constexpr double kForbidden = std::numeric_limits<double>::infinity();
 
 // The lattice's steps per axis: how many spacings fit in the half-width
-// (the small slack keeps an exact multiple, such as 0.2 m at 0.02 m, whole).
-int Steps(double half_width, double spacing) { return static_cast<int>(std::floor(half_width / spacing + 1e-9)); }
+// (the small slack keeps an exact multiple, such as 0.2 m at 0.02 m, whole),
+// and no more than the knots: an index moves by at most 1 per knot, so
+// steps beyond them are never reached (and a huge half-width is no int).
+int Steps(double half_width, double spacing, int knots) {
+  return static_cast<int>(std::min(std::floor(half_width / spacing + 1e-9), static_cast<double>(knots)));
+}
 
 // A lattice state by its indices.
 struct Offset {
@@ -58,9 +62,17 @@ LatticeSearch::LatticeSearch(const ViewJudge& judge, const Scenario& scenario, c
 
   spacing_m_ = options_.max_correction_mps * dt;
   spacing_deg_ = options_.max_correction_dps * dt;
-  position_steps_ = Steps(options_.max_deviation_m, spacing_m_);
-  heading_steps_ = Steps(options_.max_heading_deviation_deg, spacing_deg_);
+  position_steps_ = Steps(options_.max_deviation_m, spacing_m_, knots_);
+  heading_steps_ = Steps(options_.max_heading_deviation_deg, spacing_deg_, knots_);
   const int nxy = 2 * position_steps_ + 1, nl = 2 * heading_steps_ + 1;
+  // The tables hold every state of every knot's box: they are what memory
+  // and each price's pass cost, so they are what is limited.
+  const double held = static_cast<double>(knots_) * nxy * nxy * nl;
+  if (held > kMaxLatticeStates) {
+    throw InputError("lattice: scenario " + scenario_name_ + ": " + std::to_string(static_cast<long long>(held)) +
+                     " states, more than " + std::to_string(static_cast<long long>(kMaxLatticeStates)) +
+                     "; use a coarser knot spacing or narrower half-widths");
+  }
   const std::size_t per_knot = static_cast<std::size_t>(nxy) * nxy * nl;
 
   // The states reachable at each knot: every index at most k.
@@ -69,11 +81,6 @@ LatticeSearch::LatticeSearch(const ViewJudge& judge, const Scenario& scenario, c
   for (int k = 1; k <= knots_; ++k) {
     const double a = 2.0 * std::min(k, position_steps_) + 1.0, b = 2.0 * std::min(k, heading_steps_) + 1.0;
     reachable += a * a * b;
-  }
-  if (reachable > kMaxLatticeStates) {
-    throw InputError("lattice: scenario " + scenario_name_ + ": " + std::to_string(static_cast<long long>(reachable)) +
-                     " states, more than " + std::to_string(static_cast<long long>(kMaxLatticeStates)) +
-                     "; use a coarser knot spacing or narrower half-widths");
   }
   states.reserve(static_cast<std::size_t>(reachable));
   for (int k = 1; k <= knots_; ++k) {

@@ -28,7 +28,7 @@ struct LatticeQuestions {
 // heading too: at the half-widths they bind), and for each question asked lower_bound_mean_phi
 // (with at_deviation_m and best_walk_within: the least played-back mean Φ
 // among the walks within that deviation, if any) or lower_bound_deviation_m
-// (with at_mean_phi).
+// (with at_mean_phi); either is "infeasible": true where no price found a path.
 void WriteLatticeFront(const std::string& directory, const LatticeSearch& search,
                        const std::vector<LatticePoint>& points, const LatticeQuestions& questions);
 

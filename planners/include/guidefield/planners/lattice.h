@@ -5,14 +5,16 @@
 // The offline bound (offline.h) is a local solve: started from a few walks,
 // it finds the best of the basins they lie in. This search looks at every
 // path of a lattice instead, so that "no planner does better than this" can
-// be measured rather than argued. The problem is the offline bound's: the
-// input sampled at N = round(DurationS() / dt_knot) knots along the input's
+// be measured rather than argued. The problem is the offline bound's
+// (OptimizeOfflineBound: no end condition): the input sampled at
+// N = max(1, round(DurationS() / dt_knot)) knots along the input's
 // own rollout (MakeOfflineProblem), corrections bounded per component to
 // ±max_correction_mps and ±max_correction_dps, so the pose at knot k is
 //   s_k = s_k^input + e_k,   e_k = dt·Σ_{j<k} u_j.
 // e_k is restricted to the lattice h·(i, j) in position and h_θ·l in heading,
 // h = max_correction_mps·dt and h_θ = max_correction_dps·dt, |i|, |j| ≤
-// max_deviation_m / h and |l| ≤ max_heading_deviation_deg / h_θ, and each
+// P = min(max_deviation_m / h, N) and |l| ≤ H = min(max_heading_deviation_deg
+// / h_θ, N) (an index moves by at most 1 per knot), and each
 // knot moves each index by −1, 0 or +1 (27 moves): exactly the corrections
 // 0 and ±bound per component, so every lattice path is a plan the offline
 // bound could make. At a price μ (Φ per metre) the search returns the path
@@ -38,8 +40,9 @@
 // in gf::Simulate) each path is a walk judged at every step like any other.
 //
 // Cost: Φ is evaluated once per reachable, standing state (at knot k the
-// indices are at most k), in parallel; each price is then a pass of
-// 27 × states, without any further evaluation.
+// indices are at most k), in parallel; each price is then a pass of 27
+// moves over the N·(2P + 1)²·(2H + 1) states the tables hold, without any
+// further evaluation.
 #pragma once
 
 #include <cstddef>
@@ -55,8 +58,9 @@
 
 namespace gf {
 
-// The most states a lattice may evaluate (each is one view judged): 4e6
-// views of 160 × 120 take about half an hour on two cores.
+// The most states a lattice may hold, N·(2P + 1)²·(2H + 1) (its tables are
+// that large, and each reachable state is one view judged: 4e6 views of
+// 160 × 120 take about an hour on two cores).
 inline constexpr double kMaxLatticeStates = 4e6;
 
 struct LatticeOptions {
@@ -90,7 +94,7 @@ class LatticeSearch {
   // `judge` (thread-safe; it must outlive the constructor only). `motion`
   // (may be null: nothing is forbidden for standing) gives the walls and
   // bounds. Throws InputError for invalid options, what MakeOfflineProblem
-  // rejects, or more than kMaxLatticeStates states.
+  // rejects, or a lattice of more than kMaxLatticeStates states.
   LatticeSearch(const ViewJudge& judge, const Scenario& scenario, const MotionModel* motion,
                 const LatticeOptions& options);
 
@@ -145,8 +149,9 @@ struct LatticePoint {
 
 // Solve at every price of `prices` and play each path back through `motion`
 // with `judge` at steps of dt_s; `values` answers the planner's Φ (as the
-// offline bound's exact source). Prices are solved and played in parallel;
-// the result, in the order of `prices`, is the same for any thread count.
+// offline bound's exact source). Prices are solved in turn and played back
+// in parallel; the result, in the order of `prices`, is the same for any
+// thread count.
 // Throws InputError for no prices, a price Solve rejects, or dt_s not in
 // (0, 1].
 std::vector<LatticePoint> SweepLattice(const LatticeSearch& search, const std::vector<double>& prices,
