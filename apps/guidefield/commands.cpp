@@ -698,6 +698,7 @@ int RunLattice(const LatticeArgs& args) {
     if (price < 0.0) throw InputError("--prices: every price must be a number >= 0 (phi per metre)");
   }
   if (args.at_deviation_m && *args.at_deviation_m < 0.0) throw InputError("--at-deviation: must be >= 0 m");
+  RequireWritable(args.out_dir + "/summary.json", "--out");  // before minutes of views
   const auto threads = LimitThreads(args.threads);
   const SceneField loaded(args.scene_path);
   const Scene& scene = loaded.scene;

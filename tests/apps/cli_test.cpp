@@ -715,6 +715,11 @@ TEST_F(Cli, LatticeWritesItsFrontAndRefusesBadArgumentsBeforeWork) {
     EXPECT_CONTAINS(bad.err, c.names);
     EXPECT_FALSE(fs::exists(dir + "/bad/summary.json"));
   }
+  // An --out that cannot be written is refused before the search: inside a file.
+  const Result unwritable = RunCli(dir, base + " --knot 0.2" + small + " --out " + Quote(csv + "/lat"));
+  EXPECT_CLEAN_FAILURE(unwritable);
+  EXPECT_CONTAINS(unwritable.err, "--out");
+  EXPECT_EQ(unwritable.err.find("lattice states"), std::string::npos);
 }
 
 TEST_F(Cli, OptimizeRefusesAGoalInsideAWall) {
