@@ -730,7 +730,7 @@ int RunLattice(const LatticeArgs& args) {
     std::printf("%10.4f %12.5f %12.4f %12.5f %12.4f %10.4f\n", p.lattice.price, p.lattice.mean_phi,
                 p.lattice.mean_deviation_m, p.walk.mean_phi, p.walk.mean_deviation_m, p.walk.reversal_fraction);
   }
-  std::cout << "wrote " << args.out_dir << "/front.csv, front.{gp,svg,png}, summary.json\n";
+  std::cout << "wrote " << args.out_dir << "/front.csv, front.{gp,svg,png}, phi_t.{csv,gp,svg,png}, walk_*.csv, summary.json\n";
   return 0;
 }
 

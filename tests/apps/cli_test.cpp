@@ -696,6 +696,15 @@ TEST_F(Cli, LatticeWritesItsFrontAndRefusesBadArgumentsBeforeWork) {
   ASSERT_EQ(summary["front"].size(), 3u);
   // At a price of 100 Φ per metre no step is worth it: the walk stays on its own path.
   EXPECT_EQ(summary["front"][2]["lattice_mean_deviation_m"], 0.0);
+  // Φ(t): 0.4 s at 1/90 s, both ends included; the unguided walk and one column per price.
+  const std::vector<std::string> phi_t = Lines(test::ReadFile(dir + "/lat/phi_t.csv"));
+  ASSERT_EQ(phi_t.size(), 1u + 37u);
+  EXPECT_EQ(phi_t[0], "t,unguided,price_0,price_0.5,price_100");
+  for (int n = 0; n < 3; ++n) {
+    const std::vector<std::string> walk = Lines(test::ReadFile(dir + "/lat/walk_" + std::to_string(n) + ".csv"));
+    ASSERT_EQ(walk.size(), 1u + 37u) << n;
+    EXPECT_EQ(walk[0].rfind("t,x,y,theta,", 0), 0u);
+  }
   EXPECT_TRUE(summary["deviation_budget"].contains("lower_bound_mean_phi"));
   EXPECT_TRUE(summary["phi_target"].contains("lower_bound_deviation_m"));
   const struct {

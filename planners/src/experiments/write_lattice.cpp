@@ -56,6 +56,44 @@ void WriteLatticeFront(const std::string& directory, const LatticeSearch& search
                    "mean deviation (m)", "mean Phi", {{2, "lattice (at the knots)", 3}, {4, "played back (every step)", 5}});
   }
 
+  // Φ(t) of every played-back walk beside the unguided one's, and each walk's
+  // rows, so that where a walk is worse than the unguided view can be seen.
+  const LatticePoint* first_played = nullptr;
+  for (const LatticePoint& p : points) {
+    if (p.played && first_played == nullptr) first_played = &p;
+  }
+  if (first_played != nullptr) {
+    std::ostringstream phi_t;
+    phi_t.precision(9);
+    phi_t << "t,unguided";
+    for (std::size_t n = 0; n < points.size(); ++n) {
+      if (points[n].played) phi_t << ",price_" << points[n].lattice.price;
+    }
+    phi_t << '\n';
+    const std::vector<TrajectoryRow>& own = first_played->unguided.rows;
+    for (std::size_t k = 0; k < own.size(); ++k) {
+      phi_t << own[k].t_s << ',' << own[k].phi;
+      for (const LatticePoint& p : points) {
+        if (p.played) phi_t << ',' << p.guided.rows[std::min(k, p.guided.rows.size() - 1)].phi;
+      }
+      phi_t << '\n';
+    }
+    WriteFileAtomically(directory + "/phi_t.csv", phi_t.str());
+    std::vector<ChartSeries> series = {{2, "unguided"}};
+    int column = 3;
+    for (const LatticePoint& p : points) {
+      if (!p.played) continue;
+      std::ostringstream title;
+      title << "price " << p.lattice.price;
+      series.push_back({column++, title.str()});
+    }
+    WriteLineChart(directory, "phi_t", "phi_t.csv", "Phi of the view over time, one walk per price", "t (s)",
+                   "Phi of the rendered view", series);
+    for (std::size_t n = 0; n < points.size(); ++n) {
+      if (points[n].played) WriteTrajectoryCsv(directory + "/walk_" + std::to_string(n) + ".csv", points[n].guided);
+    }
+  }
+
   nlohmann::ordered_json summary;
   summary["lattice"] = {{"knots", search.Knots()},
                         {"position_spacing_m", search.PositionSpacingM()},

@@ -264,7 +264,10 @@ std::vector<LatticePoint> SweepLattice(const LatticeSearch& search, const std::v
     LatticePoint& point = points[n];
     if (!point.lattice.feasible) return;
     OfflinePlanner planner(values, point.lattice.plan, kOfflineBoundTrackingGainPerS);
-    point.walk = RunExperiment(scenario, planner, values, motion, judge, dt_s).comparison;
+    ExperimentResult played = RunExperiment(scenario, planner, values, motion, judge, dt_s);
+    point.walk = played.comparison;
+    point.guided = std::move(played.guided);
+    point.unguided = std::move(played.unguided);
     point.played = true;
   });
   return points;

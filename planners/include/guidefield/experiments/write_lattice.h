@@ -21,7 +21,10 @@ struct LatticeQuestions {
 // lattice_mean_phi, lattice_mean_deviation_m, walk_mean_phi,
 // walk_mean_deviation_m, walk_reversal_fraction, feasible), front.gp with
 // front.svg/png (mean Φ against mean deviation, the lattice's and the
-// played-back walks'; not drawn if no price found a path), and summary.json:
+// played-back walks'; not drawn if no price found a path), phi_t.csv with
+// phi_t.svg/png (Φ of the view over time: the unguided walk and each
+// played-back walk, one column per price), walk_N.csv (the played-back walk
+// of the N-th price, 0-based, with trajectory.csv's columns), and summary.json:
 // the lattice (knots, spacings,
 // steps, evaluated_states, forbid_reversal), unguided_mean_phi (its knots
 // 1 … N), the front (each path's furthest offset per position axis and in

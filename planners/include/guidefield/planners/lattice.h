@@ -145,6 +145,7 @@ struct LatticePoint {
   LatticeWalk lattice;
   bool played = false;  // false for an infeasible lattice path (nothing to play)
   WalkComparison walk;
+  Trajectory guided, unguided;  // the played-back walk, and the unguided one it is compared with
 };
 
 // Solve at every price of `prices` and play each path back through `motion`
