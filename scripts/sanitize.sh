@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The sanitizer builds of CI (.ci/run, after scripts/test.sh):
 #   1. ASan + UBSan (GF_SANITIZE=address,undefined) in build-asan/: the whole
-#      ctest suite, then the batch command on the bathhouse.
+#      ctest suite but its slowest test (see below), then the batch command on
+#      the bathhouse.
 #   2. TSan (GF_SANITIZE=thread) in build-tsan/: the tests that evaluate in
 #      parallel (multi-threaded Phi, slices, caches, stores, comparisons),
 #      then the batch command.
@@ -44,13 +45,18 @@ if [ "$what" = all ] || [ "$what" = asan ]; then
   # header checks: they are compiled, never run.
   cmake --build "$asan_dir" -j"$jobs" --target guidefield_lib_tests guidefield_planner_tests guidefield_app_tests
   took "ASan + UBSan build"
-  echo "== ASan + UBSan: the whole suite"
+  echo "== ASan + UBSan: the whole suite but one"
   # Through the environment, so that they reach bin/guidefield as the app
   # tests run it through the shell, and the installed package's programs.
   export ASAN_OPTIONS="halt_on_error=1:detect_leaks=1:check_initialization_order=1:strict_init_order=1"
   export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1"
   export LSAN_OPTIONS="suppressions=$root/tests/sanitizers/lsan.supp:print_suppressions=0"
-  ctest --test-dir "$asan_dir" --output-on-failure -j"$jobs" || failed+=("ASan + UBSan tests")
+  # All but Cli.CompareWritesEveryScenarioAndMethod: 3 min under ASan (the
+  # bound solved from every start on 1/30 s knots), a tenth of CI's time.
+  # The code it runs is RunComparison's and the bound's, which Comparison.*
+  # and OfflineBound.* run under ASan here; the Release suite runs it whole.
+  ctest --test-dir "$asan_dir" --output-on-failure -j"$jobs" -E '^Cli\.CompareWritesEveryScenarioAndMethod$' ||
+    failed+=("ASan + UBSan tests")
   batch_smoke "$asan_dir" || failed+=("ASan + UBSan batch")
   took "ASan + UBSan tests"
   unset ASAN_OPTIONS UBSAN_OPTIONS LSAN_OPTIONS
