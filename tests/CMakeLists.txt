@@ -1,4 +1,11 @@
 include(GoogleTest)
+# GoogleTest's header and the standard headers nearly every test file
+# includes, precompiled once per test program instead of parsed once per file:
+# the test programs are most of each build's compile time, and CI makes three
+# builds (docs/reliability.md). Forced first into each test file, so a file
+# that forgets one of these includes still compiles here; the header checks
+# below, which have no precompiled header, are what keep the public headers honest.
+set(GF_TEST_PRECOMPILED <gtest/gtest.h> <algorithm> <cmath> <cstdint> <memory> <string> <vector>)
 # One test executable per source tree; tests/<layer>/ mirrors lib/src/<layer>/.
 set(GF_LIB_TEST_LAYERS core internal scene raycast field sources store viz render study scenes fuzz)
 set(GF_LIB_TESTS)
@@ -13,6 +20,7 @@ set(GF_FUZZ_DEFINITIONS GF_FUZZ_CORPUS="${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus"
   GF_FUZZ_REGRESSIONS="${CMAKE_CURRENT_SOURCE_DIR}/fuzz/regressions")
 add_executable(guidefield_lib_tests ${GF_LIB_TESTS} test_util.cpp scene_fixtures.cpp ${GF_FUZZ_DRIVER})
 target_include_directories(guidefield_lib_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_precompile_headers(guidefield_lib_tests PRIVATE ${GF_TEST_PRECOMPILED})
 target_link_libraries(guidefield_lib_tests PRIVATE guidefield guidefield_scenes guidefield_viz guidefield_render guidefield_study
   guidefield_internal gf_warnings GTest::gtest_main
   embree TBB::tbb nlohmann_json::nlohmann_json)
@@ -26,6 +34,7 @@ file(GLOB GF_APP_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/apps/*_test
 if(GF_APP_TESTS AND TARGET guidefield_cli)
   add_executable(guidefield_app_tests ${GF_APP_TESTS} test_util.cpp scene_fixtures.cpp)
   target_include_directories(guidefield_app_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_precompile_headers(guidefield_app_tests PRIVATE ${GF_TEST_PRECOMPILED})
   target_link_libraries(guidefield_app_tests PRIVATE guidefield guidefield_cli_support guidefield_internal gf_warnings GTest::gtest_main
     nlohmann_json::nlohmann_json)
   target_compile_definitions(guidefield_app_tests PRIVATE
@@ -42,6 +51,7 @@ if(GF_PLANNER_TESTS)
   add_executable(guidefield_planner_tests ${GF_PLANNER_TESTS} test_util.cpp scene_fixtures.cpp ${GF_FUZZ_DRIVER})
   target_compile_definitions(guidefield_planner_tests PRIVATE ${GF_FUZZ_DEFINITIONS})
   target_include_directories(guidefield_planner_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_precompile_headers(guidefield_planner_tests PRIVATE ${GF_TEST_PRECOMPILED})
   target_link_libraries(guidefield_planner_tests PRIVATE guidefield_planners guidefield_experiments
   guidefield_scenes guidefield_internal gf_warnings GTest::gtest_main)
   gtest_discover_tests(guidefield_planner_tests DISCOVERY_TIMEOUT 60
