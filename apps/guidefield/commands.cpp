@@ -494,7 +494,7 @@ int RunBatch(const BatchArgs& args) {
 
 int RunCompare(const CompareArgs& args) {
   // Bad settings fail before any model is built.
-  args.planning.Validate("--horizon/--lambda-*/--phi-reference/--deviation-reference/--plan-cap-*");
+  args.planning.Validate("--horizon/--lambda-*/--phi-reference/--deviation-reference/--plan-cap-*/--exact-interval");
   if (args.plan_exact == "none" && args.bound_tube != "all") {
     throw InputError("--bound-tube " + args.bound_tube + ": the bound plans on the exact source: not with --plan-exact none");
   }
@@ -712,17 +712,16 @@ int RunLattice(const LatticeArgs& args) {
   const LatticeSearch search = ForFlag("--scenario", [&] { return LatticeSearch(loaded.field, *scenario, &motion, options); });
   const double search_s = SecondsSince(start);
   const DirectField values(loaded.field);
-  const std::vector<LatticePoint> points =
-      SweepLattice(search, args.prices, *scenario, values, motion, loaded.field, 1.0 / 90.0);
+  const LatticeSweep sweep = SweepLattice(search, args.prices, *scenario, values, motion, loaded.field, 1.0 / 90.0);
   StagedFolder out(args.out_dir);
-  WriteLatticeFront(out.Dir(), search, points, {args.at_deviation_m, args.at_phi});
+  WriteLatticeFront(out.Dir(), search, sweep, {args.at_deviation_m, args.at_phi});
   out.Commit();
   std::printf("%s: %d knots, %zu states evaluated in %.1f s (spacing %.4f m, %.3f deg)%s\n", scenario->Name().c_str(),
               search.Knots(), search.EvaluatedStates(), search_s, search.PositionSpacingM(), search.HeadingSpacingDeg(),
               args.no_reversal ? ", reversal forbidden" : "");
   std::printf("%10s %12s %12s %12s %12s %10s\n", "price", "lattice_phi", "lattice_dev", "walk_phi", "walk_dev",
               "reversal");
-  for (const LatticePoint& p : points) {
+  for (const LatticePoint& p : sweep.points) {
     if (!p.played) {
       std::printf("%10.4f   infeasible\n", p.lattice.price);
       continue;

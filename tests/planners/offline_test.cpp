@@ -359,6 +359,21 @@ TEST(OfflineOptimizer, RefusesAGoalNoVisitorCanReachBeforeSolving) {
       EXPECT_EQ(message.find("--"), std::string::npos) << "a library message names no flag: " << message;
     }
   }
+  // Where the walk ends is named in a few digits: (5, 1) as "(5, 1)", and a
+  // goal 2e150 m away as "2e+150", not as 151 digits.
+  const std::pair<ConstantInput, std::string> named[] = {
+      {ConstantInput({1.0, 1.0, 0.0}, {0.5, 0.0, 0.0}, 8.0), "ends at (5, 1)"},
+      {ConstantInput({1.0, 1.0, 0.0}, {1e150, 0.0, 0.0}, 2.0), "ends at (2e+150, 1)"}};
+  for (const auto& [input, expected] : named) {
+    try {
+      RequireReachableGoal(input, motion, options);
+      ADD_FAILURE() << "expected InputError for " << expected;
+    } catch (const InputError& e) {
+      const std::string message = e.what();
+      EXPECT_NE(message.find(expected), std::string::npos) << message;
+      EXPECT_LT(message.size(), 200u) << message;
+    }
+  }
 }
 
 }  // namespace

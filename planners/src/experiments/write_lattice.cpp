@@ -11,8 +11,9 @@
 
 namespace gf {
 
-void WriteLatticeFront(const std::string& directory, const LatticeSearch& search,
-                       const std::vector<LatticePoint>& points, const LatticeQuestions& questions) {
+void WriteLatticeFront(const std::string& directory, const LatticeSearch& search, const LatticeSweep& sweep,
+                       const LatticeQuestions& questions) {
+  const std::vector<LatticePoint>& points = sweep.points;
   MakeDirectories(directory);
   std::ostringstream csv;
   csv.precision(9);
@@ -50,19 +51,16 @@ void WriteLatticeFront(const std::string& directory, const LatticeSearch& search
     front.push_back(row);
   }
   WriteFileAtomically(directory + "/front.csv", csv.str());
+  const bool any_played = std::any_of(points.begin(), points.end(), [](const LatticePoint& p) { return p.played; });
   // gnuplot has nothing to draw when no price found a path.
-  if (std::any_of(points.begin(), points.end(), [](const LatticePoint& p) { return p.played; })) {
+  if (any_played) {
     WriteLineChart(directory, "front", "front.csv", "Mean Phi against mean deviation, one point per price",
                    "mean deviation (m)", "mean Phi", {{2, "lattice (at the knots)", 3}, {4, "played back (every step)", 5}});
   }
 
   // Φ(t) of every played-back walk beside the unguided one's, and each walk's
   // rows, so that where a walk is worse than the unguided view can be seen.
-  const LatticePoint* first_played = nullptr;
-  for (const LatticePoint& p : points) {
-    if (p.played && first_played == nullptr) first_played = &p;
-  }
-  if (first_played != nullptr) {
+  if (any_played) {
     std::ostringstream phi_t;
     phi_t.precision(9);
     phi_t << "t,unguided";
@@ -70,7 +68,7 @@ void WriteLatticeFront(const std::string& directory, const LatticeSearch& search
       if (points[n].played) phi_t << ",price_" << points[n].lattice.price;
     }
     phi_t << '\n';
-    const std::vector<TrajectoryRow>& own = first_played->unguided.rows;
+    const std::vector<TrajectoryRow>& own = sweep.unguided.rows;
     for (std::size_t k = 0; k < own.size(); ++k) {
       phi_t << own[k].t_s << ',' << own[k].phi;
       for (const LatticePoint& p : points) {

@@ -8,17 +8,28 @@
 
 namespace gf {
 
-ExperimentResult RunExperiment(const Scenario& scenario, Planner& planner, const FieldSource& field_for_unguided,
-                               const MotionModel& motion, const ViewJudge& judge, double dt_s) {
-  ExperimentResult result;
+Trajectory SimulateGuided(const Scenario& scenario, Planner& planner, const MotionModel& motion,
+                          const ViewJudge& judge, double dt_s) {
   SimulationOptions guided;
   guided.dt_s = dt_s;
   guided.texture = TextureSelection::kBest;
-  result.guided = Simulate(scenario, planner, motion, judge, guided);
+  return Simulate(scenario, planner, motion, judge, guided);
+}
+
+Trajectory SimulateUnguided(const Scenario& scenario, const FieldSource& field_for_unguided,
+                            const MotionModel& motion, const ViewJudge& judge, double dt_s) {
   NoGuidance none(field_for_unguided);
-  SimulationOptions unguided = guided;
+  SimulationOptions unguided;
+  unguided.dt_s = dt_s;
   unguided.texture = TextureSelection::kNearest;
-  result.unguided = Simulate(scenario, none, motion, judge, unguided);
+  return Simulate(scenario, none, motion, judge, unguided);
+}
+
+ExperimentResult RunExperiment(const Scenario& scenario, Planner& planner, const FieldSource& field_for_unguided,
+                               const MotionModel& motion, const ViewJudge& judge, double dt_s) {
+  ExperimentResult result;
+  result.guided = SimulateGuided(scenario, planner, motion, judge, dt_s);
+  result.unguided = SimulateUnguided(scenario, field_for_unguided, motion, judge, dt_s);
   result.comparison = CompareWalks(result.guided, result.unguided);
   return result;
 }

@@ -32,6 +32,9 @@ struct Offset {
   int i = 0, j = 0, l = 0;
 };
 
+// Move m (0 … 26) changes each index by −1, 0 or +1: (m / 9, m / 3 % 3, m % 3) − 1.
+Offset MoveOf(int m) { return {m / 9 - 1, m / 3 % 3 - 1, m % 3 - 1}; }
+
 }  // namespace
 
 void LatticeOptions::Validate(const std::string& context) const {
@@ -165,8 +168,9 @@ LatticeWalk LatticeSearch::Solve(double price_phi_per_m) const {
           double best = kForbidden;
           std::uint8_t best_move = 0;
           for (int m = 0; m < 27; ++m) {
-            // The state before, one move back: (i, j, l) − (di, dj, dl).
-            const int pi = i - (m / 9 - 1), pj = j - (m / 3 % 3 - 1), pl = l - (m % 3 - 1);
+            // The state before, one move back: (i, j, l) − MoveOf(m).
+            const Offset d = MoveOf(m);
+            const int pi = i - d.i, pj = j - d.j, pl = l - d.l;
             if (std::abs(pi) > p || std::abs(pj) > p || std::abs(pl) > h) continue;
             const double c = before[Index(pi, pj, pl)];
             if (c < best) {
@@ -198,7 +202,8 @@ LatticeWalk LatticeSearch::Solve(double price_phi_per_m) const {
     Offset o{static_cast<int>(s / nl) / nxy - p, static_cast<int>(s / nl) % nxy - p, static_cast<int>(s % nl) - h};
     path[static_cast<std::size_t>(k)] = o;
     const int m = move[static_cast<std::size_t>(k - 1)][s];
-    s = Index(o.i - (m / 9 - 1), o.j - (m / 3 % 3 - 1), o.l - (m % 3 - 1));
+    const Offset d = MoveOf(m);
+    s = Index(o.i - d.i, o.j - d.j, o.l - d.l);
   }
   GF_CHECK(s == Index(0, 0, 0));
 
@@ -253,24 +258,23 @@ double LatticeLowerBoundDeviation(const std::vector<LatticeWalk>& front, double 
   return bound;
 }
 
-std::vector<LatticePoint> SweepLattice(const LatticeSearch& search, const std::vector<double>& prices,
-                                       const Scenario& scenario, const FieldSource& values, const MotionModel& motion,
-                                       const ViewJudge& judge, double dt_s) {
+LatticeSweep SweepLattice(const LatticeSearch& search, const std::vector<double>& prices, const Scenario& scenario,
+                          const FieldSource& values, const MotionModel& motion, const ViewJudge& judge, double dt_s) {
   if (prices.empty()) throw InputError("lattice: no prices to sweep");
   SimulationOptions{dt_s}.Validate("lattice: the playback's step");
-  std::vector<LatticePoint> points(prices.size());
-  for (std::size_t n = 0; n < prices.size(); ++n) points[n].lattice = search.Solve(prices[n]);  // validates each
+  LatticeSweep sweep;
+  sweep.points.resize(prices.size());
+  for (std::size_t n = 0; n < prices.size(); ++n) sweep.points[n].lattice = search.Solve(prices[n]);  // validates each
+  sweep.unguided = SimulateUnguided(scenario, values, motion, judge, dt_s);
   tbb::parallel_for(std::size_t{0}, prices.size(), [&](std::size_t n) {
-    LatticePoint& point = points[n];
+    LatticePoint& point = sweep.points[n];
     if (!point.lattice.feasible) return;
     OfflinePlanner planner(values, point.lattice.plan, kOfflineBoundTrackingGainPerS);
-    ExperimentResult played = RunExperiment(scenario, planner, values, motion, judge, dt_s);
-    point.walk = played.comparison;
-    point.guided = std::move(played.guided);
-    point.unguided = std::move(played.unguided);
+    point.guided = SimulateGuided(scenario, planner, motion, judge, dt_s);
+    point.walk = CompareWalks(point.guided, sweep.unguided);
     point.played = true;
   });
-  return points;
+  return sweep;
 }
 
 }  // namespace gf

@@ -375,12 +375,12 @@ void RequireReachableGoal(const Scenario& scenario, const MotionModel& motion, c
   const LookaheadProblem problem = MakeOfflineProblem(scenario, options);
   const Pose goal = RolloutWithStart(problem, options.dt_knot_s, std::vector<double>(3 * problem.input.size(), 0.0)).back();
   if (!motion.IsWalkable(goal.x_m, goal.y_m)) {
-    char message[256];
-    std::snprintf(message, sizeof message,
-                  "scenario %s: infeasible: the input's own walk ends at (%.2f, %.2f), inside geometry or outside the "
-                  "walkable bounds",
-                  scenario.Name().c_str(), goal.x_m, goal.y_m);
-    throw InputError(message);
+    // Four significant digits in the shortest notation: a goal at 1e200 m reads 1e+200, not 200 digits.
+    std::ostringstream message;
+    message.precision(4);
+    message << "scenario " << scenario.Name() << ": infeasible: the input's own walk ends at (" << goal.x_m << ", "
+            << goal.y_m << "), inside geometry or outside the walkable bounds";
+    throw InputError(message.str());
   }
 }
 

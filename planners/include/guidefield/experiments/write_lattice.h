@@ -32,7 +32,7 @@ struct LatticeQuestions {
 // (with at_deviation_m and best_walk_within: the least played-back mean Φ
 // among the walks within that deviation, if any) or lower_bound_deviation_m
 // (with at_mean_phi); either is "infeasible": true where no price found a path.
-void WriteLatticeFront(const std::string& directory, const LatticeSearch& search,
-                       const std::vector<LatticePoint>& points, const LatticeQuestions& questions);
+void WriteLatticeFront(const std::string& directory, const LatticeSearch& search, const LatticeSweep& sweep,
+                       const LatticeQuestions& questions);
 
 }  // namespace gf

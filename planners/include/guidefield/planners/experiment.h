@@ -22,10 +22,18 @@ struct ExperimentResult {
   WalkComparison comparison;
 };
 
-// Walks `scenario` twice: under `planner` with the best texture, and with no
-// guidance and the nearest camera's texture.
+// Walks `scenario` twice: under `planner` with the best texture
+// (SimulateGuided), and with no guidance and the nearest camera's texture
+// (SimulateUnguided).
 ExperimentResult RunExperiment(const Scenario& scenario, Planner& planner, const FieldSource& field_for_unguided,
                                const MotionModel& motion, const ViewJudge& judge, double dt_s);
+
+// The two halves of RunExperiment, for callers that compare many guided walks
+// with one unguided walk of the same scenario (it depends on no planner).
+Trajectory SimulateGuided(const Scenario& scenario, Planner& planner, const MotionModel& motion,
+                          const ViewJudge& judge, double dt_s);
+Trajectory SimulateUnguided(const Scenario& scenario, const FieldSource& field_for_unguided,
+                            const MotionModel& motion, const ViewJudge& judge, double dt_s);
 
 
 // N seeded random walks, each with and without guidance (batch statistics).

@@ -144,19 +144,23 @@ double LatticeLowerBoundDeviation(const std::vector<LatticeWalk>& front, double 
 struct LatticePoint {
   LatticeWalk lattice;
   bool played = false;  // false for an infeasible lattice path (nothing to play)
-  WalkComparison walk;
-  Trajectory guided, unguided;  // the played-back walk, and the unguided one it is compared with
+  WalkComparison walk;  // against LatticeSweep::unguided
+  Trajectory guided;    // the played-back walk
+};
+
+struct LatticeSweep {
+  Trajectory unguided;               // the walk without guidance every point is compared with
+  std::vector<LatticePoint> points;  // in the order of the prices
 };
 
 // Solve at every price of `prices` and play each path back through `motion`
 // with `judge` at steps of dt_s; `values` answers the planner's Φ (as the
-// offline bound's exact source). Prices are solved in turn and played back
-// in parallel; the result, in the order of `prices`, is the same for any
-// thread count.
+// offline bound's exact source) and the unguided walk's, which is simulated
+// once. Prices are solved in turn and played back in parallel; the result is
+// the same for any thread count.
 // Throws InputError for no prices, a price Solve rejects, or dt_s not in
 // (0, 1].
-std::vector<LatticePoint> SweepLattice(const LatticeSearch& search, const std::vector<double>& prices,
-                                       const Scenario& scenario, const FieldSource& values, const MotionModel& motion,
-                                       const ViewJudge& judge, double dt_s);
+LatticeSweep SweepLattice(const LatticeSearch& search, const std::vector<double>& prices, const Scenario& scenario,
+                          const FieldSource& values, const MotionModel& motion, const ViewJudge& judge, double dt_s);
 
 }  // namespace gf
