@@ -3,7 +3,8 @@
 // default H = 1 s, 10 knots), on the global surrogate of the reference
 // bathhouse scene and, as `compare` runs them, anchored each step to the
 // exact gradient with the wall barrier (…Anchored; …AnchoredLinear with
-// the linear deviation price at λ_dev 0.12), one thread. Besides
+// the linear deviation price at λ_dev 0.12; …AnchoredEvery3 asking the exact
+// source every third step), one thread. Besides
 // the mean, each reports the median and p99 of its steps (counters
 // median_us, p99_us), the figures the 90 Hz budget is stated in. Each iteration is one step of a walk at
 // 0.83 m/s along the heading, warm-started from the step before, with the
@@ -156,6 +157,28 @@ void BM_Step_PlannedSamplingAnchored300(benchmark::State& state) {
   StepAlongWalks(state, planner);
 }
 
+// The exact source asked every third step (exact_interval_s = 3/90 s,
+// compare --exact-interval 0.0333): the anchor kept between, so two steps in
+// three make no analytic cast.
+gf::LookaheadOptions ExactEveryThirdStep(gf::LookaheadSolver solver) {
+  gf::LookaheadOptions options;
+  options.solver = solver;
+  options.exact_interval_s = 3.0 * kDtS;
+  return options;
+}
+
+void BM_Step_PlannedCeresAnchoredEvery3(benchmark::State& state) {
+  gf::LookaheadPlanner planner(*Get().global, Get().analytic.get(), Get().walls.get(),
+                               ExactEveryThirdStep(gf::LookaheadSolver::kCeres));
+  StepAlongWalks(state, planner);
+}
+
+void BM_Step_PlannedSamplingAnchoredEvery3(benchmark::State& state) {
+  gf::LookaheadPlanner planner(*Get().global, Get().analytic.get(), Get().walls.get(),
+                               ExactEveryThirdStep(gf::LookaheadSolver::kSampling));
+  StepAlongWalks(state, planner);
+}
+
 // The linear deviation price (compare --deviation-price linear --lambda-dev
 // 0.12): the same step plus one pass over the knots for the weights.
 gf::LookaheadOptions LinearPrice(gf::LookaheadSolver solver) {
@@ -188,6 +211,8 @@ BENCHMARK(BM_Step_PlannedCeresAnchored)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Step_PlannedSamplingAnchored)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Step_PlannedCeresAnchored300)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Step_PlannedSamplingAnchored300)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Step_PlannedCeresAnchoredEvery3)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Step_PlannedSamplingAnchoredEvery3)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Step_PlannedCeresAnchoredLinear)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Step_PlannedSamplingAnchoredLinear)->Unit(benchmark::kMicrosecond);
 BENCHMARK_MAIN();

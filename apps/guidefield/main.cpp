@@ -314,6 +314,8 @@ int main(int argc, char** argv) {
                       "how the planners' cost counts heading against position (deg per m)");
   compare->add_option("--anchor-radius", planning.anchor_radius_m,
                       "pose-metric radius of the exact correction around the visitor, m");
+  compare->add_option("--exact-interval", planning.exact_interval_s,
+                      "ask the exact source at most once per this many seconds, the anchor kept between (0 = every step)");
   compare->add_option("--lambda-wall", planning.lambda_wall, "weight of a rollout reaching into walls or out of bounds (per m^2)");
   compare->add_flag("!--no-anchor", planning.anchor_to_own_path,
                     "measure deviation from where the input leads from the current pose, not from the own path");
