@@ -656,6 +656,7 @@ TEST_F(Cli, CompareRefusesBadPlannerSettingsBeforeWork) {
                {"--lambda-reversal -1", "--horizon/--lambda-*"},
                {"--phi-reference nan", "--phi-reference: 'nan' is not a finite number"},
                {"--plan-cap-mps 0", "--horizon/--lambda-*"},
+               {"--exact-interval -0.1", "the exact interval must be a finite number >= 0 s"},
                {"--deviation-reference 0", "the deviation reference must be a number in (0, 1000] m"},
                {"--deviation-reference 1e300", "the deviation reference must be a number in (0, 1000] m"},
                {"--deviation-price cubic", "--deviation-price"},
