@@ -220,6 +220,7 @@ int RunReference(const ReferenceArgs& args) {
 }
 
 int RunGradients(const GradientsArgs& args) {
+  RequireWritable(args.out_dir + "/gradients.csv", "--out");  // before any model is built
   const auto threads = LimitThreads(args.threads);
   const SceneField loaded(args.scene_path);
   const Scene& scene = loaded.scene;
@@ -413,6 +414,7 @@ int RunSimulate(const SimulateArgs& args) {
   SimulationOptions sim;
   sim.dt_s = args.dt_s;
   sim.StepCount(scenario->DurationS(), "--scenario " + args.scenario + " at --dt");  // before any model is built
+  RequireWritable(args.out_dir + "/trajectory.csv", "--out");  // before any model is built
   const auto threads = LimitThreads(args.threads);
   const SceneField loaded(args.scene_path);
   const Scene& scene = loaded.scene;
@@ -457,6 +459,7 @@ int RunBatch(const BatchArgs& args) {
   batch.seed = args.seed;
   batch.dt_s = args.dt_s;
   batch.Validate("--walks/--dt");
+  RequireWritable(args.out_dir + "/batch.csv", "--out");  // before any model is built
   const auto threads = LimitThreads(args.threads);
   const SceneField loaded(args.scene_path);
   const Scene& scene = loaded.scene;
@@ -520,6 +523,7 @@ int RunCompare(const CompareArgs& args) {
     throw InputError("--bound-tube " + args.bound_tube + ": " + args.bound_tube + " is not among --methods");
   }
   GuidanceOptions greedy_options = MakeGuidanceOptions(args);
+  RequireWritable(args.out_dir + "/summary.json", "--out");  // before any model is built
   const auto threads = LimitThreads(args.threads);
   const SceneField loaded(args.scene_path);
   const Scene& scene = loaded.scene;
@@ -654,6 +658,7 @@ int RunCompare(const CompareArgs& args) {
 
 int RunOptimize(const OptimizeArgs& args) {
   const std::unique_ptr<Scenario> scenario = MakeScenario(args.scenario, args.start);
+  RequireWritable(args.out_dir + "/trajectory.csv", "--out");  // before any model is built
   const auto threads = LimitThreads(args.threads);
   const SceneField loaded(args.scene_path);
   const Scene& scene = loaded.scene;

@@ -732,6 +732,29 @@ TEST_F(Cli, LatticeWritesItsFrontAndRefusesBadArgumentsBeforeWork) {
   EXPECT_EQ(unwritable.err.find("lattice states"), std::string::npos);
 }
 
+TEST_F(Cli, LongCommandsRefuseAnUnwritableOutBeforeBuildingAnyModel) {
+  // --out inside a file cannot be written. Each command says so before it
+  // builds a model: the kept-model folder it was given is never made.
+  const std::string dir = test::ScratchDir();
+  const std::string csv = test::WriteFile(dir, "walk.csv", "t,vx,vy,omega\n0,0.5,0,0\n0.3,0,0,0\n");
+  const std::string scene = " --scene " + Quote(scene_path_);
+  const std::string walk = " --scenario " + Quote(csv) + " --start 3,3,0";
+  for (const std::string& command :
+       {"compare" + scene + " --walks 1", "optimize" + scene + walk + " --gradient global",
+        "simulate" + scene + walk + " --gradient global", "batch" + scene + " --walks 1 --gradient global"}) {
+    SCOPED_TRACE(command);
+    const std::string cache = dir + "/cache_" + command.substr(0, command.find(' '));
+    const Result r = RunCli(dir, command + " --cache " + Quote(cache) + " --out " + Quote(csv + "/out"));
+    EXPECT_CLEAN_FAILURE(r);
+    EXPECT_CONTAINS(r.err, "--out: cannot write");
+    EXPECT_FALSE(fs::exists(cache));
+  }
+  // gradients keeps no models; its check is the same one, before the reference is cast.
+  const Result gradients = RunCli(dir, "gradients" + scene + " --quick --out " + Quote(csv + "/out"));
+  EXPECT_CLEAN_FAILURE(gradients);
+  EXPECT_CONTAINS(gradients.err, "--out: cannot write");
+}
+
 TEST_F(Cli, OptimizeRefusesAGoalInsideAWall) {
   // From (3, 3) at 2 m/s along +x for 2 s: the input alone would end at x = 7,
   // beyond the wall x = 6.
