@@ -414,7 +414,7 @@ int RunSimulate(const SimulateArgs& args) {
   SimulationOptions sim;
   sim.dt_s = args.dt_s;
   sim.StepCount(scenario->DurationS(), "--scenario " + args.scenario + " at --dt");  // before any model is built
-  RequireWritable(args.out_dir + "/trajectory.csv", "--out");  // before any model is built
+  RequireWritable(args.out_dir + "/trajectory.csv", "--out");
   const auto threads = LimitThreads(args.threads);
   const SceneField loaded(args.scene_path);
   const Scene& scene = loaded.scene;
