@@ -201,6 +201,7 @@ int RunEval(const EvalArgs& args) {
 }
 
 int RunReference(const ReferenceArgs& args) {
+  RequireWritable(args.out_path, "--out");  // before the cast of every pose
   const auto threads = LimitThreads(args.threads);
   const SceneField loaded(args.scene_path);
   ReferenceOptions reference_options;

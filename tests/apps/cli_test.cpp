@@ -749,10 +749,15 @@ TEST_F(Cli, LongCommandsRefuseAnUnwritableOutBeforeBuildingAnyModel) {
     EXPECT_CONTAINS(r.err, "--out: cannot write");
     EXPECT_FALSE(fs::exists(cache));
   }
-  // gradients keeps no models; its check is the same one, before the reference is cast.
+  // gradients and reference keep no models. gradients already failed before
+  // its cast (making its folder first); both now say it as the others do.
   const Result gradients = RunCli(dir, "gradients" + scene + " --quick --out " + Quote(csv + "/out"));
   EXPECT_CLEAN_FAILURE(gradients);
   EXPECT_CONTAINS(gradients.err, "--out: cannot write");
+  const Result reference = RunCli(dir, "reference" + scene + " --out " + Quote(csv + "/reference.json"));
+  EXPECT_CLEAN_FAILURE(reference);
+  EXPECT_CONTAINS(reference.err, "--out: cannot write");
+  EXPECT_EQ(reference.err.find("%"), std::string::npos) << "no pose was cast: " << reference.err;
 }
 
 TEST_F(Cli, OptimizeRefusesAGoalInsideAWall) {

@@ -359,11 +359,13 @@ TEST(OfflineOptimizer, RefusesAGoalNoVisitorCanReachBeforeSolving) {
       EXPECT_EQ(message.find("--"), std::string::npos) << "a library message names no flag: " << message;
     }
   }
-  // Where the walk ends is named in a few digits: (5, 1) as "(5, 1)", and a
-  // goal 2e150 m away as "2e+150", not as 151 digits.
+  // Where the walk ends is named to the centimetre in an ordinary scene
+  // (1 + 0.5·8 = 5; 1 + 6172.3·2 = 12345.6), and a goal 2e150 m away as
+  // "2e+150", not as 151 digits.
   const std::pair<ConstantInput, std::string> named[] = {
-      {ConstantInput({1.0, 1.0, 0.0}, {0.5, 0.0, 0.0}, 8.0), "ends at (5, 1)"},
-      {ConstantInput({1.0, 1.0, 0.0}, {1e150, 0.0, 0.0}, 2.0), "ends at (2e+150, 1)"}};
+      {ConstantInput({1.0, 1.0, 0.0}, {0.5, 0.0, 0.0}, 8.0), "ends at (5.00, 1.00)"},
+      {ConstantInput({1.0, 1.0, 0.0}, {6172.3, 0.0, 0.0}, 2.0), "ends at (12345.60, 1.00)"},
+      {ConstantInput({1.0, 1.0, 0.0}, {1e150, 0.0, 0.0}, 2.0), "ends at (2e+150, 1.00)"}};
   for (const auto& [input, expected] : named) {
     try {
       RequireReachableGoal(input, motion, options);

@@ -8,21 +8,25 @@
 
 namespace gf {
 
+namespace {
+// The guided and the unguided walk differ only in the texture shown.
+SimulationOptions WalkOptions(double dt_s, TextureSelection texture) {
+  SimulationOptions options;
+  options.dt_s = dt_s;
+  options.texture = texture;
+  return options;
+}
+}  // namespace
+
 Trajectory SimulateGuided(const Scenario& scenario, Planner& planner, const MotionModel& motion,
                           const ViewJudge& judge, double dt_s) {
-  SimulationOptions guided;
-  guided.dt_s = dt_s;
-  guided.texture = TextureSelection::kBest;
-  return Simulate(scenario, planner, motion, judge, guided);
+  return Simulate(scenario, planner, motion, judge, WalkOptions(dt_s, TextureSelection::kBest));
 }
 
 Trajectory SimulateUnguided(const Scenario& scenario, const FieldSource& field_for_unguided,
                             const MotionModel& motion, const ViewJudge& judge, double dt_s) {
   NoGuidance none(field_for_unguided);
-  SimulationOptions unguided;
-  unguided.dt_s = dt_s;
-  unguided.texture = TextureSelection::kNearest;
-  return Simulate(scenario, none, motion, judge, unguided);
+  return Simulate(scenario, none, motion, judge, WalkOptions(dt_s, TextureSelection::kNearest));
 }
 
 ExperimentResult RunExperiment(const Scenario& scenario, Planner& planner, const FieldSource& field_for_unguided,

@@ -265,6 +265,9 @@ LatticeSweep SweepLattice(const LatticeSearch& search, const std::vector<double>
   LatticeSweep sweep;
   sweep.points.resize(prices.size());
   for (std::size_t n = 0; n < prices.size(); ++n) sweep.points[n].lattice = search.Solve(prices[n]);  // validates each
+  const bool any_feasible = std::any_of(sweep.points.begin(), sweep.points.end(),
+                                        [](const LatticePoint& p) { return p.lattice.feasible; });
+  if (!any_feasible) return sweep;  // nothing to play, nothing to compare with
   sweep.unguided = SimulateUnguided(scenario, values, motion, judge, dt_s);
   tbb::parallel_for(std::size_t{0}, prices.size(), [&](std::size_t n) {
     LatticePoint& point = sweep.points[n];

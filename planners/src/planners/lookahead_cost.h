@@ -49,8 +49,9 @@ inline void BoundCorrections(ceres::Problem& problem, double* x, int n, const Lo
   }
 }
 
-// The solver both planners use: Levenberg–Marquardt on a small dense problem,
-// one thread, silent.
+// The solver both Ceres users start from: Levenberg–Marquardt on a small
+// dense problem, one thread, silent, by QR. The look-ahead then switches to
+// the normal equations (lookahead.cpp); the offline bound keeps QR.
 inline ceres::Solver::Options CorrectionSolverOptions(int max_iterations, bool check_gradients) {
   ceres::Solver::Options options;
   options.minimizer_type = ceres::TRUST_REGION;

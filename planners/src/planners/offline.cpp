@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <iomanip>
 #include <optional>
 #include <sstream>
 #include <utility>
@@ -375,11 +376,20 @@ void RequireReachableGoal(const Scenario& scenario, const MotionModel& motion, c
   const LookaheadProblem problem = MakeOfflineProblem(scenario, options);
   const Pose goal = RolloutWithStart(problem, options.dt_knot_s, std::vector<double>(3 * problem.input.size(), 0.0)).back();
   if (!motion.IsWalkable(goal.x_m, goal.y_m)) {
-    // Four significant digits in the shortest notation: a goal at 1e200 m reads 1e+200, not 200 digits.
+    // Centimetres for a coordinate of an ordinary scene, four significant
+    // digits beyond 1e6 m: a goal at 1e200 m reads 1e+200, not 200 digits.
+    const auto coordinate = [](double v) {
+      std::ostringstream text;
+      if (std::fabs(v) < 1e6) {
+        text << std::fixed << std::setprecision(2) << v;
+      } else {
+        text << std::setprecision(4) << v;
+      }
+      return text.str();
+    };
     std::ostringstream message;
-    message.precision(4);
-    message << "scenario " << scenario.Name() << ": infeasible: the input's own walk ends at (" << goal.x_m << ", "
-            << goal.y_m << "), inside geometry or outside the walkable bounds";
+    message << "scenario " << scenario.Name() << ": infeasible: the input's own walk ends at (" << coordinate(goal.x_m)
+            << ", " << coordinate(goal.y_m) << "), inside geometry or outside the walkable bounds";
     throw InputError(message.str());
   }
 }

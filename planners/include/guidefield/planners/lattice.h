@@ -139,8 +139,8 @@ double LatticeLowerBoundDeviation(const std::vector<LatticeWalk>& front, double 
 
 // A price of the sweep: the lattice's path, and that path played back as a
 // walk (OfflinePlanner with kOfflineBoundTrackingGainPerS, as compare plays
-// the offline bound, in gf::RunExperiment: every step judged, against the
-// unguided walk).
+// the offline bound, through gf::SimulateGuided: every step judged, against
+// LatticeSweep::unguided).
 struct LatticePoint {
   LatticeWalk lattice;
   bool played = false;  // false for an infeasible lattice path (nothing to play)
