@@ -124,16 +124,17 @@ void BM_Step_PlannedSampling(benchmark::State& state) {
 
 // As compare runs them: the global surrogate anchored each step to the
 // exact gradient (one 160 × 120 analytic cast), rollouts paying the walls.
-void BM_Step_PlannedCeresAnchored(benchmark::State& state) {
-  gf::LookaheadPlanner planner(*Get().global, Get().analytic.get(), Get().walls.get(), {});
+void StepAnchored(benchmark::State& state, const gf::LookaheadOptions& options) {
+  gf::LookaheadPlanner planner(*Get().global, Get().analytic.get(), Get().walls.get(), options);
   StepAlongWalks(state, planner);
 }
+
+void BM_Step_PlannedCeresAnchored(benchmark::State& state) { StepAnchored(state, {}); }
 
 void BM_Step_PlannedSamplingAnchored(benchmark::State& state) {
   gf::LookaheadOptions options;
   options.solver = gf::LookaheadSolver::kSampling;
-  gf::LookaheadPlanner planner(*Get().global, Get().analytic.get(), Get().walls.get(), options);
-  StepAlongWalks(state, planner);
+  StepAnchored(state, options);
 }
 
 // The same at 300 °/m, the default before issue 14's fifth session, side by
@@ -145,17 +146,9 @@ gf::LookaheadOptions OldHeadingPrice(gf::LookaheadSolver solver) {
   return options;
 }
 
-void BM_Step_PlannedCeresAnchored300(benchmark::State& state) {
-  gf::LookaheadPlanner planner(*Get().global, Get().analytic.get(), Get().walls.get(),
-                               OldHeadingPrice(gf::LookaheadSolver::kCeres));
-  StepAlongWalks(state, planner);
-}
+void BM_Step_PlannedCeresAnchored300(benchmark::State& state) { StepAnchored(state, OldHeadingPrice(gf::LookaheadSolver::kCeres)); }
 
-void BM_Step_PlannedSamplingAnchored300(benchmark::State& state) {
-  gf::LookaheadPlanner planner(*Get().global, Get().analytic.get(), Get().walls.get(),
-                               OldHeadingPrice(gf::LookaheadSolver::kSampling));
-  StepAlongWalks(state, planner);
-}
+void BM_Step_PlannedSamplingAnchored300(benchmark::State& state) { StepAnchored(state, OldHeadingPrice(gf::LookaheadSolver::kSampling)); }
 
 // The exact source asked every third step (exact_interval_s = 3/90 s,
 // compare --exact-interval 0.0333): the anchor kept between, so two steps in
@@ -167,17 +160,9 @@ gf::LookaheadOptions ExactEveryThirdStep(gf::LookaheadSolver solver) {
   return options;
 }
 
-void BM_Step_PlannedCeresAnchoredEvery3(benchmark::State& state) {
-  gf::LookaheadPlanner planner(*Get().global, Get().analytic.get(), Get().walls.get(),
-                               ExactEveryThirdStep(gf::LookaheadSolver::kCeres));
-  StepAlongWalks(state, planner);
-}
+void BM_Step_PlannedCeresAnchoredEvery3(benchmark::State& state) { StepAnchored(state, ExactEveryThirdStep(gf::LookaheadSolver::kCeres)); }
 
-void BM_Step_PlannedSamplingAnchoredEvery3(benchmark::State& state) {
-  gf::LookaheadPlanner planner(*Get().global, Get().analytic.get(), Get().walls.get(),
-                               ExactEveryThirdStep(gf::LookaheadSolver::kSampling));
-  StepAlongWalks(state, planner);
-}
+void BM_Step_PlannedSamplingAnchoredEvery3(benchmark::State& state) { StepAnchored(state, ExactEveryThirdStep(gf::LookaheadSolver::kSampling)); }
 
 // The linear deviation price (compare --deviation-price linear --lambda-dev
 // 0.12): the same step plus one pass over the knots for the weights.
@@ -189,17 +174,9 @@ gf::LookaheadOptions LinearPrice(gf::LookaheadSolver solver) {
   return options;
 }
 
-void BM_Step_PlannedCeresAnchoredLinear(benchmark::State& state) {
-  gf::LookaheadPlanner planner(*Get().global, Get().analytic.get(), Get().walls.get(),
-                               LinearPrice(gf::LookaheadSolver::kCeres));
-  StepAlongWalks(state, planner);
-}
+void BM_Step_PlannedCeresAnchoredLinear(benchmark::State& state) { StepAnchored(state, LinearPrice(gf::LookaheadSolver::kCeres)); }
 
-void BM_Step_PlannedSamplingAnchoredLinear(benchmark::State& state) {
-  gf::LookaheadPlanner planner(*Get().global, Get().analytic.get(), Get().walls.get(),
-                               LinearPrice(gf::LookaheadSolver::kSampling));
-  StepAlongWalks(state, planner);
-}
+void BM_Step_PlannedSamplingAnchoredLinear(benchmark::State& state) { StepAnchored(state, LinearPrice(gf::LookaheadSolver::kSampling)); }
 
 }  // namespace
 

@@ -308,15 +308,14 @@ void LookaheadPlanner::SolveCeres(const FieldSource& field, const LookaheadProbl
   ceres::Problem ceres_problem(problem_options);
   ceres_problem.AddResidualBlock(&function, nullptr, x.data());
   detail::BoundCorrections(ceres_problem, x.data(), n, options_);
-  ceres::Solver::Options solver_options =
-      detail::CorrectionSolverOptions(options_.max_iterations, options_.check_gradients);
   // The normal equations, not QR: only 3·N parameters, and Levenberg–
   // Marquardt's damping keeps the system positive definite (the λ_u·|u|²
   // residuals too, when λ_u > 0), so squaring its condition number is
-  // harmless here. The step is 8–10 % faster (paired runs, docs/performance.md),
-  // and compare's mean Φ moves by less than 0.1 % (docs/planning.md). The offline bound, with a knot per 0.1 s of the
-  // whole walk and a deviation tube, keeps QR.
-  solver_options.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;
+  // harmless here. The step is 8–10 % faster (paired runs,
+  // docs/performance.md), and compare's mean Φ moves by less than 0.1 %
+  // (docs/planning.md).
+  const ceres::Solver::Options solver_options = detail::CorrectionSolverOptions(
+      options_.max_iterations, options_.check_gradients, ceres::DENSE_NORMAL_CHOLESKY);
   ceres::Solver::Summary summary;
   ceres::Solve(solver_options, &ceres_problem, &summary);
   tally.Add(function.Spent().cost, function.Spent().confidence);

@@ -49,14 +49,16 @@ inline void BoundCorrections(ceres::Problem& problem, double* x, int n, const Lo
   }
 }
 
-// The solver both Ceres users start from: Levenberg–Marquardt on a small
-// dense problem, one thread, silent, by QR. The look-ahead then switches to
-// the normal equations (lookahead.cpp); the offline bound keeps QR.
-inline ceres::Solver::Options CorrectionSolverOptions(int max_iterations, bool check_gradients) {
+// The solver both Ceres users share: Levenberg–Marquardt on a small dense
+// problem, one thread, silent. Each names its dense linear solver: the
+// look-ahead the normal equations, the offline bound QR (their reasons are
+// at the calls).
+inline ceres::Solver::Options CorrectionSolverOptions(int max_iterations, bool check_gradients,
+                                                      ceres::LinearSolverType linear_solver) {
   ceres::Solver::Options options;
   options.minimizer_type = ceres::TRUST_REGION;
   options.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
-  options.linear_solver_type = ceres::DENSE_QR;
+  options.linear_solver_type = linear_solver;
   options.max_num_iterations = max_iterations;
   options.num_threads = 1;
   options.logging_type = ceres::SILENT;

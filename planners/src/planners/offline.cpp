@@ -256,8 +256,10 @@ void SolveOfflineOnce(const FieldSource& field, const OfflineOptions& options, c
   ceres_problem.AddResidualBlock(&cost_function, nullptr, x.data());
   ceres_problem.AddResidualBlock(&end_function, nullptr, x.data());
   detail::BoundCorrections(ceres_problem, x.data(), n, cost_options);
+  // QR: a knot per 0.1 s of the whole walk and a deviation tube, where the
+  // normal equations' squared condition number is not worth the risk.
   const ceres::Solver::Options solver_options =
-      detail::CorrectionSolverOptions(options.max_iterations, options.check_gradients);
+      detail::CorrectionSolverOptions(options.max_iterations, options.check_gradients, ceres::DENSE_QR);
   ceres::Solver::Summary summary;
   ceres::Solve(solver_options, &ceres_problem, &summary);
   plan.solver_message = summary.BriefReport();
