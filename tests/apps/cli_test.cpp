@@ -3,6 +3,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -627,6 +628,44 @@ TEST_F(Cli, CompareWritesEveryScenarioAndMethod) {
   }
   EXPECT_TRUE(fs::exists(dir + "/cmp/phi_t_scene1.csv"));
   EXPECT_TRUE(fs::exists(dir + "/cmp/paths_scene2.png"));
+  // Each scripted walk's rows: the summary's mean Φ and mean deviation
+  // recomputed from them (the mean over rows of phi, and of the distance to
+  // the unguided walk's (x, y) in the same row).
+  const auto column = [](const std::string& path, const std::string& name) {
+    const std::vector<std::string> rows = Lines(test::ReadFile(path));
+    std::vector<double> values;
+    if (rows.empty()) return values;
+    std::vector<std::string> header;
+    std::stringstream head(rows[0]);
+    for (std::string cell; std::getline(head, cell, ',');) header.push_back(cell);
+    const auto at = std::find(header.begin(), header.end(), name) - header.begin();
+    for (std::size_t row = 1; row < rows.size(); ++row) {
+      std::stringstream line(rows[row]);
+      std::string cell;
+      for (std::ptrdiff_t c = 0; c <= at; ++c) std::getline(line, cell, ',');
+      values.push_back(std::stod(cell));
+    }
+    return values;
+  };
+  for (const char* scenario : {"scene1", "scene2"}) {
+    const std::string none = dir + "/cmp/walk_" + std::string(scenario) + "_none.csv";
+    const std::vector<double> ux = column(none, "x"), uy = column(none, "y");
+    ASSERT_EQ(ux.size(), 361u) << scenario;  // 4 s at 1/90 s, both ends included
+    for (const char* method : {"greedy", "planned-ceres"}) {
+      SCOPED_TRACE(std::string(scenario) + " " + method);
+      const std::string walk = dir + "/cmp/walk_" + std::string(scenario) + "_" + method + ".csv";
+      const std::vector<double> phi = column(walk, "phi"), x = column(walk, "x"), y = column(walk, "y");
+      ASSERT_EQ(phi.size(), ux.size());
+      double mean_phi = 0.0, mean_deviation = 0.0;
+      for (std::size_t k = 0; k < phi.size(); ++k) {
+        mean_phi += phi[k] / phi.size();
+        mean_deviation += std::hypot(x[k] - ux[k], y[k] - uy[k]) / phi.size();
+      }
+      EXPECT_NEAR(mean_phi, summary[scenario][method]["mean_phi"].get<double>(), 1e-7);
+      EXPECT_NEAR(mean_deviation, summary[scenario][method]["mean_deviation_m"].get<double>(), 1e-7);
+      EXPECT_GT(mean_deviation, 0.0);  // guided: not the unguided walk's rows again
+    }
+  }
 
   // --methods runs only the methods named, and each walk depends on its own
   // method alone: greedy's is the same walk without the others beside it.

@@ -63,6 +63,7 @@ void WriteComparison(const std::string& directory, const ComparisonResult& resul
       csv << '\n';
     }
     WriteFileAtomically(directory + "/phi_t_" + scene + ".csv", csv.str());
+    for (const auto& [name, walk] : walks) WriteTrajectoryCsv(directory + "/walk_" + scene + "_" + name + ".csv", walk);
     std::vector<ChartSeries> series;
     for (std::size_t i = 0; i < names.size(); ++i) series.push_back({static_cast<int>(i) + 2, names[i]});
     WriteLineChart(directory, "phi_t_" + scene, "phi_t_" + scene + ".csv", "Phi of the view over time: " + scene,
