@@ -43,6 +43,7 @@
 #include "internal/files.h"
 #include "internal/statistics.h"
 #include "progress_bar.h"
+#include "internal/stringprintf.h"
 
 namespace gf::cli {
 namespace {
@@ -289,10 +290,9 @@ int RunView(const ViewArgs& args) {
   const int texture = ChooseTexture(args.texture, sample, scene.Cameras().size());
   std::vector<std::uint8_t> outside;
   const std::vector<double> quality = field.PixelQuality(pose, texture, &outside);
-  char title[256];
-  std::snprintf(title, sizeof title, "view at (%.2f, %.2f, %.0f deg), texture %d (%s): Phi_c = %.4f", pose.x_m,
-                pose.y_m, pose.theta_deg, texture, scene.Cameras()[texture].name.c_str(),
-                sample.per_texture[texture]);
+  const std::string title = StringPrintf("view at (%.2f, %.2f, %.0f deg), texture %d (%s): Phi_c = %.4f", pose.x_m,
+                                         pose.y_m, pose.theta_deg, texture, scene.Cameras()[texture].name.c_str(),
+                                         sample.per_texture[texture]);
   MakeParentDirectory(args.out_path);
   WriteViewPng(args.out_path, quality, outside, field.Options().view.width, field.Options().view.height, title,
                field.Options().metric);
@@ -349,8 +349,7 @@ void RequireWalkableStart(const Scene& scene, const Raycaster& raycaster, const 
                           const std::string& scenario_arg, const std::string& scene_path) {
   const Pose start = scenario.Start();
   if (IsWalkable(scene, raycaster, start.x_m, start.y_m)) return;
-  char where[96];
-  std::snprintf(where, sizeof where, "(%.2f m, %.2f m)", start.x_m, start.y_m);
+  const std::string where = StringPrintf("(%.2f m, %.2f m)", start.x_m, start.y_m);
   if (scenario_arg == "scene1" || scenario_arg == "scene2") {
     throw InputError("--scenario " + scenario_arg + ": its start " + where +
                      " is the paper's, for the reference scene, and is not walkable in " + scene_path +
@@ -785,9 +784,8 @@ int RunDemo(const DemoArgs& args) {
                                           std::pair<std::string, int>{"nearest", sample.nearest_texture}}) {
       std::vector<std::uint8_t> outside;
       const std::vector<double> quality = field.PixelQuality(named.pose, texture, &outside);
-      char title[200];
-      std::snprintf(title, sizeof title, "%s, %s texture %d: Phi_c = %.4f", named.name, suffix.c_str(), texture,
-                    sample.per_texture[texture]);
+      const std::string title = StringPrintf("%s, %s texture %d: Phi_c = %.4f", named.name, suffix.c_str(), texture,
+                                             sample.per_texture[texture]);
       WriteViewPng(args.out_dir + "/view_" + named.name + "_" + suffix + ".png", quality, outside,
                    options.view.width, options.view.height, title, options.metric);
     }

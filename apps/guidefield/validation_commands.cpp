@@ -22,6 +22,7 @@
 #include "guidefield/study/truth_study.h"
 #include "internal/files.h"
 #include "progress_bar.h"
+#include "internal/stringprintf.h"
 
 namespace gf::cli {
 namespace {
@@ -116,9 +117,8 @@ void WriteViewPictures(const std::string& directory, const std::string& name, co
   for (const auto& [suffix, row] : {std::pair<const char*, const TruthRow*>{"argmin", argmin}, {"nearest", nearest}}) {
     const RenderedView rendered = judge.RenderTexture(camera, row->texture, truth.width, truth.height);
     rendered.ToImage().WritePng(directory + "/" + name + "_" + suffix + ".png");
-    char title[200];
-    std::snprintf(title, sizeof title, "%s texture %d: Phi_c %.3f, MAE %.4f", suffix, row->texture, row->phi_eq2,
-                  row->error.mean_absolute_error);
+    const std::string title = StringPrintf("%s texture %d: Phi_c %.3f, MAE %.4f", suffix, row->texture, row->phi_eq2,
+                                           row->error.mean_absolute_error);
     ErrorHeatmap(rendered, truth, title, 0.3).WritePng(directory + "/" + name + "_error_" + suffix + ".png");
   }
 }
@@ -175,9 +175,8 @@ int RunRender(const RenderArgs& args) {
                                                   view.height, 3);
     true_view.ToImage().WritePng(StagedPath(out, WithSuffix(args.out_path, "_truth")));
     const ImageError e = CompareViews(rendered, true_view);
-    char title[200];
-    std::snprintf(title, sizeof title, "texture %d: mean |error| %.4f, 1 - NCC %.3f, coverage %.2f", texture,
-                  e.mean_absolute_error, e.ncc_error.value_or(0.0), e.coverage);
+    const std::string title = StringPrintf("texture %d: mean |error| %.4f, 1 - NCC %.3f, coverage %.2f", texture,
+                                           e.mean_absolute_error, e.ncc_error.value_or(0.0), e.coverage);
     ErrorHeatmap(rendered, true_view, title, 0.3).WritePng(StagedPath(out, WithSuffix(args.out_path, "_error")));
     error = e;
   }

@@ -799,6 +799,25 @@ TEST_F(Cli, LongCommandsRefuseAnUnwritableOutBeforeBuildingAnyModel) {
   EXPECT_EQ(reference.err.find("%"), std::string::npos) << "no pose was cast: " << reference.err;
 }
 
+TEST_F(Cli, CommandsThatReadInputsCheckTheirOutFirst) {
+  // Inputs that do not exist and an --out that cannot be written: the
+  // message names --out, so the check came before any file was read (had a
+  // loader run first, it would name its missing file).
+  const std::string dir = test::ScratchDir();
+  const std::string file = test::WriteFile(dir, "file.txt", "x\n");
+  const std::string missing = Quote(dir + "/missing");
+  for (const std::string& command :
+       {"import --colmap " + missing + " --mesh " + Quote(dir + "/missing.ply"), "simplify --scene " + missing + ".json",
+        "truth --scene " + missing + ".json",
+        "rephoto --colmap " + missing + " --images " + missing + " --mesh " + Quote(dir + "/missing.ply")}) {
+    SCOPED_TRACE(command);
+    const Result r = RunCli(dir, command + " --out " + Quote(file + "/out"));
+    EXPECT_CLEAN_FAILURE(r);
+    EXPECT_CONTAINS(r.err, "--out: cannot write");
+    EXPECT_EQ(r.err.find("missing"), std::string::npos) << r.err;
+  }
+}
+
 TEST_F(Cli, OptimizeRefusesAGoalInsideAWall) {
   // From (3, 3) at 2 m/s along +x for 2 s: the input alone would end at x = 7,
   // beyond the wall x = 6.

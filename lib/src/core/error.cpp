@@ -1,4 +1,5 @@
 #include "guidefield/core/error.h"
+#include "internal/stringprintf.h"
 
 #include <algorithm>
 #include <cstdint>
@@ -37,9 +38,7 @@ std::size_t Utf8SequenceLength(std::string_view text, std::size_t i) {
 }
 
 void AppendEscaped(std::string& out, unsigned char c) {
-  char hex[5];
-  std::snprintf(hex, sizeof hex, "\\x%02x", c);
-  out += hex;
+  out += StringPrintf("\\x%02x", c);
 }
 
 }  // namespace

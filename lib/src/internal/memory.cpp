@@ -9,6 +9,7 @@
 #include <string>
 
 #include "guidefield/core/error.h"
+#include "internal/stringprintf.h"
 
 namespace gf {
 namespace {
@@ -33,9 +34,7 @@ std::uint64_t ReadNumber(const char* path, const std::string& key) {
 }
 
 std::string Gigabytes(std::uint64_t bytes) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%.1f GB", static_cast<double>(bytes) / 1e9);
-  return text;
+  return StringPrintf("%.1f GB", static_cast<double>(bytes) / 1e9);
 }
 
 }  // namespace

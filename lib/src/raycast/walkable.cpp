@@ -9,6 +9,7 @@
 #include "guidefield/core/error.h"
 #include "guidefield/core/random.h"
 #include "guidefield/core/units.h"
+#include "internal/stringprintf.h"
 
 namespace gf {
 namespace {
@@ -61,12 +62,10 @@ std::vector<Pose> RandomWalkablePosesOrFail(const Scene& scene, const Raycaster&
   std::vector<Pose> poses = RandomWalkablePoses(scene, raycaster, count, seed);
   if (poses.empty() && count > 0) {
     const Bounds& b = scene.Settings().bounds;
-    char text[256];
-    std::snprintf(text, sizeof text,
-                  ": no walkable pose within the scene's bounds [%g, %g] x [%g, %g] m in %zu draws (the ground under "
-                  "the eye is higher than %g m, or the eye is inside a solid, everywhere)",
-                  b.xmin, b.xmax, b.ymin, b.ymax, 50 * count, WalkableOptions{}.max_step_m);
-    throw InputError(needed_for + std::string(text));
+    throw InputError(needed_for +
+                     StringPrintf(": no walkable pose within the scene's bounds [%g, %g] x [%g, %g] m in %zu draws (the "
+                                  "ground under the eye is higher than %g m, or the eye is inside a solid, everywhere)",
+                                  b.xmin, b.xmax, b.ymin, b.ymax, 50 * count, WalkableOptions{}.max_step_m));
   }
   return poses;
 }

@@ -28,6 +28,7 @@
 
 #include "guidefield/core/error.h"
 #include "internal/check.h"
+#include "internal/stringprintf.h"
 
 namespace gf {
 namespace {
@@ -209,20 +210,13 @@ glm::dvec3 Wood(double u, double v) {
 void CheckCoordinates(double u_m, double v_m) {
   // Written so that NaN fails too.
   if (!(std::abs(u_m) <= kMaxCoordinateM && std::abs(v_m) <= kMaxCoordinateM)) {
-    char message[160];
-    std::snprintf(message, sizeof message,
-                  "surface texture: plane coordinates (%g, %g) m must be finite and within "
-                  "±%g m",
-                  u_m, v_m, kMaxCoordinateM);
-    throw InputError(message);
+    throw InputError(StringPrintf("surface texture: plane coordinates (%g, %g) m must be finite and within ±%g m", u_m,
+                                  v_m, kMaxCoordinateM));
   }
 }
 
 [[noreturn]] void UnknownMaterial(SurfaceMaterial material) {
-  char message[80];
-  std::snprintf(message, sizeof message, "surface texture: unknown material %d",
-                static_cast<int>(material));
-  throw InputError(message);
+  throw InputError(StringPrintf("surface texture: unknown material %d", static_cast<int>(material)));
 }
 
 }  // namespace

@@ -12,15 +12,10 @@
 
 #include "guidefield/core/error.h"
 #include "internal/check.h"
+#include "internal/stringprintf.h"
 
 namespace gf {
 namespace {
-
-std::string Format(const char* format, double a, double b = 0.0, double c = 0.0) {
-  char buffer[256];
-  std::snprintf(buffer, sizeof buffer, format, a, b, c);
-  return buffer;
-}
 
 // The rotation taking unit vector `from` to +z (Rodrigues; a half turn about
 // x when `from` is −z).
@@ -102,11 +97,11 @@ Scene ImportReconstruction(Mesh mesh, std::vector<Camera> cameras, const ImportO
       const double agreement = glm::length(sum) / pinholes;  // 1: all cameras upright alike
       if (agreement < 0.5) {
         throw InputError(source + ": cannot tell the up axis from the cameras (their up vectors agree only " +
-                         Format("%.2f", agreement) + " of 1; give it)");
+                         StringPrintf("%.2f", agreement) + " of 1; give it)");
       }
       r.up = sum / glm::length(sum);
       r.up_reason = "the mean of " + std::to_string(pinholes) + " cameras' up vectors (agreement " +
-                    Format("%.2f", agreement) + " of 1)";
+                    StringPrintf("%.2f", agreement) + " of 1)";
     }
   }
   const auto height = [&](const glm::dvec3& p) { return glm::dot(p, r.up); };
@@ -144,7 +139,7 @@ Scene ImportReconstruction(Mesh mesh, std::vector<Camera> cameras, const ImportO
                        "), so their height cannot set the scale; give the scale or the up axis");
     }
     r.scale = options.camera_height_m / above_floor_units;
-    r.scale_reason = Format("the cameras are %.3f m above the floor (given), %.4g units in the model", options.camera_height_m,
+    r.scale_reason = StringPrintf("the cameras are %.3f m above the floor (given), %.4g units in the model", options.camera_height_m,
                             above_floor_units);
   } else {
     r.scale = 1.0;
@@ -228,9 +223,7 @@ Scene ImportReconstruction(Mesh mesh, std::vector<Camera> cameras, const ImportO
       throw InputError(source + ": the cameras are outside the mesh's extent on the floor; nothing is walkable "
                                 "(give the walkable box)");
     }
-    char margin[32];
-    std::snprintf(margin, sizeof margin, "%.2f", m);
-    r.bounds_reason = std::string("where the photos were taken, widened by ") + margin + " m, clipped to the mesh";
+    r.bounds_reason = StringPrintf("where the photos were taken, widened by %.2f m, clipped to the mesh", m);
   }
   r.bounds = b;
 

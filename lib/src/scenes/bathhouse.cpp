@@ -54,6 +54,7 @@
 #include "guidefield/core/units.h"
 #include "guidefield/render/surface_texture.h"
 #include "internal/check.h"
+#include "internal/stringprintf.h"
 
 namespace gf {
 namespace {
@@ -358,10 +359,7 @@ void AddBlob(MeshBuilder& mesh, const glm::dvec3& centre, double radius, double 
 void ValidateOptions(const BathhouseOptions& options) {
   const auto check = [](const char* name, double value, double lo, double hi) {
     if (!(value >= lo && value <= hi)) {  // also rejects NaN
-      char message[160];
-      std::snprintf(message, sizeof message, "bathhouse: %s must be in [%g, %g], got %g", name,
-                    lo, hi, value);
-      throw InputError(message);
+      throw InputError(StringPrintf("bathhouse: %s must be in [%g, %g], got %g", name, lo, hi, value));
     }
   };
   // Below 1 cm the mesh would have millions of faces; above 1.5 m a pillar
@@ -391,9 +389,7 @@ std::vector<Camera> MakeCameras(double eye_height_m) {
       const double f = static_cast<double>(k) / (path.count - 1);
       const glm::dvec2 p = path.from + f * (path.to - path.from);
       Camera camera;
-      char name[16];
-      std::snprintf(name, sizeof name, "img_%03d", static_cast<int>(cameras.size()));
-      camera.name = name;
+      camera.name = StringPrintf("img_%03d", static_cast<int>(cameras.size()));
       camera.position = {p.x, p.y, eye_height_m};
       camera.model = CameraModel::kOmnidirectional;
       cameras.push_back(camera);
@@ -468,20 +464,14 @@ glm::vec3 BathhouseAlbedo(const glm::dvec3& point_m, const glm::dvec3& unit_norm
     return std::abs(v.x) <= limit && std::abs(v.y) <= limit && std::abs(v.z) <= limit;
   };
   if (!finite(point_m, kMaxCoordinateM)) {
-    char message[160];
-    std::snprintf(message, sizeof message,
-                  "bathhouse albedo: point (%g, %g, %g) m must be finite and within ±%g m",
-                  point_m.x, point_m.y, point_m.z, kMaxCoordinateM);
-    throw InputError(message);
+    throw InputError(StringPrintf("bathhouse albedo: point (%g, %g, %g) m must be finite and within ±%g m", point_m.x,
+                                  point_m.y, point_m.z, kMaxCoordinateM));
   }
   const glm::dvec3 a = glm::abs(unit_normal);
   const bool zero = a.x == 0.0 && a.y == 0.0 && a.z == 0.0;
   if (!finite(unit_normal, std::numeric_limits<double>::max()) || zero) {
-    char message[160];
-    std::snprintf(message, sizeof message,
-                  "bathhouse albedo: normal (%g, %g, %g) must be finite and non-zero",
-                  unit_normal.x, unit_normal.y, unit_normal.z);
-    throw InputError(message);
+    throw InputError(StringPrintf("bathhouse albedo: normal (%g, %g, %g) must be finite and non-zero", unit_normal.x,
+                                  unit_normal.y, unit_normal.z));
   }
 
   // The dominant axis (ties go to z, then to x) and the side the surface faces.

@@ -6,6 +6,7 @@
 #include <type_traits>
 
 #include "internal/hash.h"
+#include "internal/stringprintf.h"
 
 namespace gf {
 namespace {
@@ -102,9 +103,7 @@ std::uint64_t BoundedModelFingerprint(std::uint64_t field_fingerprint, const Bou
 }
 
 std::string FingerprintHex(std::uint64_t fingerprint) {
-  char text[17];
-  std::snprintf(text, sizeof text, "%016" PRIx64, fingerprint);
-  return text;
+  return StringPrintf("%016" PRIx64, fingerprint);
 }
 
 }  // namespace gf

@@ -27,6 +27,7 @@
 #include "internal/statistics.h"
 #include "internal/files.h"
 #include "internal/progress_reporter.h"
+#include "internal/stringprintf.h"
 
 namespace gf {
 namespace {
@@ -69,13 +70,6 @@ struct Method {
   int warm_repeats = 3;
 };
 
-template <typename... Args>
-std::string Format(const char* format, Args... args) {
-  char text[160];
-  std::snprintf(text, sizeof text, format, args...);
-  return text;
-}
-
 std::vector<Method> MakeMethods(const FieldEvaluator& field, const ReferenceSet& reference, const StudyOptions& options,
                                 std::vector<std::shared_ptr<FieldEvaluator>>* evaluators) {
   const Scene& scene = field.GetScene();
@@ -109,7 +103,7 @@ std::vector<Method> MakeMethods(const FieldEvaluator& field, const ReferenceSet&
       options.quick ? std::vector<std::shared_ptr<FieldEvaluator>>{e80} : std::vector<std::shared_ptr<FieldEvaluator>>{e80, e160, e320};
   for (const auto& e : resolutions) {
     for (double h : steps) {
-      methods.push_back({GradientMethodName(GradientMethod::kDirectFd), Format("central %dx%d h=%.3gm/%.3gdeg", e->Options().view.width,
+      methods.push_back({GradientMethodName(GradientMethod::kDirectFd), StringPrintf("central %dx%d h=%.3gm/%.3gdeg", e->Options().view.width,
                                              e->Options().view.height, h, h * kPoseMetricDegreesPerMetre),
                          fd(e, FdScheme::kCentral, h, h * kPoseMetricDegreesPerMetre, 2), 2});
     }
@@ -117,15 +111,15 @@ std::vector<Method> MakeMethods(const FieldEvaluator& field, const ReferenceSet&
   for (double h : steps) {
     // A study-only variant of direct-fd: forward differences, to chart what
     // the central scheme buys.
-    methods.push_back({"forward-fd", Format("160x120 h=%.3gm/%.3gdeg", h, h * kPoseMetricDegreesPerMetre),
+    methods.push_back({"forward-fd", StringPrintf("160x120 h=%.3gm/%.3gdeg", h, h * kPoseMetricDegreesPerMetre),
                        fd(e160, FdScheme::kForward, h, h * kPoseMetricDegreesPerMetre, 2), 2});
   }
   for (double h : options.quick ? std::vector<double>{0.05} : std::vector<double>{0.05, 0.1}) {
-    methods.push_back({GradientMethodName(GradientMethod::kRidders), Format("160x120 h0=%.3gm/%.3gdeg levels=5", h, h * kPoseMetricDegreesPerMetre),
+    methods.push_back({GradientMethodName(GradientMethod::kRidders), StringPrintf("160x120 h0=%.3gm/%.3gdeg levels=5", h, h * kPoseMetricDegreesPerMetre),
                        fd(e160, FdScheme::kRidders, h, h * kPoseMetricDegreesPerMetre, 5), 1});
   }
   for (double tolerance : options.quick ? std::vector<double>{0.005} : std::vector<double>{0.001, 0.005, 0.02}) {
-    methods.push_back({GradientMethodName(GradientMethod::kCachedFd), Format("160x120 h=0.02m/2deg tol=%.3gm", tolerance),
+    methods.push_back({GradientMethodName(GradientMethod::kCachedFd), StringPrintf("160x120 h=0.02m/2deg tol=%.3gm", tolerance),
                        [e160, tolerance, fingerprint160] {
                          Stack s;
                          s.source = OwnCache(s, *e160, fingerprint160, false, tolerance);
@@ -137,7 +131,7 @@ std::vector<Method> MakeMethods(const FieldEvaluator& field, const ReferenceSet&
   // through a cache that keeps it.
   for (const auto& e : resolutions) {
     methods.push_back({GradientMethodName(GradientMethod::kAnalytic),
-                       Format("%dx%d", e->Options().view.width, e->Options().view.height),
+                       StringPrintf("%dx%d", e->Options().view.width, e->Options().view.height),
                        [e] {
                          Stack s;
                          s.source = s.Own(std::make_shared<AnalyticField>(*e));
@@ -186,13 +180,13 @@ std::vector<Method> MakeMethods(const FieldEvaluator& field, const ReferenceSet&
   };
   for (std::size_t k : ks) {
     for (double r : radii) {
-      methods.push_back({GradientMethodName(GradientMethod::kLocal), Format("huber k=%zu r=%.3gm", k, r),
+      methods.push_back({GradientMethodName(GradientMethod::kLocal), StringPrintf("huber k=%zu r=%.3gm", k, r),
                          local(k, r, RobustLoss::kHuber), 20});
     }
   }
   methods.push_back({GradientMethodName(GradientMethod::kLocal), "no robust loss k=20 r=0.06m", local(20, 0.06, RobustLoss::kNone), 20});
   for (double r : radii) {
-    methods.push_back({GradientMethodName(GradientMethod::kLocal), Format("with gradients huber k=20 r=%.3gm", r),
+    methods.push_back({GradientMethodName(GradientMethod::kLocal), StringPrintf("with gradients huber k=20 r=%.3gm", r),
                        local(20, r, RobustLoss::kHuber, true), 20});
   }
   // The global surrogate: the adaptive default, and each number of levels
@@ -243,13 +237,13 @@ std::vector<Method> MakeMethods(const FieldEvaluator& field, const ReferenceSet&
   };
   const GlobalSurrogateOptions defaults;
   methods.push_back({GradientMethodName(GradientMethod::kGlobal),
-                     Format("adaptive values+gradients tol=%.3g", defaults.tolerance),
+                     StringPrintf("adaptive values+gradients tol=%.3g", defaults.tolerance),
                      global(defaults.max_levels, defaults.tolerance, true), 200});
-  methods.push_back({GradientMethodName(GradientMethod::kGlobal), Format("adaptive values only tol=%.3g", defaults.tolerance),
+  methods.push_back({GradientMethodName(GradientMethod::kGlobal), StringPrintf("adaptive values only tol=%.3g", defaults.tolerance),
                      global(defaults.max_levels, defaults.tolerance, false), 200});
   for (int levels = 1; levels <= (options.quick ? 1 : defaults.max_levels); ++levels) {
     methods.push_back({GradientMethodName(GradientMethod::kGlobal),
-                       Format("values+gradients levels<=%d from %.3gm/%.3gdeg tol=0", levels, defaults.coarse.spacing_m,
+                       StringPrintf("values+gradients levels<=%d from %.3gm/%.3gdeg tol=0", levels, defaults.coarse.spacing_m,
                               defaults.coarse.spacing_deg),
                        global(levels, 0.0, true), 200});
   }

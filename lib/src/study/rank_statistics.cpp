@@ -15,6 +15,7 @@
 
 #include "guidefield/core/error.h"
 #include "internal/check.h"
+#include "internal/stringprintf.h"
 
 namespace gf {
 namespace {
@@ -117,9 +118,7 @@ SparsificationCurve Sparsification(const std::vector<double>& predictor, const s
   double max_error = 0.0;
   for (std::size_t i = 0; i < error.size(); ++i) {
     if (!std::isfinite(error[i]) || error[i] < 0.0) {
-      char value[32];
-      std::snprintf(value, sizeof value, "%g", error[i]);
-      throw InputError("Sparsification: error " + std::to_string(i) + " is " + value +
+      throw InputError("Sparsification: error " + std::to_string(i) + " is " + StringPrintf("%g", error[i]) +
                        ", must be finite and non-negative");
     }
     max_error = std::max(max_error, error[i]);

@@ -13,6 +13,7 @@
 #include "guidefield/core/error.h"
 #include "guidefield/viz/colormap.h"
 #include "guidefield/viz/image.h"
+#include "internal/stringprintf.h"
 
 namespace gf {
 
@@ -61,9 +62,7 @@ std::vector<std::string> TickLabels(const std::vector<double>& ticks) {
   for (int precision = 3; precision <= 10; ++precision) {
     labels.clear();
     for (double tick : ticks) {
-      char text[64];
-      std::snprintf(text, sizeof(text), "%.*g", precision, tick);
-      labels.emplace_back(text);
+      labels.push_back(StringPrintf("%.*g", precision, tick));
     }
     bool distinct = true;
     for (std::size_t i = 1; i < labels.size(); ++i) distinct = distinct && labels[i] != labels[i - 1];
@@ -81,11 +80,7 @@ double RoundStep(double minimum) {
   return 10.0 * p;
 }
 
-std::string AxisLabel(double value) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%g", std::fabs(value) < 1e-9 ? 0.0 : value);
-  return text;
-}
+std::string AxisLabel(double value) { return StringPrintf("%g", std::fabs(value) < 1e-9 ? 0.0 : value); }
 
 }  // namespace
 

@@ -11,6 +11,7 @@
 #include "guidefield/viz/chart.h"
 #include "guidefield/viz/report.h"
 #include "internal/files.h"
+#include "internal/stringprintf.h"
 
 namespace gf {
 
@@ -44,10 +45,9 @@ void WriteExperiment(const std::string& directory, const ExperimentResult& resul
   slice_options.theta_deg = result.guided.rows.front().pose.theta_deg;
   slice_options.progress = progress;
   const FieldSlice slice = ComputeSlice(evaluator, slice_options);
-  char title[160];
-  std::snprintf(title, sizeof title, "%s: guided (red) and unguided (white) paths over Phi at %.0f deg",
-                result.guided.scenario.c_str(), *slice_options.theta_deg);
-  WriteSliceWithPathsPng(directory + "/paths.png", slice, evaluator.GetScene(), title,
+  const std::string paths_title = StringPrintf("%s: guided (red) and unguided (white) paths over Phi at %.0f deg",
+                                               result.guided.scenario.c_str(), *slice_options.theta_deg);
+  WriteSliceWithPathsPng(directory + "/paths.png", slice, evaluator.GetScene(), paths_title,
                          {{PathOf(result.unguided), {255, 255, 255}}, {PathOf(result.guided), {230, 40, 40}}});
   // Views every second (Fig. 6c / 7c), on one colour scale; on a walk longer
   // than a minute, at most kMaxViewPictures of them, evenly spaced.
@@ -64,8 +64,8 @@ void WriteExperiment(const std::string& directory, const ExperimentResult& resul
       const TrajectoryRow& row = trajectory->rows[k];
       std::vector<std::uint8_t> outside;
       const std::vector<double> quality = evaluator.PixelQuality(row.pose, row.texture, &outside);
-      std::snprintf(title, sizeof title, "%s t=%d s, texture %d: Phi_c = %.4f", label.c_str(), second, row.texture,
-                    row.phi);
+      const std::string title =
+          StringPrintf("%s t=%d s, texture %d: Phi_c = %.4f", label.c_str(), second, row.texture, row.phi);
       WriteViewPng(directory + "/views_" + label + "_t" + std::to_string(second) + ".png", quality, outside,
                    evaluator.Options().view.width, evaluator.Options().view.height, title, evaluator.Options().metric,
                    0.0, c_invisible);

@@ -12,6 +12,7 @@
 #include "guidefield/field/anchored_source.h"
 #include "internal/check.h"
 #include "lookahead_cost.h"
+#include "internal/stringprintf.h"
 
 namespace gf {
 
@@ -168,9 +169,8 @@ void LookaheadOptions::Validate(const std::string& context) const {
   }
   if (!std::isfinite(deviation_reference_m) || deviation_reference_m <= 0.0 ||
       deviation_reference_m > kMaxDeviationReferenceM) {
-    char text[80];
-    std::snprintf(text, sizeof text, ": the deviation reference must be a number in (0, %g] m", kMaxDeviationReferenceM);
-    throw InputError(context + text);
+    throw InputError(context +
+                     StringPrintf(": the deviation reference must be a number in (0, %g] m", kMaxDeviationReferenceM));
   }
   if (input_prediction != InputPrediction::kConstant && input_prediction != InputPrediction::kConstantTurn) {
     throw InputError(context + ": unknown input prediction");

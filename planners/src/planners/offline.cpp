@@ -10,6 +10,7 @@
 
 #include "guidefield/core/error.h"
 #include "lookahead_cost.h"
+#include "internal/stringprintf.h"
 
 namespace gf {
 
@@ -122,9 +123,8 @@ void OfflineOptions::Validate(const std::string& context) const {
   if (linear_price_solves < 1) throw InputError(context + ": linear_price_solves must be at least 1");
   if (!std::isfinite(deviation_reference_m) || deviation_reference_m <= 0.0 ||
       deviation_reference_m > kMaxDeviationReferenceM) {
-    char text[80];
-    std::snprintf(text, sizeof text, ": the deviation reference must be a number in (0, %g] m", kMaxDeviationReferenceM);
-    throw InputError(context + text);
+    throw InputError(context +
+                     StringPrintf(": the deviation reference must be a number in (0, %g] m", kMaxDeviationReferenceM));
   }
   if (!std::isfinite(end_margin) || end_margin < 0.0 || end_margin >= 1.0) {
     throw InputError(context + ": the end margin must be in [0, 1)");
@@ -380,19 +380,10 @@ void RequireReachableGoal(const Scenario& scenario, const MotionModel& motion, c
   if (!motion.IsWalkable(goal.x_m, goal.y_m)) {
     // Centimetres for a coordinate of an ordinary scene, four significant
     // digits beyond 1e6 m: a goal at 1e200 m reads 1e+200, not 200 digits.
-    const auto coordinate = [](double v) {
-      std::ostringstream text;
-      if (std::fabs(v) < 1e6) {
-        text << std::fixed << std::setprecision(2) << v;
-      } else {
-        text << std::setprecision(4) << v;
-      }
-      return text.str();
-    };
-    std::ostringstream message;
-    message << "scenario " << scenario.Name() << ": infeasible: the input's own walk ends at (" << coordinate(goal.x_m)
-            << ", " << coordinate(goal.y_m) << "), inside geometry or outside the walkable bounds";
-    throw InputError(message.str());
+    const auto coordinate = [](double v) { return StringPrintf(std::fabs(v) < 1e6 ? "%.2f" : "%.4g", v); };
+    throw InputError("scenario " + scenario.Name() + ": infeasible: the input's own walk ends at (" +
+                     coordinate(goal.x_m) + ", " + coordinate(goal.y_m) +
+                     "), inside geometry or outside the walkable bounds");
   }
 }
 

@@ -9,6 +9,7 @@
 
 #include "guidefield/core/error.h"
 #include "internal/files.h"
+#include "internal/stringprintf.h"
 
 namespace gf {
 
@@ -25,10 +26,8 @@ int SimulationOptions::StepCount(double duration_s, const std::string& context) 
   }
   const double steps = std::round(duration_s / dt_s);
   if (steps > kMaxSimulationSteps) {
-    char text[200];
-    std::snprintf(text, sizeof text, ": a walk of %.6g s at dt %.4g s is %.3g steps, more than the limit of %.0f",
-                  duration_s, dt_s, steps, kMaxSimulationSteps);
-    throw InputError(context + text);
+    throw InputError(context + StringPrintf(": a walk of %.6g s at dt %.4g s is %.3g steps, more than the limit of %.0f",
+                                            duration_s, dt_s, steps, kMaxSimulationSteps));
   }
   return static_cast<int>(steps);
 }

@@ -23,6 +23,7 @@
 #include "internal/json_util.h"
 #include "internal/number.h"
 #include "internal/files.h"
+#include "internal/stringprintf.h"
 
 namespace gf {
 namespace {
@@ -54,11 +55,7 @@ double OrthonormalityError(const glm::dmat3& r) {
   return worst;
 }
 
-std::string FormatNumber(double value) {
-  char buffer[64];
-  std::snprintf(buffer, sizeof buffer, "%.3g", value);
-  return buffer;
-}
+std::string FormatNumber(double value) { return StringPrintf("%.3g", value); }
 
 // Checks the rotation; `where` is the message prefix naming file and camera.
 void ValidateRotation(const glm::dmat3& r, const std::string& where) {

@@ -24,6 +24,7 @@
 #include "internal/files.h"
 #include "internal/json_util.h"
 #include "internal/number.h"
+#include "internal/stringprintf.h"
 
 namespace gf {
 namespace {
@@ -351,23 +352,21 @@ void MatrixToQuaternion(const glm::dmat3& m, double q[4]) {
 
 // One COLMAP camera line's model and parameters for a pinhole camera.
 std::string ColmapCameraParameters(const PinholeIntrinsics& k) {
-  char buffer[512];
   const LensDistortion& d = k.distortion;
   const bool single = k.fx == k.fy;
   if (d.model == DistortionModel::kNone) {
-    std::snprintf(buffer, sizeof buffer, "PINHOLE %d %d %.17g %.17g %.17g %.17g", k.width, k.height, k.fx, k.fy,
-                  k.cx, k.cy);
-  } else if (d.model == DistortionModel::kSimpleRadial && single) {
-    std::snprintf(buffer, sizeof buffer, "SIMPLE_RADIAL %d %d %.17g %.17g %.17g %.17g", k.width, k.height, k.fx,
-                  k.cx, k.cy, d.k1);
-  } else if (d.model == DistortionModel::kRadial && single) {
-    std::snprintf(buffer, sizeof buffer, "RADIAL %d %d %.17g %.17g %.17g %.17g %.17g", k.width, k.height, k.fx,
-                  k.cx, k.cy, d.k1, d.k2);
-  } else {  // OPENCV holds every model here (k2, p1, p2 zero where unused)
-    std::snprintf(buffer, sizeof buffer, "OPENCV %d %d %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g", k.width,
-                  k.height, k.fx, k.fy, k.cx, k.cy, d.k1, d.k2, d.p1, d.p2);
+    return StringPrintf("PINHOLE %d %d %.17g %.17g %.17g %.17g", k.width, k.height, k.fx, k.fy, k.cx, k.cy);
   }
-  return buffer;
+  if (d.model == DistortionModel::kSimpleRadial && single) {
+    return StringPrintf("SIMPLE_RADIAL %d %d %.17g %.17g %.17g %.17g", k.width, k.height, k.fx, k.cx, k.cy, d.k1);
+  }
+  if (d.model == DistortionModel::kRadial && single) {
+    return StringPrintf("RADIAL %d %d %.17g %.17g %.17g %.17g %.17g", k.width, k.height, k.fx, k.cx, k.cy, d.k1,
+                        d.k2);
+  }
+  // OPENCV holds every model here (k2, p1, p2 zero where unused)
+  return StringPrintf("OPENCV %d %d %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g", k.width, k.height, k.fx, k.fy,
+                      k.cx, k.cy, d.k1, d.k2, d.p1, d.p2);
 }
 
 }  // namespace
@@ -399,10 +398,9 @@ void WriteColmapText(const std::string& directory, const std::vector<Camera>& ca
     double q[4];
     MatrixToQuaternion(camera.world_to_camera, q);
     const glm::dvec3 t = -(camera.world_to_camera * camera.position);  // t = −R C
-    char line[512];
-    std::snprintf(line, sizeof line, "%zu %.17g %.17g %.17g %.17g %.17g %.17g %.17g %zu ", id, q[0], q[1], q[2],
-                  q[3], t.x, t.y, t.z, id);
-    images_text += line + name + "\n\n";
+    images_text += StringPrintf("%zu %.17g %.17g %.17g %.17g %.17g %.17g %.17g %zu ", id, q[0], q[1], q[2], q[3], t.x,
+                                t.y, t.z, id) +
+                   name + "\n\n";
   }
   MakeDirectories(directory);
   const std::filesystem::path dir(directory);

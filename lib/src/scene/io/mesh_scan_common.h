@@ -23,6 +23,7 @@
 
 #include "guidefield/core/error.h"
 #include "internal/number.h"
+#include "internal/stringprintf.h"
 
 namespace gf::detail::mesh_scan {
 
@@ -42,11 +43,7 @@ inline std::string Count(std::int64_t n, const char* one, const char* many) {
   return std::to_string(n) + " " + (n == 1 ? one : many);
 }
 
-inline std::string FormatValue(double value) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%g", value);
-  return text;
-}
+inline std::string FormatValue(double value) { return StringPrintf("%g", value); }
 
 inline bool EqualsNoCase(std::string_view a, std::string_view b) {
   if (a.size() != b.size()) return false;
