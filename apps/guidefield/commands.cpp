@@ -42,8 +42,8 @@
 #include "guidefield/viz/report.h"
 #include "internal/files.h"
 #include "internal/statistics.h"
-#include "progress_bar.h"
 #include "internal/stringprintf.h"
+#include "progress_bar.h"
 
 namespace gf::cli {
 namespace {

@@ -21,8 +21,8 @@
 #include "guidefield/study/rank_statistics.h"
 #include "guidefield/study/truth_study.h"
 #include "internal/files.h"
-#include "progress_bar.h"
 #include "internal/stringprintf.h"
+#include "progress_bar.h"
 
 namespace gf::cli {
 namespace {

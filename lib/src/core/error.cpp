@@ -1,9 +1,9 @@
 #include "guidefield/core/error.h"
-#include "internal/stringprintf.h"
 
 #include <algorithm>
 #include <cstdint>
-#include <cstdio>
+
+#include "internal/stringprintf.h"
 
 namespace gf {
 namespace {

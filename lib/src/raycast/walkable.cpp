@@ -1,7 +1,6 @@
 #include "guidefield/raycast/walkable.h"
 
 #include <cmath>
-#include <cstdio>
 #include <string>
 
 #include <glm/geometric.hpp>

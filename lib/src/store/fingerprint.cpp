@@ -1,7 +1,6 @@
 #include "guidefield/store/fingerprint.h"
 
 #include <cinttypes>
-#include <cstdio>
 #include <cstring>
 #include <type_traits>
 

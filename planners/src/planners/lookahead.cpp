@@ -11,8 +11,8 @@
 #include "guidefield/core/units.h"
 #include "guidefield/field/anchored_source.h"
 #include "internal/check.h"
-#include "lookahead_cost.h"
 #include "internal/stringprintf.h"
+#include "lookahead_cost.h"
 
 namespace gf {
 
