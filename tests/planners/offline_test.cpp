@@ -296,9 +296,17 @@ TEST(OfflineOptimizer, InfeasibleEndFailsWithAClearError) {
 }
 
 TEST(OfflinePlanner, ReproducesThePlansRollout) {
-  const FormulaField field = Bowl();
+  // Φ falls northward only, so the plan corrects along y alone, within the
+  // visitor's cap as a vector (a diagonal knot beyond it is not played as
+  // planned: HoldsAPlansDiagonalKnotToTheVisitorsCap).
+  const FormulaField field = Tilted(0.1);
   const ConstantInput scenario = PastTheCentre();
   const OfflinePlan plan = OptimizeOffline(field, scenario);
+  for (const Velocity& u : plan.corrections) {
+    ASSERT_LE(std::hypot(u.vx_mps, u.vy_mps), plan.options.max_correction_mps * (1.0 + 1e-12));
+    ASSERT_NEAR(u.vx_mps, 0.0, 1e-12);
+  }
+  ASSERT_GT(plan.corrections[2].vy_mps, 0.0);  // it does correct
   OfflinePlanner planner(field, plan);
   EXPECT_EQ(planner.Name(), "offline");
   // Ten motion steps per knot: Euler steps of a piecewise-constant velocity
@@ -318,7 +326,7 @@ TEST(OfflinePlanner, ReproducesThePlansRollout) {
   EXPECT_DOUBLE_EQ(Norm(planner.CorrectionAt(100.0)), 0.0);
   const PlannerOutput out = planner.Step({{2.0, 1.0, 0.0}, 0.25}, {0.5, 0.0, 5.0});
   EXPECT_DOUBLE_EQ(out.output.vy_mps, plan.corrections[2].vy_mps);
-  EXPECT_DOUBLE_EQ(out.phi, 0.0);
+  EXPECT_DOUBLE_EQ(out.phi, 1.0 - 0.1 * 1.0);
 }
 
 TEST(OfflinePlanner, ResamplesAPiecewiseConstantSignal) {
@@ -549,7 +557,38 @@ TEST(OfflinePlanner, ClosedLoopPlaybackSteersBackOntoThePlan) {
   // Far off, the correction is held to the bounds (0.2 m/s).
   const PlannerOutput far = closed.Step({{0.555, -1.5, 65.25}, 1.05}, input);
   EXPECT_NEAR(far.correction.vy_mps, plan.options.max_correction_mps, 1e-12);
+  EXPECT_TRUE(far.capped);
+  // Far off along a diagonal, each component would reach its bound: the
+  // visitor's cap holds the translation to 0.2 m/s as a vector, as greedy
+  // guidance's does, not to 0.2·√2 = 0.28 m/s: (0.2, 0.2)/√2 each.
+  const PlannerOutput diagonal = closed.Step({{0.555 - 1.5, -1.5, 65.25}, 1.05}, input);
+  EXPECT_NEAR(diagonal.correction.vx_mps, 0.2 / std::sqrt(2.0), 1e-12);
+  EXPECT_NEAR(diagonal.correction.vy_mps, 0.2 / std::sqrt(2.0), 1e-12);
+  EXPECT_TRUE(diagonal.capped);
   EXPECT_THROW(OfflinePlanner(field, plan, -1.0), InputError);
+}
+
+TEST(OfflinePlanner, HoldsAPlansDiagonalKnotToTheVisitorsCap) {
+  // A plan whose bounds are per component may ask for (0.2, −0.2) m/s at a
+  // knot; played open loop, the visitor is given 0.2 m/s along that
+  // diagonal, (0.2, −0.2)/√2, and the rotation as planned.
+  const FormulaField field = Constant();
+  OfflinePlan plan = OptimizeOffline(field, PastTheCentre());
+  ASSERT_GE(plan.corrections.size(), 3u);
+  plan.corrections[2] = {0.2, -0.2, 10.0};
+  OfflinePlanner open(field, plan);
+  const PlannerOutput out = open.Step({{0.5, 0.5, 60.0}, 2.5 * plan.dt_s}, {0.5, 0.0, 5.0});
+  EXPECT_NEAR(out.correction.vx_mps, 0.2 / std::sqrt(2.0), 1e-12);
+  EXPECT_NEAR(out.correction.vy_mps, -0.2 / std::sqrt(2.0), 1e-12);
+  EXPECT_NEAR(out.correction.omega_dps, 10.0, 1e-12);
+  EXPECT_NEAR(out.output.vx_mps, 0.5 + 0.2 / std::sqrt(2.0), 1e-12);
+  EXPECT_TRUE(out.capped);
+  // Within the cap, the knot is played as planned.
+  plan.corrections[2] = {0.1, -0.1, 0.0};
+  const PlannerOutput within = OfflinePlanner(field, plan).Step({{0.5, 0.5, 60.0}, 2.5 * plan.dt_s}, {0.5, 0.0, 5.0});
+  EXPECT_NEAR(within.correction.vx_mps, 0.1, 1e-12);
+  EXPECT_NEAR(within.correction.vy_mps, -0.1, 1e-12);
+  EXPECT_FALSE(within.capped);
 }
 
 }  // namespace

@@ -9,8 +9,8 @@
 #include <utility>
 
 #include "guidefield/core/error.h"
-#include "lookahead_cost.h"
 #include "internal/stringprintf.h"
+#include "lookahead_cost.h"
 
 namespace gf {
 
@@ -610,12 +610,19 @@ PlannerOutput OfflinePlanner::Step(const PlannerState& state, const Velocity& in
     u.omega_dps = std::clamp(
         u.omega_dps + tracking_gain_per_s_ * AngleDifferenceDegrees(theta, state.pose.theta_deg), -cap_deg, cap_deg);
   }
+  // The visitor's cap, as greedy guidance and the look-ahead apply theirs:
+  // the translation scaled down as a vector. The plan's bounds are per
+  // component, so a diagonal knot asks for up to √2 × the cap.
+  const double speed = std::hypot(u.vx_mps, u.vy_mps);
+  const double cap = plan_.options.max_correction_mps;
+  if (speed > cap) {
+    u.vx_mps *= cap / speed;
+    u.vy_mps *= cap / speed;
+  }
   out.correction = u;
   out.output = {input.vx_mps + u.vx_mps, input.vy_mps + u.vy_mps, input.omega_dps + u.omega_dps};
   const double tight = 1.0 - 1e-9;
-  out.capped = std::fabs(u.vx_mps) >= plan_.options.max_correction_mps * tight ||
-               std::fabs(u.vy_mps) >= plan_.options.max_correction_mps * tight ||
-               std::fabs(u.omega_dps) >= plan_.options.max_correction_dps * tight;
+  out.capped = speed >= cap * tight || std::fabs(u.omega_dps) >= plan_.options.max_correction_dps * tight;
   return out;
 }
 

@@ -280,8 +280,8 @@ OfflinePlan OptimizeOffline(const FieldSource& field, const Scenario& scenario, 
 // output is the input plus the plan's correction at t, piecewise constant
 // (u_k for t ∈ [t_k, t_k + dt); zero before 0 and from N·dt on). The plan
 // is open loop: the pose is used only for Φ. phi, cost and confidence come
-// from FieldSource::Value at the pose; capped is set when the correction
-// lies on a bound. So it plugs into gf::Simulate like the other planners.
+// from FieldSource::Value at the pose. So it plugs into gf::Simulate like
+// the other planners.
 //
 // With tracking_gain_per_s > 0 the playback is closed loop: the correction
 // is the plan's u(t) plus tracking_gain_per_s × (the plan's pose at t − the
@@ -289,6 +289,13 @@ OfflinePlan OptimizeOffline(const FieldSource& field, const Scenario& scenario, 
 // interpolated between knots), clamped per component to the plan's bounds,
 // so that a visitor whose input or walls took them off the plan is steered
 // back onto it.
+//
+// Either way the visitor's cap then holds, as greedy guidance and the
+// look-ahead apply theirs: the translation scaled down as a vector to
+// max_correction_mps. The plan's bounds are per component, so a diagonal
+// knot may ask for up to √2 × the cap; such a knot is played at the cap
+// along its direction, and the walk then lies off the plan. capped is set
+// when the translation reaches the cap or the rotation its bound.
 class OfflinePlanner final : public Planner {
  public:
   // `field` must outlive the planner. Throws InputError for a gain that is
