@@ -652,7 +652,8 @@ int RunCompare(const CompareArgs& args) {
                   c.reversal_fraction, c.mean_deviation_m, c.mean_correction, c.step_ms_median, c.step_ms_p99);
     }
   }
-  std::cout << "wrote " << args.out_dir << "/summary.json, input_prediction.json, phi_t_*.{csv,png,svg}, paths_*.png, batch_mean_phi.*\n";
+  std::cout << "wrote " << args.out_dir
+            << "/summary.json, input_prediction.json, phi_t_*.{csv,png,svg}, walk_*.csv, paths_*.png, batch_mean_phi.*\n";
   return 0;
 }
 

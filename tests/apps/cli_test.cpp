@@ -639,6 +639,8 @@ TEST_F(Cli, CompareWritesEveryScenarioAndMethod) {
     std::stringstream head(rows[0]);
     for (std::string cell; std::getline(head, cell, ',');) header.push_back(cell);
     const auto at = std::find(header.begin(), header.end(), name) - header.begin();
+    EXPECT_LT(static_cast<std::size_t>(at), header.size()) << path << " has no column " << name;
+    if (static_cast<std::size_t>(at) == header.size()) return values;
     for (std::size_t row = 1; row < rows.size(); ++row) {
       std::stringstream line(rows[row]);
       std::string cell;

@@ -558,12 +558,14 @@ TEST(OfflinePlanner, ClosedLoopPlaybackSteersBackOntoThePlan) {
   const PlannerOutput far = closed.Step({{0.555, -1.5, 65.25}, 1.05}, input);
   EXPECT_NEAR(far.correction.vy_mps, plan.options.max_correction_mps, 1e-12);
   EXPECT_TRUE(far.capped);
-  // Far off along a diagonal, each component would reach its bound: the
-  // visitor's cap holds the translation to 0.2 m/s as a vector, as greedy
-  // guidance's does, not to 0.2·√2 = 0.28 m/s: (0.2, 0.2)/√2 each.
-  const PlannerOutput diagonal = closed.Step({{0.555 - 1.5, -1.5, 65.25}, 1.05}, input);
-  EXPECT_NEAR(diagonal.correction.vx_mps, 0.2 / std::sqrt(2.0), 1e-12);
-  EXPECT_NEAR(diagonal.correction.vy_mps, 0.2 / std::sqrt(2.0), 1e-12);
+  // Far off along a diagonal, 1.5 m behind and 2 m below the plan: the
+  // tracking asks for 2/s × (1.5, 2) m = (3, 4) m/s. The visitor's cap holds
+  // it to 0.2 m/s as a vector in that direction, as greedy guidance's does:
+  // 0.2·(3, 4)/5 = (0.12, 0.16), not a clamp per component to (0.2, 0.2),
+  // 0.28 m/s along another direction.
+  const PlannerOutput diagonal = closed.Step({{0.555 - 1.5, 0.5 - 2.0, 65.25}, 1.05}, input);
+  EXPECT_NEAR(diagonal.correction.vx_mps, 0.12, 1e-12);
+  EXPECT_NEAR(diagonal.correction.vy_mps, 0.16, 1e-12);
   EXPECT_TRUE(diagonal.capped);
   EXPECT_THROW(OfflinePlanner(field, plan, -1.0), InputError);
 }

@@ -14,7 +14,9 @@ std::string StringPrintf(const char* format, ...) {
   va_copy(again, args);
   const int size = std::vsnprintf(nullptr, 0, format, args);
   va_end(args);
-  GF_CHECK(size >= 0);  // only a bad format (a bug: the compiler checks the literal ones) fails
+  // Fails only for a bad format (a bug: the compiler checks the literal ones)
+  // or a text over INT_MAX bytes.
+  GF_CHECK(size >= 0);
   std::string text(static_cast<std::size_t>(size) + 1, '\0');
   std::vsnprintf(text.data(), text.size(), format, again);
   va_end(again);

@@ -21,7 +21,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 
 #include <glm/common.hpp>
 #include <glm/vec3.hpp>

@@ -138,8 +138,8 @@ Scene ImportReconstruction(Mesh mesh, std::vector<Camera> cameras, const ImportO
                        "), so their height cannot set the scale; give the scale or the up axis");
     }
     r.scale = options.camera_height_m / above_floor_units;
-    r.scale_reason = StringPrintf("the cameras are %.3f m above the floor (given), %.4g units in the model", options.camera_height_m,
-                            above_floor_units);
+    r.scale_reason = StringPrintf("the cameras are %.3f m above the floor (given), %.4g units in the model",
+                                  options.camera_height_m, above_floor_units);
   } else {
     r.scale = 1.0;
     r.scale_reason = "none given: the model is taken to be in metres";

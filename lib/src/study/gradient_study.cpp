@@ -102,8 +102,9 @@ std::vector<Method> MakeMethods(const FieldEvaluator& field, const ReferenceSet&
       options.quick ? std::vector<std::shared_ptr<FieldEvaluator>>{e80} : std::vector<std::shared_ptr<FieldEvaluator>>{e80, e160, e320};
   for (const auto& e : resolutions) {
     for (double h : steps) {
-      methods.push_back({GradientMethodName(GradientMethod::kDirectFd), StringPrintf("central %dx%d h=%.3gm/%.3gdeg", e->Options().view.width,
-                                             e->Options().view.height, h, h * kPoseMetricDegreesPerMetre),
+      methods.push_back({GradientMethodName(GradientMethod::kDirectFd),
+                         StringPrintf("central %dx%d h=%.3gm/%.3gdeg", e->Options().view.width,
+                                      e->Options().view.height, h, h * kPoseMetricDegreesPerMetre),
                          fd(e, FdScheme::kCentral, h, h * kPoseMetricDegreesPerMetre, 2), 2});
     }
   }
@@ -114,11 +115,13 @@ std::vector<Method> MakeMethods(const FieldEvaluator& field, const ReferenceSet&
                        fd(e160, FdScheme::kForward, h, h * kPoseMetricDegreesPerMetre, 2), 2});
   }
   for (double h : options.quick ? std::vector<double>{0.05} : std::vector<double>{0.05, 0.1}) {
-    methods.push_back({GradientMethodName(GradientMethod::kRidders), StringPrintf("160x120 h0=%.3gm/%.3gdeg levels=5", h, h * kPoseMetricDegreesPerMetre),
+    methods.push_back({GradientMethodName(GradientMethod::kRidders),
+                       StringPrintf("160x120 h0=%.3gm/%.3gdeg levels=5", h, h * kPoseMetricDegreesPerMetre),
                        fd(e160, FdScheme::kRidders, h, h * kPoseMetricDegreesPerMetre, 5), 1});
   }
   for (double tolerance : options.quick ? std::vector<double>{0.005} : std::vector<double>{0.001, 0.005, 0.02}) {
-    methods.push_back({GradientMethodName(GradientMethod::kCachedFd), StringPrintf("160x120 h=0.02m/2deg tol=%.3gm", tolerance),
+    methods.push_back({GradientMethodName(GradientMethod::kCachedFd),
+                       StringPrintf("160x120 h=0.02m/2deg tol=%.3gm", tolerance),
                        [e160, tolerance, fingerprint160] {
                          Stack s;
                          s.source = OwnCache(s, *e160, fingerprint160, false, tolerance);
@@ -238,12 +241,13 @@ std::vector<Method> MakeMethods(const FieldEvaluator& field, const ReferenceSet&
   methods.push_back({GradientMethodName(GradientMethod::kGlobal),
                      StringPrintf("adaptive values+gradients tol=%.3g", defaults.tolerance),
                      global(defaults.max_levels, defaults.tolerance, true), 200});
-  methods.push_back({GradientMethodName(GradientMethod::kGlobal), StringPrintf("adaptive values only tol=%.3g", defaults.tolerance),
+  methods.push_back({GradientMethodName(GradientMethod::kGlobal),
+                     StringPrintf("adaptive values only tol=%.3g", defaults.tolerance),
                      global(defaults.max_levels, defaults.tolerance, false), 200});
   for (int levels = 1; levels <= (options.quick ? 1 : defaults.max_levels); ++levels) {
     methods.push_back({GradientMethodName(GradientMethod::kGlobal),
-                       StringPrintf("values+gradients levels<=%d from %.3gm/%.3gdeg tol=0", levels, defaults.coarse.spacing_m,
-                              defaults.coarse.spacing_deg),
+                       StringPrintf("values+gradients levels<=%d from %.3gm/%.3gdeg tol=0", levels,
+                                    defaults.coarse.spacing_m, defaults.coarse.spacing_deg),
                        global(levels, 0.0, true), 200});
   }
   return methods;

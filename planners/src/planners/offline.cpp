@@ -2,8 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <iomanip>
 #include <optional>
 #include <sstream>
 #include <utility>
@@ -604,25 +602,25 @@ PlannerOutput OfflinePlanner::Step(const PlannerState& state, const Velocity& in
     const Pose& b = plan_.poses[k + 1];
     const double x = a.x_m + f * (b.x_m - a.x_m), y = a.y_m + f * (b.y_m - a.y_m);
     const double theta = a.theta_deg + f * AngleDifferenceDegrees(b.theta_deg, a.theta_deg);
-    const double cap = plan_.options.max_correction_mps, cap_deg = plan_.options.max_correction_dps;
-    u.vx_mps = std::clamp(u.vx_mps + tracking_gain_per_s_ * (x - state.pose.x_m), -cap, cap);
-    u.vy_mps = std::clamp(u.vy_mps + tracking_gain_per_s_ * (y - state.pose.y_m), -cap, cap);
-    u.omega_dps = std::clamp(
-        u.omega_dps + tracking_gain_per_s_ * AngleDifferenceDegrees(theta, state.pose.theta_deg), -cap_deg, cap_deg);
+    u.vx_mps += tracking_gain_per_s_ * (x - state.pose.x_m);
+    u.vy_mps += tracking_gain_per_s_ * (y - state.pose.y_m);
+    u.omega_dps += tracking_gain_per_s_ * AngleDifferenceDegrees(theta, state.pose.theta_deg);
   }
   // The visitor's cap, as greedy guidance and the look-ahead apply theirs:
-  // the translation scaled down as a vector. The plan's bounds are per
-  // component, so a diagonal knot asks for up to √2 × the cap.
+  // the translation scaled down as a vector (so its direction is kept), the
+  // rotation clamped. The plan's bounds are per component, so a diagonal
+  // knot asks for up to √2 × the cap.
+  const double cap = plan_.options.max_correction_mps, cap_deg = plan_.options.max_correction_dps;
   const double speed = std::hypot(u.vx_mps, u.vy_mps);
-  const double cap = plan_.options.max_correction_mps;
   if (speed > cap) {
     u.vx_mps *= cap / speed;
     u.vy_mps *= cap / speed;
   }
+  u.omega_dps = std::clamp(u.omega_dps, -cap_deg, cap_deg);
   out.correction = u;
   out.output = {input.vx_mps + u.vx_mps, input.vy_mps + u.vy_mps, input.omega_dps + u.omega_dps};
   const double tight = 1.0 - 1e-9;
-  out.capped = speed >= cap * tight || std::fabs(u.omega_dps) >= plan_.options.max_correction_dps * tight;
+  out.capped = speed >= cap * tight || std::fabs(u.omega_dps) >= cap_deg * tight;
   return out;
 }
 
