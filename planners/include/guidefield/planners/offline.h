@@ -286,13 +286,13 @@ OfflinePlan OptimizeOffline(const FieldSource& field, const Scenario& scenario, 
 // With tracking_gain_per_s > 0 the playback is closed loop: the correction
 // is the plan's u(t) plus tracking_gain_per_s × (the plan's pose at t − the
 // visitor's pose) (m/s per m, °/s per °; the planned poses linearly
-// interpolated between knots), clamped per component to the plan's bounds,
-// so that a visitor whose input or walls took them off the plan is steered
-// back onto it.
+// interpolated between knots), so that a visitor whose input or walls took
+// them off the plan is steered back onto it.
 //
 // Either way the visitor's cap then holds, as greedy guidance and the
 // look-ahead apply theirs: the translation scaled down as a vector to
-// max_correction_mps. The plan's bounds are per component, so a diagonal
+// max_correction_mps (keeping its direction), the rotation clamped to
+// ±max_correction_dps. The plan's bounds are per component, so a diagonal
 // knot may ask for up to √2 × the cap; such a knot is played at the cap
 // along its direction, and the walk then lies off the plan. capped is set
 // when the translation reaches the cap or the rotation its bound.
