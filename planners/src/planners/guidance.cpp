@@ -87,20 +87,12 @@ PlannerOutput GreedyGuidance::Step(const PlannerState& state, const Velocity& in
   out.cost = g.cost;
   const double strength = options_.alpha * std::fabs(g.phi);  // g(Φ) = α|Φ|
   // g(Φ)·G·v_guide with v_guide = −∇Φ (Eq. 4–5).
-  Velocity correction{-strength * options_.gain_x * g.gradient.d_dx, -strength * options_.gain_y * g.gradient.d_dy,
-                      -strength * options_.gain_theta * g.gradient.d_dtheta};
-  if (options_.max_correction_mps > 0.0) {
-    const double speed = std::hypot(correction.vx_mps, correction.vy_mps);
-    if (speed > options_.max_correction_mps) {
-      correction.vx_mps *= options_.max_correction_mps / speed;
-      correction.vy_mps *= options_.max_correction_mps / speed;
-      out.capped = true;
-    }
-  }
-  if (options_.max_correction_dps > 0.0 && std::fabs(correction.omega_dps) > options_.max_correction_dps) {
-    correction.omega_dps = std::copysign(options_.max_correction_dps, correction.omega_dps);
-    out.capped = true;
-  }
+  const CappedCorrection capped = CapCorrection(
+      {-strength * options_.gain_x * g.gradient.d_dx, -strength * options_.gain_y * g.gradient.d_dy,
+       -strength * options_.gain_theta * g.gradient.d_dtheta},
+      options_.max_correction_mps, options_.max_correction_dps);
+  const Velocity& correction = capped.correction;
+  out.capped = capped.reached;
   out.correction = correction;
   out.output = {input.vx_mps + correction.vx_mps, input.vy_mps + correction.vy_mps,
                 input.omega_dps + correction.omega_dps};

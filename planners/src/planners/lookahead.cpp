@@ -492,19 +492,14 @@ PlannerOutput LookaheadPlanner::Step(const PlannerState& state, const Velocity& 
   out.confidence = tally.confidence;
   GF_CHECK_EQ(plan.size(), static_cast<std::size_t>(n));
 
-  // The first correction, capped as greedy guidance caps its own.
-  Velocity correction = plan.front();
-  const double speed = std::hypot(correction.vx_mps, correction.vy_mps);
-  if (speed > options_.max_correction_mps) {
-    correction.vx_mps *= options_.max_correction_mps / speed;
-    correction.vy_mps *= options_.max_correction_mps / speed;
-  }
-  correction.omega_dps = std::clamp(correction.omega_dps, -options_.max_correction_dps, options_.max_correction_dps);
+  // The first correction, capped as greedy guidance caps its own; capped
+  // also when it lies on the solvers' per-component bound.
+  const CappedCorrection capped =
+      CapCorrection(plan.front(), options_.max_correction_mps, options_.max_correction_dps);
+  const Velocity correction = capped.correction;
   const double tight = 1.0 - 1e-9;
-  out.capped = speed >= options_.max_correction_mps * tight ||
-               std::fabs(plan.front().vx_mps) >= options_.max_correction_mps * tight ||
-               std::fabs(plan.front().vy_mps) >= options_.max_correction_mps * tight ||
-               std::fabs(plan.front().omega_dps) >= options_.max_correction_dps * tight;
+  out.capped = capped.reached || std::fabs(plan.front().vx_mps) >= options_.max_correction_mps * tight ||
+               std::fabs(plan.front().vy_mps) >= options_.max_correction_mps * tight;
   out.correction = correction;
   out.output = {input.vx_mps + correction.vx_mps, input.vy_mps + correction.vy_mps,
                 input.omega_dps + correction.omega_dps};

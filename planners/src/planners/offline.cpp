@@ -606,21 +606,14 @@ PlannerOutput OfflinePlanner::Step(const PlannerState& state, const Velocity& in
     u.vy_mps += tracking_gain_per_s_ * (y - state.pose.y_m);
     u.omega_dps += tracking_gain_per_s_ * AngleDifferenceDegrees(theta, state.pose.theta_deg);
   }
-  // The visitor's cap, as greedy guidance and the look-ahead apply theirs:
-  // the translation scaled down as a vector (so its direction is kept), the
-  // rotation clamped. The plan's bounds are per component, so a diagonal
-  // knot asks for up to √2 × the cap.
-  const double cap = plan_.options.max_correction_mps, cap_deg = plan_.options.max_correction_dps;
-  const double speed = std::hypot(u.vx_mps, u.vy_mps);
-  if (speed > cap) {
-    u.vx_mps *= cap / speed;
-    u.vy_mps *= cap / speed;
-  }
-  u.omega_dps = std::clamp(u.omega_dps, -cap_deg, cap_deg);
-  out.correction = u;
-  out.output = {input.vx_mps + u.vx_mps, input.vy_mps + u.vy_mps, input.omega_dps + u.omega_dps};
-  const double tight = 1.0 - 1e-9;
-  out.capped = speed >= cap * tight || std::fabs(u.omega_dps) >= cap_deg * tight;
+  // The visitor's cap, as greedy guidance and the look-ahead apply theirs.
+  // The plan's bounds are per component, so a diagonal knot asks for up to
+  // √2 × the cap.
+  const CappedCorrection capped = CapCorrection(u, plan_.options.max_correction_mps, plan_.options.max_correction_dps);
+  out.correction = capped.correction;
+  out.output = {input.vx_mps + out.correction.vx_mps, input.vy_mps + out.correction.vy_mps,
+                input.omega_dps + out.correction.omega_dps};
+  out.capped = capped.reached;
   return out;
 }
 

@@ -19,8 +19,8 @@
 // 0 and ±bound per component, so every lattice path is a plan the offline
 // bound could make. A diagonal move asks for √2 × max_correction_mps as a
 // vector, more than the visitor's cap; played back (OfflinePlanner, offline.h)
-// it is held to the cap, so the walk then lags the path. At a price μ (Φ per metre) the search returns the path
-// minimising
+// it is held to the cap, so the walk then lags the path. At a price μ (Φ per
+// metre) the search returns the path minimising
 //   V(μ) = (1/N) Σ_{k=1..N} [ Φ(s_k) + μ·|e_k|_xy ]
 // over every lattice path (the mean of Φ plus μ times the mean deviation),
 // where Φ(s) is the judge's view of the best texture (the guided view,

@@ -19,6 +19,17 @@ namespace gf {
 inline constexpr double kPerceptualCapMps = 0.2;
 inline constexpr double kPerceptualCapDps = 15.0;
 
+// The visitor's cap on a correction, as every planner applies it to what it
+// outputs: the translation scaled down as a vector to max_mps (keeping its
+// direction), the rotation clamped to ±max_dps. A limit of 0 is no limit
+// (the paper's preset). `reached` is set when the translation or the
+// rotation lies on its limit afterwards (within 1e-9 of it).
+struct CappedCorrection {
+  Velocity correction;
+  bool reached = false;
+};
+CappedCorrection CapCorrection(const Velocity& correction, double max_mps, double max_dps);
+
 // Where the visitor's own input alone would have taken them: the same input
 // device mapped to motion without any guidance, from the same start, through
 // the same walls. An application knows its own input mapping, so it can keep
