@@ -7,7 +7,6 @@
 #include <limits>
 #include <memory>
 #include <random>
-#include <sstream>
 #include <thread>
 
 #include "guidefield/core/error.h"
@@ -15,6 +14,7 @@
 #include "internal/binary_io.h"
 #include "internal/ceres.h"
 #include "internal/check.h"
+#include "internal/stringprintf.h"
 
 namespace gf {
 namespace {
@@ -728,18 +728,14 @@ std::vector<std::uint32_t> ActivateChildren(const Geometry& parent, const Geomet
 }
 
 std::string GridName(const SplineGrid& grid) {
-  std::ostringstream out;
-  out << grid.spacing_m << " m / " << grid.spacing_deg << " deg";
-  return out.str();
+  return StringPrintf("%g m / %g deg", grid.spacing_m, grid.spacing_deg);
 }
 
 void CheckBounds(const Bounds& b, const std::string& context) {
   if (!std::isfinite(b.xmin) || !std::isfinite(b.xmax) || !std::isfinite(b.ymin) || !std::isfinite(b.ymax) ||
       !(b.xmax > b.xmin) || !(b.ymax > b.ymin)) {
-    std::ostringstream out;
-    out << context << ": bounds [" << b.xmin << ", " << b.ymin << ", " << b.xmax << ", " << b.ymax
-        << "] must be finite with xmax > xmin and ymax > ymin";
-    throw InputError(out.str());
+    throw InputError(context + StringPrintf(": bounds [%g, %g, %g, %g] must be finite with xmax > xmin and ymax > ymin",
+                                            b.xmin, b.ymin, b.xmax, b.ymax));
   }
 }
 

@@ -8,6 +8,7 @@
 
 #include "guidefield/viz/report.h"
 #include "internal/files.h"
+#include "internal/stringprintf.h"
 
 namespace gf {
 
@@ -81,9 +82,7 @@ void WriteLatticeFront(const std::string& directory, const LatticeSearch& search
     int column = 3;
     for (const LatticePoint& p : points) {
       if (!p.played) continue;
-      std::ostringstream title;
-      title << "price " << p.lattice.price;
-      series.push_back({column++, title.str()});
+      series.push_back({column++, StringPrintf("price %g", p.lattice.price)});
     }
     WriteLineChart(directory, "phi_t", "phi_t.csv", "Phi of the view over time, one walk per price", "t (s)",
                    "Phi of the rendered view", series);

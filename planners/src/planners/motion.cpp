@@ -7,7 +7,6 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
-#include <sstream>
 #include <string>
 #include <utility>
 
@@ -16,6 +15,7 @@
 #include "guidefield/core/error.h"
 #include "guidefield/core/units.h"
 #include "guidefield/raycast/walkable.h"
+#include "internal/stringprintf.h"
 
 namespace gf {
 
@@ -26,15 +26,9 @@ constexpr int kMaxSlides = 2;
 constexpr double kTinyM = 1e-9;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-std::string Describe(double value) {
-  std::ostringstream out;
-  out << value;
-  return out.str();
-}
-
 void RequireNonNegativeFinite(double value, const std::string& context, const char* name) {
   if (!std::isfinite(value) || value < 0.0) {
-    throw InputError(context + ": " + name + " must be finite and >= 0, got " + Describe(value));
+    throw InputError(context + ": " + name + " must be finite and >= 0, got " + StringPrintf("%g", value));
   }
 }
 
@@ -187,12 +181,12 @@ double MotionModel::SignedClearance(double x_m, double y_m) const {
 
 MotionResult MotionModel::Step(const Pose& from, const Velocity& velocity, double dt_s) const {
   if (!std::isfinite(from.x_m) || !std::isfinite(from.y_m) || !std::isfinite(from.theta_deg)) {
-    throw InputError("motion step: the pose must be finite, got (" + Describe(from.x_m) + ", " +
-                     Describe(from.y_m) + ", " + Describe(from.theta_deg) + ")");
+    throw InputError("motion step: the pose must be finite, got (" + StringPrintf("%g", from.x_m) + ", " +
+                     StringPrintf("%g", from.y_m) + ", " + StringPrintf("%g", from.theta_deg) + ")");
   }
   if (!std::isfinite(velocity.vx_mps) || !std::isfinite(velocity.vy_mps) || !std::isfinite(velocity.omega_dps)) {
-    throw InputError("motion step: the velocity must be finite, got (" + Describe(velocity.vx_mps) + ", " +
-                     Describe(velocity.vy_mps) + ", " + Describe(velocity.omega_dps) + ")");
+    throw InputError("motion step: the velocity must be finite, got (" + StringPrintf("%g", velocity.vx_mps) + ", " +
+                     StringPrintf("%g", velocity.vy_mps) + ", " + StringPrintf("%g", velocity.omega_dps) + ")");
   }
   RequireNonNegativeFinite(dt_s, "motion step", "dt");
 

@@ -6,7 +6,6 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
-#include <sstream>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -17,6 +16,7 @@
 #include "guidefield/core/units.h"
 #include "internal/files.h"
 #include "internal/number.h"
+#include "internal/stringprintf.h"
 
 namespace gf {
 
@@ -25,12 +25,6 @@ namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 double Degrees(double radians) { return radians * (180.0 / kPi); }
-
-std::string Describe(double value) {
-  std::ostringstream out;
-  out << value;
-  return out.str();
-}
 
 bool FinitePose(const Pose& pose) {
   return std::isfinite(pose.x_m) && std::isfinite(pose.y_m) && std::isfinite(pose.theta_deg);
@@ -281,7 +275,7 @@ std::unique_ptr<Scenario> MakeScene2Scenario() {
 
 std::unique_ptr<Scenario> LoadScriptedScenario(const std::string& path, const Pose& start, double hold_last_s) {
   if (!std::isfinite(hold_last_s) || hold_last_s < 0.0) {
-    throw InputError(path + ": hold_last_s must be finite and >= 0, got " + Describe(hold_last_s));
+    throw InputError(path + ": hold_last_s must be finite and >= 0, got " + StringPrintf("%g", hold_last_s));
   }
   if (!FinitePose(start)) throw InputError(path + ": the start pose must be finite");
   RequireRegularFile(path, "cannot open (missing file)");
@@ -346,9 +340,9 @@ std::unique_ptr<Scenario> LoadScriptedScenario(const std::string& path, const Po
     Velocity input{values[1], values[2], values[3]};
     const double t = values[0];
     if (times.empty()) {
-      if (t < 0.0) fail(line_number, "the first row's t is negative (" + Describe(t) + ")");
+      if (t < 0.0) fail(line_number, "the first row's t is negative (" + StringPrintf("%g", t) + ")");
     } else if (t < times.back()) {
-      fail(line_number, "t goes backwards (" + Describe(t) + " after " + Describe(times.back()) + ")");
+      fail(line_number, "t goes backwards (" + StringPrintf("%g", t) + " after " + StringPrintf("%g", times.back()) + ")");
     } else if (t == times.back()) {
       inputs.back() = input;  // the later row wins
       continue;
@@ -372,10 +366,10 @@ std::unique_ptr<Scenario> MakeWaypointScenario(const std::vector<Pose>& waypoint
     if (!FinitePose(waypoints[i])) throw InputError("waypoints: waypoint " + std::to_string(i) + " is not finite");
   }
   if (!std::isfinite(speed_mps) || speed_mps <= 0.0) {
-    throw InputError("waypoints: speed must be finite and > 0, got " + Describe(speed_mps));
+    throw InputError("waypoints: speed must be finite and > 0, got " + StringPrintf("%g", speed_mps));
   }
   if (!std::isfinite(turn_rate_dps) || turn_rate_dps <= 0.0) {
-    throw InputError("waypoints: turn rate must be finite and > 0, got " + Describe(turn_rate_dps));
+    throw InputError("waypoints: turn rate must be finite and > 0, got " + StringPrintf("%g", turn_rate_dps));
   }
   return std::make_unique<WaypointScenario>(waypoints, speed_mps, turn_rate_dps);
 }
@@ -384,16 +378,16 @@ std::unique_ptr<Scenario> MakeRandomWalk(const Pose& start, std::uint64_t seed, 
                                          double max_speed_mps, double max_turn_dps, double segment_s) {
   if (!FinitePose(start)) throw InputError("random walk: the start pose must be finite");
   if (!std::isfinite(duration_s) || duration_s <= 0.0) {
-    throw InputError("random walk: duration must be finite and > 0, got " + Describe(duration_s));
+    throw InputError("random walk: duration must be finite and > 0, got " + StringPrintf("%g", duration_s));
   }
   if (!std::isfinite(max_speed_mps) || max_speed_mps < 0.0) {
-    throw InputError("random walk: max speed must be finite and >= 0, got " + Describe(max_speed_mps));
+    throw InputError("random walk: max speed must be finite and >= 0, got " + StringPrintf("%g", max_speed_mps));
   }
   if (!std::isfinite(max_turn_dps) || max_turn_dps < 0.0) {
-    throw InputError("random walk: max turn rate must be finite and >= 0, got " + Describe(max_turn_dps));
+    throw InputError("random walk: max turn rate must be finite and >= 0, got " + StringPrintf("%g", max_turn_dps));
   }
   if (!std::isfinite(segment_s) || segment_s <= 0.0) {
-    throw InputError("random walk: segment length must be finite and > 0, got " + Describe(segment_s));
+    throw InputError("random walk: segment length must be finite and > 0, got " + StringPrintf("%g", segment_s));
   }
   const double count = std::ceil(duration_s / segment_s);
   if (count > 1e7) throw InputError("random walk: more than 10^7 segments (duration / segment too large)");
