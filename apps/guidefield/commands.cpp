@@ -504,7 +504,7 @@ int RunCompare(const CompareArgs& args) {
   const auto runs = [&args](const std::string& name) {
     return std::find(args.methods.begin(), args.methods.end(), name) != args.methods.end();
   };
-  const bool runs_planners = runs("planned-ceres") || runs("planned-sampling") || runs("planned-lattice");
+  const bool runs_planners = runs("planned-ceres") || runs("planned-sampling");
   if (runs("offline") && args.plan_exact != "none" && !runs("greedy") && !runs_planners) {
     throw InputError("--methods offline: the offline bound needs an online method's walk (greedy, planned-ceres or "
                      "planned-sampling)");
@@ -558,23 +558,21 @@ int RunCompare(const CompareArgs& args) {
   // The rollouts' free space, sampled once and shared (read-only) by every walk.
   const auto walls = runs_planners || (runs("offline") && anchored) ? std::make_shared<const ClearanceMap>(motion)
                                                                      : std::shared_ptr<const ClearanceMap>();
-  for (LookaheadSolver solver : {LookaheadSolver::kCeres, LookaheadSolver::kSampling, LookaheadSolver::kLattice}) {
+  for (LookaheadSolver solver : {LookaheadSolver::kCeres, LookaheadSolver::kSampling}) {
     LookaheadOptions lookahead = planning;
     lookahead.solver = solver;
-    const std::string name = std::string("planned-") + LookaheadSolverName(solver);
+    const std::string name = solver == LookaheadSolver::kCeres ? "planned-ceres" : "planned-sampling";
     if (!anchored) {
       methods.push_back({name, per_walk(method, [lookahead, walls](const FieldSource& s) {
                            return std::make_unique<LookaheadPlanner>(s, nullptr, walls.get(), lookahead);
                          })});
       continue;
     }
-    methods.push_back({name, [&store, method, exact = exact_method, lookahead, walls](const Scenario& sc) -> std::unique_ptr<Planner> {
+    methods.push_back({name, [&store, method, exact = exact_method, lookahead, walls](const Scenario&) -> std::unique_ptr<Planner> {
                          return std::make_unique<OwningPlanner>(
                              store.MakePrivateGradientSource(method), store.MakePrivateGradientSource(exact),
-                             [lookahead, &walls, &sc](const FieldSource& s, const FieldSource& e) {
-                               auto p = std::make_unique<LookaheadPlanner>(s, &e, walls.get(), lookahead);
-                               if (getenv("GF_ORACLE")) p->SetPredictorXX([&sc](const PlannerState& st, const Velocity&, double a) { return sc.Input(st.t_s + a, st.pose); });
-                               return p;
+                             [lookahead, &walls](const FieldSource& s, const FieldSource& e) {
+                               return std::make_unique<LookaheadPlanner>(s, &e, walls.get(), lookahead);
                              });
                        }});
   }

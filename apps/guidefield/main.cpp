@@ -285,7 +285,7 @@ int main(int argc, char** argv) {
                       "(the unguided walk always runs)")
       ->delimiter(',')
       ->capture_default_str()
-      ->check(CLI::IsMember({"greedy", "planned-ceres", "planned-sampling", "planned-lattice", "offline"}));
+      ->check(CLI::IsMember({"greedy", "planned-ceres", "planned-sampling", "offline"}));
   compare->add_option("--predict", compare_args.predict, "the planners' input prediction: constant or constant-turn")
       ->capture_default_str()
       ->check(CLI::IsMember({"constant", "constant-turn"}));
@@ -316,10 +316,6 @@ int main(int argc, char** argv) {
                       "pose-metric radius of the exact correction around the visitor, m");
   compare->add_option("--exact-interval", planning.exact_interval_s,
                       "ask the exact source at most once per this many seconds, the anchor kept between (0 = every step)");
-  compare->add_option("--lattice-heading-steps", planning.lattice_heading_steps,
-                      "planned-lattice: the heading's half-width in lattice steps");
-  compare->add_flag("!--no-lattice-polish", planning.lattice_polish,
-                    "planned-lattice: apply the lattice's path as found, without the Ceres solve from it");
   compare->add_option("--lambda-wall", planning.lambda_wall, "weight of a rollout reaching into walls or out of bounds (per m^2)");
   compare->add_flag("!--no-anchor", planning.anchor_to_own_path,
                     "measure deviation from where the input leads from the current pose, not from the own path");

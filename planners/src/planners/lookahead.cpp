@@ -64,8 +64,6 @@ const char* LookaheadSolverName(LookaheadSolver solver) {
       return "ceres";
     case LookaheadSolver::kSampling:
       return "sampling";
-    case LookaheadSolver::kLattice:
-      return "lattice";
   }
   return "unknown";
 }
@@ -397,108 +395,6 @@ void LookaheadPlanner::SolveSampling(const FieldSource& field, const LookaheadPr
   plan = Unflatten(best.data(), n);
 }
 
-void LookaheadPlanner::SolveLattice(const FieldSource& field, const LookaheadProblem& problem,
-                                    std::vector<Velocity>& plan, Tally& tally) {
-  const int n = static_cast<int>(plan.size());
-  const double dt = options_.dt_plan_s;
-  const double h = options_.max_correction_mps * dt, h_theta = options_.max_correction_dps * dt;
-  const int p = n, hl = std::min(n, std::max(0, options_.lattice_heading_steps));
-  const int nxy = 2 * p + 1, nl = 2 * hl + 1;
-  const std::size_t per_knot = static_cast<std::size_t>(nxy) * nxy * nl;
-  const auto index = [&](int i, int j, int l) {
-    return (static_cast<std::size_t>(i + p) * nxy + static_cast<std::size_t>(j + p)) * nl + static_cast<std::size_t>(l + hl);
-  };
-  std::vector<Pose> base;
-  detail::Rollout(problem, dt, nullptr, base);
-  const std::vector<double> own_phi = detail::OwnPathPhi(field, options_, problem, tally);
-  const std::vector<double> own_pen = detail::OwnPathPenetration(options_, problem);
-  const double lambda_dev = options_.lambda_dev * problem.deviation_weight_scale;
-  const double w_theta = detail::Scale(options_, 2);
-  // The deviation of the zero-correction path at each knot (start deviation plus drift).
-  std::vector<std::array<double, 3>> drift(static_cast<std::size_t>(n));
-  double d[3];
-  detail::StartDeviation(problem, d);
-  for (int k = 0; k < n; ++k) {
-    for (int c = 0; c < 3; ++c) {
-      d[c] += detail::InputDrift(problem, k, c) * dt;
-      drift[static_cast<std::size_t>(k)][static_cast<std::size_t>(c)] = d[c];
-    }
-  }
-  constexpr double kInf = std::numeric_limits<double>::infinity();
-  std::vector<double> before(per_knot, kInf), after(per_knot, kInf);
-  before[index(0, 0, 0)] = 0.0;
-  std::vector<std::vector<std::uint8_t>> came(static_cast<std::size_t>(n), std::vector<std::uint8_t>(per_knot, 0));
-  for (int k = 1; k <= n; ++k) {
-    std::fill(after.begin(), after.end(), kInf);
-    const int pk = std::min(k, p), hk = std::min(k, hl);
-    const Pose& b = base[static_cast<std::size_t>(k - 1)];
-    const auto& dk = drift[static_cast<std::size_t>(k - 1)];
-    const double pw = problem.position_deviation_weight.empty() ? 1.0
-                                                                 : problem.position_deviation_weight[static_cast<std::size_t>(k - 1)];
-    for (int i = -pk; i <= pk; ++i) {
-      for (int j = -pk; j <= pk; ++j) {
-        const Pose at{b.x_m + i * h, b.y_m + j * h, b.theta_deg};
-        double wall = 0.0;
-        if (!own_pen.empty()) {
-          double slope[2];
-          const double deeper =
-              std::max(0.0, detail::Penetration(options_, *problem.walls, at, slope) - own_pen[static_cast<std::size_t>(k - 1)]);
-          wall = options_.lambda_wall * deeper * deeper;
-        }
-        const double dx = dk[0] + i * h, dy = dk[1] + j * h;
-        // The linear price exactly (a lattice needs no majorizer), the square otherwise.
-        const double dev_xy = options_.deviation_price == DeviationPrice::kLinear
-                                  ? lambda_dev * options_.deviation_reference_m * std::hypot(dx, dy)
-                                  : lambda_dev * pw * (dx * dx + dy * dy);
-        for (int l = -hk; l <= hk; ++l) {
-          const Pose s{at.x_m, at.y_m, WrapDegrees(b.theta_deg + l * h_theta)};
-          const FieldValue v = field.Value(s);
-          tally.Add(v.cost, v.confidence);
-          const double dth = (dk[2] + l * h_theta) * w_theta;
-          double cost = std::max(v.phi, 0.0) * dt + dev_xy + lambda_dev * dth * dth + wall;
-          if (!own_phi.empty()) {
-            const double worse = std::max(0.0, v.phi - own_phi[static_cast<std::size_t>(k - 1)]);
-            cost += options_.lambda_reversal * worse * worse;
-          }
-          double best = kInf;
-          std::uint8_t best_move = 0;
-          for (int m = 0; m < 27; ++m) {
-            const int mi = m / 9 - 1, mj = m / 3 % 3 - 1, ml = m % 3 - 1;
-            const int qi = i - mi, qj = j - mj, ql = l - ml;
-            if (std::abs(qi) > k - 1 || std::abs(qj) > k - 1 || std::abs(ql) > std::min(k - 1, hl)) continue;
-            const double c0 = before[index(qi, qj, ql)];
-            if (c0 == kInf) continue;
-            const double ux = mi * options_.max_correction_mps, uy = mj * options_.max_correction_mps,
-                         uw = ml * options_.max_correction_dps * w_theta;
-            const double move = options_.lambda_u * (ux * ux + uy * uy + uw * uw);
-            if (c0 + move < best) {
-              best = c0 + move;
-              best_move = static_cast<std::uint8_t>(m);
-            }
-          }
-          if (best == kInf) continue;
-          after[index(i, j, l)] = best + cost;
-          came[static_cast<std::size_t>(k - 1)][index(i, j, l)] = best_move;
-        }
-      }
-    }
-    before.swap(after);
-  }
-  std::size_t s = static_cast<std::size_t>(std::min_element(before.begin(), before.end()) - before.begin());
-  std::vector<Velocity> path(static_cast<std::size_t>(n));
-  for (int k = n; k >= 1; --k) {
-    const int m = came[static_cast<std::size_t>(k - 1)][s];
-    const int mi = m / 9 - 1, mj = m / 3 % 3 - 1, ml = m % 3 - 1;
-    path[static_cast<std::size_t>(k - 1)] = {mi * options_.max_correction_mps, mj * options_.max_correction_mps,
-                                             ml * options_.max_correction_dps};
-    const int l = static_cast<int>(s % nl) - hl, j = static_cast<int>(s / nl) % nxy - p, i = static_cast<int>(s / nl) / nxy - p;
-    s = index(i - mi, j - mj, l - ml);
-  }
-  GF_CHECK(s == index(0, 0, 0));
-  plan = path;
-  if (options_.lattice_polish) SolveCeres(field, problem, plan, tally);
-}
-
 PlannerOutput LookaheadPlanner::Step(const PlannerState& state, const Velocity& input) {
   const auto start = std::chrono::steady_clock::now();
   const double given[] = {state.pose.x_m, state.pose.y_m, state.pose.theta_deg, state.t_s,
@@ -558,17 +454,6 @@ PlannerOutput LookaheadPlanner::Step(const PlannerState& state, const Velocity& 
         detail::LinearPriceWeights(options_, detail::PositionDeviations(options_, problem, Flatten(plan).data()));
   }
 
-  static const double kHoldXX = getenv("GF_REPLAN") ? atof(getenv("GF_REPLAN")) : 0.0;
-  if (kHoldXX > 0.0 && !plan_.empty() && state.t_s - plan_t_s_ < kHoldXX - 1e-9) {
-    PlannerOutput held;
-    const CappedCorrection c = CapCorrection(plan.front(), options_.max_correction_mps, options_.max_correction_dps);
-    held.correction = c.correction;
-    held.output = {input.vx_mps + c.correction.vx_mps, input.vy_mps + c.correction.vy_mps, input.omega_dps + c.correction.omega_dps};
-    applied_ = c.correction;
-    has_history_ = true; history_t_s_ = state.t_s; last_input_ = input; has_own_history_ = has_own;
-    if (has_own) last_own_input_ = state.own_path->input;
-    return held;
-  }
   diagnostics_ = {};
   PlannerOutput out;
   Tally tally;
@@ -600,10 +485,8 @@ PlannerOutput LookaheadPlanner::Step(const PlannerState& state, const Velocity& 
   }
   if (options_.solver == LookaheadSolver::kCeres) {
     SolveCeres(*plan_field, problem, plan, tally);
-  } else if (options_.solver == LookaheadSolver::kSampling) {
-    SolveSampling(*plan_field, problem, plan, tally);
   } else {
-    SolveLattice(*plan_field, problem, plan, tally);
+    SolveSampling(*plan_field, problem, plan, tally);
   }
   out.cost = tally.cost;
   out.confidence = tally.confidence;

@@ -89,8 +89,8 @@ namespace detail {
 struct LookaheadTally;  // what a solve's field calls cost (lookahead.cpp)
 }  // namespace detail
 
-enum class LookaheadSolver { kCeres, kSampling, kLattice };
-const char* LookaheadSolverName(LookaheadSolver solver);  // "ceres", "sampling", "lattice"
+enum class LookaheadSolver { kCeres, kSampling };
+const char* LookaheadSolverName(LookaheadSolver solver);  // "ceres", "sampling"
 
 // How the planner predicts the visitor's input over the horizon (when no
 // InputPredictor is given).
@@ -213,11 +213,6 @@ struct LookaheadOptions {
   double elite_fraction = 0.125;
   double sigma_fraction = 0.5;
   std::uint64_t seed = 1;
-  // Lattice: the heading's half-width in lattice steps (each knot turns the
-  // correction's heading by 0 or ±max_correction_dps·dt_plan), and whether
-  // the lattice's path is then polished by the Ceres solve started from it.
-  int lattice_heading_steps = 2;
-  bool lattice_polish = true;
   // Throws InputError naming `context` for a horizon or dt_plan that is not
   // finite and > 0, dt_plan > horizon, more than 1000 knots, a weight (or
   // deviation_phi_reference) that is not finite and ≥ 0, a bound or
@@ -322,7 +317,6 @@ class LookaheadPlanner final : public Planner {
   PlannerOutput Step(const PlannerState& state, const Velocity& input) override;
   void Reset() override;
   const LookaheadOptions& Options() const { return options_; }
-  void SetPredictorXX(InputPredictor p) { predictor_ = std::move(p); }
   const LookaheadDiagnostics& Diagnostics() const { return diagnostics_; }
 
  private:
@@ -331,8 +325,6 @@ class LookaheadPlanner final : public Planner {
                   detail::LookaheadTally& tally);
   void SolveSampling(const FieldSource& field, const LookaheadProblem& problem, std::vector<Velocity>& plan,
                      detail::LookaheadTally& tally);
-  void SolveLattice(const FieldSource& field, const LookaheadProblem& problem, std::vector<Velocity>& plan,
-                    detail::LookaheadTally& tally);
   // The predicted input `ahead_s` from now, for the guided (own = false) or
   // the own path's input.
   Velocity Predict(const PlannerState& state, const Velocity& input, double ahead_s, bool own) const;
