@@ -872,12 +872,8 @@ int RunDemo(const DemoArgs& args) {
         error_guided = e->mae, ncc_guided = e->ncc;
       }
     }
-    const auto cell = [](double e) {
-      std::ostringstream o;
-      o.precision(4);
-      if (e >= 0.0) o << e; else o << "-";
-      return o.str();
-    };
+    // A measured error to 4 significant digits, "-" where there is none (< 0).
+    const auto cell = [](double e) { return e >= 0.0 ? StringPrintf("%.4g", e) : std::string("-"); };
     table << "| " << run.name << " | " << GradientMethodName(run.gradient) << " | " << guidance.alpha << " | " << c.mean_phi_unguided << " | " << c.mean_phi << " | "
           << run.paper_without << " -> " << run.paper_with << " | " << cell(error_unguided) << " | "
           << cell(error_guided) << " | " << cell(ncc_unguided) << " | " << cell(ncc_guided) << " | "

@@ -340,9 +340,9 @@ std::unique_ptr<Scenario> LoadScriptedScenario(const std::string& path, const Po
     Velocity input{values[1], values[2], values[3]};
     const double t = values[0];
     if (times.empty()) {
-      if (t < 0.0) fail(line_number, "the first row's t is negative (" + StringPrintf("%g", t) + ")");
+      if (t < 0.0) fail(line_number, StringPrintf("the first row's t is negative (%g)", t));
     } else if (t < times.back()) {
-      fail(line_number, "t goes backwards (" + StringPrintf("%g", t) + " after " + StringPrintf("%g", times.back()) + ")");
+      fail(line_number, StringPrintf("t goes backwards (%g after %g)", t, times.back()));
     } else if (t == times.back()) {
       inputs.back() = input;  // the later row wins
       continue;
