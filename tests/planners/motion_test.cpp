@@ -234,5 +234,22 @@ TEST_F(BoxRoomMotion, RejectsNonFiniteInput) {
   EXPECT_THROW(MotionModel(scene_, raycaster_, bad), InputError);
 }
 
+TEST_F(BoxRoomMotion, NamesTheNonFiniteInputItRejects) {
+  const double inf = std::numeric_limits<double>::infinity();
+  // printf's %g of each component: "inf", "1", "0", "0.25".
+  try {
+    motion_.Step({inf, 1.0, 0.0}, {1.0, 0.0, 0.0}, 0.1);
+    FAIL() << "no throw for an infinite pose";
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "motion step: the pose must be finite, got (inf, 1, 0)");
+  }
+  try {
+    motion_.Step({1.0, 1.0, 0.0}, {0.25, -inf, 0.0}, 0.1);
+    FAIL() << "no throw for an infinite velocity";
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "motion step: the velocity must be finite, got (0.25, -inf, 0)");
+  }
+}
+
 }  // namespace
 }  // namespace gf

@@ -181,12 +181,12 @@ double MotionModel::SignedClearance(double x_m, double y_m) const {
 
 MotionResult MotionModel::Step(const Pose& from, const Velocity& velocity, double dt_s) const {
   if (!std::isfinite(from.x_m) || !std::isfinite(from.y_m) || !std::isfinite(from.theta_deg)) {
-    throw InputError("motion step: the pose must be finite, got (" + StringPrintf("%g", from.x_m) + ", " +
-                     StringPrintf("%g", from.y_m) + ", " + StringPrintf("%g", from.theta_deg) + ")");
+    throw InputError(StringPrintf("motion step: the pose must be finite, got (%g, %g, %g)", from.x_m, from.y_m,
+                                  from.theta_deg));
   }
   if (!std::isfinite(velocity.vx_mps) || !std::isfinite(velocity.vy_mps) || !std::isfinite(velocity.omega_dps)) {
-    throw InputError("motion step: the velocity must be finite, got (" + StringPrintf("%g", velocity.vx_mps) + ", " +
-                     StringPrintf("%g", velocity.vy_mps) + ", " + StringPrintf("%g", velocity.omega_dps) + ")");
+    throw InputError(StringPrintf("motion step: the velocity must be finite, got (%g, %g, %g)", velocity.vx_mps,
+                                  velocity.vy_mps, velocity.omega_dps));
   }
   RequireNonNegativeFinite(dt_s, "motion step", "dt");
 
